@@ -1,0 +1,145 @@
+cmake_minimum_required(VERSION 3.16)
+project(asc_fish LANGUAGES CXX)
+
+# A plain `catkin_make` must give an optimised build: training speed depends on it.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-Wall -Wextra -Werror)
+
+# ASC_FISH_CORE_ONLY builds the ROS-free core, its tests and benchmarks with plain CMake:
+#   cmake -S . -B build -DASC_FISH_CORE_ONLY=ON && cmake --build build && ctest --test-dir build
+option(ASC_FISH_CORE_ONLY "Build only the ROS-free core library, its tests and benchmarks" OFF)
+
+find_package(Eigen3 REQUIRED)
+find_package(mujoco REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+
+# ---------------------------------------------------------------- ROS-free core
+# One concept per file under src/core; the library is everything there.
+file(GLOB ASC_FISH_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp)
+add_library(asc_fish_core ${ASC_FISH_CORE_SOURCES})
+target_include_directories(asc_fish_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(asc_fish_core PUBLIC Eigen3::Eigen mujoco::mujoco yaml-cpp Threads::Threads)
+target_compile_definitions(asc_fish_core PUBLIC
+  ASC_FISH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# Core tests: one GoogleTest binary per test/core/<name>_test.cpp, no roscore needed.
+file(GLOB ASC_FISH_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/core/*_test.cpp)
+# Core benchmarks: one Google Benchmark binary per bench/<name>_bench.cpp.
+file(GLOB ASC_FISH_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cpp)
+find_package(benchmark QUIET)
+
+if(ASC_FISH_CORE_ONLY)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  foreach(test_src ${ASC_FISH_CORE_TESTS})
+    get_filename_component(test_name ${test_src} NAME_WE)
+    add_executable(${test_name} ${test_src})
+    target_link_libraries(${test_name} asc_fish_core GTest::gtest GTest::gtest_main GTest::gmock)
+    add_test(NAME ${test_name} COMMAND ${test_name})
+  endforeach()
+  if(benchmark_FOUND)
+    foreach(bench_src ${ASC_FISH_BENCHES})
+      get_filename_component(bench_name ${bench_src} NAME_WE)
+      add_executable(${bench_name} ${bench_src})
+      target_link_libraries(${bench_name} asc_fish_core benchmark::benchmark)
+    endforeach()
+  endif()
+  return()
+endif()
+
+# ---------------------------------------------------------------- ROS layer
+find_package(catkin REQUIRED COMPONENTS
+  roscpp std_msgs std_srvs sensor_msgs nav_msgs geometry_msgs diagnostic_msgs
+  visualization_msgs rosgraph_msgs tf2 tf2_ros rosbag message_generation)
+
+file(GLOB ASC_FISH_MSGS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg CONFIGURE_DEPENDS msg/*.msg)
+file(GLOB ASC_FISH_SRVS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/srv CONFIGURE_DEPENDS srv/*.srv)
+add_message_files(FILES ${ASC_FISH_MSGS})
+add_service_files(FILES ${ASC_FISH_SRVS})
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES asc_fish_core asc_fish_ros
+  CATKIN_DEPENDS roscpp std_msgs std_srvs sensor_msgs nav_msgs geometry_msgs diagnostic_msgs
+                 visualization_msgs rosgraph_msgs tf2 tf2_ros rosbag message_runtime)
+
+# Node classes: parameters in, topics out; all computation is in asc_fish_core.
+file(GLOB ASC_FISH_ROS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/ros/*.cpp)
+add_library(asc_fish_ros ${ASC_FISH_ROS_SOURCES})
+target_include_directories(asc_fish_ros PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(asc_fish_ros PUBLIC asc_fish_core ${catkin_LIBRARIES})
+add_dependencies(asc_fish_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+
+# One executable per src/nodes/<node>.cpp, named after the node.
+file(GLOB ASC_FISH_NODES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/nodes/*.cpp)
+set(ASC_FISH_NODE_TARGETS "")
+foreach(node_src ${ASC_FISH_NODES})
+  get_filename_component(node_name ${node_src} NAME_WE)
+  add_executable(${node_name} ${node_src})
+  target_link_libraries(${node_name} asc_fish_ros)
+  list(APPEND ASC_FISH_NODE_TARGETS ${node_name})
+endforeach()
+
+# Tools: ROS-free command-line programs (src/tools/<tool>.cpp) linked against the core.
+file(GLOB ASC_FISH_TOOLS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/tools/*.cpp)
+foreach(tool_src ${ASC_FISH_TOOLS})
+  get_filename_component(tool_name ${tool_src} NAME_WE)
+  add_executable(${tool_name} ${tool_src})
+  target_link_libraries(${tool_name} asc_fish_core)
+  list(APPEND ASC_FISH_NODE_TARGETS ${tool_name})
+endforeach()
+
+if(benchmark_FOUND)
+  foreach(bench_src ${ASC_FISH_BENCHES})
+    get_filename_component(bench_name ${bench_src} NAME_WE)
+    add_executable(${bench_name} ${bench_src})
+    target_link_libraries(${bench_name} asc_fish_ros benchmark::benchmark)
+  endforeach()
+endif()
+
+# ---------------------------------------------------------------- tests
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  foreach(test_src ${ASC_FISH_CORE_TESTS})
+    get_filename_component(test_name ${test_src} NAME_WE)
+    catkin_add_gtest(${test_name} ${test_src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${test_name} asc_fish_core gmock)
+  endforeach()
+  # A rostest is test/ros/<name>.test; when test/ros/<name>.cpp exists it is the gtest it runs.
+  file(GLOB ASC_FISH_ROSTESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/*.test)
+  foreach(rostest_file ${ASC_FISH_ROSTESTS})
+    get_filename_component(rt_name ${rostest_file} NAME_WE)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/${rt_name}.cpp)
+      add_rostest_gtest(${rt_name} test/ros/${rt_name}.test test/ros/${rt_name}.cpp)
+      target_link_libraries(${rt_name} asc_fish_ros)
+      add_dependencies(${rt_name} ${ASC_FISH_NODE_TARGETS})
+    else()
+      add_rostest(test/ros/${rt_name}.test DEPENDENCIES ${ASC_FISH_NODE_TARGETS})
+    endif()
+  endforeach()
+endif()
+
+# ---------------------------------------------------------------- install
+install(TARGETS asc_fish_core asc_fish_ros
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+if(ASC_FISH_NODE_TARGETS)
+  install(TARGETS ${ASC_FISH_NODE_TARGETS} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+install(DIRECTORY include/asc_fish/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch models config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# scripts/ holds the Python ROS scripts (analysis); bin/ holds the shell entry points.
+file(GLOB ASC_FISH_SCRIPTS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*)
+if(ASC_FISH_SCRIPTS)
+  catkin_install_python(PROGRAMS ${ASC_FISH_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
