@@ -32,11 +32,13 @@ struct StepStatus {
   std::string message;  // why, when !ok
 };
 
+struct FishSimOptions {
+  double control_period = 0.02;  // s; a whole multiple of the model's timestep
+};
+
 class FishSim {
  public:
-  struct Options {
-    double control_period = 0.02;  // s; a multiple of the model's timestep
-  };
+  using Options = FishSimOptions;
 
   // Loads an MJCF file. Throws ModelError naming the path and MuJoCo's message.
   explicit FishSim(const std::string& model_path, const Options& options);
