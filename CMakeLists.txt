@@ -113,7 +113,7 @@ if(CATKIN_ENABLE_TESTING)
   foreach(test_src ${ASC_FISH_CORE_TESTS})
     get_filename_component(test_name ${test_src} NAME_WE)
     catkin_add_gtest(${test_name} ${test_src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${test_name} asc_fish_core gmock)
+    target_link_libraries(${test_name} asc_fish_core gmock gtest_main)
   endforeach()
   # A rostest is test/ros/<name>.test; when test/ros/<name>.cpp exists it is the gtest it runs.
   file(GLOB ASC_FISH_ROSTESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/*.test)

@@ -1,0 +1,78 @@
+#pragma once
+// mujoco_fish_sim: the FishSim core behind the ROS graph. It only translates: servo commands in,
+// joint states, odometry, tf and /clock out. Two timing modes:
+//  - paced: one control period per tick at a real-time factor (0 = as fast as it can);
+//  - lockstep: it advances one control period only when the servo command stamped with the current
+//    tick's time has arrived, so an episode through the graph is deterministic.
+#include <ros/ros.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <asc_fish/JointCommand.h>
+#include <asc_fish/ResetSim.h>
+#include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
+
+#include "asc_fish/core/fish_sim.h"
+
+namespace asc_fish {
+
+struct MujocoFishSimConfig {
+  std::string model_path;
+  double control_period = 0.02;
+  bool lockstep = false;
+  double real_time_factor = 1.0;  // paced mode only; 0 = as fast as possible
+  bool publish_clock = false;     // true when /use_sim_time is set
+  Pose2D start;
+  double lockstep_resend = 1.0;   // wall s without a command before the state is sent again
+  std::string world_frame = "world";
+  std::string frame_prefix = "fish/";
+};
+
+class MujocoFishSimNode {
+ public:
+  MujocoFishSimNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~MujocoFishSimNode();
+  // Runs the physics loop until ROS shuts down.
+  void run();
+
+  static MujocoFishSimConfig readConfig(const ros::NodeHandle& pnh);
+
+ private:
+  void onCommand(const JointCommand::ConstPtr& msg);
+  bool onReset(ResetSim::Request& req, ResetSim::Response& res);
+  bool onPause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
+  bool onStep(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  // Publishes the current state stamped with the current tick's time (caller holds mutex_).
+  void publishState();
+  ros::Time tickStamp() const;
+  void stepOnce();
+  void publishRejected();
+
+  ros::NodeHandle nh_, pnh_;
+  MujocoFishSimConfig config_;
+  FishSim sim_;
+  ros::Publisher joint_pub_, odom_pub_, clock_pub_, rejected_pub_;
+  ros::Subscriber command_sub_;
+  ros::ServiceServer reset_srv_, pause_srv_, step_srv_;
+  tf2_ros::TransformBroadcaster tf_;
+
+  std::mutex mutex_;
+  std::condition_variable command_cv_;
+  JointVector command_ = JointVector::Zero();  // last good command; holds when none arrives
+  std::optional<ros::Time> command_stamp_;     // stamp of the last good command
+  ros::Time state_stamp_;                      // stamp of the last state published
+  double time_origin_ = 1.0;  // ROS time of sim time 0: never zero (tf reads 0 as "latest"), monotonic over resets
+  bool paused_ = false;
+  int pending_steps_ = 0;
+  uint64_t rejected_ = 0;
+  uint64_t diverged_ = 0;
+  std::atomic<bool> stop_{false};
+};
+
+}  // namespace asc_fish

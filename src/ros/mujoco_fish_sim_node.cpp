@@ -1,0 +1,261 @@
+#include "asc_fish/ros/mujoco_fish_sim_node.h"
+
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/UInt64.h>
+
+#include <cmath>
+
+#include "asc_fish/core/joint_command.h"
+#include "asc_fish/ros/param_reader.h"
+
+namespace asc_fish {
+namespace {
+
+geometry_msgs::Quaternion yawQuaternion(double yaw) {
+  geometry_msgs::Quaternion q;
+  q.z = std::sin(0.5 * yaw);
+  q.w = std::cos(0.5 * yaw);
+  return q;
+}
+
+// Pose of `child` in the frame of `parent` (both planar, in the world).
+Pose2D relative(const Pose2D& parent, const Pose2D& child) {
+  const double dx = child.x - parent.x, dy = child.y - parent.y;
+  const double c = std::cos(parent.yaw), s = std::sin(parent.yaw);
+  return {c * dx + s * dy, -s * dx + c * dy, std::remainder(child.yaw - parent.yaw, 2.0 * M_PI)};
+}
+
+}  // namespace
+
+MujocoFishSimConfig MujocoFishSimNode::readConfig(const ros::NodeHandle& pnh) {
+  ParamReader p(pnh);
+  MujocoFishSimConfig c;
+  c.model_path = p.get<std::string>("model_path", defaultModelPath());
+  c.control_period = p.inRange("control_period", 0.02, 1e-4, 1.0);
+  const std::string mode = p.get<std::string>("mode", "paced");
+  if (mode != "paced" && mode != "lockstep") p.fail("mode", "= '" + mode + "' must be 'paced' or 'lockstep'");
+  c.lockstep = mode == "lockstep";
+  c.real_time_factor = p.inRange("real_time_factor", 1.0, 0.0, 1000.0);
+  c.start.x = p.inRange("start_x", 0.0, -1e4, 1e4);
+  c.start.y = p.inRange("start_y", 0.0, -1e4, 1e4);
+  c.start.yaw = p.inRange("start_yaw", 0.0, -2.0 * M_PI, 2.0 * M_PI);
+  c.lockstep_resend = p.inRange("lockstep_resend", 1.0, 0.01, 60.0);
+  c.world_frame = p.get<std::string>("world_frame", "world");
+  c.frame_prefix = p.get<std::string>("frame_prefix", "fish/");
+  bool use_sim_time = false;
+  ros::param::get("/use_sim_time", use_sim_time);
+  c.publish_clock = use_sim_time;
+  if (c.lockstep && !c.publish_clock) {
+    p.fail("mode", "= 'lockstep' needs /use_sim_time:=true (the simulator is then the clock)");
+  }
+  return c;
+}
+
+MujocoFishSimNode::MujocoFishSimNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh),
+      pnh_(pnh),
+      config_(readConfig(pnh)),
+      sim_(config_.model_path, FishSimOptions{config_.control_period}) {
+  sim_.reset(config_.start);
+  if (config_.publish_clock) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  joint_pub_ = nh_.advertise<sensor_msgs::JointState>("fish/joint_states", 10);
+  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("fish/odom", 10);
+  rejected_pub_ = pnh_.advertise<std_msgs::UInt64>("rejected_commands", 1, true);
+  publishRejected();
+  command_sub_ = nh_.subscribe("fish/servo_command", 10, &MujocoFishSimNode::onCommand, this,
+                               ros::TransportHints().tcpNoDelay());
+  reset_srv_ = pnh_.advertiseService("reset", &MujocoFishSimNode::onReset, this);
+  pause_srv_ = pnh_.advertiseService("pause", &MujocoFishSimNode::onPause, this);
+  step_srv_ = pnh_.advertiseService("step", &MujocoFishSimNode::onStep, this);
+  ROS_INFO("mujoco_fish_sim: model %s, %s mode, control period %.4f s (%d substeps)%s",
+           config_.model_path.c_str(), config_.lockstep ? "lockstep" : "paced", config_.control_period,
+           sim_.substeps(), config_.publish_clock ? ", publishing /clock" : "");
+}
+
+MujocoFishSimNode::~MujocoFishSimNode() { stop_ = true; }
+
+void MujocoFishSimNode::publishRejected() {
+  std_msgs::UInt64 msg;
+  msg.data = rejected_;
+  rejected_pub_.publish(msg);
+}
+
+void MujocoFishSimNode::onCommand(const JointCommand::ConstPtr& msg) {
+  JointVector cmd;
+  const CommandCheck check = parseJointCommand(msg->name, msg->position, &cmd);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (config_.lockstep && check.ok() && command_stamp_ && msg->header.stamp < *command_stamp_) {
+    return;  // a late answer to an earlier tick: the newer command stands
+  }
+  if (!check.ok()) {
+    ++rejected_;
+    publishRejected();
+    ROS_ERROR_THROTTLE(1.0, "mujoco_fish_sim: rejected servo command (%s): %s; %lu rejected so far",
+                       toString(check.fault), check.message.c_str(), static_cast<unsigned long>(rejected_));
+    return;
+  }
+  command_ = cmd;
+  command_stamp_ = msg->header.stamp;
+  command_cv_.notify_all();
+}
+
+bool MujocoFishSimNode::onReset(ResetSim::Request& req, ResetSim::Response& res) {
+  if (!std::isfinite(req.x) || !std::isfinite(req.y) || !std::isfinite(req.yaw)) {
+    res.success = false;
+    res.message = "start pose must be finite";
+    return true;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  // Time stays monotonic over resets: the new episode starts one tick after the last.
+  time_origin_ += sim_.time() + config_.control_period;
+  sim_.reset(Pose2D{req.x, req.y, req.yaw});
+  command_ = JointVector::Zero();
+  command_stamp_.reset();
+  publishState();
+  res.success = true;
+  res.message = "reset";
+  res.stamp = state_stamp_;
+  return true;
+}
+
+bool MujocoFishSimNode::onPause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  paused_ = req.data;
+  command_cv_.notify_all();
+  res.success = true;
+  res.message = paused_ ? "paused" : "running";
+  return true;
+}
+
+bool MujocoFishSimNode::onStep(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!paused_) {
+    res.success = false;
+    res.message = "not paused: call ~pause first";
+    return true;
+  }
+  ++pending_steps_;
+  command_cv_.notify_all();
+  res.success = true;
+  res.message = "stepping one control period";
+  return true;
+}
+
+ros::Time MujocoFishSimNode::tickStamp() const {
+  if (config_.publish_clock) return ros::Time(time_origin_ + sim_.time());
+  return ros::Time::now();
+}
+
+void MujocoFishSimNode::publishState() {
+  const ros::Time stamp = tickStamp();
+  state_stamp_ = stamp;
+  if (config_.publish_clock) {
+    rosgraph_msgs::Clock clock;
+    clock.clock = stamp;
+    clock_pub_.publish(clock);
+  }
+  const FishState s = sim_.observe();
+  sensor_msgs::JointState js;
+  js.header.stamp = stamp;
+  for (int i = 0; i < kNumJoints; ++i) {
+    js.name.push_back(jointNames()[i]);
+    js.position.push_back(s.q[i]);
+    js.velocity.push_back(s.dq[i]);
+    js.effort.push_back(s.tau[i]);
+  }
+  const std::string head = config_.frame_prefix + "head";
+  nav_msgs::Odometry odom;
+  odom.header.stamp = stamp;
+  odom.header.frame_id = config_.world_frame;
+  odom.child_frame_id = head;
+  odom.pose.pose.position.x = s.pose.x;
+  odom.pose.pose.position.y = s.pose.y;
+  odom.pose.pose.orientation = yawQuaternion(s.pose.yaw);
+  odom.twist.twist.linear.x = s.v_forward;
+  odom.twist.twist.linear.y = s.v_lateral;
+  odom.twist.twist.angular.z = s.yaw_rate;
+
+  // tf: world -> fish/head -> fish/link1 -> ... -> fish/link4 (each link relative to the one before).
+  const auto poses = sim_.linkPoses();
+  std::vector<geometry_msgs::TransformStamped> tfs;
+  for (int i = 0; i <= kNumJoints; ++i) {
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = stamp;
+    t.header.frame_id = i == 0 ? config_.world_frame : config_.frame_prefix + (i == 1 ? "head" : "link" + std::to_string(i - 1));
+    t.child_frame_id = i == 0 ? head : config_.frame_prefix + "link" + std::to_string(i);
+    const Pose2D p = i == 0 ? poses[0] : relative(poses[i - 1], poses[i]);
+    t.transform.translation.x = p.x;
+    t.transform.translation.y = p.y;
+    t.transform.rotation = yawQuaternion(p.yaw);
+    tfs.push_back(t);
+  }
+  tf_.sendTransform(tfs);
+  // Joint states last: in lockstep the controllers answer it, and odometry must be there before.
+  odom_pub_.publish(odom);
+  joint_pub_.publish(js);
+}
+
+void MujocoFishSimNode::stepOnce() {
+  const StepStatus st = sim_.step(command_);
+  if (!st.ok) {
+    ++diverged_;
+    ROS_ERROR_THROTTLE(1.0, "mujoco_fish_sim: simulation diverged (%s); reset to the start pose (%lu so far)",
+                       st.message.c_str(), static_cast<unsigned long>(diverged_));
+    time_origin_ += sim_.time() + config_.control_period;
+    sim_.reset(config_.start);
+    command_ = JointVector::Zero();
+    command_stamp_.reset();
+  }
+}
+
+void MujocoFishSimNode::run() {
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    publishState();
+  }
+  ros::WallTime next = ros::WallTime::now();
+  const double half_tick = 0.5 * config_.control_period;
+  while (ros::ok() && !stop_) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (paused_ && pending_steps_ == 0) {
+      command_cv_.wait_for(lock, std::chrono::milliseconds(100));
+      next = ros::WallTime::now();
+      continue;
+    }
+    if (config_.lockstep) {
+      // The command for this tick carries this tick's stamp (or a later one).
+      auto arrived = [&] { return command_stamp_ && (*command_stamp_ - state_stamp_).toSec() > -half_tick; };
+      if (!arrived()) {
+        const bool got = command_cv_.wait_for(lock, std::chrono::duration<double>(config_.lockstep_resend),
+                                              [&] { return arrived() || stop_ || !ros::ok() || paused_; });
+        if (!got) {
+          ROS_WARN_THROTTLE(5.0, "mujoco_fish_sim: lockstep: no servo command for t=%.3f; sending the state again",
+                            state_stamp_.toSec());
+          publishState();
+        }
+        continue;
+      }
+    }
+    if (pending_steps_ > 0) --pending_steps_;
+    stepOnce();
+    publishState();
+    lock.unlock();
+    if (!config_.lockstep && config_.real_time_factor > 0.0) {
+      next += ros::WallDuration(config_.control_period / config_.real_time_factor);
+      const ros::WallTime now = ros::WallTime::now();
+      if (next > now) {
+        (next - now).sleep();
+      } else if ((now - next).toSec() > 1.0) {
+        next = now;  // far behind (paused, debugger): do not race to catch up
+      }
+    }
+  }
+  spinner.stop();
+}
+
+}  // namespace asc_fish
