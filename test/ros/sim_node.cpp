@@ -143,11 +143,11 @@ TEST_F(SimNodeTest, ServoCommandsMoveTheJoints) {
 }
 
 TEST_F(SimNodeTest, BadCommandsAreRejectedCountedAndTheLastGoodOneHolds) {
-  cmd_pub_.publish(command({0.2, 0.2, 0.2, 0.2}));
-  ASSERT_TRUE(waitFor([&] {
-    std::lock_guard<std::mutex> l(rec_.m);
-    return !rec_.joints.empty() && std::abs(rec_.joints.back().position[3] - 0.2) < 0.05;
-  }, 10.0));
+  // From rest, straight: the good command (all joints at 0) puts no load on the servos, so the joints
+  // stay at 0 unless a bad command got through.
+  asc_fish::ResetSim srv;
+  ASSERT_TRUE(ros::service::call("mujoco_fish_sim/reset", srv));
+  cmd_pub_.publish(command({0.0, 0.0, 0.0, 0.0}));
   ASSERT_TRUE(waitFor([&] { return rec_.have_rejected; }, 5.0));
   const uint64_t before = rec_.rejected;
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -161,9 +161,7 @@ TEST_F(SimNodeTest, BadCommandsAreRejectedCountedAndTheLastGoodOneHolds) {
   EXPECT_EQ(rec_.rejected, before + 4);
   ros::Duration(0.5).sleep();
   std::lock_guard<std::mutex> l(rec_.m);
-  // The bad commands asked for 0.5; the joints stay near the last good 0.2 (the weak K_p = 4 servos
-  // give a little under the water's load as the bent fish turns).
-  for (double q : rec_.joints.back().position) EXPECT_NEAR(q, 0.2, 0.08) << "the last good command holds";
+  for (double q : rec_.joints.back().position) EXPECT_NEAR(q, 0.0, 1e-3) << "the last good command holds";
 }
 
 }  // namespace
