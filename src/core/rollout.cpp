@@ -1,0 +1,99 @@
+#include "asc_fish/core/rollout.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <ostream>
+#include <stdexcept>
+
+namespace asc_fish {
+
+Rollout::Rollout(const FishSim& sim, const TaskSpec& task, const HopfCpg::Options& cpg)
+    : sim_(sim), task_(task), cpg_(CpgParams(), cpg) {}
+
+RolloutResult Rollout::run(const CpgParams& params, const Options& options) {
+  cpg_.setParams(params);
+  cpg_.reset();
+  task_.reset();
+  sim_.reset(task_.spec().start);
+  const double dt = sim_.controlPeriod();
+  EpisodeMetricsRecorder recorder(task_);
+  FishState state = sim_.observe();
+  recorder.reset(state);
+
+  RolloutResult result;
+  // A generous bound on ticks: the time limit ends the episode long before.
+  const int max_steps = static_cast<int>(std::ceil(task_.spec().time_limit / dt)) + 1;
+  for (int k = 0; k < max_steps; ++k) {
+    if (k > 0) cpg_.step(dt);
+    RolloutTick tick;
+    tick.step = k;
+    tick.before = &state;
+    tick.cpg_command = cpg_.output();
+    if (options.compensator) {
+      tick.compensation = options.compensator(state, task_.currentTarget(), tick.cpg_command);
+      for (int j = 0; j < kNumJoints; ++j) {
+        if (!std::isfinite(tick.compensation(j))) {
+          throw std::runtime_error("Rollout: compensation for " + jointNames()[j] + " is not finite");
+        }
+      }
+    }
+    tick.applied = (tick.cpg_command + tick.compensation).cwiseMax(-kJointLimit).cwiseMin(kJointLimit);
+    if (options.record_trajectory) result.trajectory.push_back({state, tick.applied});
+
+    const StepStatus status = sim_.step(tick.applied);
+    const FishState next = sim_.observe();
+    if (status.ok) {
+      tick.task = task_.update(next, dt);
+    } else {
+      tick.task = task_.diverge();
+      result.sim_message = status.message;
+    }
+    recorder.add(next, tick.task, dt);
+    tick.after = &next;
+    if (options.on_tick) options.on_tick(tick);
+    state = next;
+    if (tick.task.done) break;
+  }
+  if (options.record_trajectory && !result.trajectory.empty()) {
+    result.trajectory.push_back({state, result.trajectory.back().command});
+  }
+  result.metrics = recorder.metrics();
+  return result;
+}
+
+const char* trajectoryCsvHeader() {
+  return "t,x,y,yaw,q1,q2,q3,q4,dq1,dq2,dq3,dq4,tau1,tau2,tau3,tau4,energy,cmd1,cmd2,cmd3,cmd4";
+}
+
+void writeTrajectoryCsv(std::ostream& out, const std::vector<TrajectoryRow>& rows) {
+  out << trajectoryCsvHeader() << "\n" << std::setprecision(9);
+  for (const TrajectoryRow& r : rows) {
+    const FishState& s = r.state;
+    out << s.time << "," << s.pose.x << "," << s.pose.y << "," << s.pose.yaw;
+    for (int j = 0; j < kNumJoints; ++j) out << "," << s.q(j);
+    for (int j = 0; j < kNumJoints; ++j) out << "," << s.dq(j);
+    for (int j = 0; j < kNumJoints; ++j) out << "," << s.tau(j);
+    out << "," << s.energy;
+    for (int j = 0; j < kNumJoints; ++j) out << "," << r.command(j);
+    out << "\n";
+  }
+}
+
+void writeTrajectoryCsv(const std::string& path, const std::vector<TrajectoryRow>& rows) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    if (!f) throw std::runtime_error("cannot write " + tmp);
+    writeTrajectoryCsv(f, rows);
+    f.flush();
+    if (!f) throw std::runtime_error("write failed: " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  }
+}
+
+}  // namespace asc_fish
