@@ -2,6 +2,6 @@
 name: task2
 start: {x: 0.0, y: 0.0, yaw: 0.0}
 targets: [[2.5, 2.5]]
-reach_radius: 0.15
+reach_radius: 0.1
 time_limit: 40.0
 reward: {v_cap: 0.22, beta: 0.05}

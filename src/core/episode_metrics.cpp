@@ -27,9 +27,9 @@ void EpisodeMetricsRecorder::reset(const FishState& initial) {
   start_energy_ = last_energy_ = initial.energy;
 }
 
-void EpisodeMetricsRecorder::add(const FishState& state, const TaskStep& step, double dt) {
+void EpisodeMetricsRecorder::add(const FishState& state, const TaskStep& step) {
   ++m_.steps;
-  m_.score += step.reward.reward * dt;
+  m_.total_reward += step.reward.reward;
   if (step.waypoint_reached) ++m_.waypoints_reached;
   m_.reason = step.reason;
   m_.success = step.reason == DoneReason::kReachedTarget;
@@ -44,6 +44,7 @@ void EpisodeMetricsRecorder::add(const FishState& state, const TaskStep& step, d
 EpisodeMetrics EpisodeMetricsRecorder::metrics() const {
   EpisodeMetrics m = m_;
   const Task& task = *task_;
+  m.score = m.steps > 0 ? m.total_reward / m.steps : 0.0;
   m.duration_s = last_time_ - start_time_;
   m.energy_j = last_energy_ - start_energy_;
   // The route left is measured from the task's current target (the goal once it is reached).

@@ -50,7 +50,7 @@ RolloutResult Rollout::run(const CpgParams& params, const Options& options) {
       tick.task = task_.diverge();
       result.sim_message = status.message;
     }
-    recorder.add(next, tick.task, dt);
+    recorder.add(next, tick.task);
     tick.after = &next;
     if (options.on_tick) options.on_tick(tick);
     state = next;

@@ -32,7 +32,7 @@ EpisodeMetrics swim(Task& task, double speed, Eigen::Vector2d dir, double second
     s.v_forward = speed;
     s.energy = 1.0 * s.time;
     const TaskStep st = task.update(s, dt);
-    rec.add(s, st, dt);
+    rec.add(s, st);
     if (st.done) break;
   }
   return rec.metrics();
@@ -52,8 +52,9 @@ TEST(EpisodeMetrics, StraightSwimToTheTarget) {
   EXPECT_NEAR(m.energy_per_m, 19.5 / 3.9, 1e-9);
   EXPECT_NEAR(m.deviation_pct, 0.1 / 4.0 * 100.0, 1e-9);
   EXPECT_NEAR(m.distance_m, 3.9, 1e-9);
-  // Every tick: cos 1 * min(0.2, 0.22) - 0.05 * 1 W = 0.15, times dt.
-  EXPECT_NEAR(m.score, 0.15 * 19.5, 1e-9);
+  // Every tick: cos 1 * min(0.2, 0.22) - 0.05 * 1 W = 0.15.
+  EXPECT_NEAR(m.score, 0.15, 1e-9);
+  EXPECT_NEAR(m.total_reward, 0.15 * 975, 1e-9);
   EXPECT_EQ(m.waypoints_reached, 1);
 }
 
@@ -92,10 +93,10 @@ TEST(EpisodeMetrics, WaypointProgressFollowsTheRoute) {
   FishState s;
   s.time = 1.0;
   s.pose.x = 0.95;  // reaches target 0
-  rec.add(s, task.update(s, 1.0), 1.0);
+  rec.add(s, task.update(s, 1.0));
   s.time = 2.0;
   s.pose = {1.0, 0.5, M_PI / 2};  // half way to the goal
-  rec.add(s, task.update(s, 1.0), 1.0);
+  rec.add(s, task.update(s, 1.0));
   const EpisodeMetrics m = rec.metrics();
   EXPECT_NEAR(m.progress_m, 1.5, 1e-12);
   EXPECT_NEAR(m.deviation_pct, 0.5 / std::sqrt(2.0) * 100.0, 1e-12);

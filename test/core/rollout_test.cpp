@@ -36,7 +36,7 @@ TEST_F(RolloutTest, HandGaitSwimsTowardsTheTarget) {
   o.on_tick = [&](const RolloutTick& t) {
     EXPECT_EQ(t.step, ticks);
     EXPECT_EQ(t.applied, t.cpg_command);  // no compensator
-    score += t.task.reward.reward * 0.02;
+    score += t.task.reward.reward / 500.0;
     ++ticks;
   };
   const EpisodeMetrics m = r.run(hand_, o).metrics;

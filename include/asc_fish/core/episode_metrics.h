@@ -7,7 +7,11 @@
 //   energy_per_m   energy_j / progress_m (J per metre of progress; +inf when progress <= 0)
 //   deviation_pct  |p_end - goal| / |goal - start| * 100 (goal: the last target)
 //   distance_m     length of the nose's path (it includes the nose's sideways sway)
-//   score          sum over ticks of r * dt, the episode return ES maximises (eq. 7 integrated)
+//   score          the mean of r (eq. 7) over the episode's ticks, what ES maximises. A mean rather
+//                  than a sum: episodes end when the target is reached, and a sum would pay the fish
+//                  for dawdling (more ticks of positive reward). The mean rewards speed towards the
+//                  target up to the cap v_o and, at the cap, only saving power, as eq. 8 intends.
+//   total_reward   the sum of r over the ticks (G)
 #include <string>
 
 #include "asc_fish/core/fish_types.h"
@@ -17,6 +21,7 @@ namespace asc_fish {
 
 struct EpisodeMetrics {
   double score = 0.0;
+  double total_reward = 0.0;
   double speed_mps = 0.0;
   double energy_j = 0.0;
   double energy_per_m = 0.0;
@@ -39,8 +44,8 @@ class EpisodeMetricsRecorder {
   explicit EpisodeMetricsRecorder(const Task& task);
   // The state right after reset (the start of the episode).
   void reset(const FishState& initial);
-  // The state at the end of a tick of dt seconds, and what task.update() said about it.
-  void add(const FishState& state, const TaskStep& step, double dt);
+  // The state at the end of a tick, and what task.update() said about it.
+  void add(const FishState& state, const TaskStep& step);
   EpisodeMetrics metrics() const;
 
  private:

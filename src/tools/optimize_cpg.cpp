@@ -1,0 +1,191 @@
+// optimize_cpg: the global module's offline phase. Runs the Evolution Strategy on the 16 CPG
+// parameters with in-process rollouts of a task and writes the best parameters as the YAML that
+// cpg_global loads (--params_file). See docs/cpg_es.md.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "asc_fish/core/cpg_params.h"
+#include "asc_fish/core/evolution_strategy.h"
+#include "asc_fish/core/fish_sim.h"
+#include "asc_fish/core/rollout.h"
+#include "asc_fish/core/task.h"
+
+using namespace asc_fish;
+
+namespace {
+
+const char* kUsage =
+    "usage: optimize_cpg --task TASK.yaml --out PARAMS.yaml [--init PARAMS.yaml|random]\n"
+    "                    [--seed N] [--generations N] [--population N (even)] [--threads N]\n"
+    "                    [--sigma S] [--lr L] [--model MODEL.xml] [--trajectory-prefix P]\n"
+    "  --init       initial CPG parameters (default config/cpg_hand_gait.yaml), or 'random':\n"
+    "               uniform in the parameter box, drawn from --seed\n"
+    "  --sigma      ES perturbation, fraction of each parameter's half range (default 0.05)\n"
+    "  --lr         Adam step, same units (default 0.05)\n"
+    "  --trajectory-prefix P  also writes P_initial.csv and P_final.csv (docs/formats.md)\n";
+
+struct Args {
+  std::string task, out, init = std::string(ASC_FISH_SOURCE_DIR) + "/config/cpg_hand_gait.yaml";
+  std::string model = defaultModelPath(), trajectory_prefix;
+  std::uint64_t seed = 1;
+  int generations = 50, population = 16, threads = 1;
+  double sigma = 0.05, lr = 0.05;
+};
+
+[[noreturn]] void usageError(const std::string& why) {
+  std::cerr << "optimize_cpg: " << why << "\n" << kUsage;
+  std::exit(2);
+}
+
+long toInt(const std::string& flag, const std::string& v, long lo, long hi) {
+  char* end = nullptr;
+  const long x = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || x < lo || x > hi) {
+    usageError(flag + " = '" + v + "' must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return x;
+}
+
+double toDouble(const std::string& flag, const std::string& v, double lo, double hi) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !(x > lo && x <= hi)) {
+    usageError(flag + " = '" + v + "' must be a number in (" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return x;
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string f = argv[i];
+    if (f == "--help" || f == "-h") {
+      std::cout << kUsage;
+      std::exit(0);
+    }
+    if (i + 1 >= argc) usageError(f + " needs a value");
+    const std::string v = argv[++i];
+    if (f == "--task") a.task = v;
+    else if (f == "--out") a.out = v;
+    else if (f == "--init") a.init = v;
+    else if (f == "--model") a.model = v;
+    else if (f == "--trajectory-prefix") a.trajectory_prefix = v;
+    else if (f == "--seed") a.seed = static_cast<std::uint64_t>(toInt(f, v, 0, 1L << 62));
+    else if (f == "--generations") a.generations = static_cast<int>(toInt(f, v, 0, 100000));
+    else if (f == "--population") a.population = static_cast<int>(toInt(f, v, 2, 10000));
+    else if (f == "--threads") a.threads = static_cast<int>(toInt(f, v, 1, 256));
+    else if (f == "--sigma") a.sigma = toDouble(f, v, 0.0, 1.0);
+    else if (f == "--lr") a.lr = toDouble(f, v, 0.0, 1.0);
+    else usageError("unknown option " + f);
+  }
+  if (a.task.empty()) usageError("--task is required");
+  if (a.out.empty()) usageError("--out is required");
+  if (a.population % 2 != 0) usageError("--population = " + std::to_string(a.population) + " must be even (mirrored pairs)");
+  return a;
+}
+
+CpgParams randomParams(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const CpgVector& lo = CpgParams::lowerBounds();
+  const CpgVector& hi = CpgParams::upperBounds();
+  CpgVector v;
+  for (int i = 0; i < kNumCpgParams; ++i) {
+    const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    v(i) = lo(i) + u * (hi(i) - lo(i));
+  }
+  return CpgParams::fromVector(v);
+}
+
+void printMetrics(const char* label, const EpisodeMetrics& m) {
+  std::printf("%s: %s\n", label, m.summary().c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = parse(argc, argv);
+  try {
+    const TaskSpec task = loadTaskSpec(args.task);
+    const CpgParams init = args.init == "random" ? randomParams(args.seed) : loadCpgParams(args.init);
+    const FishSim prototype(args.model);
+    std::vector<Rollout> workers;
+    for (int w = 0; w < args.threads; ++w) workers.emplace_back(prototype, task);
+
+    Rollout::Options record;
+    record.record_trajectory = !args.trajectory_prefix.empty();
+    const RolloutResult before = workers[0].run(init, record);
+    std::printf("task %s (%s), init %s, seed %llu, %d generations x (%d + 1) episodes, %d threads\n",
+                task.name.c_str(), args.task.c_str(), args.init.c_str(),
+                static_cast<unsigned long long>(args.seed), args.generations, args.population, args.threads);
+    printMetrics("initial", before.metrics);
+
+    EvolutionStrategy::Options o;
+    o.population = args.population;
+    o.sigma = args.sigma;
+    o.learning_rate = args.lr;
+    o.seed = args.seed;
+    o.threads = args.threads;
+    o.evaluate_mean = true;
+    EvolutionStrategy es(init.toVector(), CpgParams::lowerBounds(), CpgParams::upperBounds(), o);
+
+    std::mutex mutex;
+    std::map<std::uint64_t, EpisodeMetrics> byIndex;  // only the means' episodes, for the log
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto fitness = [&](const Eigen::VectorXd& x, std::uint64_t index, int worker) {
+      const EpisodeMetrics m = workers[worker].run(CpgParams::fromVector(x)).metrics;
+      std::lock_guard<std::mutex> lock(mutex);
+      byIndex[index] = m;
+      return m.score;
+    };
+    const auto progress = [&](const EvolutionStrategy::GenerationStats& s) {
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double eta = elapsed / s.generation * (args.generations - s.generation);
+      EpisodeMetrics mean;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        mean = byIndex[s.evaluations - 1];  // the mean is the generation's last evaluation
+        byIndex.clear();
+      }
+      std::printf("gen %3d/%d  best %.4f  pop-mean %.4f  | mean params: score %.4f speed %.4f m/s energy %.2f J"
+                  " dev %.1f %%  | episodes %llu  %.1f s, ETA %.1f s\n",
+                  s.generation, args.generations, s.best_fitness, s.mean_fitness, s.mean_params_fitness,
+                  mean.speed_mps, mean.energy_j, mean.deviation_pct,
+                  static_cast<unsigned long long>(s.evaluations + 1), elapsed, eta);
+      std::fflush(stdout);
+    };
+    const Eigen::VectorXd best = es.optimize(fitness, args.generations, progress);
+    const CpgParams result = CpgParams::fromVector(best);
+
+    const RolloutResult after = workers[0].run(result, record);
+    const std::uint64_t episodes = es.evaluations() + 1;  // + the initial evaluation
+    printMetrics("initial", before.metrics);
+    printMetrics("final  ", after.metrics);
+    std::printf("episodes: %llu\n", static_cast<unsigned long long>(episodes));
+
+    char comment[512];
+    std::snprintf(comment, sizeof(comment),
+                  "optimize_cpg --task %s --init %s --seed %llu --generations %d --population %d\n"
+                  "score %.4f, speed %.4f m/s, energy %.3f J, deviation %.2f %%, success %d, %llu episodes",
+                  args.task.c_str(), args.init.c_str(), static_cast<unsigned long long>(args.seed),
+                  args.generations, args.population, after.metrics.score, after.metrics.speed_mps,
+                  after.metrics.energy_j, after.metrics.deviation_pct, after.metrics.success ? 1 : 0,
+                  static_cast<unsigned long long>(episodes));
+    saveCpgParams(args.out, result, comment);
+    std::printf("wrote %s\n", args.out.c_str());
+    if (!args.trajectory_prefix.empty()) {
+      writeTrajectoryCsv(args.trajectory_prefix + "_initial.csv", before.trajectory);
+      writeTrajectoryCsv(args.trajectory_prefix + "_final.csv", after.trajectory);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "optimize_cpg: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
