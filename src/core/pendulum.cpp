@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace asc_fish {
 
@@ -34,6 +35,55 @@ Eigen::VectorXd Pendulum::observation() const {
   Eigen::VectorXd o(kObsDim);
   o << std::cos(theta_), std::sin(theta_), theta_dot_;
   return o;
+}
+
+namespace {
+void checkPendulumCompensator(const Compensator& c) {
+  if (c.obsDim() != Pendulum::kObsDim || c.actDim() != 1) {
+    throw std::invalid_argument("pendulum: the compensator must take 3 observations and 1 action");
+  }
+}
+}  // namespace
+
+double trainOnPendulum(Compensator& c, long steps, std::uint64_t seed) {
+  checkPendulumCompensator(c);
+  Rng rng(seed);
+  Pendulum p;
+  p.reset(rng);
+  Eigen::VectorXd obs = p.observation();
+  double episode_return = 0.0, late_sum = 0.0;
+  int late_episodes = 0;
+  for (long t = 1; t <= steps; ++t) {
+    const Eigen::VectorXd a = c.act(obs, false);
+    const double r = p.step(a[0]);
+    const Eigen::VectorXd next = p.observation();
+    c.observe(obs, a, r, next, false);
+    c.update();
+    episode_return += r;
+    obs = next;
+    if (t % Pendulum::kEpisodeSteps == 0) {
+      if (t > steps - steps / 5) {
+        late_sum += episode_return;
+        ++late_episodes;
+      }
+      episode_return = 0.0;
+      p.reset(rng);
+      obs = p.observation();
+    }
+  }
+  return late_episodes > 0 ? late_sum / late_episodes : episode_return;
+}
+
+double evaluateOnPendulum(Compensator& c, int episodes, std::uint64_t seed) {
+  checkPendulumCompensator(c);
+  Rng rng(seed);
+  Pendulum p;
+  double total = 0.0;
+  for (int e = 0; e < episodes; ++e) {
+    p.reset(rng);
+    for (int t = 0; t < Pendulum::kEpisodeSteps; ++t) total += p.step(c.act(p.observation(), true)[0]);
+  }
+  return total / episodes;
 }
 
 }  // namespace asc_fish

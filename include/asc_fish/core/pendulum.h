@@ -6,6 +6,7 @@
 // scores about -1200 per episode, a good one about -150.
 #include <Eigen/Core>
 
+#include "asc_fish/core/compensator.h"
 #include "asc_fish/core/random.h"
 
 namespace asc_fish {
@@ -31,5 +32,13 @@ class Pendulum {
   double theta_ = 0.0;
   double theta_dot_ = 0.0;
 };
+
+// Trains c on the pendulum for `steps` environment steps (episodes of kEpisodeSteps, the time limit
+// bootstrapped, not terminal), one update() per step. c must take kObsDim observations and one
+// action; its actionScale() is the torque bound. Returns the mean return of the training episodes
+// completed in the last fifth of the budget.
+double trainOnPendulum(Compensator& c, long steps, std::uint64_t seed);
+// Mean return of `episodes` episodes with the deterministic (deployed) action.
+double evaluateOnPendulum(Compensator& c, int episodes, std::uint64_t seed);
 
 }  // namespace asc_fish
