@@ -9,6 +9,21 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-Wall -Wextra -Werror)
+# The compensator's small networks (Eigen, float) run about 2x faster with AVX2 + FMA than with the
+# x86-64 baseline (SSE2); see docs/sac.md. Enabled only when the building machine has both, so a
+# binary never meets an instruction its CPU lacks. (-march=native is avoided: GCC 12 raises a
+# false -Wmaybe-uninitialized in its AVX-512 headers under -Werror.) Every target gets the same
+# flags, which Eigen's fixed-size types need for one memory layout across the program.
+option(ASC_FISH_AVX2 "Compile with -mavx2 -mfma when the build machine supports them" ON)
+if(ASC_FISH_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS "-mavx2 -mfma")
+  check_cxx_source_runs("int main() { __builtin_cpu_init(); return (__builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\")) ? 0 : 1; }" ASC_FISH_HAVE_AVX2_FMA)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(ASC_FISH_HAVE_AVX2_FMA)
+    add_compile_options(-mavx2 -mfma)
+  endif()
+endif()
 
 # ASC_FISH_CORE_ONLY builds the ROS-free core, its tests and benchmarks with plain CMake:
 #   cmake -S . -B build -DASC_FISH_CORE_ONLY=ON && cmake --build build && ctest --test-dir build

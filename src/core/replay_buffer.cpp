@@ -53,8 +53,17 @@ void ReplayBuffer<S>::sample(Eigen::Index n, Rng& rng, Batch& batch) const {
   batch.next_obs.resize(obs_.rows(), n);
   batch.reward.resize(n);
   batch.done.resize(n);
+  // Draw every index first and prefetch the columns: a large buffer does not fit in cache and
+  // the gather would otherwise wait on each miss in turn.
+  indices_.resize(n);
   for (Eigen::Index j = 0; j < n; ++j) {
-    const Eigen::Index i = static_cast<Eigen::Index>(rng.uniformInt(static_cast<std::uint64_t>(size_)));
+    indices_[j] = static_cast<Eigen::Index>(rng.uniformInt(static_cast<std::uint64_t>(size_)));
+    __builtin_prefetch(obs_.col(indices_[j]).data());
+    __builtin_prefetch(next_obs_.col(indices_[j]).data());
+    __builtin_prefetch(action_.col(indices_[j]).data());
+  }
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const Eigen::Index i = indices_[j];
     batch.obs.col(j) = obs_.col(i);
     batch.action.col(j) = action_.col(i);
     batch.next_obs.col(j) = next_obs_.col(i);

@@ -62,9 +62,10 @@ void SacT<S>::policyForward(const Matrix& obs, const Matrix& eps, PolicyWork& w)
   w.u = out.topRows(a).array() + w.std.array() * eps.array();
   w.y = w.u.array().tanh();
   // log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)): no cancellation when |u| is large, where
-  // 1 - tanh^2 rounds to zero. softplus(x) = max(x, 0) + log1p(exp(-|x|)).
+  // 1 - tanh^2 rounds to zero. softplus(x) = max(x, 0) + log(1 + exp(-|x|)); log rather than
+  // log1p, which Eigen does not vectorise: the absolute error is below one ulp of 1.
   const auto m2u = (S(-2) * w.u.array());
-  const auto softplus = m2u.max(S(0)) + (-m2u.abs()).exp().log1p();
+  const auto softplus = m2u.max(S(0)) + (S(1) + (-m2u.abs()).exp()).log();
   const auto log_det = S(2) * (S(kLog2) - w.u.array() - softplus);
   w.log_prob = (S(-0.5) * eps.array().square() - w.log_std.array() - S(kHalfLog2Pi) - log_det)
                    .matrix()

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <type_traits>
 
 namespace asc_fish {
 
@@ -28,27 +29,44 @@ class Rng {
   }
 
   // Fills m with independent standard normals. The uniforms are drawn one by one, the transform
-  // is done on whole arrays so Eigen vectorises log/sqrt/cos (the learners draw thousands a step).
+  // is done on whole arrays of m's scalar type so Eigen vectorises log/sqrt/cos (the learners
+  // draw thousands a step).
   template <typename Derived>
   void fillNormal(Eigen::MatrixBase<Derived>& m) {
     using S = typename Derived::Scalar;
+    using Array = Eigen::Array<S, Eigen::Dynamic, 1>;
     const Eigen::Index n = m.size();
-    u1_.resize(n);
-    u2_.resize(n);
+    Array& u1 = workspace<S>().u1;
+    Array& u2 = workspace<S>().u2;
+    u1.resize(n);
+    u2.resize(n);
     for (Eigen::Index i = 0; i < n; ++i) {
-      u1_[i] = 1.0 - uniform();
-      u2_[i] = uniform();
+      // 1 - u is in (0, 1], and stays > 0 when rounded to float.
+      u1[i] = static_cast<S>(1.0 - uniform());
+      u2[i] = static_cast<S>(uniform());
     }
-    u1_ = (-2.0 * u1_.log()).sqrt() * (6.283185307179586 * u2_).cos();
+    u1 = (S(-2) * u1.log()).sqrt() * (S(6.283185307179586) * u2).cos();
     const Eigen::Index rows = m.rows();
-    for (Eigen::Index j = 0; j < m.cols(); ++j) {
-      m.col(j) = u1_.segment(j * rows, rows).matrix().template cast<S>();
-    }
+    for (Eigen::Index j = 0; j < m.cols(); ++j) m.col(j) = u1.segment(j * rows, rows).matrix();
   }
 
  private:
+  template <typename S>
+  struct Workspace {
+    Eigen::Array<S, Eigen::Dynamic, 1> u1, u2;
+  };
+  template <typename S>
+  Workspace<S>& workspace() {
+    if constexpr (std::is_same_v<S, float>) {
+      return float_work_;
+    } else {
+      return double_work_;
+    }
+  }
+
   std::mt19937_64 engine_;
-  Eigen::ArrayXd u1_, u2_;
+  Workspace<float> float_work_;
+  Workspace<double> double_work_;
 };
 
 }  // namespace asc_fish

@@ -3,6 +3,7 @@
 // is already in the layout the networks take. Sampling is uniform with replacement.
 #include <Eigen/Core>
 #include <cstdint>
+#include <vector>
 
 #include "asc_fish/core/random.h"
 
@@ -43,6 +44,7 @@ class ReplayBuffer {
   RowVector reward_, done_;
   Eigen::Index size_ = 0;
   Eigen::Index next_ = 0;
+  mutable std::vector<Eigen::Index> indices_;  // sample()'s workspace
 };
 
 extern template class ReplayBuffer<float>;
