@@ -1,0 +1,68 @@
+#pragma once
+// ServoMuxNode: the ROS face of ServoMux. Subscribes fish/cpg_command, fish/compensation (both
+// asc_fish/JointCommand) and fish/estop (std_msgs/Bool); publishes fish/servo_command on the control
+// tick and /diagnostics. The control tick is either each CPG command (trigger "cpg": the output is
+// stamped with the command's stamp, what the lockstep simulator waits for) or a fixed-rate timer
+// (trigger "timer"). All logic is in ServoMux.
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <ros/ros.h>
+#include <std_msgs/Bool.h>
+
+#include <memory>
+#include <optional>
+
+#include "asc_fish/JointCommand.h"
+#include "asc_fish/core/servo_mux.h"
+
+namespace asc_fish {
+
+struct ServoMuxNodeParams {
+  enum class Trigger { kCpg, kTimer };
+  ServoMuxConfig mux;
+  Trigger trigger = Trigger::kCpg;
+  double rate = 50.0;                 // Hz, trigger timer
+  bool wait_for_compensation = false; // trigger cpg: hold the tick for the same-stamp compensation
+  double compensation_wait = 0.02;    // s (wall clock), how long to hold it at most
+  double watchdog_rate = 20.0;        // Hz (wall clock), trigger cpg: ticks when CPG commands stop
+  double diagnostics_period = 1.0;    // s (wall clock)
+};
+
+// Reads and checks every parameter of the node from the private handle. On a problem, returns
+// false with `error` naming the parameter and its value.
+bool readServoMuxNodeParams(const ros::NodeHandle& pnh, ServoMuxNodeParams* params, std::string* error);
+
+class ServoMuxNode {
+ public:
+  ServoMuxNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {}
+  // Reads parameters (logs a fatal message and returns false on a bad one, before anything is
+  // subscribed), then subscribes, advertises and starts the timers.
+  bool init();
+
+ private:
+  void onCpg(const JointCommand::ConstPtr& msg);
+  void onCompensation(const JointCommand::ConstPtr& msg);
+  void onEstop(const std_msgs::Bool::ConstPtr& msg);
+  void onTimer(const ros::TimerEvent&);
+  void onWatchdog(const ros::WallTimerEvent&);
+  void onWaitExpired(const ros::WallTimerEvent&);
+  void onDiagnostics(const ros::WallTimerEvent&);
+  void tick(const ros::Time& stamp);
+  void flushPending();
+  void warnReject(const char* topic, RejectReason reason);
+
+  ros::NodeHandle nh_, pnh_;
+  ServoMuxNodeParams params_;
+  std::unique_ptr<ServoMux> mux_;
+  ros::Subscriber cpg_sub_, comp_sub_, estop_sub_;
+  ros::Publisher cmd_pub_, diag_pub_;
+  ros::Timer timer_;
+  ros::WallTimer watchdog_timer_, wait_timer_, diag_timer_;
+  JointCommand out_;
+  std::optional<ros::Time> pending_;  // a CPG tick waiting for its compensation
+  std::optional<ros::Time> last_tick_;
+  MuxMode last_mode_ = MuxMode::kSafePose;
+  std::uint64_t wait_expired_ = 0;
+  std::uint64_t watchdog_ticks_ = 0;
+};
+
+}  // namespace asc_fish

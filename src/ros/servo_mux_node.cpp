@@ -1,0 +1,208 @@
+#include "asc_fish/ros/servo_mux_node.h"
+
+#include "asc_fish/ros/servo_param_reader.h"
+
+namespace asc_fish {
+
+bool readServoMuxNodeParams(const ros::NodeHandle& pnh, ServoMuxNodeParams* params,
+                            std::string* error) {
+  ServoParamReader r(pnh);
+  ServoMuxNodeParams p;
+  const std::string trigger = r.text("trigger", "cpg", {"cpg", "timer"});
+  p.trigger = trigger == "timer" ? ServoMuxNodeParams::Trigger::kTimer : ServoMuxNodeParams::Trigger::kCpg;
+  p.rate = r.number("rate", p.rate, 0.0, 1000.0, true);
+  p.wait_for_compensation = r.flag("wait_for_compensation", p.wait_for_compensation);
+  p.compensation_wait = r.number("compensation_wait", p.compensation_wait, 0.0, 1.0, true);
+  p.watchdog_rate = r.number("watchdog_rate", p.watchdog_rate, 0.0, 1000.0, true);
+  p.diagnostics_period = r.number("diagnostics_period", p.diagnostics_period, 0.0, 60.0, true);
+
+  ServoMuxConfig& m = p.mux;
+  m.limits = readJointLimits(r);
+  m.compensation_limit = r.number("compensation_limit", m.compensation_limit, 0.0, kJointLimit);
+  m.cpg_timeout = r.number("cpg_timeout", m.cpg_timeout, 0.0, 10.0, true);
+  m.compensation_timeout = r.number("compensation_timeout", m.compensation_timeout, 0.0, 10.0, true);
+  m.safe_pose = r.joints("safe_pose", m.safe_pose, -kJointLimit, kJointLimit);
+  const std::string action = r.text("cpg_timeout_action", "safe_pose", {"safe_pose", "hold"});
+  m.cpg_timeout_action = action == "hold" ? ServoMuxConfig::TimeoutAction::kHold
+                                          : ServoMuxConfig::TimeoutAction::kSafePose;
+  m.restart_on_clock_jump = r.flag("restart_on_clock_jump", m.restart_on_clock_jump);
+  if (r.ok()) {
+    const std::string err = m.validate();
+    if (!err.empty()) r.fail("parameters of " + pnh.getNamespace() + ": " + err);
+  }
+  if (!r.ok()) {
+    *error = r.error();
+    return false;
+  }
+  *params = p;
+  return true;
+}
+
+bool ServoMuxNode::init() {
+  std::string error;
+  if (!readServoMuxNodeParams(pnh_, &params_, &error)) {
+    ROS_FATAL("servo_mux: %s", error.c_str());
+    return false;
+  }
+  mux_ = std::make_unique<ServoMux>(params_.mux);
+  out_.name.assign(jointNames().begin(), jointNames().end());
+  out_.position.assign(kNumJoints, 0.0);
+
+  cmd_pub_ = nh_.advertise<JointCommand>("fish/servo_command", 10);
+  diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
+  // No Nagle: a command that waits for the next TCP segment is a late command.
+  const auto hints = ros::TransportHints().tcpNoDelay();
+  cpg_sub_ = nh_.subscribe("fish/cpg_command", 10, &ServoMuxNode::onCpg, this, hints);
+  comp_sub_ = nh_.subscribe("fish/compensation", 10, &ServoMuxNode::onCompensation, this, hints);
+  estop_sub_ = nh_.subscribe("fish/estop", 10, &ServoMuxNode::onEstop, this, hints);
+
+  if (params_.trigger == ServoMuxNodeParams::Trigger::kTimer) {
+    timer_ = nh_.createTimer(ros::Duration(1.0 / params_.rate), &ServoMuxNode::onTimer, this);
+  } else {
+    watchdog_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / params_.watchdog_rate),
+                                          &ServoMuxNode::onWatchdog, this);
+    wait_timer_ = nh_.createWallTimer(ros::WallDuration(params_.compensation_wait),
+                                      &ServoMuxNode::onWaitExpired, this, true, false);
+  }
+  diag_timer_ = nh_.createWallTimer(ros::WallDuration(params_.diagnostics_period),
+                                    &ServoMuxNode::onDiagnostics, this);
+  ROS_INFO("servo_mux: trigger %s, K_l %.3f rad, timeouts cpg %.3f s / compensation %.3f s%s",
+           params_.trigger == ServoMuxNodeParams::Trigger::kTimer ? "timer" : "cpg",
+           params_.mux.compensation_limit, params_.mux.cpg_timeout, params_.mux.compensation_timeout,
+           params_.wait_for_compensation ? ", waiting for the same-tick compensation" : "");
+  return true;
+}
+
+void ServoMuxNode::warnReject(const char* topic, RejectReason reason) {
+  ROS_WARN_THROTTLE(1.0, "servo_mux: rejected a message on %s (%s)", topic, rejectReasonName(reason));
+}
+
+void ServoMuxNode::onCpg(const JointCommand::ConstPtr& msg) {
+  const double stamp = msg->header.stamp.toSec();
+  const auto reason = mux_->submitCpg(msg->name, msg->position, stamp);
+  if (reason) warnReject("fish/cpg_command", *reason);
+  if (params_.trigger != ServoMuxNodeParams::Trigger::kCpg) return;
+  // A refused command with a usable stamp still marks a tick (computed from the last good command,
+  // or the safe pose once that is stale), so a lockstep simulator never stalls on a bad message.
+  if (reason == RejectReason::kBadStamp) return;
+  flushPending();
+  if (!params_.wait_for_compensation || mux_->hasCompensationFor(stamp)) {
+    tick(msg->header.stamp);
+    return;
+  }
+  pending_ = msg->header.stamp;
+  wait_timer_.stop();
+  wait_timer_.start();
+}
+
+void ServoMuxNode::onCompensation(const JointCommand::ConstPtr& msg) {
+  const auto reason = mux_->submitCompensation(msg->name, msg->position, msg->header.stamp.toSec());
+  if (reason) {
+    warnReject("fish/compensation", *reason);
+    return;
+  }
+  if (pending_ && msg->header.stamp == *pending_) {
+    wait_timer_.stop();
+    const ros::Time stamp = *pending_;
+    pending_.reset();
+    tick(stamp);
+  }
+}
+
+void ServoMuxNode::onEstop(const std_msgs::Bool::ConstPtr& msg) {
+  if (msg->data != mux_->estop()) {
+    if (msg->data) {
+      ROS_ERROR("servo_mux: e-stop engaged: going to the safe pose until released");
+    } else {
+      ROS_WARN("servo_mux: e-stop released");
+    }
+  }
+  mux_->setEstop(msg->data);
+}
+
+void ServoMuxNode::flushPending() {
+  if (!pending_) return;
+  wait_timer_.stop();
+  ++wait_expired_;
+  const ros::Time stamp = *pending_;
+  pending_.reset();
+  tick(stamp);
+}
+
+void ServoMuxNode::onWaitExpired(const ros::WallTimerEvent&) {
+  if (!pending_) return;
+  ROS_WARN_THROTTLE(1.0, "servo_mux: no compensation for tick %.3f within %.3f s: CPG alone",
+                    pending_->toSec(), params_.compensation_wait);
+  flushPending();
+}
+
+void ServoMuxNode::onTimer(const ros::TimerEvent&) { tick(ros::Time::now()); }
+
+void ServoMuxNode::onWatchdog(const ros::WallTimerEvent&) {
+  // Only after a first tick: before the CPG ever spoke there is nothing to guard, and a command
+  // published then would be taken by a lockstep simulator as the command of its current tick.
+  if (!last_tick_ || pending_) return;
+  const ros::Time now = ros::Time::now();
+  if ((now - *last_tick_).toSec() <= params_.mux.cpg_timeout) return;
+  ++watchdog_ticks_;
+  tick(now);
+}
+
+void ServoMuxNode::tick(const ros::Time& stamp) {
+  const MuxOutput out = mux_->update(stamp.toSec());
+  last_tick_ = stamp;
+  if (out.mode != last_mode_) {
+    if (out.mode == MuxMode::kSafePose || out.mode == MuxMode::kHold) {
+      ROS_WARN("servo_mux: no fresh CPG command: %s", muxModeName(out.mode));
+    } else {
+      ROS_INFO("servo_mux: mode %s", muxModeName(out.mode));
+    }
+    last_mode_ = out.mode;
+  }
+  out_.header.stamp = stamp;
+  for (int j = 0; j < kNumJoints; ++j) out_.position[j] = out.position[j];
+  cmd_pub_.publish(out_);
+}
+
+void ServoMuxNode::onDiagnostics(const ros::WallTimerEvent&) {
+  const MuxCounters& c = mux_->counters();
+  diagnostic_msgs::DiagnosticArray arr;
+  arr.header.stamp = ros::Time::now();
+  diagnostic_msgs::DiagnosticStatus st;
+  st.name = "servo_mux";
+  st.hardware_id = "fish";
+  const MuxMode mode = mux_->mode();
+  st.level = mode == MuxMode::kEstop ? diagnostic_msgs::DiagnosticStatus::ERROR
+             : (mode == MuxMode::kSafePose || mode == MuxMode::kHold)
+                 ? diagnostic_msgs::DiagnosticStatus::WARN
+                 : diagnostic_msgs::DiagnosticStatus::OK;
+  st.message = muxModeName(mode);
+  const auto add = [&st](const std::string& k, const std::string& v) {
+    diagnostic_msgs::KeyValue kv;
+    kv.key = k;
+    kv.value = v;
+    st.values.push_back(kv);
+  };
+  add("mode", muxModeName(mode));
+  add("estop", mux_->estop() ? "true" : "false");
+  add("ticks", std::to_string(c.ticks));
+  add("accepted_cpg", std::to_string(c.accepted[0]));
+  add("accepted_compensation", std::to_string(c.accepted[1]));
+  for (int r = 0; r < kNumRejectReasons; ++r) {
+    const std::string reason = rejectReasonName(static_cast<RejectReason>(r));
+    add("rejected_cpg_" + reason, std::to_string(c.rejects[0][r]));
+    add("rejected_compensation_" + reason, std::to_string(c.rejects[1][r]));
+  }
+  add("rejected_cpg", std::to_string(c.totalRejects(InputSource::kCpg)));
+  add("rejected_compensation", std::to_string(c.totalRejects(InputSource::kCompensation)));
+  add("cpg_timeouts", std::to_string(c.cpg_timeouts));
+  add("compensation_timeouts", std::to_string(c.compensation_timeouts));
+  add("compensation_wait_expired", std::to_string(wait_expired_));
+  add("watchdog_ticks", std::to_string(watchdog_ticks_));
+  add("clock_jumps", std::to_string(c.clock_jumps));
+  add("bad_ticks", std::to_string(c.bad_ticks));
+  arr.status.push_back(st);
+  diag_pub_.publish(arr);
+}
+
+}  // namespace asc_fish
