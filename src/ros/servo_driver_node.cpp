@@ -244,7 +244,7 @@ void ServoDriverNode::onDiagnostics(const ros::WallTimerEvent&) {
   diagnostic_msgs::DiagnosticArray arr;
   arr.header.stamp = ros::Time::now();
   diagnostic_msgs::DiagnosticStatus st;
-  st.name = "servo_driver";
+  st.name = ros::this_node::getName();
   st.hardware_id = params_.port;
   const bool connected = port_.isOpen();
   const MuxMode mode = guard_->mode();

@@ -169,7 +169,7 @@ void ServoMuxNode::onDiagnostics(const ros::WallTimerEvent&) {
   diagnostic_msgs::DiagnosticArray arr;
   arr.header.stamp = ros::Time::now();
   diagnostic_msgs::DiagnosticStatus st;
-  st.name = "servo_mux";
+  st.name = ros::this_node::getName();
   st.hardware_id = "fish";
   const MuxMode mode = mux_->mode();
   st.level = mode == MuxMode::kEstop ? diagnostic_msgs::DiagnosticStatus::ERROR

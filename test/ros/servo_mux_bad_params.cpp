@@ -1,0 +1,54 @@
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+#include "node_runner.h"
+
+namespace asc_fish {
+namespace {
+
+// Sets one private parameter of a fresh node name, runs servo_mux, and expects a refusal.
+template <typename T>
+void expectRefused(const std::string& name, const std::string& param, const T& value,
+                   const std::string& shown) {
+  ros::param::set("/" + name + "/" + param, value);
+  const test::NodeRun run = test::runNode("servo_mux", name);
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find(param), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find(shown), std::string::npos) << run.output;
+  EXPECT_EQ(run.output.find("trigger cpg"), std::string::npos) << "it started: " << run.output;
+}
+
+TEST(ServoMuxBadParams, UnknownTrigger) { expectRefused("mux_b1", "trigger", std::string("sideways"), "sideways"); }
+TEST(ServoMuxBadParams, NegativeRate) { expectRefused("mux_b2", "rate", -5.0, "-5"); }
+TEST(ServoMuxBadParams, KlAboveTheJointLimit) { expectRefused("mux_b3", "compensation_limit", 2.5, "2.5"); }
+TEST(ServoMuxBadParams, ZeroTimeout) { expectRefused("mux_b4", "cpg_timeout", 0.0, "0"); }
+TEST(ServoMuxBadParams, SafePoseOfWrongLength) {
+  expectRefused("mux_b5", "safe_pose", std::vector<double>{0.0, 0.1}, "0.1");
+}
+TEST(ServoMuxBadParams, LimitBeyondFiftyDegrees) {
+  expectRefused("mux_b6", "upper_limits", std::vector<double>{0.5, 0.5, 1.2, 0.5}, "1.2");
+}
+TEST(ServoMuxBadParams, WrongType) { expectRefused("mux_b7", "wait_for_compensation", std::string("maybe"), "maybe"); }
+
+TEST(ServoMuxBadParams, SafePoseOutsideNarrowerLimits) {
+  ros::param::set("/mux_b8/upper_limits", std::vector<double>{0.5, 0.5, 0.5, 0.5});
+  expectRefused("mux_b8", "safe_pose", std::vector<double>{0.0, 0.0, 0.0, 0.7}, "0.7");
+}
+
+TEST(ServoMuxBadParams, GoodParametersStart) {
+  // The control case: the same runner with valid parameters sees the node come up (then kills it).
+  ros::param::set("/mux_good/trigger", std::string("timer"));
+  const test::NodeRun run = test::runNode("servo_mux", "mux_good", 4);
+  EXPECT_EQ(run.exit_code, -1) << run.output;
+  EXPECT_NE(run.output.find("trigger timer"), std::string::npos) << run.output;
+}
+
+}  // namespace
+}  // namespace asc_fish
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "servo_mux_bad_params_test");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
