@@ -1,0 +1,62 @@
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+#include "node_runner.h"
+
+namespace asc_fish {
+namespace {
+
+// `shown` is the part of the fatal message that must appear: the parameter and its value.
+template <typename T>
+void expectRefused(const std::string& name, const std::string& param, const T& value,
+                   const std::string& shown) {
+  ros::param::set("/" + name + "/" + param, value);
+  const test::NodeRun run = test::runNode("servo_driver", name);
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find(shown), std::string::npos) << run.output;
+  EXPECT_EQ(run.output.find("Maestro on"), std::string::npos) << "it started: " << run.output;
+}
+
+TEST(ServoDriverBadParams, EmptyPort) { expectRefused("drv_b1", "port", std::string(""), "port = : must not be empty"); }
+TEST(ServoDriverBadParams, ChannelOutOfRange) {
+  expectRefused("drv_b2", "channels", std::vector<int>{0, 1, 2, 30}, "channels = {0,1,2,30}");
+}
+TEST(ServoDriverBadParams, SharedChannel) {
+  expectRefused("drv_b3", "channels", std::vector<int>{0, 1, 1, 3}, "channel of joint3 is 1, already used by joint2");
+}
+TEST(ServoDriverBadParams, ZeroDirection) {
+  expectRefused("drv_b4", "direction", std::vector<int>{1, 0, 1, 1}, "direction of joint2 must be 1 or -1, got 0");
+}
+TEST(ServoDriverBadParams, UnknownTimeoutAction) {
+  expectRefused("drv_b5", "timeout_action", std::string("panic"), "timeout_action = panic");
+}
+TEST(ServoDriverBadParams, CentreOutsideThePulseRange) {
+  expectRefused("drv_b6", "centre_us", std::vector<double>{1500, 1500, 2600, 1500},
+                "centre_us of joint3 must lie strictly inside [500, 2500], got 2600");
+}
+TEST(ServoDriverBadParams, NegativeCommandTimeout) {
+  expectRefused("drv_b7", "command_timeout", -0.2, "command_timeout = -0.2");
+}
+TEST(ServoDriverBadParams, ReconnectMaxBelowMin) {
+  ros::param::set("/drv_b8/reconnect_min", 2.0);
+  expectRefused("drv_b8", "reconnect_max", 1.0, "reconnect_max = 1");
+}
+
+TEST(ServoDriverBadParams, GoodParametersStartEvenWithoutTheBoard) {
+  // No board on this port: the driver must start and keep retrying, not exit.
+  ros::param::set("/drv_good/port", std::string("/nonexistent/ttyACM9"));
+  const test::NodeRun run = test::runNode("servo_driver", "drv_good", 4);
+  EXPECT_EQ(run.exit_code, -1) << run.output;
+  EXPECT_NE(run.output.find("Maestro on /nonexistent/ttyACM9"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("cannot open /nonexistent/ttyACM9"), std::string::npos) << run.output;
+}
+
+}  // namespace
+}  // namespace asc_fish
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "servo_driver_bad_params_test");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
