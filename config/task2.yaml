@@ -4,4 +4,4 @@ start: {x: 0.0, y: 0.0, yaw: 0.0}
 targets: [[2.5, 2.5]]
 reach_radius: 0.15
 time_limit: 40.0
-reward: {v_cap: 0.22, beta: 0.05}
+reward: {v_cap: 0.22, beta: 0.02}   # eq. 7-8: v_o (m/s), beta (m/s per W): README "Training"

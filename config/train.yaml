@@ -1,0 +1,25 @@
+# Adversarial Structured Control training schedule (README, "Training").
+# Phase es0: ES on the CPG, compensator off; then `rounds` x (compensator phase, ES phase).
+rounds: 3
+es0_generations: 30        # 30 x 17 = 510 episodes
+es_generations: 6          # 6 x 17 = 102 episodes per round
+compensator_episodes: 20   # per round
+updates_per_tick: 1
+seed: 1
+threads: 2
+es:
+  population: 16           # mirrored pairs: 8 directions
+  sigma: 0.05              # in units of each parameter's half range
+  learning_rate: 0.05
+  weight_decay: 0.0
+  mirrored: true
+  rank_shaping: true
+compensator:
+  algorithm: sac           # sac | ddpg
+  k_l: 0.02                # rad; paper: 0.01 - 0.03
+  hidden: [32, 32]
+  lr: 0.0003
+  batch_size: 256
+  gamma: 0.99
+  tau: 0.005
+  update_after: 1000

@@ -1,0 +1,56 @@
+#pragma once
+// AdversarialSchedule: the phases of Adversarial Structured Control training (paper III-B, Fig. 2).
+// Phase 0 optimises the CPG with ES, compensator off. Each later round k = 1..rounds first freezes the
+// CPG and trains the compensator (phase "sac<k>" or "ddpg<k>"), then freezes the compensator, which
+// acts on its mean, and runs ES on the CPG again (phase "es<k>"). Every training episode is counted.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "asc_fish/core/compensator.h"
+#include "asc_fish/core/evolution_strategy.h"
+
+namespace YAML {
+class Node;
+}
+
+namespace asc_fish {
+
+struct TrainConfig {
+  int rounds = 3;                  // >= 0 adversarial rounds after phase 0
+  int es0_generations = 30;        // phase 0
+  int es_generations = 6;          // each later ES phase
+  int compensator_episodes = 20;   // each compensator phase
+  int updates_per_tick = 1;        // compensator gradient steps per control tick while it learns
+  EvolutionStrategy::Options es;   // population, sigma, learning rate, ... (seed and threads below)
+  CompensatorConfig compensator;   // algorithm, K_l, sizes, lr ... (obs/act sizes are the fish's)
+  std::uint64_t seed = 1;
+  int threads = 2;                 // ES evaluation threads
+  // Throws std::invalid_argument naming the field and value.
+  void validate() const;
+};
+
+// YAML keys: rounds, es0_generations, es_generations, compensator_episodes, updates_per_tick, seed,
+// threads, es: {population, sigma, learning_rate, weight_decay, sigma_decay, mirrored, rank_shaping},
+// compensator: {algorithm, k_l, hidden, lr, batch_size, gamma, tau, update_after, random_steps,
+// initial_alpha, exploration_noise}. Unknown keys are refused, naming them.
+TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origin);
+TrainConfig loadTrainConfig(const std::string& path);
+
+enum class Module { kCpg, kCompensator };
+const char* toString(Module module);
+
+struct Phase {
+  std::string name;       // es0, sac1, es1, sac2, ...
+  Module module = Module::kCpg;
+  int round = 0;
+  int units = 0;          // ES generations, or compensator episodes
+  long episodes = 0;      // training episodes this phase uses
+};
+
+// Evaluations per ES generation: the population plus the mean when it is evaluated.
+long episodesPerGeneration(const EvolutionStrategy::Options& es);
+std::vector<Phase> buildSchedule(const TrainConfig& config);
+long plannedEpisodes(const std::vector<Phase>& phases);
+
+}  // namespace asc_fish

@@ -1,0 +1,122 @@
+#pragma once
+// AscTrainer: Adversarial Structured Control training in process, the `inproc` backend.
+// It runs the AdversarialSchedule's phases on Rollouts of the core classes (ES evaluations in worker
+// threads, each with its own FishSim and its own frozen copy of the compensator), and after every
+// phase writes a checkpoint atomically, so a killed run resumes from its last finished phase.
+//
+// ES fitness is the episode's mean reward rate, score / duration (eq. 7 averaged over the episode):
+// with the speed cap v_o this is the paper's objective "as fast as v_o, then as little power as
+// possible". The episode's return (a sum) would instead reward slow swimming that arrives just
+// before the time limit.
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "asc_fish/core/adversarial_schedule.h"
+#include "asc_fish/core/compensator.h"
+#include "asc_fish/core/cpg_params.h"
+#include "asc_fish/core/fish_sim.h"
+#include "asc_fish/core/rollout.h"
+#include "asc_fish/core/task.h"
+
+namespace asc_fish {
+
+// One row of episodes.csv (docs/formats.md).
+struct EpisodeRow {
+  long episode = 0;
+  std::string phase;
+  int round = 0;
+  Module module = Module::kCpg;
+  EpisodeMetrics metrics;
+  double fitness = 0.0;  // what the phase optimised (ES: mean reward rate; compensator: return)
+};
+
+struct TrainerProgress {
+  const Phase* phase = nullptr;
+  int phase_index = 0;
+  int num_phases = 0;
+  long episode = 0;        // training episodes done so far
+  long total_episodes = 0; // planned
+  double score = 0.0;      // ES: best fitness of the generation; compensator: episode return
+  double speed_mps = 0.0;
+  double energy_j = 0.0;
+  double elapsed_s = 0.0;
+  double eta_s = 0.0;
+};
+using TrainerProgressFn = std::function<void(const TrainerProgress&)>;
+
+// Called when a phase ends, with the controller it produced (e.g. to push it to live nodes).
+using PhaseDoneFn = std::function<void(const Phase& phase, const CpgParams& params, const std::string& policy_path)>;
+
+struct EvaluationSet {
+  bool present = false;
+  EpisodeMetrics metrics;
+};
+
+class AscTrainer {
+ public:
+  // Throws on a bad config, task or initial parameters. results_dir is created if missing; when it
+  // holds a checkpoint of the same task and config, run() resumes from it.
+  AscTrainer(const FishSim& sim, const TaskSpec& task, const TrainConfig& config, const CpgParams& initial,
+             const std::string& results_dir);
+  ~AscTrainer();
+
+  // Runs the remaining phases. Returns true when the schedule is complete (results written), false
+  // when `stop` was set or `max_phases` phases ran in this call (the checkpoint is written either way).
+  bool run(const TrainerProgressFn& progress = nullptr, const std::atomic<bool>* stop = nullptr,
+           int max_phases = -1, const PhaseDoneFn& phase_done = nullptr);
+
+  const std::vector<Phase>& phases() const { return phases_; }
+  int completedPhases() const { return completed_; }
+  long episodes() const { return episodes_; }
+  const CpgParams& params() const { return params_; }
+  Compensator* compensator() { return compensator_.get(); }
+  bool compensatorActive() const { return compensator_trained_; }
+  const std::vector<EpisodeRow>& rows() const { return rows_; }
+  bool resumed() const { return resumed_; }
+
+  // One evaluation episode (not counted as training) of these parameters, with the current
+  // compensator acting on its mean when use_compensator.
+  RolloutResult evaluate(const CpgParams& params, bool use_compensator, bool record_trajectory);
+
+ private:
+  void runEsPhase(const Phase& phase, int phase_index, const TrainerProgressFn& progress, const std::atomic<bool>* stop);
+  void runCompensatorPhase(const Phase& phase, int phase_index, const TrainerProgressFn& progress,
+                           const std::atomic<bool>* stop);
+  void writeCheckpoint();
+  bool loadCheckpoint();
+  void writeResults();
+  void cloneCompensatorForWorkers();
+  double elapsed() const;
+  std::string path(const std::string& name) const;
+  std::string configFingerprint() const;
+
+  FishSim sim_;
+  TaskSpec task_;
+  TrainConfig config_;
+  std::string dir_;
+  std::vector<Phase> phases_;
+  CpgParams initial_;
+  CpgParams params_;
+  std::unique_ptr<Compensator> compensator_;
+  std::vector<std::unique_ptr<Compensator>> worker_compensators_;
+  std::vector<std::unique_ptr<Rollout>> rollouts_;
+  bool compensator_trained_ = false;
+  int completed_ = 0;
+  long episodes_ = 0;
+  double wall_before_ = 0.0;  // training wall-clock of earlier (resumed) runs
+  double started_ = 0.0;
+  bool resumed_ = false;
+  std::vector<EpisodeRow> rows_;
+  EvaluationSet after_es0_;
+};
+
+// Files of a results folder.
+void writeEpisodesCsv(const std::string& path, const std::vector<EpisodeRow>& rows);
+// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
+void writeFileAtomically(const std::string& path, const std::string& text);
+std::string metricsJson(const EpisodeMetrics& m);
+
+}  // namespace asc_fish

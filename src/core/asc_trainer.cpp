@@ -1,0 +1,463 @@
+#include "asc_fish/core/asc_trainer.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+
+#include "asc_fish/core/compensator_observation.h"
+
+namespace asc_fish {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr int kCheckpointFormat = 1;
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double fitnessOf(const EpisodeMetrics& m) { return m.duration_s > 0.0 ? m.score / m.duration_s : 0.0; }
+
+JointVector toJoints(const Eigen::VectorXd& v) {
+  JointVector j;
+  for (int i = 0; i < kNumJoints; ++i) j[i] = v[i];
+  return j;
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return v > 0 ? "Infinity" : (v < 0 ? "-Infinity" : "NaN");
+  std::ostringstream s;
+  s << std::setprecision(10) << v;
+  return s.str();
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(item);
+  return out;
+}
+
+YAML::Node metricsYaml(const EpisodeMetrics& m) {
+  YAML::Node n;
+  n["score"] = m.score;
+  n["speed_mps"] = m.speed_mps;
+  n["energy_j"] = m.energy_j;
+  n["energy_per_m"] = std::isfinite(m.energy_per_m) ? m.energy_per_m : 1e300;
+  n["deviation_pct"] = m.deviation_pct;
+  n["success"] = m.success;
+  n["steps"] = m.steps;
+  n["duration_s"] = m.duration_s;
+  n["progress_m"] = m.progress_m;
+  return n;
+}
+
+EpisodeMetrics metricsFromYaml(const YAML::Node& n) {
+  EpisodeMetrics m;
+  m.score = n["score"].as<double>();
+  m.speed_mps = n["speed_mps"].as<double>();
+  m.energy_j = n["energy_j"].as<double>();
+  m.energy_per_m = n["energy_per_m"].as<double>();
+  if (m.energy_per_m >= 1e300) m.energy_per_m = INFINITY;
+  m.deviation_pct = n["deviation_pct"].as<double>();
+  m.success = n["success"].as<bool>();
+  m.steps = n["steps"].as<int>();
+  m.duration_s = n["duration_s"].as<double>();
+  m.progress_m = n["progress_m"].as<double>();
+  return m;
+}
+
+YAML::Node paramsYaml(const CpgParams& p) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  const CpgVector v = p.toVector();
+  for (int i = 0; i < v.size(); ++i) n.push_back(v[i]);
+  return n;
+}
+
+CpgParams paramsFromYaml(const YAML::Node& n) {
+  Eigen::VectorXd v(kNumCpgParams);
+  for (int i = 0; i < kNumCpgParams; ++i) v[i] = n[i].as<double>();
+  return CpgParams::fromVector(v);
+}
+
+}  // namespace
+
+void writeFileAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write '" + tmp + "'");
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write '" + tmp + "'");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+}
+
+std::string metricsJson(const EpisodeMetrics& m) {
+  std::ostringstream s;
+  s << "{\"speed_mps\": " << num(m.speed_mps) << ", \"energy_j\": " << num(m.energy_j)
+    << ", \"energy_per_m\": " << (std::isfinite(m.energy_per_m) ? num(m.energy_per_m) : "null")
+    << ", \"deviation_pct\": " << num(m.deviation_pct) << ", \"success\": " << (m.success ? "true" : "false")
+    << ", \"score\": " << num(m.score) << ", \"duration_s\": " << num(m.duration_s) << ", \"steps\": " << m.steps
+    << "}";
+  return s.str();
+}
+
+void writeEpisodesCsv(const std::string& path, const std::vector<EpisodeRow>& rows) {
+  std::ostringstream s;
+  s << "episode,phase,round,module,score,speed_mps,energy_j,energy_per_m,deviation_pct,success,steps,fitness\n"
+    << std::setprecision(9);
+  for (const EpisodeRow& r : rows) {
+    const EpisodeMetrics& m = r.metrics;
+    s << r.episode << "," << r.phase << "," << r.round << "," << toString(r.module) << "," << m.score << ","
+      << m.speed_mps << "," << m.energy_j << "," << (std::isfinite(m.energy_per_m) ? m.energy_per_m : 1e300) << ","
+      << m.deviation_pct << "," << (m.success ? 1 : 0) << "," << m.steps << "," << r.fitness << "\n";
+  }
+  writeFileAtomically(path, s.str());
+}
+
+AscTrainer::AscTrainer(const FishSim& sim, const TaskSpec& task, const TrainConfig& config, const CpgParams& initial,
+                       const std::string& results_dir)
+    : sim_(sim), task_(task), config_(config), dir_(results_dir), initial_(initial), params_(initial) {
+  task_.validate();
+  config_.validate();
+  initial_.validate();
+  config_.compensator.obs_dim = kCompensatorObsDim;
+  config_.compensator.act_dim = kNumJoints;
+  phases_ = buildSchedule(config_);
+  compensator_ = makeCompensator(config_.compensator);
+  for (int w = 0; w < config_.threads; ++w) rollouts_.push_back(std::make_unique<Rollout>(sim_, task_));
+  fs::create_directories(path("checkpoint"));
+  resumed_ = loadCheckpoint();
+}
+
+AscTrainer::~AscTrainer() = default;
+
+std::string AscTrainer::path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
+
+double AscTrainer::elapsed() const { return wall_before_ + (started_ > 0.0 ? now() - started_ : 0.0); }
+
+std::string AscTrainer::configFingerprint() const {
+  std::ostringstream s;
+  s << task_.name << "|" << task_.targets.size() << "|" << config_.rounds << "|" << config_.es0_generations << "|"
+    << config_.es_generations << "|" << config_.compensator_episodes << "|" << config_.es.population << "|"
+    << config_.es.sigma << "|" << config_.compensator.algorithm << "|" << config_.compensator.action_scale << "|"
+    << config_.seed << "|" << cpgParamsToYaml(initial_);
+  return s.str();
+}
+
+void AscTrainer::cloneCompensatorForWorkers() {
+  // Each worker acts with its own copy: act() uses scratch buffers and is not shared across threads.
+  const std::string tmp = path("checkpoint/workers_policy.bin");
+  compensator_->save(tmp);
+  worker_compensators_.clear();
+  for (int w = 0; w < config_.threads; ++w) {
+    worker_compensators_.push_back(makeCompensator(config_.compensator));
+    worker_compensators_.back()->load(tmp);
+  }
+  fs::remove(tmp);
+}
+
+RolloutResult AscTrainer::evaluate(const CpgParams& params, bool use_compensator, bool record_trajectory) {
+  Rollout::Options o;
+  o.record_trajectory = record_trajectory;
+  Compensator* comp = compensator_.get();
+  if (use_compensator) {
+    o.compensator = [comp](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
+      return toJoints(comp->act(compensatorObservation(s, target, cpg), true));
+    };
+  }
+  return rollouts_[0]->run(params, o);
+}
+
+bool AscTrainer::run(const TrainerProgressFn& progress, const std::atomic<bool>* stop, int max_phases,
+                     const PhaseDoneFn& phase_done) {
+  started_ = now();
+  int ran = 0;
+  while (completed_ < static_cast<int>(phases_.size())) {
+    if ((stop && *stop) || (max_phases >= 0 && ran >= max_phases)) {
+      wall_before_ = elapsed();
+      started_ = 0.0;
+      return false;
+    }
+    const Phase& phase = phases_[completed_];
+    if (phase.module == Module::kCpg) {
+      runEsPhase(phase, completed_, progress, stop);
+    } else {
+      runCompensatorPhase(phase, completed_, progress, stop);
+    }
+    if (stop && *stop) {
+      // The phase did not finish: its episodes are dropped, the run resumes at its start.
+      wall_before_ = elapsed();
+      started_ = 0.0;
+      if (!loadCheckpoint()) {
+        rows_.clear();
+        episodes_ = 0;
+        params_ = initial_;
+        wall_before_ = 0.0;
+      }
+      return false;
+    }
+    if (phase.name == "es0") {
+      after_es0_.present = true;
+      after_es0_.metrics = evaluate(params_, false, false).metrics;
+    }
+    ++completed_;
+    ++ran;
+    writeCheckpoint();
+    if (phase_done) phase_done(phase, params_, compensator_trained_ ? path("policy.bin") : "");
+  }
+  wall_before_ = elapsed();
+  started_ = 0.0;
+  writeResults();
+  return true;
+}
+
+void AscTrainer::runEsPhase(const Phase& phase, int phase_index, const TrainerProgressFn& progress,
+                            const std::atomic<bool>* stop) {
+  EvolutionStrategy::Options o = config_.es;
+  o.seed = config_.seed * 1000003ULL + static_cast<std::uint64_t>(phase_index);
+  o.threads = config_.threads;
+  const Eigen::VectorXd lower = CpgParams::lowerBounds(), upper = CpgParams::upperBounds();
+  EvolutionStrategy es(params_.toVector(), lower, upper, o);
+  std::mutex mutex;
+  std::map<std::uint64_t, EpisodeRow> pending;
+  const bool with_comp = compensator_trained_;
+  const long start_episodes = episodes_;
+  const long total = plannedEpisodes(phases_);
+  auto fitness = [&](const Eigen::VectorXd& x, std::uint64_t index, int worker) {
+    Rollout::Options ro;
+    if (with_comp) {
+      Compensator* comp = worker_compensators_[worker].get();
+      ro.compensator = [comp](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
+        return toJoints(comp->act(compensatorObservation(s, target, cpg), true));
+      };
+    }
+    const RolloutResult r = rollouts_[worker]->run(CpgParams::fromVector(x), ro);
+    EpisodeRow row;
+    row.phase = phase.name;
+    row.round = phase.round;
+    row.module = Module::kCpg;
+    row.metrics = r.metrics;
+    row.fitness = fitnessOf(r.metrics);
+    std::lock_guard<std::mutex> lock(mutex);
+    pending[index] = row;
+    return row.fitness;
+  };
+  auto on_generation = [&](const EvolutionStrategy::GenerationStats& g) {
+    std::lock_guard<std::mutex> lock(mutex);
+    const EpisodeRow* best = nullptr;
+    for (auto& kv : pending) {
+      kv.second.episode = ++episodes_;
+      rows_.push_back(kv.second);
+      if (!best || kv.second.fitness > best->fitness) best = &rows_.back();
+    }
+    pending.clear();
+    if (progress && best) {
+      TrainerProgress p;
+      p.phase = &phase;
+      p.phase_index = phase_index;
+      p.num_phases = static_cast<int>(phases_.size());
+      p.episode = episodes_;
+      p.total_episodes = total;
+      p.score = g.best_fitness;
+      p.speed_mps = best->metrics.speed_mps;
+      p.energy_j = best->metrics.energy_j;
+      p.elapsed_s = elapsed();
+      p.eta_s = episodes_ > 0 ? p.elapsed_s / episodes_ * (total - episodes_) : 0.0;
+      progress(p);
+    }
+  };
+  int generations = 0;
+  while (generations < phase.units && !(stop && *stop)) {
+    es.optimize(fitness, 1, on_generation);
+    ++generations;
+  }
+  (void)start_episodes;
+  params_ = CpgParams::fromVector(es.best());
+}
+
+void AscTrainer::runCompensatorPhase(const Phase& phase, int phase_index, const TrainerProgressFn& progress,
+                                     const std::atomic<bool>* stop) {
+  Rollout& rollout = *rollouts_[0];
+  Compensator& comp = *compensator_;
+  const long total = plannedEpisodes(phases_);
+  for (int e = 0; e < phase.units && !(stop && *stop); ++e) {
+    Eigen::VectorXd p_obs, p_act;
+    bool pending = false;
+    double episode_return = 0.0;
+    Rollout::Options ro;
+    ro.compensator = [&](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
+      p_obs = compensatorObservation(s, target, cpg);
+      p_act = comp.act(p_obs, false);
+      pending = true;
+      return toJoints(p_act);
+    };
+    ro.on_tick = [&](const RolloutTick& tick) {
+      const double r = tick.task.reward.reward;
+      episode_return += r;
+      if (pending) {
+        // Reaching the target or diverging ends the episode; the time limit only truncates it.
+        const bool terminal = tick.task.done && tick.task.reason != DoneReason::kTimeLimit;
+        const Eigen::VectorXd next =
+            compensatorObservation(*tick.after, rollout.task().currentTarget(), tick.cpg_command);
+        comp.observe(p_obs, p_act, r, next, terminal);
+        pending = false;
+      }
+      for (int u = 0; u < config_.updates_per_tick; ++u) comp.update();
+    };
+    const RolloutResult result = rollout.run(params_, ro);
+    EpisodeRow row;
+    row.episode = ++episodes_;
+    row.phase = phase.name;
+    row.round = phase.round;
+    row.module = Module::kCompensator;
+    row.metrics = result.metrics;
+    row.fitness = episode_return;
+    rows_.push_back(row);
+    if (progress) {
+      TrainerProgress p;
+      p.phase = &phase;
+      p.phase_index = phase_index;
+      p.num_phases = static_cast<int>(phases_.size());
+      p.episode = episodes_;
+      p.total_episodes = total;
+      p.score = fitnessOf(result.metrics);
+      p.speed_mps = result.metrics.speed_mps;
+      p.energy_j = result.metrics.energy_j;
+      p.elapsed_s = elapsed();
+      p.eta_s = p.elapsed_s / episodes_ * (total - episodes_);
+      progress(p);
+    }
+  }
+  compensator_trained_ = true;
+  cloneCompensatorForWorkers();
+}
+
+void AscTrainer::writeCheckpoint() {
+  // The policy file is named after the phase, and state.yaml is written last: it is the commit
+  // point, so a run killed mid-write resumes from the previous consistent checkpoint.
+  YAML::Node state;
+  state["format"] = kCheckpointFormat;
+  state["fingerprint"] = configFingerprint();
+  state["completed_phases"] = completed_;
+  state["episodes"] = episodes_;
+  state["wall_clock_s"] = elapsed();
+  state["compensator_trained"] = compensator_trained_;
+  state["cpg_params"] = paramsYaml(params_);
+  if (after_es0_.present) state["after_es0"] = metricsYaml(after_es0_.metrics);
+  if (compensator_trained_) {
+    const std::string policy = "policy_" + std::to_string(completed_) + ".bin";
+    compensator_->save(path("checkpoint/" + policy));
+    state["policy"] = policy;
+  }
+  writeEpisodesCsv(path("checkpoint/episodes.csv"), rows_);
+  YAML::Emitter out;
+  out << state;
+  writeFileAtomically(path("checkpoint/state.yaml"), std::string(out.c_str()) + "\n");
+  // Keep only the newest policy file.
+  for (const auto& entry : fs::directory_iterator(path("checkpoint"))) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("policy_", 0) == 0 && (!state["policy"] || name != state["policy"].as<std::string>())) {
+      fs::remove(entry.path());
+    }
+  }
+  saveCpgParams(path("cpg_params.yaml"), params_, "CPG parameters after phase " + phases_[completed_ - 1].name);
+  if (compensator_trained_) compensator_->save(path("policy.bin"));
+  writeEpisodesCsv(path("episodes.csv"), rows_);
+}
+
+bool AscTrainer::loadCheckpoint() {
+  const std::string state_path = path("checkpoint/state.yaml");
+  if (!fs::exists(state_path)) return false;
+  YAML::Node state;
+  try {
+    state = YAML::LoadFile(state_path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error("cannot read checkpoint '" + state_path + "': " + e.what());
+  }
+  if (!state["format"] || state["format"].as<int>() != kCheckpointFormat) {
+    throw std::runtime_error("checkpoint '" + state_path + "' has another format version");
+  }
+  if (state["fingerprint"].as<std::string>() != configFingerprint()) {
+    throw std::runtime_error("results folder '" + dir_ +
+                             "' holds a checkpoint of another task, config or initial gait: give another "
+                             "results_dir or delete it");
+  }
+  completed_ = state["completed_phases"].as<int>();
+  episodes_ = state["episodes"].as<long>();
+  wall_before_ = state["wall_clock_s"].as<double>();
+  compensator_trained_ = state["compensator_trained"].as<bool>();
+  params_ = paramsFromYaml(state["cpg_params"]);
+  after_es0_.present = static_cast<bool>(state["after_es0"]);
+  if (after_es0_.present) after_es0_.metrics = metricsFromYaml(state["after_es0"]);
+  if (compensator_trained_) {
+    compensator_->load(path("checkpoint/" + state["policy"].as<std::string>()));
+    cloneCompensatorForWorkers();
+  }
+  rows_.clear();
+  std::ifstream in(path("checkpoint/episodes.csv"));
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line) && static_cast<long>(rows_.size()) < episodes_) {
+    const auto f = split(line);
+    if (f.size() < 12) throw std::runtime_error("checkpoint episodes.csv is truncated");
+    EpisodeRow r;
+    r.episode = std::stol(f[0]);
+    r.phase = f[1];
+    r.round = std::stoi(f[2]);
+    r.module = f[3] == "cpg" ? Module::kCpg : Module::kCompensator;
+    r.metrics.score = std::stod(f[4]);
+    r.metrics.speed_mps = std::stod(f[5]);
+    r.metrics.energy_j = std::stod(f[6]);
+    r.metrics.energy_per_m = std::stod(f[7]);
+    r.metrics.deviation_pct = std::stod(f[8]);
+    r.metrics.success = f[9] == "1";
+    r.metrics.steps = std::stoi(f[10]);
+    r.fitness = std::stod(f[11]);
+    rows_.push_back(r);
+  }
+  if (static_cast<long>(rows_.size()) != episodes_) {
+    throw std::runtime_error("checkpoint episodes.csv holds fewer rows than state.yaml counts");
+  }
+  return true;
+}
+
+void AscTrainer::writeResults() {
+  fs::create_directories(path("initial"));
+  fs::create_directories(path("final"));
+  const RolloutResult initial = evaluate(initial_, false, true);
+  writeTrajectoryCsv(path("initial/trajectory.csv"), initial.trajectory);
+  const RolloutResult final_cpg = evaluate(params_, false, true);
+  writeTrajectoryCsv(path("final/trajectory_cpg_only.csv"), final_cpg.trajectory);
+  const RolloutResult final_asc = compensator_trained_ ? evaluate(params_, true, true) : final_cpg;
+  writeTrajectoryCsv(path("final/trajectory.csv"), final_asc.trajectory);
+  std::ofstream(path("task.yaml")) << taskSpecToYaml(task_);
+  std::ostringstream s;
+  s << "{\n  \"task\": \"" << task_.name << "\",\n  \"initial\": " << metricsJson(initial.metrics)
+    << ",\n  \"after_es\": " << (after_es0_.present ? metricsJson(after_es0_.metrics) : "null")
+    << ",\n  \"final\": " << metricsJson(final_asc.metrics)
+    << ",\n  \"final_cpg_only\": " << metricsJson(final_cpg.metrics) << ",\n  \"episodes\": " << episodes_
+    << ",\n  \"planned_episodes\": " << plannedEpisodes(phases_) << ",\n  \"wall_clock_s\": " << num(wall_before_)
+    << ",\n  \"phases\": [";
+  for (size_t i = 0; i < phases_.size(); ++i) s << (i ? ", " : "") << "\"" << phases_[i].name << "\"";
+  s << "],\n  \"algorithm\": \"" << config_.compensator.algorithm << "\",\n  \"k_l\": "
+    << num(config_.compensator.action_scale) << ",\n  \"seed\": " << config_.seed << ",\n  \"threads\": " << config_.threads
+    << "\n}\n";
+  writeFileAtomically(path("summary.json"), s.str());
+}
+
+}  // namespace asc_fish

@@ -1,0 +1,122 @@
+// Adversarial Structured Control training in process (no ROS): ES on the CPG, then rounds of
+// compensator / ES, with progress, atomic checkpoints after each phase, and a results folder.
+// Ctrl-C stops at the next generation or episode; running the same command again resumes.
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "asc_fish/core/asc_trainer.h"
+#include "asc_fish/core/random_gait.h"
+
+using namespace asc_fish;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop = true; }
+
+const char* kUsage =
+    "usage: train_asc --results DIR [--task config/task1.yaml] [--config config/train.yaml]\n"
+    "                 [--init hand|random|PARAMS.yaml] [--seed N] [--threads N] [--algorithm sac|ddpg]\n"
+    "                 [--rounds N] [--model models/fish.xml] [--quiet]\n";
+
+std::string fmtTime(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%d:%02d", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string src = ASC_FISH_SOURCE_DIR;
+  std::string task_path = src + "/config/task1.yaml", config_path = src + "/config/train.yaml";
+  std::string init = "hand", results, model = defaultModelPath(), algorithm;
+  long seed = -1, threads = -1, rounds = -1;
+  bool quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "train_asc: " << a << " needs a value\n" << kUsage;
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    try {
+      if (a == "--task") task_path = next();
+      else if (a == "--config") config_path = next();
+      else if (a == "--init") init = next();
+      else if (a == "--results") results = next();
+      else if (a == "--model") model = next();
+      else if (a == "--algorithm") algorithm = next();
+      else if (a == "--seed") seed = std::stol(next());
+      else if (a == "--threads") threads = std::stol(next());
+      else if (a == "--rounds") rounds = std::stol(next());
+      else if (a == "--quiet") quiet = true;
+      else {
+        std::cerr << "train_asc: unknown argument '" << a << "'\n" << kUsage;
+        return 2;
+      }
+    } catch (const std::exception&) {
+      std::cerr << "train_asc: " << a << " needs a number\n" << kUsage;
+      return 2;
+    }
+  }
+  if (results.empty()) {
+    std::cerr << "train_asc: --results DIR is required\n" << kUsage;
+    return 2;
+  }
+  try {
+    const TaskSpec task = loadTaskSpec(task_path);
+    TrainConfig config = loadTrainConfig(config_path);
+    if (seed >= 0) config.seed = config.es.seed = config.compensator.seed = static_cast<std::uint64_t>(seed);
+    if (threads > 0) config.threads = config.es.threads = static_cast<int>(threads);
+    if (rounds >= 0) config.rounds = static_cast<int>(rounds);
+    if (!algorithm.empty()) config.compensator.algorithm = algorithm;
+    config.validate();
+    CpgParams initial;
+    if (init == "hand") initial = loadCpgParams(src + "/config/cpg_hand_gait.yaml");
+    else if (init == "random") initial = randomCpgParams(config.seed);
+    else initial = loadCpgParams(init);
+    FishSim sim(model);
+    AscTrainer trainer(sim, task, config, initial, results);
+    const long total = plannedEpisodes(trainer.phases());
+    std::printf("train_asc: task %s, %zu phases, %ld training episodes planned, %d threads, seed %lu -> %s\n",
+                task.name.c_str(), trainer.phases().size(), total, config.threads,
+                static_cast<unsigned long>(config.seed), results.c_str());
+    if (trainer.resumed()) {
+      std::printf("train_asc: resuming after phase %d of %zu (%ld episodes done)\n", trainer.completedPhases(),
+                  trainer.phases().size(), trainer.episodes());
+    }
+    std::fflush(stdout);
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    auto progress = [&](const TrainerProgress& p) {
+      if (quiet) return;
+      std::printf("[%s] phase %d/%d %-6s round %d  episode %4ld/%ld  score %+.4f  speed %.3f m/s  energy %6.2f J"
+                  "  elapsed %s  ETA %s\n",
+                  toString(p.phase->module), p.phase_index + 1, p.num_phases, p.phase->name.c_str(), p.phase->round,
+                  p.episode, p.total_episodes, p.score, p.speed_mps, p.energy_j, fmtTime(p.elapsed_s).c_str(),
+                  fmtTime(p.eta_s).c_str());
+      std::fflush(stdout);
+    };
+    const bool done = trainer.run(progress, &g_stop);
+    if (!done) {
+      std::printf("train_asc: stopped after phase %d; run the same command again to resume\n",
+                  trainer.completedPhases());
+      return 3;
+    }
+    std::printf("train_asc: done: %ld episodes; results in %s (summary.json, episodes.csv, cpg_params.yaml)\n",
+                trainer.episodes(), results.c_str());
+    std::ifstream summary(results + "/summary.json");
+    std::cout << summary.rdbuf();
+  } catch (const std::exception& e) {
+    std::cerr << "train_asc: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,127 @@
+// AscTrainer: a short schedule end to end, and a run stopped after a phase resumes from its
+// checkpoint to exactly the result of an uninterrupted run.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "asc_fish/core/asc_trainer.h"
+
+using namespace asc_fish;
+namespace fs = std::filesystem;
+
+namespace {
+
+TrainConfig tinyConfig() {
+  return trainConfigFromYaml(YAML::Load("{rounds: 1, es0_generations: 2, es_generations: 1, compensator_episodes: 1,"
+                                        " threads: 2, es: {population: 4},"
+                                        " compensator: {update_after: 64, batch_size: 32}}"),
+                             "tiny");
+}
+
+TaskSpec shortTask() {
+  TaskSpec t = loadTaskSpec(std::string(ASC_FISH_SOURCE_DIR) + "/config/task1.yaml");
+  t.targets = {Eigen::Vector2d(0.6, 0.0)};
+  t.time_limit = 6.0;
+  return t;
+}
+
+std::string freshDir(const std::string& name) {
+  const std::string d = ::testing::TempDir() + "asc_trainer_" + name;
+  fs::remove_all(d);
+  return d;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+CpgParams handGaitParams() { return loadCpgParams(std::string(ASC_FISH_SOURCE_DIR) + "/config/cpg_hand_gait.yaml"); }
+
+}  // namespace
+
+TEST(AscTrainer, RunsTheScheduleAndWritesTheResultsFolder) {
+  const std::string dir = freshDir("full");
+  FishSim sim(defaultModelPath());
+  AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), dir);
+  long last_episode = 0;
+  int reports = 0;
+  ASSERT_TRUE(trainer.run([&](const TrainerProgress& p) {
+    EXPECT_GT(p.episode, last_episode);
+    EXPECT_LE(p.episode, p.total_episodes);
+    last_episode = p.episode;
+    ++reports;
+  }));
+  const long planned = plannedEpisodes(trainer.phases());
+  EXPECT_EQ(planned, 2 * 5 + 1 + 5);
+  EXPECT_EQ(trainer.episodes(), planned);
+  EXPECT_EQ(static_cast<long>(trainer.rows().size()), planned);
+  EXPECT_GE(reports, 4);
+  EXPECT_TRUE(trainer.compensatorActive());
+  for (const char* f : {"summary.json", "episodes.csv", "cpg_params.yaml", "policy.bin", "initial/trajectory.csv",
+                        "final/trajectory.csv", "checkpoint/state.yaml"}) {
+    EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+  }
+  const std::string summary = slurp(dir + "/summary.json");
+  for (const char* key : {"\"initial\"", "\"final\"", "\"speed_mps\"", "\"energy_j\"", "\"energy_per_m\"",
+                          "\"deviation_pct\"", "\"success\"", "\"episodes\": 16", "\"wall_clock_s\""}) {
+    EXPECT_NE(summary.find(key), std::string::npos) << key << " in " << summary;
+  }
+  // ES keeps the best it evaluated, and the starting gait is among them: never worse than it started.
+  const EpisodeMetrics start = trainer.evaluate(handGaitParams(), false, false).metrics;
+  const EpisodeMetrics after = trainer.evaluate(trainer.params(), false, false).metrics;
+  EXPECT_GE(after.score / after.duration_s, start.score / start.duration_s - 1e-12);
+}
+
+TEST(AscTrainer, AStoppedRunResumesFromItsCheckpointWithNothingLost) {
+  FishSim sim(defaultModelPath());
+  const std::string a = freshDir("uninterrupted"), b = freshDir("interrupted");
+  {
+    AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), a);
+    ASSERT_TRUE(trainer.run());
+  }
+  {
+    AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), b);
+    EXPECT_FALSE(trainer.resumed());
+    EXPECT_FALSE(trainer.run(nullptr, nullptr, /*max_phases=*/1));  // "killed" after phase es0
+    EXPECT_EQ(trainer.completedPhases(), 1);
+  }
+  AscTrainer resumed(sim, shortTask(), tinyConfig(), handGaitParams(), b);
+  EXPECT_TRUE(resumed.resumed());
+  EXPECT_EQ(resumed.completedPhases(), 1);
+  EXPECT_EQ(resumed.episodes(), 10);
+  ASSERT_TRUE(resumed.run());
+  EXPECT_EQ(slurp(a + "/episodes.csv"), slurp(b + "/episodes.csv"));
+  EXPECT_EQ(slurp(a + "/cpg_params.yaml"), slurp(b + "/cpg_params.yaml"));
+}
+
+TEST(AscTrainer, AStopRequestMidPhaseDropsOnlyThatPhase) {
+  FishSim sim(defaultModelPath());
+  const std::string d = freshDir("stop");
+  std::atomic<bool> stop{false};
+  {
+    AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), d);
+    ASSERT_FALSE(trainer.run(nullptr, nullptr, 1));
+  }
+  AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), d);
+  EXPECT_FALSE(trainer.run([&](const TrainerProgress&) { stop = true; }, &stop));
+  EXPECT_EQ(trainer.completedPhases(), 1);
+  EXPECT_EQ(trainer.episodes(), 10) << "the unfinished phase's episodes are not counted";
+}
+
+TEST(AscTrainer, ACheckpointOfAnotherConfigIsRefused) {
+  FishSim sim(defaultModelPath());
+  const std::string d = freshDir("other");
+  {
+    AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), d);
+    trainer.run(nullptr, nullptr, 1);
+  }
+  TrainConfig other = tinyConfig();
+  other.seed = 7;
+  EXPECT_THROW(AscTrainer(sim, shortTask(), other, handGaitParams(), d), std::runtime_error);
+}
