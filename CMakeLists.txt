@@ -127,7 +127,9 @@ if(CATKIN_ENABLE_TESTING)
   foreach(test_src ${ASC_FISH_CORE_TESTS})
     get_filename_component(test_name ${test_src} NAME_WE)
     catkin_add_gtest(${test_name} ${test_src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${test_name} asc_fish_core gmock)
+    # catkin_add_gtest links gtest without a main; the core tests use gmock's main, as in the
+    # core-only build.
+    target_link_libraries(${test_name} asc_fish_core gmock_main gmock gtest)
   endforeach()
   # A rostest is test/ros/<name>.test; when test/ros/<name>.cpp exists it is the gtest it runs.
   file(GLOB ASC_FISH_ROSTESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/*.test)

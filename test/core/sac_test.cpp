@@ -258,6 +258,9 @@ TEST(Sac, SolvesPendulumSwingUp) {
   c.action_scale = Pendulum::kMaxTorque;  // the scale is a parameter: 2 N m here, K_l on the fish
   c.update_after = 1000;
   c.random_steps = 1000;
+  // lr 1e-3 rather than the default 3e-4: measured over seeds 1-3 at this budget, -122..-124
+  // against -238..-403 (3e-4 needs about 16000 steps).
+  c.lr = 1e-3;
   c.seed = 1;
   Sac sac(c);
   const double before = evaluateOnPendulum(sac, 10, 99);

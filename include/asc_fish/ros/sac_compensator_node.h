@@ -1,0 +1,77 @@
+#pragma once
+// SacCompensatorNode: the local module on the ROS graph. It only translates: the state from
+// /fish/odom and /fish/joint_states, the goal from /fish/target, and the CPG's command of this tick
+// go through compensatorObservation() into a core Compensator (Sac or Ddpg), whose action is
+// published on /fish/compensation with the tick's stamp. Each /fish/cpg_command is one control
+// tick. An input missing, invalid, or stamped more than ~input_timeout away from the tick gives a
+// zero compensation, never a stale one. With learning on it samples exploring actions, stores
+// (s, a, r, s') with the eq. 7 reward of the next tick and makes ~updates_per_tick gradient steps.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <geometry_msgs/PointStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_srvs/SetBool.h>
+
+#include "asc_fish/FilePath.h"
+#include "asc_fish/JointCommand.h"
+#include "asc_fish/core/compensator.h"
+#include "asc_fish/core/fish_types.h"
+
+namespace asc_fish {
+
+class SacCompensatorNode {
+ public:
+  struct Params {
+    CompensatorConfig compensator;  // algorithm, k_l (action_scale), sizes, learner settings, seed
+    std::string policy_file;        // loaded at start when not empty
+    double input_timeout = 0.1;     // s
+    bool deterministic = true;      // with learning off: the mean action (else a sample)
+    bool learning = false;          // learning at start
+    int updates_per_tick = 1;
+    double v_cap = 0.19;            // m/s, eq. 7's v_o
+    double reward_beta = 0.05;      // eq. 7's beta, 1/(m/s) per W
+  };
+
+  // Reads and validates every parameter from the private handle. Throws std::invalid_argument
+  // naming the parameter and its value.
+  static Params readParams(const ros::NodeHandle& pnh);
+
+  // Reads the parameters and loads policy_file (throws on either) before it subscribes.
+  SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+ private:
+  void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
+  void onJointStates(const sensor_msgs::JointState::ConstPtr& msg);
+  void onTarget(const geometry_msgs::PointStamped::ConstPtr& msg);
+  void onCpgCommand(const asc_fish::JointCommand::ConstPtr& msg);  // the control tick
+  bool onSetLearning(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
+  bool onLoadPolicy(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res);
+  bool onSavePolicy(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res);
+
+  void publish(const std_msgs::Header& header, const JointVector& action);
+  bool fresh(const ros::Time& tick, const ros::Time& stamp) const;
+
+  Params params_;
+  std::unique_ptr<Compensator> compensator_;
+  bool learning_ = false;
+
+  FishState state_;
+  bool have_odom_ = false, have_joints_ = false, have_target_ = false;
+  ros::Time odom_stamp_, joints_stamp_;
+  Eigen::Vector2d target_ = Eigen::Vector2d::Zero();
+
+  // The previous tick's observation and action, waiting for their reward and next state.
+  bool have_previous_ = false;
+  Eigen::VectorXd previous_obs_, previous_action_;
+
+  ros::Publisher compensation_pub_;
+  ros::Subscriber odom_sub_, joints_sub_, target_sub_, cpg_sub_;
+  ros::ServiceServer set_learning_srv_, load_srv_, save_srv_;
+};
+
+}  // namespace asc_fish

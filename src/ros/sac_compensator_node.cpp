@@ -1,0 +1,316 @@
+#include "asc_fish/ros/sac_compensator_node.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "asc_fish/core/compensator_observation.h"
+
+namespace asc_fish {
+
+namespace {
+
+template <typename T>
+std::string show(const T& v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+template <typename T>
+std::string show(const std::vector<T>& v) {
+  std::ostringstream o;
+  o << "[";
+  for (std::size_t i = 0; i < v.size(); ++i) o << (i ? ", " : "") << v[i];
+  o << "]";
+  return o.str();
+}
+
+// Reads ~name into value (kept as the default when absent); a value of the wrong type is an
+// error rather than a silent default.
+template <typename T>
+void get(const ros::NodeHandle& pnh, const std::string& name, T& value) {
+  if (!pnh.hasParam(name)) return;
+  if (!pnh.getParam(name, value)) {
+    throw std::invalid_argument("parameter ~" + name + " has the wrong type");
+  }
+}
+
+template <typename T>
+void check(bool ok, const std::string& name, const T& value, const std::string& rule) {
+  if (!ok) {
+    throw std::invalid_argument("parameter ~" + name + " = " + show(value) + " is invalid: " + rule);
+  }
+}
+
+bool finite(double v) { return std::isfinite(v); }
+
+}  // namespace
+
+SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle& pnh) {
+  Params p;
+  CompensatorConfig& c = p.compensator;
+  c.obs_dim = kCompensatorObsDim;
+  c.act_dim = kNumJoints;
+  get(pnh, "algorithm", c.algorithm);
+  check(c.algorithm == "sac" || c.algorithm == "ddpg", "algorithm", c.algorithm, "one of sac, ddpg");
+  get(pnh, "k_l", c.action_scale);
+  // The paper's range is 0.01-0.03 rad; beyond 0.1 rad the compensation is no longer small next
+  // to the CPG and the servos' rate budget (the reason for K_l) is gone.
+  check(finite(c.action_scale) && c.action_scale > 0.0 && c.action_scale <= 0.1, "k_l",
+        c.action_scale, "must be in (0, 0.1] rad");
+  get(pnh, "hidden_sizes", c.hidden_sizes);
+  check(!c.hidden_sizes.empty() && c.hidden_sizes.size() <= 8, "hidden_sizes", c.hidden_sizes,
+        "1 to 8 layers");
+  for (int h : c.hidden_sizes) {
+    check(h >= 1 && h <= 1024, "hidden_sizes", c.hidden_sizes, "each layer 1 to 1024 units");
+  }
+  get(pnh, "lr", c.lr);
+  check(finite(c.lr) && c.lr > 0.0 && c.lr < 1.0, "lr", c.lr, "must be in (0, 1)");
+  get(pnh, "batch_size", c.batch_size);
+  check(c.batch_size >= 1 && c.batch_size <= 65536, "batch_size", c.batch_size, "1 to 65536");
+  get(pnh, "gamma", c.gamma);
+  check(c.gamma >= 0.0 && c.gamma < 1.0, "gamma", c.gamma, "must be in [0, 1)");
+  get(pnh, "tau", c.tau);
+  check(c.tau > 0.0 && c.tau <= 1.0, "tau", c.tau, "must be in (0, 1]");
+  int capacity = static_cast<int>(c.buffer_capacity);
+  get(pnh, "buffer_capacity", capacity);
+  check(capacity >= 1, "buffer_capacity", capacity, "must be >= 1");
+  c.buffer_capacity = capacity;
+  int update_after = static_cast<int>(c.update_after);
+  get(pnh, "update_after", update_after);
+  check(update_after >= 0, "update_after", update_after, "must be >= 0");
+  c.update_after = update_after;
+  get(pnh, "initial_alpha", c.initial_alpha);
+  check(finite(c.initial_alpha) && c.initial_alpha > 0.0, "initial_alpha", c.initial_alpha, "must be > 0");
+  get(pnh, "exploration_noise", c.exploration_noise);
+  check(finite(c.exploration_noise) && c.exploration_noise >= 0.0, "exploration_noise",
+        c.exploration_noise, "must be >= 0");
+  int seed = static_cast<int>(c.seed);
+  get(pnh, "seed", seed);
+  check(seed >= 0, "seed", seed, "must be >= 0");
+  c.seed = static_cast<std::uint64_t>(seed);
+
+  get(pnh, "policy_file", p.policy_file);
+  get(pnh, "input_timeout", p.input_timeout);
+  check(finite(p.input_timeout) && p.input_timeout > 0.0 && p.input_timeout <= 10.0,
+        "input_timeout", p.input_timeout, "must be in (0, 10] s");
+  get(pnh, "deterministic", p.deterministic);
+  get(pnh, "learning", p.learning);
+  get(pnh, "updates_per_tick", p.updates_per_tick);
+  check(p.updates_per_tick >= 0 && p.updates_per_tick <= 64, "updates_per_tick",
+        p.updates_per_tick, "0 to 64");
+  get(pnh, "v_cap", p.v_cap);
+  check(finite(p.v_cap) && p.v_cap > 0.0, "v_cap", p.v_cap, "must be > 0 m/s");
+  get(pnh, "reward_beta", p.reward_beta);
+  check(finite(p.reward_beta) && p.reward_beta >= 0.0, "reward_beta", p.reward_beta, "must be >= 0");
+  c.validate();  // anything the checks above missed still fails here, before subscribing
+  return p;
+}
+
+SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : params_(readParams(pnh)), compensator_(makeCompensator(params_.compensator)) {
+  if (!params_.policy_file.empty()) {
+    try {
+      compensator_->load(params_.policy_file);
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument("parameter ~policy_file = " + params_.policy_file +
+                                  " cannot be loaded: " + e.what());
+    }
+    ROS_INFO("sac_compensator: loaded policy %s", params_.policy_file.c_str());
+  }
+  learning_ = params_.learning;
+  compensation_pub_ = nh.advertise<asc_fish::JointCommand>("/fish/compensation", 10);
+  odom_sub_ = nh.subscribe("/fish/odom", 10, &SacCompensatorNode::onOdom, this);
+  joints_sub_ = nh.subscribe("/fish/joint_states", 10, &SacCompensatorNode::onJointStates, this);
+  target_sub_ = nh.subscribe("/fish/target", 1, &SacCompensatorNode::onTarget, this);
+  cpg_sub_ = nh.subscribe("/fish/cpg_command", 10, &SacCompensatorNode::onCpgCommand, this);
+  set_learning_srv_ = pnh.advertiseService("set_learning", &SacCompensatorNode::onSetLearning, this);
+  load_srv_ = pnh.advertiseService("load_policy", &SacCompensatorNode::onLoadPolicy, this);
+  save_srv_ = pnh.advertiseService("save_policy", &SacCompensatorNode::onSavePolicy, this);
+  ROS_INFO("sac_compensator: %s, k_l %.4f rad, hidden %s, learning %s",
+           params_.compensator.algorithm.c_str(), params_.compensator.action_scale,
+           show(params_.compensator.hidden_sizes).c_str(), learning_ ? "on" : "off");
+}
+
+void SacCompensatorNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
+  const auto& p = msg->pose.pose.position;
+  const auto& o = msg->pose.pose.orientation;
+  const auto& v = msg->twist.twist.linear;
+  const double wz = msg->twist.twist.angular.z;
+  if (!finite(p.x) || !finite(p.y) || !finite(o.x) || !finite(o.y) || !finite(o.z) ||
+      !finite(o.w) || !finite(v.x) || !finite(v.y) || !finite(wz)) {
+    ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite /fish/odom dropped");
+    return;
+  }
+  const double yaw = std::atan2(2.0 * (o.w * o.z + o.x * o.y), 1.0 - 2.0 * (o.y * o.y + o.z * o.z));
+  state_.pose = {p.x, p.y, yaw};
+  // The twist of nav_msgs/Odometry is in the child frame (fish/head): x forward, y left.
+  state_.v_forward = v.x;
+  state_.v_lateral = v.y;
+  state_.yaw_rate = wz;
+  state_.vx_world = std::cos(yaw) * v.x - std::sin(yaw) * v.y;
+  state_.vy_world = std::sin(yaw) * v.x + std::cos(yaw) * v.y;
+  odom_stamp_ = msg->header.stamp;
+  have_odom_ = true;
+}
+
+void SacCompensatorNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg) {
+  const std::size_t n = msg->name.size();
+  if (msg->position.size() != n || msg->velocity.size() != n ||
+      (!msg->effort.empty() && msg->effort.size() != n)) {
+    ROS_WARN_THROTTLE(1.0, "sac_compensator: /fish/joint_states with mismatched array sizes dropped");
+    return;
+  }
+  JointVector q, dq, tau = JointVector::Zero();
+  std::array<bool, kNumJoints> seen{};
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      if (msg->name[i] != jointNames()[j]) continue;
+      q[j] = msg->position[i];
+      dq[j] = msg->velocity[i];
+      if (!msg->effort.empty()) tau[j] = msg->effort[i];
+      seen[j] = true;
+    }
+  }
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (!seen[j]) {
+      ROS_WARN_THROTTLE(1.0, "sac_compensator: /fish/joint_states lacks %s; dropped",
+                        jointNames()[j].c_str());
+      return;
+    }
+  }
+  if (!q.allFinite() || !dq.allFinite() || !tau.allFinite()) {
+    ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite /fish/joint_states dropped");
+    return;
+  }
+  state_.q = q;
+  state_.dq = dq;
+  state_.tau = tau;
+  joints_stamp_ = msg->header.stamp;
+  have_joints_ = true;
+}
+
+void SacCompensatorNode::onTarget(const geometry_msgs::PointStamped::ConstPtr& msg) {
+  if (!finite(msg->point.x) || !finite(msg->point.y)) {
+    ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite /fish/target dropped");
+    return;
+  }
+  target_ = Eigen::Vector2d(msg->point.x, msg->point.y);
+  have_target_ = true;
+  have_previous_ = false;  // a new goal starts a new episode: no transition across it
+}
+
+bool SacCompensatorNode::fresh(const ros::Time& tick, const ros::Time& stamp) const {
+  return std::abs((tick - stamp).toSec()) <= params_.input_timeout;
+}
+
+void SacCompensatorNode::onCpgCommand(const asc_fish::JointCommand::ConstPtr& msg) {
+  const JointVector zero = JointVector::Zero();
+  JointVector cmd;
+  std::array<bool, kNumJoints> seen{};
+  bool valid = msg->name.size() == msg->position.size();
+  for (std::size_t i = 0; valid && i < msg->name.size(); ++i) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      if (msg->name[i] == jointNames()[j]) {
+        cmd[j] = msg->position[i];
+        seen[j] = true;
+      }
+    }
+  }
+  for (int j = 0; j < kNumJoints; ++j) valid = valid && seen[j];
+  valid = valid && cmd.allFinite();
+  if (!valid) {
+    ROS_WARN_THROTTLE(1.0, "sac_compensator: /fish/cpg_command must name joint1..joint4 with "
+                           "finite positions; compensating with zero");
+    have_previous_ = false;
+    publish(msg->header, zero);
+    return;
+  }
+  const ros::Time tick = msg->header.stamp;
+  if (!have_odom_ || !have_joints_ || !have_target_ || !fresh(tick, odom_stamp_) ||
+      !fresh(tick, joints_stamp_)) {
+    ROS_WARN_THROTTLE(2.0, "sac_compensator: %s; compensating with zero",
+                      !have_target_                        ? "no /fish/target yet"
+                      : !have_odom_ || !fresh(tick, odom_stamp_) ? "/fish/odom missing or stale"
+                                                                 : "/fish/joint_states missing or stale");
+    have_previous_ = false;
+    publish(msg->header, zero);
+    return;
+  }
+  state_.time = tick.toSec();
+  try {
+    const Eigen::VectorXd obs = compensatorObservation(state_, target_, cmd);
+    const Eigen::VectorXd action = compensator_->act(obs, learning_ ? false : params_.deterministic);
+    if (learning_) {
+      if (have_previous_) {
+        const double reward = compensatorReward(state_, target_, params_.v_cap, params_.reward_beta);
+        compensator_->observe(previous_obs_, previous_action_, reward, obs, false);
+        for (int k = 0; k < params_.updates_per_tick; ++k) compensator_->update();
+      }
+      previous_obs_ = obs;
+      previous_action_ = action;
+      have_previous_ = true;
+    }
+    publish(msg->header, action);
+  } catch (const std::exception& e) {
+    ROS_ERROR_THROTTLE(1.0, "sac_compensator: %s; compensating with zero", e.what());
+    have_previous_ = false;
+    publish(msg->header, zero);
+  }
+}
+
+void SacCompensatorNode::publish(const std_msgs::Header& header, const JointVector& action) {
+  asc_fish::JointCommand out;
+  out.header.stamp = header.stamp;
+  out.header.frame_id = header.frame_id;
+  const double k = params_.compensator.action_scale;
+  for (int j = 0; j < kNumJoints; ++j) {
+    out.name.push_back(jointNames()[j]);
+    // The learner already bounds its output; the clamp keeps the contract whatever it returns.
+    out.position.push_back(std::min(k, std::max(-k, action[j])));
+  }
+  compensation_pub_.publish(out);
+}
+
+bool SacCompensatorNode::onSetLearning(std_srvs::SetBool::Request& req,
+                                       std_srvs::SetBool::Response& res) {
+  learning_ = req.data;
+  have_previous_ = false;
+  res.success = true;
+  res.message = std::string("learning ") + (learning_ ? "on" : "off") + ", " +
+                std::to_string(compensator_->bufferSize()) + " transitions stored, " +
+                std::to_string(compensator_->updates()) + " updates so far";
+  ROS_INFO("sac_compensator: %s", res.message.c_str());
+  return true;
+}
+
+bool SacCompensatorNode::onLoadPolicy(asc_fish::FilePath::Request& req,
+                                      asc_fish::FilePath::Response& res) {
+  try {
+    compensator_->load(req.path);
+    have_previous_ = false;
+    res.success = true;
+    res.message = "loaded " + req.path;
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = e.what();
+  }
+  ROS_INFO("sac_compensator: load_policy: %s", res.message.c_str());
+  return true;
+}
+
+bool SacCompensatorNode::onSavePolicy(asc_fish::FilePath::Request& req,
+                                      asc_fish::FilePath::Response& res) {
+  try {
+    compensator_->save(req.path);
+    res.success = true;
+    res.message = "saved " + req.path;
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = e.what();
+  }
+  ROS_INFO("sac_compensator: save_policy: %s", res.message.c_str());
+  return true;
+}
+
+}  // namespace asc_fish

@@ -1,0 +1,91 @@
+// Bad parameters stop sac_compensator before it subscribes, with an error naming the parameter and
+// its value. The test starts the node itself (the rostest provides the master) and checks that it
+// exits non-zero and says why.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <ros/ros.h>
+
+namespace {
+
+struct Outcome {
+  int exit_code = -1;
+  std::string output;
+};
+
+int run_count = 0;
+
+// The name the next runNode() gives the node: a new one each run, since private parameters stay
+// on the server after the node exits.
+std::string nextNodeName() { return "bad_sac_compensator_" + std::to_string(run_count); }
+
+Outcome runNode(const std::string& args) {
+  // timeout: a node that wrongly accepts the parameters would spin forever.
+  const std::string cmd = "timeout 20 rosrun asc_fish sac_compensator __name:=" + nextNodeName() +
+                          " " + args + " 2>&1";
+  ++run_count;
+  Outcome o;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return o;
+  char buf[512];
+  while (fgets(buf, sizeof(buf), p) != nullptr) o.output += buf;
+  const int status = pclose(p);
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+void expectRefused(const std::string& args, const std::string& expected) {
+  const Outcome o = runNode(args);
+  EXPECT_NE(o.exit_code, 0) << args << "\n" << o.output;
+  EXPECT_NE(o.exit_code, 124) << args << ": the node kept running\n" << o.output;
+  EXPECT_NE(o.output.find(expected), std::string::npos)
+      << args << ": expected '" << expected << "' in\n" << o.output;
+}
+
+TEST(SacCompensatorBadParams, KlOutOfRange) {
+  expectRefused("_k_l:=0.5", "~k_l = 0.5 is invalid");
+  expectRefused("_k_l:=-1.0", "~k_l = -1 is invalid");
+}
+
+TEST(SacCompensatorBadParams, OtherParameters) {
+  expectRefused("_algorithm:=ppo", "~algorithm = ppo is invalid");
+  // A list cannot be given as a command-line parameter: set it on the server first.
+  ros::param::set("/" + nextNodeName() + "/hidden_sizes", std::vector<int>{32, 0});
+  expectRefused("", "~hidden_sizes = [32, 0] is invalid");
+  ros::param::set("/" + nextNodeName() + "/hidden_sizes", std::string("wide"));
+  expectRefused("", "~hidden_sizes has the wrong type");
+  expectRefused("_input_timeout:=0.0", "~input_timeout = 0 is invalid");
+  expectRefused("_k_l:=fast", "~k_l has the wrong type");
+  expectRefused("_policy_file:=/tmp/asc_fish_missing_policy.bin",
+                "~policy_file = /tmp/asc_fish_missing_policy.bin cannot be loaded");
+}
+
+TEST(SacCompensatorBadParams, GoodParametersKeepItRunning) {
+  // The control case: with valid parameters the node is still up when timeout stops it.
+  const Outcome o = [] {
+    Outcome r;
+    FILE* p = popen("timeout -s INT 3 rosrun asc_fish sac_compensator __name:=good_sac_compensator "
+                    "_k_l:=0.03 2>&1",
+                    "r");
+    char buf[512];
+    while (p != nullptr && fgets(buf, sizeof(buf), p) != nullptr) r.output += buf;
+    const int status = p != nullptr ? pclose(p) : -1;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+  }();
+  EXPECT_EQ(o.output.find("FATAL"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("k_l 0.0300"), std::string::npos) << o.output;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "sac_compensator_bad_params_test");
+  return RUN_ALL_TESTS();
+}

@@ -1,0 +1,219 @@
+// rostest of the sac_compensator node: fake inputs in, /fish/compensation checked for bounds,
+// stamps and names, zero when inputs are missing, stale or invalid, and the services.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include <geometry_msgs/PointStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_srvs/SetBool.h>
+
+#include "asc_fish/FilePath.h"
+#include "asc_fish/JointCommand.h"
+
+namespace {
+
+constexpr double kKl = 0.02;
+
+class SacCompensatorNodeTest : public testing::Test {
+ protected:
+  void SetUp() override {
+    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("/fish/odom", 10);
+    joints_pub_ = nh_.advertise<sensor_msgs::JointState>("/fish/joint_states", 10);
+    target_pub_ = nh_.advertise<geometry_msgs::PointStamped>("/fish/target", 1, true);
+    cpg_pub_ = nh_.advertise<asc_fish::JointCommand>("/fish/cpg_command", 10);
+    sub_ = nh_.subscribe("/fish/compensation", 100, &SacCompensatorNodeTest::onCompensation, this);
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(15.0);
+    while ((odom_pub_.getNumSubscribers() == 0 || joints_pub_.getNumSubscribers() == 0 ||
+            target_pub_.getNumSubscribers() == 0 || cpg_pub_.getNumSubscribers() == 0 ||
+            sub_.getNumPublishers() == 0) &&
+           ros::WallTime::now() < deadline) {
+      ros::WallDuration(0.05).sleep();
+      ros::spinOnce();
+    }
+    ASSERT_GT(cpg_pub_.getNumSubscribers(), 0u) << "the node did not come up";
+    ASSERT_TRUE(ros::service::waitForService("/sac_compensator/set_learning", 10000));
+  }
+
+  void onCompensation(const asc_fish::JointCommand::ConstPtr& msg) { received_.push_back(*msg); }
+
+  void sendOdom(double stamp, double x = 0.5, double vx = 0.1, double yaw_rate = 0.2) {
+    nav_msgs::Odometry o;
+    o.header.stamp = ros::Time(stamp);
+    o.header.frame_id = "world";
+    o.child_frame_id = "fish/head";
+    o.pose.pose.position.x = x;
+    o.pose.pose.position.y = 0.1;
+    o.pose.pose.orientation.w = 1.0;
+    o.twist.twist.linear.x = vx;
+    o.twist.twist.angular.z = yaw_rate;
+    odom_pub_.publish(o);
+  }
+  void sendJoints(double stamp, double q0 = 0.1) {
+    sensor_msgs::JointState js;
+    js.header.stamp = ros::Time(stamp);
+    js.name = {"joint4", "joint3", "joint2", "joint1"};  // any order: matched by name
+    js.position = {-0.2, 0.3, -0.1, q0};
+    js.velocity = {1.0, -2.0, 0.5, 0.0};
+    js.effort = {0.01, 0.02, -0.01, 0.0};
+    joints_pub_.publish(js);
+  }
+  void sendTarget(double x, double y) {
+    geometry_msgs::PointStamped p;
+    p.header.frame_id = "world";
+    p.point.x = x;
+    p.point.y = y;
+    target_pub_.publish(p);
+  }
+  // Publishes one tick and waits for the compensation stamped with it.
+  asc_fish::JointCommand tick(double stamp) {
+    asc_fish::JointCommand c;
+    c.header.stamp = ros::Time(stamp);
+    c.name = {"joint1", "joint2", "joint3", "joint4"};
+    c.position = {0.3, -0.2, 0.1, 0.4};
+    ros::WallDuration(0.05).sleep();  // the inputs just published arrive first
+    ros::spinOnce();
+    cpg_pub_.publish(c);
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(5.0);
+    while (ros::WallTime::now() < deadline) {
+      ros::spinOnce();
+      for (const auto& m : received_) {
+        if (m.header.stamp == c.header.stamp) return m;
+      }
+      ros::WallDuration(0.005).sleep();
+    }
+    ADD_FAILURE() << "no /fish/compensation stamped " << stamp;
+    return {};
+  }
+  static void expectWellFormed(const asc_fish::JointCommand& m) {
+    ASSERT_EQ(m.name.size(), 4u);
+    ASSERT_EQ(m.position.size(), 4u);
+    for (int j = 0; j < 4; ++j) {
+      EXPECT_EQ(m.name[j], "joint" + std::to_string(j + 1));
+      EXPECT_TRUE(std::isfinite(m.position[j]));
+      EXPECT_LE(std::abs(m.position[j]), kKl);
+    }
+  }
+  static bool allZero(const asc_fish::JointCommand& m) {
+    for (double v : m.position) {
+      if (v != 0.0) return false;
+    }
+    return m.position.size() == 4;
+  }
+  void sendFresh(double stamp) {
+    sendOdom(stamp);
+    sendJoints(stamp);
+  }
+
+  ros::NodeHandle nh_;
+  ros::Publisher odom_pub_, joints_pub_, target_pub_, cpg_pub_;
+  ros::Subscriber sub_;
+  std::vector<asc_fish::JointCommand> received_;
+};
+
+TEST_F(SacCompensatorNodeTest, CompensationIsBoundedStampedAndZeroWhenInputsAreMissingOrStale) {
+  // Nothing but the tick yet: zero.
+  auto m = tick(100.0);
+  expectWellFormed(m);
+  EXPECT_TRUE(allZero(m));
+
+  // All inputs fresh: a bounded, non-zero compensation with the tick's stamp.
+  sendTarget(4.0, 0.0);
+  sendFresh(101.0);
+  m = tick(101.0);
+  expectWellFormed(m);
+  EXPECT_FALSE(allZero(m));
+  // Deterministic with learning off: the same inputs give the same output.
+  sendFresh(101.05);
+  const auto again = tick(101.05);
+  EXPECT_EQ(again.position, m.position);
+
+  // The odometry stops: ticks 1 s later (timeout 0.2 s) get zero, never the old output.
+  sendJoints(102.0);
+  m = tick(102.0);
+  expectWellFormed(m);
+  EXPECT_TRUE(allZero(m));
+
+  // A NaN odometry is dropped: the stored one stays old, so the tick is stale -> zero.
+  nav_msgs::Odometry bad;
+  bad.header.stamp = ros::Time(103.0);
+  bad.pose.pose.position.x = std::nan("");
+  bad.pose.pose.orientation.w = 1.0;
+  odom_pub_.publish(bad);
+  sendJoints(103.0);
+  m = tick(103.0);
+  EXPECT_TRUE(allZero(m));
+
+  // Fresh again: compensation resumes.
+  sendFresh(104.0);
+  m = tick(104.0);
+  expectWellFormed(m);
+  EXPECT_FALSE(allZero(m));
+}
+
+TEST_F(SacCompensatorNodeTest, ServicesSaveLoadAndToggleLearning) {
+  sendTarget(4.0, 0.0);
+  sendFresh(200.0);
+  const auto before = tick(200.0);
+  ASSERT_FALSE(allZero(before));
+
+  const std::string path = "/tmp/asc_fish_sac_compensator_rostest_policy.bin";
+  std::remove(path.c_str());
+  asc_fish::FilePath fp;
+  fp.request.path = path;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/save_policy", fp));
+  EXPECT_TRUE(fp.response.success) << fp.response.message;
+  EXPECT_TRUE(std::ifstream(path).good());
+
+  // Learning on: exploring samples (different for identical inputs), still bounded, and it learns.
+  std_srvs::SetBool sb;
+  sb.request.data = true;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/set_learning", sb));
+  EXPECT_TRUE(sb.response.success);
+  std::vector<std::vector<double>> outputs;
+  for (int i = 0; i < 12; ++i) {
+    const double t = 201.0 + 0.02 * i;
+    sendOdom(t, 0.5 + 0.002 * i);
+    sendJoints(t);
+    const auto m = tick(t);
+    expectWellFormed(m);
+    outputs.push_back(m.position);
+  }
+  EXPECT_NE(outputs[0], outputs[1]);
+  sb.request.data = false;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/set_learning", sb));
+  // 11 transitions stored; with batch 4 from 4 on, the policy was updated.
+  EXPECT_NE(sb.response.message.find("11 transitions"), std::string::npos) << sb.response.message;
+  EXPECT_EQ(sb.response.message.find(" 0 updates"), std::string::npos) << sb.response.message;
+  sendFresh(210.0);
+  const auto learned = tick(210.0);
+  EXPECT_NE(learned.position, before.position) << "learning did not change the policy";
+
+  // Loading the saved policy restores the output from before learning (same inputs, same mean).
+  ASSERT_TRUE(ros::service::call("/sac_compensator/load_policy", fp));
+  EXPECT_TRUE(fp.response.success) << fp.response.message;
+  sendFresh(211.0);
+  const auto restored = tick(211.0);
+  EXPECT_EQ(restored.position, before.position);
+
+  // A missing file is refused with a message naming it; the node keeps running.
+  asc_fish::FilePath missing;
+  missing.request.path = "/tmp/asc_fish_no_such_policy.bin";
+  ASSERT_TRUE(ros::service::call("/sac_compensator/load_policy", missing));
+  EXPECT_FALSE(missing.response.success);
+  EXPECT_NE(missing.response.message.find("/tmp/asc_fish_no_such_policy.bin"), std::string::npos);
+  std::remove(path.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "sac_compensator_node_test");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
