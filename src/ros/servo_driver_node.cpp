@@ -57,7 +57,10 @@ bool readServoDriverParams(const ros::NodeHandle& pnh, ServoDriverParams* params
   }
   if (r.ok()) {
     const std::string err = ServoCalibration::validate(p.calibration);
-    if (!err.empty()) r.fail("calibration parameters of " + pnh.getNamespace() + ": " + err);
+    if (!err.empty()) {
+      r.fail("calibration parameters (channels, centre_us, us_per_rad, direction, min_us, max_us) of " +
+             pnh.getNamespace() + ": " + err);
+    }
   }
   if (!r.ok()) {
     *error = r.error();

@@ -2,9 +2,11 @@
 // Runs a node of this package as a child process with a given name (its private parameters set
 // beforehand on the parameter server) and reports how it ended and what it printed. Used to prove
 // that a node refuses a bad parameter at start.
+#include <gtest/gtest.h>
 #include <ros/ros.h>
 
 #include <array>
+#include <functional>
 #include <cstdio>
 #include <string>
 #include <sys/wait.h>
@@ -32,6 +34,30 @@ inline NodeRun runNode(const std::string& type, const std::string& name, int sec
     run.exit_code = WEXITSTATUS(status);
   }
   return run;
+}
+
+// Sets one private parameter of a fresh node name, runs the node, and expects it to exit with 1
+// printing `shown` (the parameter and its value), before `started` (its start-up line) appears.
+template <typename T>
+void expectRefused(const std::string& type, const std::string& started, const std::string& name,
+                   const std::string& param, const T& value, const std::string& shown) {
+  ros::param::set("/" + name + "/" + param, value);
+  const NodeRun run = runNode(type, name);
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find(param), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find(shown), std::string::npos) << run.output;
+  EXPECT_EQ(run.output.find(started), std::string::npos) << "it started: " << run.output;
+}
+
+// Spins the global queue until `done` or the wall-clock time runs out.
+inline bool spinUntil(const std::function<bool()>& done, double seconds) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
+  while (ros::ok() && ros::WallTime::now() < end) {
+    ros::spinOnce();
+    if (done()) return true;
+    ros::WallDuration(0.001).sleep();
+  }
+  return done();
 }
 
 }  // namespace test

@@ -6,15 +6,10 @@
 namespace asc_fish {
 namespace {
 
-// `shown` is the part of the fatal message that must appear: the parameter and its value.
 template <typename T>
 void expectRefused(const std::string& name, const std::string& param, const T& value,
                    const std::string& shown) {
-  ros::param::set("/" + name + "/" + param, value);
-  const test::NodeRun run = test::runNode("servo_driver", name);
-  EXPECT_EQ(run.exit_code, 1) << run.output;
-  EXPECT_NE(run.output.find(shown), std::string::npos) << run.output;
-  EXPECT_EQ(run.output.find("Maestro on"), std::string::npos) << "it started: " << run.output;
+  test::expectRefused("servo_driver", "Maestro on", name, param, value, shown);
 }
 
 TEST(ServoDriverBadParams, EmptyPort) { expectRefused("drv_b1", "port", std::string(""), "port = : must not be empty"); }

@@ -14,19 +14,12 @@
 
 #include "asc_fish/JointCommand.h"
 #include "asc_fish/core/fish_types.h"
+#include "node_runner.h"
 
 namespace asc_fish {
 namespace {
 
-bool spinUntil(const std::function<bool()>& done, double seconds) {
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
-  while (ros::ok() && ros::WallTime::now() < end) {
-    ros::spinOnce();
-    if (done()) return true;
-    ros::WallDuration(0.002).sleep();
-  }
-  return done();
-}
+using test::spinUntil;
 
 class ServoDriverNodeTest : public ::testing::Test {
  protected:

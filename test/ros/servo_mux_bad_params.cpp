@@ -6,16 +6,10 @@
 namespace asc_fish {
 namespace {
 
-// Sets one private parameter of a fresh node name, runs servo_mux, and expects a refusal.
 template <typename T>
 void expectRefused(const std::string& name, const std::string& param, const T& value,
                    const std::string& shown) {
-  ros::param::set("/" + name + "/" + param, value);
-  const test::NodeRun run = test::runNode("servo_mux", name);
-  EXPECT_EQ(run.exit_code, 1) << run.output;
-  EXPECT_NE(run.output.find(param), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find(shown), std::string::npos) << run.output;
-  EXPECT_EQ(run.output.find("trigger cpg"), std::string::npos) << "it started: " << run.output;
+  test::expectRefused("servo_mux", "trigger cpg", name, param, value, shown);
 }
 
 TEST(ServoMuxBadParams, UnknownTrigger) { expectRefused("mux_b1", "trigger", std::string("sideways"), "sideways"); }

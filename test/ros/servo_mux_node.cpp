@@ -12,6 +12,7 @@
 
 #include "asc_fish/JointCommand.h"
 #include "asc_fish/core/fish_types.h"
+#include "node_runner.h"
 
 namespace asc_fish {
 namespace {
@@ -58,15 +59,7 @@ class MuxClient {
   ros::Subscriber out_;
 };
 
-bool spinUntil(const std::function<bool()>& done, double seconds) {
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
-  while (ros::ok() && ros::WallTime::now() < end) {
-    ros::spinOnce();
-    if (done()) return true;
-    ros::WallDuration(0.001).sleep();
-  }
-  return done();
-}
+using test::spinUntil;
 
 const JointCommand* findStamp(const std::vector<JointCommand>& v, const ros::Time& t) {
   for (const auto& m : v) {
