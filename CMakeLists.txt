@@ -91,6 +91,12 @@ catkin_package(
   CATKIN_DEPENDS roscpp std_msgs std_srvs sensor_msgs nav_msgs geometry_msgs diagnostic_msgs
                  visualization_msgs rosgraph_msgs tf2 tf2_ros rosbag message_runtime)
 
+# The tools were defined before catkin_package(), so they would land in build/: put them next to the nodes.
+if(ASC_FISH_TOOL_TARGETS)
+  set_target_properties(${ASC_FISH_TOOL_TARGETS} PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
 # Node classes: parameters in, topics out; all computation is in asc_fish_core.
 file(GLOB ASC_FISH_ROS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/ros/*.cpp)
 add_library(asc_fish_ros ${ASC_FISH_ROS_SOURCES})
