@@ -96,6 +96,17 @@ CpgParams CpgParams::fromVector(const Eigen::VectorXd& v) {
   return p;
 }
 
+CpgParams CpgParams::perturbed(const CpgParams& base, const CpgVector& eps, double sigma) {
+  if (!std::isfinite(sigma) || sigma < 0.0) {
+    throw CpgParamError("exploration sigma = " + formatDouble(sigma) + " must be finite and >= 0");
+  }
+  if (!eps.allFinite()) throw CpgParamError("exploration noise is not finite");
+  base.validate();
+  const CpgVector half = 0.5 * (upperBounds() - lowerBounds());
+  const CpgVector v = (base.toVector() + sigma * eps.cwiseProduct(half)).cwiseMax(lowerBounds()).cwiseMin(upperBounds());
+  return fromVector(v);
+}
+
 bool CpgParams::operator==(const CpgParams& o) const { return toVector() == o.toVector(); }
 
 CpgParams cpgParamsFromYaml(const YAML::Node& node, const std::string& origin) {

@@ -130,12 +130,17 @@ Eigen::VectorXd EvolutionStrategy::toNormalised(const Eigen::VectorXd& x) const 
 
 Eigen::VectorXd EvolutionStrategy::mean() const { return toParams(z_); }
 
-Eigen::VectorXd EvolutionStrategy::noise(int k) const {
-  NormalStream rng(options_.seed, static_cast<std::uint64_t>(generation_),
-                   static_cast<std::uint64_t>(k));
-  Eigen::VectorXd e(z_.size());
+Eigen::VectorXd EvolutionStrategy::perturbationNoise(std::uint64_t seed, std::uint64_t generation,
+                                                     std::uint64_t k, int dimension) {
+  NormalStream rng(seed, generation, k);
+  Eigen::VectorXd e(dimension);
   for (int i = 0; i < e.size(); ++i) e(i) = rng.next();
   return e;
+}
+
+Eigen::VectorXd EvolutionStrategy::noise(int k) const {
+  return perturbationNoise(options_.seed, static_cast<std::uint64_t>(generation_),
+                           static_cast<std::uint64_t>(k), static_cast<int>(z_.size()));
 }
 
 const std::vector<Eigen::VectorXd>& EvolutionStrategy::ask() {

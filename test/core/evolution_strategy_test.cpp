@@ -283,3 +283,21 @@ TEST(EvolutionStrategy, RefusesBadInputsNamingThem) {
 
 }  // namespace
 }  // namespace asc_fish
+
+namespace asc_fish {
+namespace {
+
+TEST(EvolutionStrategy, PerturbationNoiseReproducesTheCandidates) {
+  EvolutionStrategy::Options o;
+  o.population = 4;
+  o.sigma = 0.1;
+  o.seed = 42;
+  const Vec lo = Vec::Constant(3, -2.0), hi = Vec::Constant(3, 2.0);
+  EvolutionStrategy es(Vec::Zero(3), lo, hi, o);
+  const auto& c = es.ask();
+  // z = 0 and half width 2: candidate 2k = 2 * sigma * eps_k.
+  EXPECT_LT((c[2] - 2.0 * 0.1 * EvolutionStrategy::perturbationNoise(42, 0, 1, 3)).norm(), 1e-15);
+}
+
+}  // namespace
+}  // namespace asc_fish

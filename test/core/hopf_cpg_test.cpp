@@ -309,3 +309,23 @@ TEST_F(CpgYaml, ShippedHandGaitLoads) {
 
 }  // namespace
 }  // namespace asc_fish
+
+namespace asc_fish {
+namespace {
+
+TEST(CpgParams, PerturbedScalesByHalfRangeAndStaysInTheBox) {
+  CpgParams base = gait();
+  CpgVector eps = CpgVector::Zero();
+  eps(4) = 1.0;    // frequency joint1: half range 1.4 Hz
+  eps(0) = 100.0;  // amplitude joint1: far past the bound
+  const CpgParams p = CpgParams::perturbed(base, eps, 0.1);
+  EXPECT_NEAR(p.frequency(0), 1.3 + 0.14, 1e-12);
+  EXPECT_EQ(p.amplitude(0), 0.6);
+  EXPECT_EQ(p.phase, base.phase);
+  EXPECT_THROW(CpgParams::perturbed(base, eps, -0.1), CpgParamError);
+  eps(3) = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(CpgParams::perturbed(base, eps, 0.1), CpgParamError);
+}
+
+}  // namespace
+}  // namespace asc_fish

@@ -55,6 +55,10 @@ struct CpgParams {
   static std::string name(int index);
   static const char* kindName(Kind kind);
 
+  // base + sigma * eps in the normalised space of the box (each entry scaled by its half range, as
+  // EvolutionStrategy does), clipped to the box. sigma >= 0 and eps finite, else CpgParamError.
+  static CpgParams perturbed(const CpgParams& base, const CpgVector& eps, double sigma);
+
   bool operator==(const CpgParams& o) const;
   bool operator!=(const CpgParams& o) const { return !(*this == o); }
 };

@@ -90,6 +90,11 @@ class EvolutionStrategy {
   const Options& options() const { return options_; }
   int dimension() const { return static_cast<int>(z_.size()); }
 
+  // The standard normal direction eps_k of generation g for a given seed (what ask() uses; mirrored
+  // candidate 2k is mean + sigma * eps_k). Lets a node reproduce the ES perturbations.
+  static Eigen::VectorXd perturbationNoise(std::uint64_t seed, std::uint64_t generation,
+                                           std::uint64_t k, int dimension);
+
   Eigen::VectorXd toParams(const Eigen::VectorXd& z) const;
   Eigen::VectorXd toNormalised(const Eigen::VectorXd& x) const;
 

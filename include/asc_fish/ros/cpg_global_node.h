@@ -1,0 +1,74 @@
+#pragma once
+// CpgGlobalNode: the global module on the ROS graph. It runs a core HopfCpg and publishes its output
+// on /fish/cpg_command (asc_fish/JointCommand, joint1..joint4), one message per control tick.
+//
+// Ticks (param ~trigger):
+//   state (default)  every /fish/joint_states message is a tick: the CPG is advanced by the time
+//                    since the previous state's stamp and the command is published with the state's
+//                    stamp. In lockstep the simulator waits for exactly this command, so the graph
+//                    reproduces core Rollout tick for tick. A stamp earlier than the previous one
+//                    (the simulator was reset) restarts the CPG.
+//   timer            a ros::Timer at ~control_rate on ROS time (sim time with /use_sim_time); the
+//                    CPG advances by the time between timer events.
+// Parameters are read and validated in readParameters() before anything is advertised; a bad one
+// stops the node with a message naming it.
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <geometry_msgs/PointStamped.h>
+#include <std_srvs/SetBool.h>
+
+#include <cstdint>
+#include <string>
+
+#include "asc_fish/GetCpgParams.h"
+#include "asc_fish/SetCpgParams.h"
+#include "asc_fish/core/hopf_cpg.h"
+
+namespace asc_fish {
+
+class CpgGlobalNode {
+ public:
+  enum class Trigger { kState, kTimer };
+  struct Config {
+    CpgParams params;
+    double control_rate = 50.0;      // Hz, (0, 1000]
+    Trigger trigger = Trigger::kState;
+    double exploration_sigma = 0.05;  // normalised units (fraction of each half range), [0, 1]
+    std::uint64_t exploration_seed = 1;
+    std::string params_source;        // for the log: the file or "parameter server"
+  };
+
+  // Throws std::invalid_argument naming the bad parameter and value.
+  static Config readParameters(const ros::NodeHandle& pnh);
+
+  CpgGlobalNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+ private:
+  void onJointState(const sensor_msgs::JointState::ConstPtr& msg);
+  void onTimer(const ros::TimerEvent& event);
+  void onTarget(const geometry_msgs::PointStamped::ConstPtr& msg);
+  bool onSetParams(SetCpgParams::Request& req, SetCpgParams::Response& res);
+  bool onGetParams(GetCpgParams::Request& req, GetCpgParams::Response& res);
+  bool onSetExploration(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
+  // Advances the CPG to `stamp` (restarting it when time went back) and publishes.
+  void tick(const ros::Time& stamp);
+  void applyActive();
+
+  ros::NodeHandle nh_, pnh_;
+  Config config_;
+  HopfCpg cpg_;
+  CpgParams base_;
+  bool exploring_ = false;
+  std::uint64_t explorations_ = 0;
+  ros::Time last_stamp_;
+  bool have_stamp_ = false;
+  bool have_target_ = false;
+  geometry_msgs::Point target_;
+
+  ros::Publisher command_pub_;
+  ros::Subscriber state_sub_, target_sub_;
+  ros::Timer timer_;
+  ros::ServiceServer set_srv_, get_srv_, explore_srv_;
+};
+
+}  // namespace asc_fish

@@ -1,0 +1,198 @@
+#include "asc_fish/ros/cpg_global_node.h"
+
+#include <asc_fish/JointCommand.h>
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "asc_fish/core/evolution_strategy.h"
+
+namespace asc_fish {
+namespace {
+
+std::string str(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+CpgParams paramsFromServer(const ros::NodeHandle& pnh) {
+  CpgParams p;
+  JointVector* fields[4] = {&p.amplitude, &p.frequency, &p.phase, &p.offset};
+  for (int k = 0; k < 4; ++k) {
+    const std::string key = CpgParams::kindName(static_cast<CpgParams::Kind>(k));
+    std::vector<double> v;
+    if (!pnh.getParam(key, v)) {
+      throw std::invalid_argument("parameter ~" + key + " is missing or not a list of numbers (and ~params_file is not set)");
+    }
+    if (v.size() != static_cast<std::size_t>(kNumJoints)) {
+      throw std::invalid_argument("parameter ~" + key + " has " + std::to_string(v.size()) +
+                                  " entries, expected " + std::to_string(kNumJoints));
+    }
+    for (int j = 0; j < kNumJoints; ++j) (*fields[k])(j) = v[j];
+  }
+  p.validate();
+  return p;
+}
+
+}  // namespace
+
+CpgGlobalNode::Config CpgGlobalNode::readParameters(const ros::NodeHandle& pnh) {
+  Config c;
+  std::string file;
+  pnh.param<std::string>("params_file", file, "");
+  try {
+    if (!file.empty()) {
+      c.params = loadCpgParams(file);
+      c.params_source = file;
+    } else {
+      c.params = paramsFromServer(pnh);
+      c.params_source = "parameter server (" + pnh.getNamespace() + ")";
+    }
+  } catch (const CpgParamError& e) {
+    throw std::invalid_argument(std::string("CPG parameters: ") + e.what());
+  }
+
+  pnh.param("control_rate", c.control_rate, 50.0);
+  if (!std::isfinite(c.control_rate) || c.control_rate <= 0.0 || c.control_rate > 1000.0) {
+    throw std::invalid_argument("parameter ~control_rate = " + str(c.control_rate) + " must be in (0, 1000] Hz");
+  }
+  std::string trigger;
+  pnh.param<std::string>("trigger", trigger, "state");
+  if (trigger == "state") c.trigger = Trigger::kState;
+  else if (trigger == "timer") c.trigger = Trigger::kTimer;
+  else throw std::invalid_argument("parameter ~trigger = '" + trigger + "' must be 'state' or 'timer'");
+
+  pnh.param("exploration_sigma", c.exploration_sigma, 0.05);
+  if (!std::isfinite(c.exploration_sigma) || c.exploration_sigma < 0.0 || c.exploration_sigma > 1.0) {
+    throw std::invalid_argument("parameter ~exploration_sigma = " + str(c.exploration_sigma) + " must be in [0, 1]");
+  }
+  int seed = 1;
+  pnh.param("exploration_seed", seed, 1);
+  if (seed < 0) throw std::invalid_argument("parameter ~exploration_seed = " + std::to_string(seed) + " must be >= 0");
+  c.exploration_seed = static_cast<std::uint64_t>(seed);
+  return c;
+}
+
+CpgGlobalNode::CpgGlobalNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), pnh_(pnh), config_(readParameters(pnh)), cpg_(config_.params), base_(config_.params) {
+  command_pub_ = nh_.advertise<JointCommand>("/fish/cpg_command", 10);
+  target_sub_ = nh_.subscribe("/fish/target", 1, &CpgGlobalNode::onTarget, this);
+  set_srv_ = pnh_.advertiseService("set_params", &CpgGlobalNode::onSetParams, this);
+  get_srv_ = pnh_.advertiseService("get_params", &CpgGlobalNode::onGetParams, this);
+  explore_srv_ = pnh_.advertiseService("set_exploration", &CpgGlobalNode::onSetExploration, this);
+  if (config_.trigger == Trigger::kState) {
+    state_sub_ = nh_.subscribe("/fish/joint_states", 10, &CpgGlobalNode::onJointState, this,
+                               ros::TransportHints().tcpNoDelay());
+  } else {
+    timer_ = nh_.createTimer(ros::Duration(1.0 / config_.control_rate), &CpgGlobalNode::onTimer, this);
+  }
+  ROS_INFO("cpg_global: parameters from %s, trigger %s, control_rate %.1f Hz",
+           config_.params_source.c_str(), config_.trigger == Trigger::kState ? "state" : "timer",
+           config_.control_rate);
+}
+
+void CpgGlobalNode::tick(const ros::Time& stamp) {
+  if (have_stamp_ && stamp < last_stamp_) {
+    ROS_INFO_THROTTLE(1.0, "cpg_global: time went back (%.3f -> %.3f s): CPG restarted", last_stamp_.toSec(),
+                      stamp.toSec());
+    cpg_.reset();
+    have_stamp_ = false;
+  }
+  if (have_stamp_) {
+    const double dt = (stamp - last_stamp_).toSec();
+    if (dt <= 0.0) {
+      ROS_WARN_THROTTLE(5.0, "cpg_global: tick at the same stamp %.6f s twice: ignored", stamp.toSec());
+      return;
+    }
+    cpg_.step(dt);
+  }
+  last_stamp_ = stamp;
+  have_stamp_ = true;
+
+  JointCommand msg;
+  msg.header.stamp = stamp;
+  const JointVector q = cpg_.output();
+  for (int j = 0; j < kNumJoints; ++j) {
+    msg.name.push_back(jointNames()[j]);
+    msg.position.push_back(q(j));
+  }
+  command_pub_.publish(msg);
+}
+
+void CpgGlobalNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
+  // The state only paces the CPG: its stamp must be usable, its values are not read.
+  if (msg->header.stamp.isZero()) {
+    ROS_WARN_THROTTLE(5.0, "cpg_global: /fish/joint_states without a stamp: ignored");
+    return;
+  }
+  tick(msg->header.stamp);
+}
+
+void CpgGlobalNode::onTimer(const ros::TimerEvent& event) {
+  (void)event;
+  const ros::Time now = ros::Time::now();
+  if (now.isZero()) return;  // sim time before the first /clock
+  tick(now);
+}
+
+void CpgGlobalNode::onTarget(const geometry_msgs::PointStamped::ConstPtr& msg) {
+  if (!std::isfinite(msg->point.x) || !std::isfinite(msg->point.y)) {
+    ROS_WARN_THROTTLE(5.0, "cpg_global: /fish/target (%f, %f) is not finite: ignored", msg->point.x, msg->point.y);
+    return;
+  }
+  target_ = msg->point;
+  have_target_ = true;
+}
+
+void CpgGlobalNode::applyActive() {
+  if (!exploring_) {
+    cpg_.setParams(base_);
+    return;
+  }
+  const Eigen::VectorXd eps =
+      EvolutionStrategy::perturbationNoise(config_.exploration_seed, 0, explorations_++, kNumCpgParams);
+  cpg_.setParams(CpgParams::perturbed(base_, CpgVector(eps), config_.exploration_sigma));
+}
+
+bool CpgGlobalNode::onSetParams(SetCpgParams::Request& req, SetCpgParams::Response& res) {
+  Eigen::VectorXd v(kNumCpgParams);
+  for (int i = 0; i < kNumCpgParams; ++i) v(i) = req.params[i];
+  try {
+    base_ = CpgParams::fromVector(v);
+  } catch (const CpgParamError& e) {
+    res.success = false;
+    res.message = e.what();
+    ROS_WARN("cpg_global: set_params refused: %s", e.what());
+    return true;
+  }
+  applyActive();
+  res.success = true;
+  res.message = exploring_ ? "parameters set (exploration on: perturbation redrawn)" : "parameters set";
+  return true;
+}
+
+bool CpgGlobalNode::onGetParams(GetCpgParams::Request&, GetCpgParams::Response& res) {
+  const CpgVector b = base_.toVector(), a = cpg_.params().toVector();
+  for (int i = 0; i < kNumCpgParams; ++i) {
+    res.params[i] = b(i);
+    res.active[i] = a(i);
+    res.names[i] = CpgParams::name(i);
+  }
+  res.exploration = exploring_;
+  return true;
+}
+
+bool CpgGlobalNode::onSetExploration(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+  exploring_ = req.data;
+  applyActive();
+  res.success = true;
+  res.message = exploring_ ? "exploration on: sigma " + str(config_.exploration_sigma) + ", draw " +
+                                 std::to_string(explorations_ - 1)
+                           : "exploration off";
+  return true;
+}
+
+}  // namespace asc_fish

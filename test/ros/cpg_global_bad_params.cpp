@@ -1,0 +1,78 @@
+// cpg_global refuses to start on a bad parameter: it exits non-zero, naming the parameter and value,
+// and never advertises /fish/cpg_command.
+#include <gtest/gtest.h>
+#include <ros/package.h>
+#include <ros/ros.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+
+struct Outcome {
+  int exit_code = -1;
+  std::string log;
+};
+
+// Runs the node under a time limit: a node that accepted its parameters would spin until killed
+// (exit 124 from timeout).
+Outcome runNode(const std::string& name, const std::string& args) {
+  const std::string log = "/tmp/cpg_global_bad_" + name + "_" + std::to_string(::getpid()) + ".log";
+  const std::string cmd = "timeout 15 rosrun asc_fish cpg_global __name:=" + name + " " + args + " > " + log + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  Outcome o;
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream f(log);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  o.log = ss.str();
+  std::remove(log.c_str());
+  return o;
+}
+
+std::string handGait() { return ros::package::getPath("asc_fish") + "/config/cpg_hand_gait.yaml"; }
+
+void expectRefused(const std::string& name, const std::string& args, const std::string& needle) {
+  const Outcome o = runNode(name, args);
+  EXPECT_NE(o.exit_code, 0) << o.log;
+  EXPECT_NE(o.exit_code, 124) << "the node kept running with " << args;
+  EXPECT_NE(o.log.find(needle), std::string::npos) << "log does not name '" << needle << "':\n" << o.log;
+}
+
+TEST(CpgGlobalBadParams, GoodParametersRunUntilStopped) {
+  // The control: with good parameters the same command keeps running until timeout kills it.
+  const std::string cmd = "timeout 3 rosrun asc_fish cpg_global __name:=cpg_good _params_file:=" + handGait() +
+                          " > /dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 124);
+}
+
+TEST(CpgGlobalBadParams, RefusesBadRateTriggerSigma) {
+  const std::string file = " _params_file:=" + handGait();
+  expectRefused("cpg_bad_rate", file + " _control_rate:=-5.0", "control_rate = -5");
+  expectRefused("cpg_bad_trigger", file + " _trigger:=sometimes", "trigger = 'sometimes'");
+  expectRefused("cpg_bad_sigma", file + " _exploration_sigma:=2.0", "exploration_sigma = 2");
+}
+
+TEST(CpgGlobalBadParams, RefusesBadOrMissingCpgParameters) {
+  const std::string path = "/tmp/cpg_global_bad_" + std::to_string(::getpid()) + ".yaml";
+  std::ofstream(path) << "amplitude: [0.2, 0.3, 0.4, 0.9]\nfrequency: [1, 1, 1, 1]\n"
+                         "phase: [0, 0.8, 0.8, 0.8]\noffset: [0, 0, 0, 0]\n";
+  expectRefused("cpg_bad_file", "_params_file:=" + path, "amplitude[3] (joint4) = 0.9");
+  std::remove(path.c_str());
+  expectRefused("cpg_missing_file", "_params_file:=/nonexistent/cpg.yaml", "/nonexistent/cpg.yaml");
+  expectRefused("cpg_no_params", "", "~amplitude");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "cpg_global_bad_params_test");
+  return RUN_ALL_TESTS();
+}

@@ -1,0 +1,212 @@
+// cpg_global on the graph: it publishes at its rate with the right names, answers joint states with
+// exactly the core CPG's output, and obeys its services (refusing bad parameters).
+#include <asc_fish/GetCpgParams.h>
+#include <asc_fish/JointCommand.h>
+#include <asc_fish/SetCpgParams.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_srvs/SetBool.h>
+
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <vector>
+
+#include "asc_fish/core/hopf_cpg.h"
+
+namespace asc_fish {
+namespace {
+
+struct Collector {
+  std::mutex mutex;
+  std::vector<JointCommand> msgs;
+  std::vector<double> arrival;  // wall time of arrival
+  void cb(const JointCommand::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    msgs.push_back(*m);
+    arrival.push_back(ros::WallTime::now().toSec());
+  }
+  std::size_t size() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return msgs.size();
+  }
+};
+
+bool waitFor(const std::function<bool()>& cond, double seconds) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
+  while (ros::WallTime::now() < end) {
+    if (cond()) return true;
+    ros::WallDuration(0.005).sleep();
+  }
+  return cond();
+}
+
+TEST(CpgGlobal, TimerNodePublishesAtItsRateWithJointNames) {
+  ros::NodeHandle nh;
+  Collector c;
+  ros::Subscriber sub = nh.subscribe("/timer/cpg_command", 100, &Collector::cb, &c);
+  ASSERT_TRUE(waitFor([&] { return c.size() >= 5; }, 20.0)) << "no commands";
+  const std::size_t start = c.size();
+  ros::WallDuration(2.0).sleep();
+  std::lock_guard<std::mutex> lock(c.mutex);
+  const std::size_t n = c.msgs.size() - start;
+  const double span = c.arrival.back() - c.arrival[start];
+  const double rate = (n - 1) / span;
+  EXPECT_NEAR(rate, 50.0, 5.0) << n << " messages in " << span << " s";
+  double prev = 0.0;
+  double maxAbs = 0.0;
+  for (std::size_t i = start; i < c.msgs.size(); ++i) {
+    const JointCommand& m = c.msgs[i];
+    ASSERT_EQ(m.name.size(), 4u);
+    ASSERT_EQ(m.position.size(), 4u);
+    for (int j = 0; j < 4; ++j) {
+      EXPECT_EQ(m.name[j], jointNames()[j]);
+      EXPECT_TRUE(std::isfinite(m.position[j]));
+      EXPECT_LE(std::abs(m.position[j]), kJointLimit);
+      maxAbs = std::max(maxAbs, std::abs(m.position[j]));
+    }
+    EXPECT_GT(m.header.stamp.toSec(), prev);
+    prev = m.header.stamp.toSec();
+  }
+  EXPECT_GT(maxAbs, 0.0) << "the CPG never moved";
+}
+
+CpgParams stateNodeParams() {
+  CpgParams p;
+  p.amplitude << 0.2, 0.3, 0.4, 0.5;
+  p.frequency = JointVector::Constant(1.1);
+  p.phase << -1.5707963267948966, 0.8, 0.8, 0.8;
+  p.offset << 0.0, 0.05, 0.0, -0.05;
+  return p;
+}
+
+class StateNode : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    sub_ = nh_.subscribe("/state/cpg_command", 1000, &Collector::cb, &c_);
+    pub_ = nh_.advertise<sensor_msgs::JointState>("/state/joint_states", 1000);
+    ASSERT_TRUE(waitFor([&] { return pub_.getNumSubscribers() > 0 && sub_.getNumPublishers() > 0; }, 20.0));
+    ASSERT_TRUE(ros::service::waitForService("/cpg_state/get_params", ros::Duration(20.0)));
+  }
+  // Publishes joint states stamped t0 + k * dt for k in [0, n) and waits for each answer.
+  void drive(double t0, double dt, int n) {
+    for (int k = 0; k < n; ++k) {
+      sensor_msgs::JointState s;
+      s.header.stamp = ros::Time(t0 + k * dt);
+      s.name = {"joint1", "joint2", "joint3", "joint4"};
+      s.position = {0, 0, 0, 0};
+      const std::size_t before = c_.size();
+      pub_.publish(s);
+      ASSERT_TRUE(waitFor([&] { return c_.size() > before; }, 5.0)) << "no answer to state " << k;
+    }
+  }
+  GetCpgParams::Response get() {
+    GetCpgParams srv;
+    EXPECT_TRUE(ros::service::call("/cpg_state/get_params", srv));
+    return srv.response;
+  }
+  ros::NodeHandle nh_;
+  Collector c_;
+  ros::Subscriber sub_;
+  ros::Publisher pub_;
+};
+
+TEST_F(StateNode, AnswersEachStateWithTheCoreCpgOutputAtItsStamp) {
+  // A stamp before any other restarts the CPG, so the node matches a fresh core CPG exactly.
+  drive(0.001, 0.02, 150);
+  std::lock_guard<std::mutex> lock(c_.mutex);
+  ASSERT_EQ(c_.msgs.size(), 150u);
+  HopfCpg core(stateNodeParams());
+  for (int k = 0; k < 150; ++k) {
+    if (k > 0) core.step(0.02);
+    const JointCommand& m = c_.msgs[k];
+    EXPECT_NEAR(m.header.stamp.toSec(), 0.001 + k * 0.02, 1e-9);
+    for (int j = 0; j < 4; ++j) ASSERT_NEAR(m.position[j], core.output()(j), 1e-9) << "tick " << k << " joint " << j;
+  }
+}
+
+TEST_F(StateNode, SetGetAndRefuse) {
+  GetCpgParams::Response r = get();
+  const CpgVector v0 = stateNodeParams().toVector();
+  for (int i = 0; i < 16; ++i) EXPECT_EQ(r.params[i], v0(i)) << i;
+  EXPECT_EQ(r.names[4], "frequency[0] (joint1)");
+  EXPECT_FALSE(r.exploration);
+
+  SetCpgParams set;
+  CpgVector v = v0;
+  v(4) = v(5) = v(6) = v(7) = 2.0;  // 2 Hz
+  for (int i = 0; i < 16; ++i) set.request.params[i] = v(i);
+  ASSERT_TRUE(ros::service::call("/cpg_state/set_params", set));
+  EXPECT_TRUE(set.response.success) << set.response.message;
+  r = get();
+  for (int i = 0; i < 16; ++i) {
+    EXPECT_EQ(r.params[i], v(i)) << i;
+    EXPECT_EQ(r.active[i], v(i)) << i;
+  }
+
+  // Out of bounds: refused, named, and nothing changes.
+  set.request.params[0] = 0.95;
+  ASSERT_TRUE(ros::service::call("/cpg_state/set_params", set));
+  EXPECT_FALSE(set.response.success);
+  EXPECT_NE(set.response.message.find("amplitude[0] (joint1)"), std::string::npos) << set.response.message;
+  set.request.params[0] = v(0);
+  set.request.params[9] = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_TRUE(ros::service::call("/cpg_state/set_params", set));
+  EXPECT_FALSE(set.response.success);
+  EXPECT_NE(set.response.message.find("phase[1] (joint2)"), std::string::npos) << set.response.message;
+  r = get();
+  for (int i = 0; i < 16; ++i) EXPECT_EQ(r.params[i], v(i)) << i;
+
+  // The commands now oscillate at 2 Hz (after the change settles): count zero crossings of joint4.
+  drive(100.0, 0.02, 300);  // a later stamp: the CPG continues (no restart)
+  {
+    std::lock_guard<std::mutex> lock(c_.mutex);
+    const std::size_t n = c_.msgs.size();
+    int ups = 0;
+    double first = 0, last = 0;
+    for (std::size_t k = n - 200; k < n; ++k) {
+      const double a = c_.msgs[k - 1].position[3] - v(15), b = c_.msgs[k].position[3] - v(15);
+      if (a < 0 && b >= 0) {
+        const double t = c_.msgs[k].header.stamp.toSec();
+        if (ups++ == 0) first = t;
+        last = t;
+      }
+    }
+    ASSERT_GE(ups, 6);
+    EXPECT_NEAR((ups - 1) / (last - first), 2.0, 0.1);
+  }
+
+  // Exploration on: the active parameters differ from the base but stay in the box; off: back.
+  std_srvs::SetBool ex;
+  ex.request.data = true;
+  ASSERT_TRUE(ros::service::call("/cpg_state/set_exploration", ex));
+  EXPECT_TRUE(ex.response.success);
+  r = get();
+  EXPECT_TRUE(r.exploration);
+  int differ = 0;
+  for (int i = 0; i < 16; ++i) {
+    differ += r.active[i] != r.params[i];
+    EXPECT_GE(r.active[i], CpgParams::lowerBounds()(i));
+    EXPECT_LE(r.active[i], CpgParams::upperBounds()(i));
+  }
+  EXPECT_GE(differ, 12);
+  ex.request.data = false;
+  ASSERT_TRUE(ros::service::call("/cpg_state/set_exploration", ex));
+  r = get();
+  EXPECT_FALSE(r.exploration);
+  for (int i = 0; i < 16; ++i) EXPECT_EQ(r.active[i], r.params[i]) << i;
+}
+
+}  // namespace
+}  // namespace asc_fish
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "cpg_global_test");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int rc = RUN_ALL_TESTS();
+  ros::shutdown();
+  return rc;
+}
