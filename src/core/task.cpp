@@ -76,6 +76,12 @@ void TaskSpec::validate() const {
   if ((targets.back() - s).norm() <= reach_radius) {
     throw TaskError(who + "the last target is within reach_radius of the start");
   }
+  for (std::size_t i = 1; i < targets.size(); ++i) {
+    if ((targets[i] - targets[i - 1]).norm() <= reach_radius) {
+      throw TaskError(who + "targets[" + std::to_string(i) + "] is within reach_radius of targets[" +
+                      std::to_string(i - 1) + "]");
+    }
+  }
   try {
     reward.validate();
   } catch (const std::invalid_argument& e) {
@@ -162,6 +168,7 @@ const char* toString(DoneReason reason) {
   switch (reason) {
     case DoneReason::kNone: return "running";
     case DoneReason::kReachedTarget: return "reached_target";
+    case DoneReason::kPassedTarget: return "passed_target";
     case DoneReason::kTimeLimit: return "time_limit";
     case DoneReason::kDiverged: return "diverged";
   }
@@ -199,10 +206,16 @@ TaskStep Task::update(const FishState& state, double dt) {
   r.reward = reward_(state, currentTarget(), power);
 
   const Eigen::Vector2d nose(state.pose.x, state.pose.y);
+  const bool last = index_ + 1 == static_cast<int>(spec_.targets.size());
   if ((currentTarget() - nose).norm() <= spec_.reach_radius) {
     r.waypoint_reached = true;
-    if (index_ + 1 == static_cast<int>(spec_.targets.size())) {
-      reason_ = DoneReason::kReachedTarget;
+  } else {
+    const Eigen::Vector2d leg = currentTarget() - legStart(index_);
+    r.waypoint_missed = (nose - currentTarget()).dot(leg) > 0.0;  // beyond the finish line
+  }
+  if (r.waypoint_reached || r.waypoint_missed) {
+    if (last) {
+      reason_ = r.waypoint_reached ? DoneReason::kReachedTarget : DoneReason::kPassedTarget;
     } else {
       ++index_;
     }
@@ -211,6 +224,10 @@ TaskStep Task::update(const FishState& state, double dt) {
   r.done = done();
   r.reason = reason_;
   return r;
+}
+
+Eigen::Vector2d Task::legStart(int i) const {
+  return i == 0 ? Eigen::Vector2d(spec_.start.x, spec_.start.y) : spec_.targets[i - 1];
 }
 
 double Task::routeLength() const {

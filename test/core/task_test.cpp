@@ -67,6 +67,7 @@ TEST(TaskYaml, ErrorsNameTheKey) {
   EXPECT_THAT(errorOf(replace(kGood, "v_cap: 0.2", "v_cap: 0")), HasSubstr("'reward.v_cap'"));
   EXPECT_THAT(errorOf(replace(kGood, "reach_radius", "reach_radus")), HasSubstr("unknown key 'reach_radus'"));
   EXPECT_THAT(errorOf(replace(kGood, "[[4, 0]]", "[[0.05, 0]]")), HasSubstr("within reach_radius"));
+  EXPECT_THAT(errorOf(replace(kGood, "[[4, 0]]", "[[4, 0], [4.05, 0]]")), HasSubstr("targets[1] is within reach_radius of targets[0]"));
   EXPECT_THAT(errorOf("[1, 2]"), HasSubstr("must be a map"));
   try {
     loadTaskSpec("/nonexistent/task.yaml");
@@ -129,6 +130,27 @@ TEST(Task, WaypointsAdvanceInTurnAndTheLastEndsTheEpisode) {
   task.reset();
   EXPECT_EQ(task.currentIndex(), 0);
   EXPECT_FALSE(task.done());
+}
+
+TEST(Task, CrossingAFinishLineOutsideTheRadiusMissesTheTarget) {
+  Task task(waypoints());
+  // Beside target 0 (1, 0) but 0.3 m off, past its finish line x = 1: missed, on to target 1.
+  TaskStep s = task.update(at(1, 0.9, 0.3, 0.0), 0.1);
+  EXPECT_FALSE(s.waypoint_missed);  // not yet across
+  s = task.update(at(2, 1.01, 0.3, 0.0), 0.1);
+  EXPECT_TRUE(s.waypoint_missed);
+  EXPECT_FALSE(s.waypoint_reached);
+  EXPECT_FALSE(s.done);
+  EXPECT_EQ(task.currentIndex(), 1);
+  // Target 1 (1, 1): its leg runs from target 0 along +y; the line is y = 1.
+  s = task.update(at(3, 1.0, 0.98, M_PI / 2), 0.1);
+  EXPECT_TRUE(s.waypoint_reached);
+  // Target 2 (0, 1): leg along -x, line x = 0. Crossing it 0.5 m off ends the episode, no success.
+  s = task.update(at(4, -0.01, 1.5, M_PI), 0.1);
+  EXPECT_TRUE(s.waypoint_missed);
+  EXPECT_TRUE(s.done);
+  EXPECT_EQ(s.reason, DoneReason::kPassedTarget);
+  EXPECT_STREQ(toString(s.reason), "passed_target");
 }
 
 TEST(Task, TimeLimitEndsTheEpisode) {

@@ -3,6 +3,11 @@
 // its per-episode progress. Each control tick, update() scores the tick with the Reward against the
 // current target, advances to the next target when the nose is within the reach radius, and says
 // whether the episode is over and why.
+// Every target also has a finish line: the line through it perpendicular to the leg that leads to it
+// (from the start or the previous target). A nose that crosses it outside the reach radius has missed
+// the target: the next target becomes current, and missing the last one ends the episode
+// (kPassedTarget, not a success). Without it a near miss would swim on until the time limit and score
+// far below a near hit, a cliff in the fitness that ES cannot climb.
 #include <Eigen/Core>
 #include <stdexcept>
 #include <string>
@@ -45,13 +50,14 @@ TaskSpec taskSpecFromYaml(const YAML::Node& node, const std::string& origin);
 TaskSpec loadTaskSpec(const std::string& path);
 std::string taskSpecToYaml(const TaskSpec& spec);
 
-enum class DoneReason { kNone, kReachedTarget, kTimeLimit, kDiverged };
+enum class DoneReason { kNone, kReachedTarget, kPassedTarget, kTimeLimit, kDiverged };
 const char* toString(DoneReason reason);
 
 struct TaskStep {
   RewardTerms reward;
   int target_index = 0;          // the target the tick was scored against
   bool waypoint_reached = false; // that target was reached in this tick
+  bool waypoint_missed = false;  // its finish line was crossed outside the reach radius
   bool done = false;
   DoneReason reason = DoneReason::kNone;
 };
@@ -79,6 +85,8 @@ class Task {
 
   // Length of the route start -> targets in turn (m).
   double routeLength() const;
+  // Where the leg to target i starts: the start position or target i-1.
+  Eigen::Vector2d legStart(int i) const;
   // What is left of the route from `p`, going to the current target then on along the route (m).
   double remainingRoute(const Eigen::Vector2d& p) const;
 
