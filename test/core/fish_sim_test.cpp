@@ -184,7 +184,12 @@ TEST(FishSim, NonFiniteCommandIsReportedNotApplied) {
   EXPECT_DOUBLE_EQ(sim.time(), 0.0);
 }
 
+int g_mujoco_warnings = 0;
+
 TEST(FishSim, DivergenceIsReportedToTheCaller) {
+  // MuJoCo warns through a global hook (and would write MUJOCO_LOG.TXT): count the warnings instead.
+  g_mujoco_warnings = 0;
+  mju_user_warning = [](const char*) { ++g_mujoco_warnings; };
   // An absurdly stiff servo with explicit Euler and a long step blows up.
   std::string xml = readFile(defaultModelPath());
   xml = std::regex_replace(xml, std::regex("kp=\"4\""), "kp=\"1e9\"");
@@ -201,7 +206,9 @@ TEST(FishSim, DivergenceIsReportedToTheCaller) {
       EXPECT_FALSE(st.message.empty());
     }
   }
+  mju_user_warning = nullptr;
   EXPECT_TRUE(diverged);
+  EXPECT_GT(g_mujoco_warnings, 0);
 }
 
 TEST(FishSim, CopiesAreIndependentAndDeterministic) {
