@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-#include "asc_fish/core/joint_command.h"
+#include "asc_fish/core/joint_command_parser.h"
 #include "asc_fish/ros/param_reader.h"
 
 namespace asc_fish {
@@ -85,16 +85,16 @@ void MujocoFishSimNode::publishRejected() {
 
 void MujocoFishSimNode::onCommand(const JointCommand::ConstPtr& msg) {
   JointVector cmd;
-  const CommandCheck check = parseJointCommand(msg->name, msg->position, &cmd);
+  const auto fault = parseJointCommand(msg->name, msg->position, msg->header.stamp.toSec(), &cmd);
   std::lock_guard<std::mutex> lock(mutex_);
-  if (config_.lockstep && check.ok() && command_stamp_ && msg->header.stamp < *command_stamp_) {
+  if (config_.lockstep && !fault && command_stamp_ && msg->header.stamp < *command_stamp_) {
     return;  // a late answer to an earlier tick: the newer command stands
   }
-  if (!check.ok()) {
+  if (fault) {
     ++rejected_;
     publishRejected();
-    ROS_ERROR_THROTTLE(1.0, "mujoco_fish_sim: rejected servo command (%s): %s; %lu rejected so far",
-                       toString(check.fault), check.message.c_str(), static_cast<unsigned long>(rejected_));
+    ROS_ERROR_THROTTLE(1.0, "mujoco_fish_sim: rejected servo command (%s); %lu rejected so far",
+                       rejectReasonName(*fault), static_cast<unsigned long>(rejected_));
     return;
   }
   command_ = cmd;
