@@ -38,11 +38,12 @@ void read(const YAML::Node& node, const char* key, T* out, const std::string& wh
 }  // namespace
 
 void TrainConfig::validate() const {
+  if (mode != "asc" && mode != "compensator_only") fail("mode", mode, "must be 'asc' or 'compensator_only'");
   if (rounds < 0 || rounds > 50) fail("rounds", rounds, "must be in [0, 50]");
   if (es0_generations < 1 || es0_generations > 10000) fail("es0_generations", es0_generations, "must be in [1, 10000]");
   if (rounds > 0 && (es_generations < 1 || es_generations > 10000))
     fail("es_generations", es_generations, "must be in [1, 10000]");
-  if (rounds > 0 && (compensator_episodes < 1 || compensator_episodes > 100000))
+  if ((rounds > 0 || mode == "compensator_only") && (compensator_episodes < 1 || compensator_episodes > 100000))
     fail("compensator_episodes", compensator_episodes, "must be in [1, 100000]");
   if (updates_per_tick < 0 || updates_per_tick > 100) fail("updates_per_tick", updates_per_tick, "must be in [0, 100]");
   if (threads < 1 || threads > 256) fail("threads", threads, "must be in [1, 256]");
@@ -58,9 +59,10 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   c.compensator.obs_dim = kCompensatorObsDim;
   c.compensator.act_dim = kNumJoints;
   if (!node || !node.IsMap()) throw std::invalid_argument(origin + ": a training config must be a YAML map");
-  refuseUnknown(node, {"rounds", "es0_generations", "es_generations", "compensator_episodes", "updates_per_tick",
+  refuseUnknown(node, {"mode", "rounds", "es0_generations", "es_generations", "compensator_episodes", "updates_per_tick",
                        "seed", "threads", "es", "compensator"},
                 origin);
+  read(node, "mode", &c.mode, origin);
   read(node, "rounds", &c.rounds, origin);
   read(node, "es0_generations", &c.es0_generations, origin);
   read(node, "es_generations", &c.es_generations, origin);
@@ -127,6 +129,11 @@ long episodesPerGeneration(const EvolutionStrategy::Options& es) {
 
 std::vector<Phase> buildSchedule(const TrainConfig& config) {
   std::vector<Phase> phases;
+  if (config.mode == "compensator_only") {
+    phases.push_back({config.compensator.algorithm + "0", Module::kCompensator, 0, config.compensator_episodes,
+                      config.compensator_episodes});
+    return phases;
+  }
   const long per_gen = episodesPerGeneration(config.es);
   phases.push_back({"es0", Module::kCpg, 0, config.es0_generations, config.es0_generations * per_gen});
   for (int r = 1; r <= config.rounds; ++r) {

@@ -155,7 +155,7 @@ std::string AscTrainer::configFingerprint() const {
   s << task_.name << "|" << task_.targets.size() << "|" << config_.rounds << "|" << config_.es0_generations << "|"
     << config_.es_generations << "|" << config_.compensator_episodes << "|" << config_.es.population << "|"
     << config_.es.sigma << "|" << config_.compensator.algorithm << "|" << config_.compensator.action_scale << "|"
-    << config_.seed << "|" << cpgParamsToYaml(initial_);
+    << config_.seed << "|" << config_.mode << "|" << cpgParamsToYaml(initial_);
   return s.str();
 }
 

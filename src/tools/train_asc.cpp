@@ -20,8 +20,11 @@ void onSignal(int) { g_stop = true; }
 
 const char* kUsage =
     "usage: train_asc --results DIR [--task config/task1.yaml] [--config config/train.yaml]\n"
-    "                 [--init hand|random|PARAMS.yaml] [--seed N] [--threads N] [--algorithm sac|ddpg]\n"
-    "                 [--rounds N] [--model models/fish.xml] [--quiet]\n";
+    "                 [--init hand|random|random:N|PARAMS.yaml] [--seed N] [--threads N]\n"
+    "                 [--algorithm sac|ddpg] [--rounds N] [--baseline es|sac] [--model models/fish.xml] [--quiet]\n"
+    "  --init random: a random gait drawn with the training seed; random:N: drawn with seed N\n"
+    "  --baseline es: ES alone with the episode budget of the ASC schedule;\n"
+    "  --baseline sac: the compensator alone (no CPG, scale = the joint limit), same budget\n";
 
 std::string fmtTime(double s) {
   char buf[32];
@@ -34,7 +37,7 @@ std::string fmtTime(double s) {
 int main(int argc, char** argv) {
   const std::string src = ASC_FISH_SOURCE_DIR;
   std::string task_path = src + "/config/task1.yaml", config_path = src + "/config/train.yaml";
-  std::string init = "hand", results, model = defaultModelPath(), algorithm;
+  std::string init = "hand", results, model = defaultModelPath(), algorithm, baseline;
   long seed = -1, threads = -1, rounds = -1;
   bool quiet = false;
   for (int i = 1; i < argc; ++i) {
@@ -53,6 +56,7 @@ int main(int argc, char** argv) {
       else if (a == "--results") results = next();
       else if (a == "--model") model = next();
       else if (a == "--algorithm") algorithm = next();
+      else if (a == "--baseline") baseline = next();
       else if (a == "--seed") seed = std::stol(next());
       else if (a == "--threads") threads = std::stol(next());
       else if (a == "--rounds") rounds = std::stol(next());
@@ -81,7 +85,25 @@ int main(int argc, char** argv) {
     CpgParams initial;
     if (init == "hand") initial = loadCpgParams(src + "/config/cpg_hand_gait.yaml");
     else if (init == "random") initial = randomCpgParams(config.seed);
+    else if (init.rfind("random:", 0) == 0) initial = randomCpgParams(std::stoul(init.substr(7)));
     else initial = loadCpgParams(init);
+    // Baselines get the episode budget of the ASC schedule they are compared with.
+    const long budget = plannedEpisodes(buildSchedule(config));
+    if (baseline == "es") {
+      config.rounds = 0;
+      config.es0_generations =
+          static_cast<int>((budget + episodesPerGeneration(config.es) - 1) / episodesPerGeneration(config.es));
+    } else if (baseline == "sac") {
+      config.mode = "compensator_only";
+      config.compensator_episodes = static_cast<int>(budget);
+      config.compensator.action_scale = kJointLimit;
+      initial.amplitude.setZero();
+      initial.offset.setZero();
+    } else if (!baseline.empty()) {
+      std::cerr << "train_asc: --baseline must be es or sac, got '" << baseline << "'\n";
+      return 2;
+    }
+    config.validate();
     FishSim sim(model);
     AscTrainer trainer(sim, task, config, initial, results);
     const long total = plannedEpisodes(trainer.phases());

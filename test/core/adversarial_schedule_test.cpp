@@ -25,6 +25,14 @@ TEST(AdversarialSchedule, PhasesAlternateAfterAnOfflineEsPhase) {
   EXPECT_EQ(plannedEpisodes(phases), 90 + 3 * (5 + 18));
 }
 
+TEST(AdversarialSchedule, CompensatorOnlyBaselineIsOneCompensatorPhase) {
+  const TrainConfig c = trainConfigFromYaml(YAML::Load("{mode: compensator_only, compensator_episodes: 40}"), "test");
+  const auto phases = buildSchedule(c);
+  ASSERT_EQ(phases.size(), 1u);
+  EXPECT_EQ(phases[0].module, Module::kCompensator);
+  EXPECT_EQ(plannedEpisodes(phases), 40);
+}
+
 TEST(AdversarialSchedule, ShippedConfigStaysWithinThePapersBudget) {
   const TrainConfig c = loadTrainConfig(std::string(ASC_FISH_SOURCE_DIR) + "/config/train.yaml");
   const auto phases = buildSchedule(c);
@@ -48,5 +56,6 @@ TEST(AdversarialSchedule, BadConfigsAreRefusedNamingTheField) {
   refused("{compensator: {algorithm: ppo}}", "algorithm");
   refused("{roundz: 3}", "roundz");
   refused("{threads: 0}", "threads");
+  refused("{mode: ppo_only}", "mode");
   refused("{rounds: three}", "rounds");
 }

@@ -17,6 +17,10 @@ class Node;
 namespace asc_fish {
 
 struct TrainConfig {
+  // "asc": the schedule above. "compensator_only": the baseline of one compensator phase of
+  // compensator_episodes episodes and no ES (the caller gives a CPG at rest, e.g. zero amplitude,
+  // and a compensator scale as wide as the joints: SAC alone, no CPG).
+  std::string mode = "asc";
   int rounds = 3;                  // >= 0 adversarial rounds after phase 0
   int es0_generations = 30;        // phase 0
   int es_generations = 6;          // each later ES phase
