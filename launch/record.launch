@@ -8,6 +8,6 @@
   <node pkg="rosbag" type="record" name="record_$(arg task)_$(arg seed)" output="screen" required="true"
         launch-prefix="bash -c 'mkdir -p $(arg dir) &amp;&amp; $0 $@'"
         args="-o $(arg dir)/$(arg task)_seed$(arg seed)
-              /fish/odom /fish/joint_states /fish/target /fish/cpg_command /fish/compensation
+              /fish/odom /fish/joint_states /fish/energy /fish/target /fish/cpg_command /fish/compensation
               /fish/servo_command /trainer/status /tf /tf_static /clock $(arg extra_topics)"/>
 </launch>

@@ -6,6 +6,8 @@
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/UInt64.h>
 
+#include <asc_fish/FishEnergy.h>
+
 #include <cmath>
 
 #include "asc_fish/core/joint_command_parser.h"
@@ -63,6 +65,7 @@ MujocoFishSimNode::MujocoFishSimNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (config_.publish_clock) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
   joint_pub_ = nh_.advertise<sensor_msgs::JointState>("fish/joint_states", 10);
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("fish/odom", 10);
+  energy_pub_ = nh_.advertise<FishEnergy>("fish/energy", 10);
   rejected_pub_ = pnh_.advertise<std_msgs::UInt64>("rejected_commands", 1, true);
   publishRejected();
   command_sub_ = nh_.subscribe("fish/servo_command", 10, &MujocoFishSimNode::onCommand, this,
@@ -193,7 +196,14 @@ void MujocoFishSimNode::publishState() {
     tfs.push_back(t);
   }
   tf_.sendTransform(tfs);
+  FishEnergy energy;
+  energy.header.stamp = stamp;
+  energy.energy = s.energy;
+  energy.power = s.time > last_energy_time_ ? (s.energy - last_energy_) / (s.time - last_energy_time_) : 0.0;
+  last_energy_ = s.energy;
+  last_energy_time_ = s.time;
   // Joint states last: in lockstep the controllers answer it, and odometry must be there before.
+  energy_pub_.publish(energy);
   odom_pub_.publish(odom);
   joint_pub_.publish(js);
 }

@@ -57,7 +57,8 @@ class MujocoFishSimNode {
   ros::NodeHandle nh_, pnh_;
   MujocoFishSimConfig config_;
   FishSim sim_;
-  ros::Publisher joint_pub_, odom_pub_, clock_pub_, rejected_pub_;
+  ros::Publisher joint_pub_, odom_pub_, clock_pub_, rejected_pub_, energy_pub_;
+  double last_energy_ = 0.0, last_energy_time_ = 0.0;  // for the power of the last tick
   ros::Subscriber command_sub_;
   ros::ServiceServer reset_srv_, pause_srv_, step_srv_;
   tf2_ros::TransformBroadcaster tf_;
