@@ -9,8 +9,8 @@ seed: 1
 threads: 2
 es:
   population: 16           # mirrored pairs: 8 directions
-  sigma: 0.05              # in units of each parameter's half range
-  learning_rate: 0.05
+  sigma: 0.03              # in units of each parameter's half range (docs/cpg_es.md: why)
+  learning_rate: 0.02
   weight_decay: 0.0
   mirrored: true
   rank_shaping: true
