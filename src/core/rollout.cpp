@@ -6,17 +6,30 @@
 #include <iomanip>
 #include <ostream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace asc_fish {
 
-Rollout::Rollout(const FishSim& sim, const TaskSpec& task, const HopfCpg::Options& cpg)
-    : sim_(sim), task_(task), cpg_(CpgParams(), cpg) {}
+namespace {
+const std::vector<std::string>& jointNameList() {
+  static const std::vector<std::string> names(jointNames().begin(), jointNames().end());
+  return names;
+}
+std::vector<double> toStd(const JointVector& v) { return std::vector<double>(v.data(), v.data() + kNumJoints); }
+}  // namespace
+
+Rollout::Rollout(const FishSim& sim, const TaskSpec& task, const HopfCpg::Options& cpg,
+                 const ServoMuxConfig& mux)
+    : sim_(sim), task_(task), cpg_(CpgParams(), cpg), mux_(mux) {}
 
 RolloutResult Rollout::run(const CpgParams& params, const Options& options) {
   cpg_.setParams(params);
   cpg_.reset();
   task_.reset();
   sim_.reset(task_.spec().start);
+  // A new episode restarts the mux as the servo_mux node does when the simulator is reset.
+  mux_.reset(mux_.config().safe_pose);
   const double dt = sim_.controlPeriod();
   EpisodeMetricsRecorder recorder(task_);
   FishState state = sim_.observe();
@@ -39,7 +52,17 @@ RolloutResult Rollout::run(const CpgParams& params, const Options& options) {
         }
       }
     }
-    tick.applied = (tick.cpg_command + tick.compensation).cwiseMax(-kJointLimit).cwiseMin(kJointLimit);
+    // The graph stamps tick k with the state's time; the mux only uses differences, so t_k = k * dt.
+    const double t = k * dt;
+    if (mux_.submitCpg(jointNameList(), toStd(tick.cpg_command), t)) {
+      throw std::logic_error("Rollout: the mux refused the CPG command");  // finite by construction
+    }
+    if (options.compensator && mux_.submitCompensation(jointNameList(), toStd(tick.compensation), t)) {
+      throw std::logic_error("Rollout: the mux refused the compensation");  // checked finite above
+    }
+    const MuxOutput out = mux_.update(t);
+    tick.applied = out.position;
+    tick.mux_mode = out.mode;
     if (options.record_trajectory) result.trajectory.push_back({state, tick.applied});
 
     const StepStatus status = sim_.step(tick.applied);

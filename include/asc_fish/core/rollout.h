@@ -1,11 +1,16 @@
 #pragma once
 // Rollout: one in-process episode, the same pieces the nodes run: FishSim + HopfCpg (u_g) + an
-// optional compensator (u_l) + Task + Reward, a = clamp(u_g + u_l, +-kJointLimit), -> EpisodeMetrics.
+// optional compensator (u_l) + ServoMux (a) + Task + Reward -> EpisodeMetrics.
 //
-// Tick k (t_k = k * control period): the CPG is advanced to t_k (not at k = 0: it starts from its
-// reset state), u_g = its output, u_l = compensator(state(t_k), current target, u_g), the sim steps
-// one control period with a, and the task scores the state at t_{k+1}. This is the order the
-// cpg_global node follows when it answers each joint state, so a graph episode can reproduce it.
+// Tick k (t_k = k * control period), in the order the graph runs it (docs/graph.md):
+//   1. the CPG is advanced to t_k (not at k = 0: each run() starts it from its reset state), u_g;
+//   2. u_l = compensator(state(t_k), current target, u_g)                       (sac_compensator);
+//   3. a = ServoMux: u_g + clamp(u_l, +-K_l), joint limits, rate limit at the rated speed, stamped
+//      t_k; each run() restarts the mux at its safe pose, so tick 0 sends the safe pose (dt = 0) and
+//      the output moves from tick 1 on                                               (servo_mux);
+//   4. the sim steps one control period with a, and the task scores the state at t_{k+1}.
+// The mux is the core class the servo_mux node runs, with the same config (config/servo_mux.yaml,
+// loadServoMuxConfig), so what is trained is what runs through the graph.
 // Each thread needs its own Rollout (it owns a FishSim copy).
 #include <functional>
 #include <iosfwd>
@@ -16,6 +21,7 @@
 #include "asc_fish/core/episode_metrics.h"
 #include "asc_fish/core/fish_sim.h"
 #include "asc_fish/core/hopf_cpg.h"
+#include "asc_fish/core/servo_mux.h"
 #include "asc_fish/core/task.h"
 
 namespace asc_fish {
@@ -30,7 +36,8 @@ struct RolloutTick {
   const FishState* before = nullptr;  // state at t_k
   JointVector cpg_command = JointVector::Zero();
   JointVector compensation = JointVector::Zero();
-  JointVector applied = JointVector::Zero();  // clamped sum actually sent to the servos
+  JointVector applied = JointVector::Zero();  // the mux's output, actually sent to the servos
+  MuxMode mux_mode = MuxMode::kSafePose;
   const FishState* after = nullptr;           // state at t_{k+1}
   TaskStep task;
 };
@@ -56,7 +63,10 @@ class Rollout {
     bool record_trajectory = false;
   };
 
-  Rollout(const FishSim& sim, const TaskSpec& task, const HopfCpg::Options& cpg = HopfCpg::Options{});
+  // `mux` defaults to ServoMuxConfig{}, whose values are those of config/servo_mux.yaml (a test
+  // checks it). Throws std::invalid_argument for a mux config that validate() refuses.
+  Rollout(const FishSim& sim, const TaskSpec& task, const HopfCpg::Options& cpg = HopfCpg::Options{},
+          const ServoMuxConfig& mux = ServoMuxConfig{});
 
   // Runs one episode with these CPG parameters (validated: CpgParamError). A compensator returning
   // a non-finite value throws std::runtime_error naming the joint.
@@ -65,11 +75,13 @@ class Rollout {
 
   const Task& task() const { return task_; }
   FishSim& sim() { return sim_; }
+  const ServoMux& mux() const { return mux_; }
 
  private:
   FishSim sim_;
   Task task_;
   HopfCpg cpg_;
+  ServoMux mux_;
 };
 
 // trajectory.csv of docs/formats.md.
