@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "asc_fish/core/evolution_strategy.h"
+#include "asc_fish/ros/episode_marker.h"
 
 namespace asc_fish {
 namespace {
@@ -94,19 +95,27 @@ CpgGlobalNode::CpgGlobalNode(ros::NodeHandle nh, ros::NodeHandle pnh)
            config_.control_rate);
 }
 
-void CpgGlobalNode::tick(const ros::Time& stamp) {
+void CpgGlobalNode::tick(const ros::Time& stamp, bool episode_start) {
+  // Checked first: a lockstep simulator sends a state again when its answer is late, and that must
+  // not restart (or advance) the CPG a second time.
+  if (have_stamp_ && stamp == last_stamp_) {
+    ROS_WARN_THROTTLE(5.0, "cpg_global: tick at the same stamp %.6f s twice: ignored", stamp.toSec());
+    return;
+  }
+  bool restart = episode_start;
   if (have_stamp_ && stamp < last_stamp_) {
     ROS_INFO_THROTTLE(1.0, "cpg_global: time went back (%.3f -> %.3f s): CPG restarted", last_stamp_.toSec(),
                       stamp.toSec());
+    restart = true;
+  }
+  if (restart) {
     cpg_.reset();
     have_stamp_ = false;
   }
   if (have_stamp_) {
-    const double dt = (stamp - last_stamp_).toSec();
-    if (dt <= 0.0) {
-      ROS_WARN_THROTTLE(5.0, "cpg_global: tick at the same stamp %.6f s twice: ignored", stamp.toSec());
-      return;
-    }
+    double dt = (stamp - last_stamp_).toSec();
+    const double period = 1.0 / config_.control_rate;
+    if (std::abs(dt - period) < 1e-6) dt = period;  // nanosecond stamps: the nominal period exactly
     cpg_.step(dt);
   }
   last_stamp_ = stamp;
@@ -114,6 +123,7 @@ void CpgGlobalNode::tick(const ros::Time& stamp) {
 
   JointCommand msg;
   msg.header.stamp = stamp;
+  if (restart) msg.header.frame_id = kEpisodeStartMarker;
   const JointVector q = cpg_.output();
   for (int j = 0; j < kNumJoints; ++j) {
     msg.name.push_back(jointNames()[j]);
@@ -128,14 +138,14 @@ void CpgGlobalNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
     ROS_WARN_THROTTLE(5.0, "cpg_global: /fish/joint_states without a stamp: ignored");
     return;
   }
-  tick(msg->header.stamp);
+  tick(msg->header.stamp, isEpisodeStart(msg->header));
 }
 
 void CpgGlobalNode::onTimer(const ros::TimerEvent& event) {
   (void)event;
   const ros::Time now = ros::Time::now();
   if (now.isZero()) return;  // sim time before the first /clock
-  tick(now);
+  tick(now, false);
 }
 
 void CpgGlobalNode::onTarget(const geometry_msgs::PointStamped::ConstPtr& msg) {

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "asc_fish/core/joint_command.h"
+#include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/param_reader.h"
 
 namespace asc_fish {
@@ -112,6 +113,7 @@ bool MujocoFishSimNode::onReset(ResetSim::Request& req, ResetSim::Response& res)
   // Time stays monotonic over resets: the new episode starts one tick after the last.
   time_origin_ += sim_.time() + config_.control_period;
   sim_.reset(Pose2D{req.x, req.y, req.yaw});
+  episode_start_ = true;
   command_ = JointVector::Zero();
   command_stamp_.reset();
   publishState();
@@ -160,6 +162,8 @@ void MujocoFishSimNode::publishState() {
   const FishState s = sim_.observe();
   sensor_msgs::JointState js;
   js.header.stamp = stamp;
+  // The first state of an episode is marked, so the controllers restart with it (episode_marker.h).
+  if (episode_start_) js.header.frame_id = kEpisodeStartMarker;
   for (int i = 0; i < kNumJoints; ++i) {
     js.name.push_back(jointNames()[i]);
     js.position.push_back(s.q[i]);
@@ -200,12 +204,14 @@ void MujocoFishSimNode::publishState() {
 
 void MujocoFishSimNode::stepOnce() {
   const StepStatus st = sim_.step(command_);
+  episode_start_ = false;
   if (!st.ok) {
     ++diverged_;
     ROS_ERROR_THROTTLE(1.0, "mujoco_fish_sim: simulation diverged (%s); reset to the start pose (%lu so far)",
                        st.message.c_str(), static_cast<unsigned long>(diverged_));
     time_origin_ += sim_.time() + config_.control_period;
     sim_.reset(config_.start);
+    episode_start_ = true;
     command_ = JointVector::Zero();
     command_stamp_.reset();
   }

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "asc_fish/core/compensator_observation.h"
+#include "asc_fish/ros/episode_marker.h"
 
 namespace asc_fish {
 
@@ -96,6 +97,7 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
         "input_timeout", p.input_timeout, "must be in (0, 10] s");
   get(pnh, "deterministic", p.deterministic);
   get(pnh, "learning", p.learning);
+  get(pnh, "wait_for_state", p.wait_for_state);
   get(pnh, "updates_per_tick", p.updates_per_tick);
   check(p.updates_per_tick >= 0 && p.updates_per_tick <= 64, "updates_per_tick",
         p.updates_per_tick, "0 to 64");
@@ -152,6 +154,7 @@ void SacCompensatorNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
   state_.vy_world = std::sin(yaw) * v.x + std::cos(yaw) * v.y;
   odom_stamp_ = msg->header.stamp;
   have_odom_ = true;
+  answerPendingIfStateArrived();
 }
 
 void SacCompensatorNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg) {
@@ -188,6 +191,7 @@ void SacCompensatorNode::onJointStates(const sensor_msgs::JointState::ConstPtr& 
   state_.tau = tau;
   joints_stamp_ = msg->header.stamp;
   have_joints_ = true;
+  answerPendingIfStateArrived();
 }
 
 void SacCompensatorNode::onTarget(const geometry_msgs::PointStamped::ConstPtr& msg) {
@@ -204,7 +208,34 @@ bool SacCompensatorNode::fresh(const ros::Time& tick, const ros::Time& stamp) co
   return std::abs((tick - stamp).toSec()) <= params_.input_timeout;
 }
 
+void SacCompensatorNode::answerPendingIfStateArrived() {
+  if (!pending_) return;
+  const ros::Time t = pending_->header.stamp;
+  if (!have_odom_ || !have_joints_ || odom_stamp_ < t || joints_stamp_ < t) return;
+  const auto msg = pending_;
+  pending_.reset();
+  answer(msg);
+}
+
 void SacCompensatorNode::onCpgCommand(const asc_fish::JointCommand::ConstPtr& msg) {
+  if (pending_) {
+    ROS_WARN_THROTTLE(1.0, "sac_compensator: the state of tick %.3f never came; answered with what there is",
+                      pending_->header.stamp.toSec());
+    const auto old = pending_;
+    pending_.reset();
+    answer(old);
+  }
+  if (params_.wait_for_state) {
+    pending_ = msg;
+    answerPendingIfStateArrived();
+    return;
+  }
+  answer(msg);
+}
+
+void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
+  // No transition spans two episodes.
+  if (isEpisodeStart(msg->header)) have_previous_ = false;
   const JointVector zero = JointVector::Zero();
   JointVector cmd;
   std::array<bool, kNumJoints> seen{};

@@ -1,5 +1,6 @@
 #include "asc_fish/ros/servo_mux_node.h"
 
+#include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/servo_param_reader.h"
 
 namespace asc_fish {
@@ -79,6 +80,14 @@ void ServoMuxNode::warnReject(const char* topic, RejectReason reason) {
 
 void ServoMuxNode::onCpg(const JointCommand::ConstPtr& msg) {
   const double stamp = msg->header.stamp.toSec();
+  // Sim time is monotonic over a simulator reset, so the reset comes as a marked CPG command
+  // (episode_marker.h): start over at the safe pose before taking it, as Rollout::run() does.
+  if (params_.mux.restart_on_clock_jump && isEpisodeStart(msg->header)) {
+    flushPending();  // the old episode's last tick goes out first (a lockstep simulator ignores it)
+    mux_->reset(params_.mux.safe_pose);
+    ++episode_restarts_;
+    ROS_INFO_THROTTLE(1.0, "servo_mux: episode start at %.3f s: restarted at the safe pose", stamp);
+  }
   const auto reason = mux_->submitCpg(msg->name, msg->position, stamp);
   if (reason) warnReject("fish/cpg_command", *reason);
   if (params_.trigger != ServoMuxNodeParams::Trigger::kCpg) return;
@@ -200,6 +209,7 @@ void ServoMuxNode::onDiagnostics(const ros::WallTimerEvent&) {
   add("compensation_wait_expired", std::to_string(wait_expired_));
   add("watchdog_ticks", std::to_string(watchdog_ticks_));
   add("clock_jumps", std::to_string(c.clock_jumps));
+  add("episode_restarts", std::to_string(episode_restarts_));
   add("bad_ticks", std::to_string(c.bad_ticks));
   arr.status.push_back(st);
   diag_pub_.publish(arr);

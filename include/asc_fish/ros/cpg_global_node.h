@@ -6,8 +6,12 @@
 //   state (default)  every /fish/joint_states message is a tick: the CPG is advanced by the time
 //                    since the previous state's stamp and the command is published with the state's
 //                    stamp. In lockstep the simulator waits for exactly this command, so the graph
-//                    reproduces core Rollout tick for tick. A stamp earlier than the previous one
-//                    (the simulator was reset) restarts the CPG.
+//                    reproduces core Rollout tick for tick. The first state of an episode (marked
+//                    by the simulator, episode_marker.h) or a stamp earlier than the previous one
+//                    restarts the CPG from its reset state, as Rollout::run() does, and that tick's
+//                    command carries the marker on to the compensator and the mux. A gap within
+//                    1 us of 1 / ~control_rate is stepped as exactly that period: stamps are rounded
+//                    to nanoseconds, and Rollout integrates the nominal period.
 //   timer            a ros::Timer at ~control_rate on ROS time (sim time with /use_sim_time); the
 //                    CPG advances by the time between timer events.
 // Parameters are read and validated in readParameters() before anything is advertised; a bad one
@@ -50,8 +54,8 @@ class CpgGlobalNode {
   bool onSetParams(SetCpgParams::Request& req, SetCpgParams::Response& res);
   bool onGetParams(GetCpgParams::Request& req, GetCpgParams::Response& res);
   bool onSetExploration(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
-  // Advances the CPG to `stamp` (restarting it when time went back) and publishes.
-  void tick(const ros::Time& stamp);
+  // Advances the CPG to `stamp` (restarting it on an episode start or when time went back) and publishes.
+  void tick(const ros::Time& stamp, bool episode_start);
   void applyActive();
 
   ros::NodeHandle nh_, pnh_;

@@ -67,6 +67,7 @@ class MujocoFishSimNode {
   JointVector command_ = JointVector::Zero();  // last good command; holds when none arrives
   std::optional<ros::Time> command_stamp_;     // stamp of the last good command
   ros::Time state_stamp_;                      // stamp of the last state published
+  bool episode_start_ = true;  // the state to publish is the first of an episode (episode_marker.h)
   double time_origin_ = 1.0;  // ROS time of sim time 0: never zero (tf reads 0 as "latest"), monotonic over resets
   bool paused_ = false;
   int pending_steps_ = 0;

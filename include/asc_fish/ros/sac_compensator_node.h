@@ -6,6 +6,11 @@
 // tick. An input missing, invalid, or stamped more than ~input_timeout away from the tick gives a
 // zero compensation, never a stale one. With learning on it samples exploring actions, stores
 // (s, a, r, s') with the eq. 7 reward of the next tick and makes ~updates_per_tick gradient steps.
+// With ~wait_for_state (lockstep simulation) a CPG command stamped t is answered only once odometry
+// and joint states stamped t (or later) are in, so the policy always sees the state of its own tick
+// whatever order the three messages arrive in; a command still waiting when the next one arrives is
+// answered then with what there is. The compensation copies the CPG command's frame_id, so the
+// episode-start marker (episode_marker.h) reaches the mux; that marker also ends the transition chain.
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,6 +37,7 @@ class SacCompensatorNode {
     double input_timeout = 0.1;     // s
     bool deterministic = true;      // with learning off: the mean action (else a sample)
     bool learning = false;          // learning at start
+    bool wait_for_state = false;    // hold a tick until the state of its stamp has arrived
     int updates_per_tick = 1;
     double v_cap = 0.19;            // m/s, eq. 7's v_o
     double reward_beta = 0.05;      // eq. 7's beta, 1/(m/s) per W
@@ -49,6 +55,8 @@ class SacCompensatorNode {
   void onJointStates(const sensor_msgs::JointState::ConstPtr& msg);
   void onTarget(const geometry_msgs::PointStamped::ConstPtr& msg);
   void onCpgCommand(const asc_fish::JointCommand::ConstPtr& msg);  // the control tick
+  void answer(const asc_fish::JointCommand::ConstPtr& msg);
+  void answerPendingIfStateArrived();
   bool onSetLearning(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
   bool onLoadPolicy(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res);
   bool onSavePolicy(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res);
@@ -63,6 +71,7 @@ class SacCompensatorNode {
   FishState state_;
   bool have_odom_ = false, have_joints_ = false, have_target_ = false;
   ros::Time odom_stamp_, joints_stamp_;
+  asc_fish::JointCommand::ConstPtr pending_;  // a tick waiting for its state (wait_for_state)
   Eigen::Vector2d target_ = Eigen::Vector2d::Zero();
 
   // The previous tick's observation and action, waiting for their reward and next state.

@@ -63,6 +63,7 @@ class ServoMuxNode {
   MuxMode last_mode_ = MuxMode::kSafePose;
   std::uint64_t wait_expired_ = 0;
   std::uint64_t watchdog_ticks_ = 0;
+  std::uint64_t episode_restarts_ = 0;
 };
 
 }  // namespace asc_fish

@@ -1,0 +1,54 @@
+<launch>
+  <!-- One simulated episode at a time through the ROS graph, deterministic (docs/graph.md):
+         mujoco_fish_sim (lockstep, the clock) -> cpg_global (one command per joint state)
+         -> sac_compensator (one compensation per CPG command, the policy's mean action)
+         -> servo_mux (one servo command per CPG command, after its compensation) -> the sim.
+       An episode starts with mujoco_fish_sim/reset (asc_fish/ResetSim): the first state of the new
+       episode is marked, and cpg_global, sac_compensator and servo_mux restart with it, so the
+       episode equals core Rollout::run() with the same CPG parameters, policy and mux config
+       (test/ros/graph_matches_inproc.test). Included by the test and by the trainer's graph backend:
+         roslaunch asc_fish graph_episode.launch params_file:=... policy_file:=... task:=task1 -->
+  <arg name="params_file" default="$(find asc_fish)/config/cpg_hand_gait.yaml"/>  <!-- CPG parameters -->
+  <arg name="policy_file" default=""/>   <!-- compensator policy (Compensator::save); "" = untrained -->
+  <arg name="k_l" default="0.02"/>       <!-- rad, the compensator's action scale (must match the policy) -->
+  <arg name="task" default="task1"/>     <!-- task1: target (4, 0); task2: (2.5, 2.5); none: publish no target -->
+
+  <!-- A misspelt task is refused by roslaunch (KeyError) instead of swimming to a wrong target. -->
+  <arg name="target_x" value="$(eval {'task1': 4.0, 'task2': 2.5, 'none': 0.0}[task])"/>
+  <arg name="target_y" value="$(eval {'task1': 0.0, 'task2': 2.5, 'none': 0.0}[task])"/>
+  <param name="/use_sim_time" value="true"/>
+
+  <include file="$(find asc_fish)/launch/sim.launch">
+    <arg name="mode" value="lockstep"/>
+  </include>
+
+  <node pkg="asc_fish" type="cpg_global" name="cpg_global" output="screen" required="true">
+    <rosparam command="load" file="$(find asc_fish)/config/cpg_global.yaml"/>
+    <param name="trigger" value="state"/>
+    <param name="params_file" value="$(arg params_file)"/>
+  </node>
+
+  <node pkg="asc_fish" type="sac_compensator" name="sac_compensator" output="screen" required="true">
+    <rosparam command="load" file="$(find asc_fish)/config/sac.yaml"/>
+    <param name="k_l" value="$(arg k_l)"/>
+    <param name="policy_file" value="$(arg policy_file)"/>
+    <param name="deterministic" value="true"/>
+    <param name="learning" value="false"/>
+    <!-- Answer each tick with the state of that tick, whatever order the messages arrive in. -->
+    <param name="wait_for_state" value="true"/>
+  </node>
+
+  <node pkg="asc_fish" type="servo_mux" name="servo_mux" output="screen" required="true">
+    <rosparam command="load" file="$(find asc_fish)/config/servo_mux.yaml"/>
+    <param name="trigger" value="cpg"/>
+    <param name="wait_for_compensation" value="true"/>
+    <!-- Sim time stands still while the mux waits, so waiting costs nothing but wall time; a short
+         wait on a loaded machine would send a tick without its compensation. -->
+    <param name="compensation_wait" value="1.0"/>
+    <param name="restart_on_clock_jump" value="true"/>
+  </node>
+
+  <node if="$(eval task != 'none')" pkg="rostopic" type="rostopic" name="target_publisher"
+        args="pub -l /fish/target geometry_msgs/PointStamped
+              '{header: {frame_id: world}, point: {x: $(arg target_x), y: $(arg target_y), z: 0.0}}'"/>
+</launch>

@@ -1,0 +1,319 @@
+// The nodes are the core: an episode through the ROS graph in lockstep (mujoco_fish_sim ->
+// cpg_global -> sac_compensator -> servo_mux -> mujoco_fish_sim, graph_episode.launch) reproduces
+// core Rollout::run() with the same CPG parameters, the same compensator policy (created here with
+// a fixed seed, saved, loaded by both) and the same mux config, tick by tick.
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+
+#include <asc_fish/FilePath.h>
+#include <asc_fish/JointCommand.h>
+#include <asc_fish/ResetSim.h>
+#include <asc_fish/SetCpgParams.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <map>
+#include <mutex>
+
+#include "asc_fish/core/compensator.h"
+#include "asc_fish/core/compensator_observation.h"
+#include "asc_fish/core/rollout.h"
+#include "asc_fish/core/servo_mux_config.h"
+
+namespace asc_fish {
+namespace {
+
+constexpr int kTicks = 300;
+constexpr double kPeriod = 0.02;
+const std::string kConfig = std::string(ASC_FISH_SOURCE_DIR) + "/config/";
+
+CompensatorConfig policyConfig() {
+  CompensatorConfig c;
+  c.algorithm = "sac";
+  c.obs_dim = kCompensatorObsDim;
+  c.act_dim = kNumJoints;
+  c.action_scale = 0.02;  // the launch file's k_l
+  c.seed = 7;
+  return c;
+}
+
+// A second gait: faster, with offsets (it turns), and a tail fast enough for the mux's rate limit
+// (6 rad/s) to bind while it starts up.
+CpgParams offsetGait() {
+  CpgParams p;
+  p.amplitude << 0.25, 0.3, 0.4, 0.55;
+  p.frequency << 1.8, 1.8, 1.8, 1.8;
+  p.phase << 0.3, 0.9, 0.7, 0.6;
+  p.offset << 0.1, -0.05, 0.15, 0.2;
+  p.validate();
+  return p;
+}
+
+// One tick of the graph, as recorded from the topics.
+struct GraphTick {
+  Pose2D pose;
+  JointVector q = JointVector::Zero();
+  JointVector servo = JointVector::Zero();
+  JointVector compensation = JointVector::Zero();
+};
+
+JointVector toJoints(const std::vector<std::string>& names, const std::vector<double>& values) {
+  JointVector q = JointVector::Constant(std::nan(""));
+  for (std::size_t i = 0; i < names.size() && i < values.size(); ++i) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      if (names[i] == jointNames()[j]) q(j) = values[i];
+    }
+  }
+  return q;
+}
+
+class Recorder {
+ public:
+  explicit Recorder(ros::NodeHandle& nh) {
+    const auto hints = ros::TransportHints().tcpNoDelay();
+    odom_sub_ = nh.subscribe("/fish/odom", 1000, &Recorder::onOdom, this, hints);
+    joint_sub_ = nh.subscribe("/fish/joint_states", 1000, &Recorder::onJoints, this, hints);
+    servo_sub_ = nh.subscribe("/fish/servo_command", 1000, &Recorder::onServo, this, hints);
+    comp_sub_ = nh.subscribe("/fish/compensation", 1000, &Recorder::onComp, this, hints);
+  }
+  bool connected() const {
+    return odom_sub_.getNumPublishers() > 0 && joint_sub_.getNumPublishers() > 0 &&
+           servo_sub_.getNumPublishers() > 0 && comp_sub_.getNumPublishers() > 0;
+  }
+  // Waits until a non-zero compensation has been seen: the compensator has its target and state.
+  bool waitForCompensation(double seconds) {
+    std::unique_lock<std::mutex> l(m_);
+    return cv_.wait_for(l, std::chrono::duration<double>(seconds), [&] { return nonzero_compensation_; });
+  }
+
+  // Resets the sim and records kTicks ticks from the new episode's first state.
+  bool runEpisode(std::vector<GraphTick>* ticks, ros::Time* start) {
+    ResetSim srv;  // start pose (0, 0, 0): task1's
+    if (!ros::service::call("mujoco_fish_sim/reset", srv) || !srv.response.success) return false;
+    *start = srv.response.stamp;
+    std::unique_lock<std::mutex> l(m_);
+    const auto key = [&](int k) { return start->toNSec() + static_cast<uint64_t>(k) * 20000000ull; };
+    // Every message of the episode: they come over separate connections, in no fixed order.
+    const auto complete = [&] {
+      for (int k = 0; k <= kTicks; ++k) {
+        if (!find(odom_, key(k)) || !find(joints_, key(k))) return false;
+        if (k < kTicks && (!find(servo_, key(k)) || !find(comp_, key(k)))) return false;
+      }
+      return true;
+    };
+    const bool ok = cv_.wait_for(l, std::chrono::seconds(40), complete);
+    if (!ok) {
+      ADD_FAILURE() << "the episode from " << start->toSec() << " s did not complete in 40 s";
+      return false;
+    }
+    ticks->assign(kTicks + 1, GraphTick{});
+    for (int k = 0; k <= kTicks; ++k) {
+      const nav_msgs::Odometry* o = find(odom_, key(k));
+      const sensor_msgs::JointState* js = find(joints_, key(k));
+      if (!o || !js) {
+        ADD_FAILURE() << "no " << (o ? "joint state" : "odometry") << " for tick " << k;
+        return false;
+      }
+      GraphTick& t = (*ticks)[k];
+      t.pose = {o->pose.pose.position.x, o->pose.pose.position.y,
+                2.0 * std::atan2(o->pose.pose.orientation.z, o->pose.pose.orientation.w)};
+      t.q = toJoints(js->name, js->position);
+      if (k < kTicks) {
+        const JointCommand* s = find(servo_, key(k));
+        const JointCommand* c = find(comp_, key(k));
+        if (!s || !c) {
+          ADD_FAILURE() << "no " << (s ? "compensation" : "servo command") << " for tick " << k;
+          return false;
+        }
+        t.servo = toJoints(s->name, s->position);
+        t.compensation = toJoints(c->name, c->position);
+      }
+    }
+    return true;
+  }
+
+ private:
+  // The message stamped within 1 us of `ns` (stamps are rounded to nanoseconds), else null.
+  template <typename M>
+  static const M* find(const std::map<uint64_t, M>& m, uint64_t ns) {
+    const auto it = m.lower_bound(ns - 1000);
+    return it != m.end() && it->first <= ns + 1000 ? &it->second : nullptr;
+  }
+  void onOdom(const nav_msgs::Odometry& msg) { store(odom_, msg.header.stamp, msg); }
+  void onJoints(const sensor_msgs::JointState& msg) { store(joints_, msg.header.stamp, msg); }
+  void onServo(const JointCommand& msg) { store(servo_, msg.header.stamp, msg); }
+  void onComp(const JointCommand& msg) {
+    std::lock_guard<std::mutex> l(m_);
+    for (double v : msg.position) nonzero_compensation_ = nonzero_compensation_ || v != 0.0;
+    comp_[msg.header.stamp.toNSec()] = msg;
+    cv_.notify_all();
+  }
+  template <typename M>
+  void store(std::map<uint64_t, M>& m, const ros::Time& stamp, const M& msg) {
+    std::lock_guard<std::mutex> l(m_);
+    m[stamp.toNSec()] = msg;  // a lockstep resend of a state overwrites it with the same content
+    cv_.notify_all();
+  }
+
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::map<uint64_t, nav_msgs::Odometry> odom_;
+  std::map<uint64_t, sensor_msgs::JointState> joints_;
+  std::map<uint64_t, JointCommand> servo_, comp_;
+  bool nonzero_compensation_ = false;
+  // Last, so they are destroyed first: shutting a subscriber down waits for its running callback.
+  ros::Subscriber odom_sub_, joint_sub_, servo_sub_, comp_sub_;
+};
+
+struct InProcess {
+  RolloutResult result;
+  std::vector<JointVector> compensation;
+};
+
+InProcess runInProcess(const CpgParams& params, Compensator* policy) {
+  TaskSpec task = loadTaskSpec(kConfig + "task1.yaml");
+  task.time_limit = kTicks * kPeriod;
+  const FishSim sim(defaultModelPath(), FishSimOptions{kPeriod});
+  Rollout rollout(sim, task, HopfCpg::Options{}, loadServoMuxConfig(kConfig + "servo_mux.yaml"));
+  InProcess out;
+  Rollout::Options o;
+  o.record_trajectory = true;
+  if (policy) {
+    o.compensator = [policy](const FishState& s, const Eigen::Vector2d& target, const JointVector& u_g) {
+      const Eigen::VectorXd a = policy->act(compensatorObservation(s, target, u_g), true);
+      return JointVector(a);
+    };
+  }
+  o.on_tick = [&out](const RolloutTick& t) { out.compensation.push_back(t.compensation); };
+  out.result = rollout.run(params, o);
+  return out;
+}
+
+struct Agreement {
+  double pose = 0.0;   // max |dx|, |dy| (m)
+  double yaw = 0.0;    // max |dyaw| (rad)
+  double q = 0.0;      // max joint angle difference (rad)
+  double servo = 0.0;  // max servo command difference (rad)
+  double compensation = 0.0;
+};
+
+Agreement compare(const std::vector<GraphTick>& graph, const InProcess& core) {
+  Agreement a;
+  const auto& traj = core.result.trajectory;
+  EXPECT_EQ(traj.size(), graph.size());
+  EXPECT_EQ(core.compensation.size(), static_cast<std::size_t>(kTicks));
+  for (std::size_t k = 0; k < graph.size() && k < traj.size(); ++k) {
+    const FishState& s = traj[k].state;
+    a.pose = std::max({a.pose, std::abs(graph[k].pose.x - s.pose.x), std::abs(graph[k].pose.y - s.pose.y)});
+    a.yaw = std::max(a.yaw, std::abs(std::remainder(graph[k].pose.yaw - s.pose.yaw, 2.0 * M_PI)));
+    a.q = std::max(a.q, (graph[k].q - s.q).cwiseAbs().maxCoeff());
+    if (k < static_cast<std::size_t>(kTicks) && k < core.compensation.size()) {
+      a.servo = std::max(a.servo, (graph[k].servo - traj[k].command).cwiseAbs().maxCoeff());
+      a.compensation = std::max(a.compensation, (graph[k].compensation - core.compensation[k]).cwiseAbs().maxCoeff());
+    }
+  }
+  std::printf("graph vs in-process over %d ticks: |dx|,|dy| <= %.3g m, |dyaw| <= %.3g rad, |dq| <= %.3g rad, "
+              "|d servo| <= %.3g rad, |d compensation| <= %.3g rad\n",
+              kTicks, a.pose, a.yaw, a.q, a.servo, a.compensation);
+  return a;
+}
+
+void expectAgreement(const Agreement& a) {
+  EXPECT_LT(a.pose, 1e-9);
+  EXPECT_LT(a.yaw, 1e-9);
+  EXPECT_LT(a.q, 1e-9);
+  EXPECT_LT(a.servo, 1e-9);
+  EXPECT_LT(a.compensation, 1e-9);
+}
+
+bool setCpgParams(const CpgParams& p) {
+  SetCpgParams srv;
+  const CpgVector v = p.toVector();
+  for (int i = 0; i < kNumCpgParams; ++i) srv.request.params[i] = v(i);
+  return ros::service::call("cpg_global/set_params", srv) && srv.response.success;
+}
+
+TEST(GraphMatchesInProcess, EpisodesThroughTheGraphEqualRollout) {
+  ros::NodeHandle nh;
+  Recorder rec(nh);
+  for (const char* s : {"mujoco_fish_sim/reset", "cpg_global/set_params", "sac_compensator/load_policy"}) {
+    ASSERT_TRUE(ros::service::waitForService(s, ros::Duration(30.0))) << s;
+  }
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(30.0);
+  while (!rec.connected() && ros::WallTime::now() < end) ros::WallDuration(0.05).sleep();
+  ASSERT_TRUE(rec.connected());
+
+  // The policy: a freshly initialised SAC with a fixed seed, loaded by the node from the file.
+  const std::string policy_path = "/tmp/graph_matches_inproc_" + std::to_string(getpid()) + ".bin";
+  auto policy = makeCompensator(policyConfig());
+  policy->save(policy_path);
+  FilePath load;
+  load.request.path = policy_path;
+  ASSERT_TRUE(ros::service::call("sac_compensator/load_policy", load));
+  ASSERT_TRUE(load.response.success) << load.response.message;
+  auto loaded = makeCompensator(policyConfig());
+  loaded->load(policy_path);  // in process, from the same file
+  std::remove(policy_path.c_str());
+  // The target is latched by a rostopic process that may come up last: wait until it is in use.
+  ASSERT_TRUE(rec.waitForCompensation(30.0)) << "no non-zero compensation: is /fish/target published?";
+
+  const CpgParams hand = loadCpgParams(kConfig + "cpg_hand_gait.yaml");
+  const CpgParams offset = offsetGait();
+
+  // Episode 1: the hand gait (the launch file's parameters; set again to be explicit).
+  ASSERT_TRUE(setCpgParams(hand));
+  std::vector<GraphTick> g1, g2, g3;
+  ros::Time s1, s2, s3;
+  ASSERT_TRUE(rec.runEpisode(&g1, &s1));
+  const InProcess c1 = runInProcess(hand, loaded.get());
+  expectAgreement(compare(g1, c1));
+
+  // Episode 2: another gait, after the first (the nodes must restart, not continue).
+  ASSERT_TRUE(setCpgParams(offset));
+  ASSERT_TRUE(rec.runEpisode(&g2, &s2));
+  const InProcess c2 = runInProcess(offset, loaded.get());
+  expectAgreement(compare(g2, c2));
+
+  // Episode 3: the hand gait again reproduces episode 1 exactly, although sim time moved on.
+  ASSERT_TRUE(setCpgParams(hand));
+  ASSERT_TRUE(rec.runEpisode(&g3, &s3));
+  EXPECT_GT(s3, s2);
+  EXPECT_GT(s2, s1);
+  for (int k = 0; k <= kTicks; ++k) {
+    EXPECT_EQ(g3[k].pose.x, g1[k].pose.x) << "tick " << k;
+    EXPECT_EQ(g3[k].q, g1[k].q) << "tick " << k;
+  }
+
+  // Not trivially equal: the fish swam, the compensation acted and changed the episode, the mux's
+  // first tick is the safe pose, and the two gaits differ.
+  EXPECT_GT(g1.back().pose.x, 0.1) << "the hand gait swims forward";
+  double max_comp = 0.0;
+  for (int k = 0; k < kTicks; ++k) max_comp = std::max(max_comp, g1[k].compensation.cwiseAbs().maxCoeff());
+  EXPECT_GT(max_comp, 1e-3) << "the policy's mean action is not zero";
+  EXPECT_LE(max_comp, 0.02 + 1e-12) << "within k_l";
+  const InProcess open_loop = runInProcess(hand, nullptr);
+  EXPECT_GT(std::abs(open_loop.result.trajectory.back().state.pose.y - g1.back().pose.y) +
+                std::abs(open_loop.result.trajectory.back().state.pose.x - g1.back().pose.x),
+            1e-4)
+      << "the compensation changed the trajectory";
+  EXPECT_EQ(g1[0].servo, JointVector::Zero());
+  EXPECT_GT((g2.back().q - g1.back().q).cwiseAbs().maxCoeff(), 0.01);
+  EXPECT_GT(std::abs(g2.back().pose.yaw - g1.back().pose.yaw), 0.01) << "the offsets turn the fish";
+}
+
+}  // namespace
+}  // namespace asc_fish
+
+int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // the agreement lines reach the log even on a crash
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "graph_matches_inproc_test");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  return RUN_ALL_TESTS();
+}
