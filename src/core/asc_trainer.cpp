@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -139,7 +140,13 @@ AscTrainer::AscTrainer(const FishSim& sim, const TaskSpec& task, const TrainConf
   config_.compensator.act_dim = kNumJoints;
   phases_ = buildSchedule(config_);
   compensator_ = makeCompensator(config_.compensator);
-  for (int w = 0; w < config_.threads; ++w) rollouts_.push_back(std::make_unique<Rollout>(sim_, task_));
+  // The rollouts apply the servo_mux's arithmetic (config/servo_mux.yaml's values); its compensation
+  // clamp is widened when the compensator's own scale is wider (the SAC-alone baseline).
+  ServoMuxConfig mux;
+  mux.compensation_limit = std::max(mux.compensation_limit, config_.compensator.action_scale);
+  for (int w = 0; w < config_.threads; ++w) {
+    rollouts_.push_back(std::make_unique<Rollout>(sim_, task_, HopfCpg::Options{}, mux));
+  }
   fs::create_directories(path("checkpoint"));
   resumed_ = loadCheckpoint();
 }
