@@ -48,6 +48,21 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
+YAML::Node paramsYaml(const CpgParams& p) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  const CpgVector v = p.toVector();
+  for (int i = 0; i < v.size(); ++i) n.push_back(v[i]);
+  return n;
+}
+
+CpgParams paramsFromYaml(const YAML::Node& n) {
+  Eigen::VectorXd v(kNumCpgParams);
+  for (int i = 0; i < kNumCpgParams; ++i) v[i] = n[i].as<double>();
+  return CpgParams::fromVector(v);
+}
+
+}  // namespace
+
 YAML::Node metricsYaml(const EpisodeMetrics& m) {
   YAML::Node n;
   n["score"] = m.score;
@@ -76,21 +91,6 @@ EpisodeMetrics metricsFromYaml(const YAML::Node& n) {
   m.progress_m = n["progress_m"].as<double>();
   return m;
 }
-
-YAML::Node paramsYaml(const CpgParams& p) {
-  YAML::Node n(YAML::NodeType::Sequence);
-  const CpgVector v = p.toVector();
-  for (int i = 0; i < v.size(); ++i) n.push_back(v[i]);
-  return n;
-}
-
-CpgParams paramsFromYaml(const YAML::Node& n) {
-  Eigen::VectorXd v(kNumCpgParams);
-  for (int i = 0; i < kNumCpgParams; ++i) v[i] = n[i].as<double>();
-  return CpgParams::fromVector(v);
-}
-
-}  // namespace
 
 void writeFileAtomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
@@ -127,6 +127,32 @@ void writeEpisodesCsv(const std::string& path, const std::vector<EpisodeRow>& ro
       << m.deviation_pct << "," << (m.success ? 1 : 0) << "," << m.steps << "," << r.fitness << "\n";
   }
   writeFileAtomically(path, s.str());
+}
+
+std::vector<EpisodeRow> readEpisodesCsv(const std::string& path, long max_rows) {
+  std::vector<EpisodeRow> rows;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line) && static_cast<long>(rows.size()) < max_rows) {
+    const auto f = split(line);
+    if (f.size() < 12) throw std::runtime_error("checkpoint episodes.csv is truncated");
+    EpisodeRow r;
+    r.episode = std::stol(f[0]);
+    r.phase = f[1];
+    r.round = std::stoi(f[2]);
+    r.module = f[3] == "cpg" ? Module::kCpg : Module::kCompensator;
+    r.metrics.score = std::stod(f[4]);
+    r.metrics.speed_mps = std::stod(f[5]);
+    r.metrics.energy_j = std::stod(f[6]);
+    r.metrics.energy_per_m = std::stod(f[7]);
+    r.metrics.deviation_pct = std::stod(f[8]);
+    r.metrics.success = f[9] == "1";
+    r.metrics.steps = std::stoi(f[10]);
+    r.fitness = std::stod(f[11]);
+    rows.push_back(r);
+  }
+  return rows;
 }
 
 AscTrainer::AscTrainer(const FishSim& sim, const TaskSpec& task, const TrainConfig& config, const CpgParams& initial,
@@ -408,28 +434,7 @@ bool AscTrainer::loadCheckpoint() {
     compensator_->load(path("checkpoint/" + state["policy"].as<std::string>()));
     cloneCompensatorForWorkers();
   }
-  rows_.clear();
-  std::ifstream in(path("checkpoint/episodes.csv"));
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line) && static_cast<long>(rows_.size()) < episodes_) {
-    const auto f = split(line);
-    if (f.size() < 12) throw std::runtime_error("checkpoint episodes.csv is truncated");
-    EpisodeRow r;
-    r.episode = std::stol(f[0]);
-    r.phase = f[1];
-    r.round = std::stoi(f[2]);
-    r.module = f[3] == "cpg" ? Module::kCpg : Module::kCompensator;
-    r.metrics.score = std::stod(f[4]);
-    r.metrics.speed_mps = std::stod(f[5]);
-    r.metrics.energy_j = std::stod(f[6]);
-    r.metrics.energy_per_m = std::stod(f[7]);
-    r.metrics.deviation_pct = std::stod(f[8]);
-    r.metrics.success = f[9] == "1";
-    r.metrics.steps = std::stoi(f[10]);
-    r.fitness = std::stod(f[11]);
-    rows_.push_back(r);
-  }
+  rows_ = readEpisodesCsv(path("checkpoint/episodes.csv"), episodes_);
   if (static_cast<long>(rows_.size()) != episodes_) {
     throw std::runtime_error("checkpoint episodes.csv holds fewer rows than state.yaml counts");
   }

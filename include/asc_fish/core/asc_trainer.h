@@ -21,6 +21,10 @@
 #include "asc_fish/core/rollout.h"
 #include "asc_fish/core/task.h"
 
+namespace YAML {
+class Node;
+}
+
 namespace asc_fish {
 
 // One row of episodes.csv (docs/formats.md).
@@ -118,5 +122,10 @@ void writeEpisodesCsv(const std::string& path, const std::vector<EpisodeRow>& ro
 // Writes `text` to `path` atomically (temporary file in the same folder, then rename).
 void writeFileAtomically(const std::string& path, const std::string& text);
 std::string metricsJson(const EpisodeMetrics& m);
+// Up to max_rows rows of an episodes.csv written by writeEpisodesCsv (throws on a truncated row).
+std::vector<EpisodeRow> readEpisodesCsv(const std::string& path, long max_rows);
+// Metrics in a checkpoint's state.yaml, and back.
+YAML::Node metricsYaml(const EpisodeMetrics& m);
+EpisodeMetrics metricsFromYaml(const YAML::Node& n);
 
 }  // namespace asc_fish

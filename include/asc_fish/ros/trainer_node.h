@@ -1,0 +1,123 @@
+#pragma once
+// TrainerNode: Adversarial Structured Control training on the ROS graph (docs/trainer.md).
+// It only translates: the training itself is core AscTrainer (backend inproc) or core GraphTrainer
+// (backend graph), run in a worker thread while the main thread spins ROS. The node publishes their
+// progress on /trainer/status, the task's current target on /fish/target, and turns the live nodes'
+// services into what the core needs: cpg_global/set_params, sac_compensator/load_policy,
+// save_policy, set_learning, mujoco_fish_sim/reset and pause, and the states on /fish/odom +
+// /fish/joint_states into a core GraphEpisode (demonstration episodes, and every graph episode).
+// Every parameter is read and checked in readParams() before anything is advertised.
+#include <geometry_msgs/PointStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_srvs/Trigger.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "asc_fish/core/adversarial_schedule.h"
+#include "asc_fish/core/asc_trainer.h"
+#include "asc_fish/core/cpg_params.h"
+#include "asc_fish/core/graph_episode.h"
+#include "asc_fish/core/graph_trainer.h"
+#include "asc_fish/core/task.h"
+
+namespace asc_fish {
+
+class TrainerNode : public EpisodeBackend {
+ public:
+  enum class Backend { kInproc, kGraph };
+  struct Params {
+    std::string task_path;          // ~task (required)
+    std::string train_config_path;  // ~train_config (default: package config/train.yaml)
+    std::string init = "hand";      // ~init: hand | random | a CPG parameter file
+    long seed = -1;                 // ~seed: overrides the config's seeds when >= 0
+    int threads = 2;                // ~threads: ES evaluation threads (inproc), [1, 64]
+    std::string results_dir;        // ~results_dir (required)
+    Backend backend = Backend::kInproc;
+    std::string model_path;         // ~model_path (inproc)
+    bool demo = true;               // ~demo: a demonstration episode through the graph after each phase
+    bool autostart = true;
+    bool shutdown_when_done = true;
+    bool real_fish = false;         // ~real_fish: no sim reset; each graph episode waits for ~start
+    double episode_timeout = 300.0; // ~episode_timeout: wall s for one graph episode, (0, 86400]
+    // What the files above hold, loaded and validated.
+    TaskSpec task;
+    TrainConfig config;
+    CpgParams initial;
+  };
+
+  // Throws ParameterError naming the parameter and the bad value (or the file and what is wrong).
+  static Params readParams(const ros::NodeHandle& pnh);
+
+  TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~TrainerNode() override;
+  // Spins until ROS shuts down (with shutdown_when_done: when training ends). Throws when training
+  // failed, so the process exits non-zero.
+  void run();
+
+  // EpisodeBackend: one episode through the graph.
+  EpisodeMetrics runEpisode(const CpgParams& params) override;
+  void setLearning(bool on) override;
+  void savePolicy(const std::string& path) override;
+  void loadPolicy(const std::string& path) override;
+
+ private:
+  struct Received {
+    ros::Time stamp;
+    FishState state;  // time not yet set (relative to the episode's start)
+  };
+
+  void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
+  void onJointStates(const sensor_msgs::JointState::ConstPtr& msg);
+  bool onStart(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool onStop(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+
+  void startWorker();
+  void work();
+  bool trainInproc();
+  bool trainGraph();
+  void onProgress(const TrainerProgress& p);
+  void onPhaseDone(const Phase& phase, const CpgParams& params, const std::string& policy_path);
+  void publishStatus(const std::string& state);
+  void publishTarget(const Eigen::Vector2d& target);
+  // Calls a live node's service; false (with a throttled warning) when it is not there. Throws
+  // when `required` and the call fails.
+  template <class Srv>
+  bool call(const std::string& name, Srv& srv, bool required);
+  void setCpgParams(const CpgParams& params, bool required);
+  void pauseSim(bool pause);
+
+  ros::NodeHandle nh_, pnh_;
+  Params params_;
+  std::unique_ptr<AscTrainer> inproc_;
+  std::unique_ptr<GraphTrainer> graph_;
+
+  ros::Publisher status_pub_, target_pub_;
+  ros::Subscriber odom_sub_, joints_sub_;
+  ros::ServiceServer start_srv_, stop_srv_;
+
+  std::thread worker_;
+  std::atomic<bool> running_{false}, stop_{false}, failed_{false}, done_{false};
+  std::mutex status_mutex_;
+  TrainerProgress last_progress_;
+  std::string last_phase_, last_module_;
+  int last_round_ = 0;
+
+  // States from the graph, handed to the worker while an episode is collecting them.
+  std::mutex state_mutex_;
+  std::condition_variable state_cv_;
+  bool collecting_ = false;
+  bool operator_ready_ = false;
+  std::deque<Received> received_;
+  nav_msgs::Odometry::ConstPtr odom_;
+};
+
+}  // namespace asc_fish

@@ -1,0 +1,43 @@
+#include "asc_fish/core/graph_episode.h"
+
+#include <cmath>
+
+namespace asc_fish {
+
+GraphEpisode::GraphEpisode(const TaskSpec& spec) : task_(spec), recorder_(task_) {}
+
+double GraphEpisode::power(const FishState& s) { return (s.tau.cwiseProduct(s.dq)).cwiseAbs().sum(); }
+
+void GraphEpisode::begin(const FishState& first) {
+  task_.reset();
+  last_ = first;
+  last_.energy = 0.0;
+  recorder_.reset(last_);
+  last_step_ = TaskStep{};
+  started_ = true;
+  ticks_ = 0;
+}
+
+bool GraphEpisode::add(FishState state) {
+  if (!started_ || task_.done()) return false;
+  const double dt = state.time - last_.time;
+  if (!(dt > 0.0)) return false;
+  const double p0 = power(last_), p1 = power(state);
+  state.energy = last_.energy + 0.5 * (p0 + p1) * dt;
+  // A non-finite state (a NaN from the tracker) ends the episode as diverged inside Task::update.
+  last_step_ = task_.update(state, dt);
+  recorder_.add(state, last_step_);
+  if (std::isfinite(state.energy)) last_ = state;
+  else last_.time = state.time;
+  ++ticks_;
+  return true;
+}
+
+void GraphEpisode::abort() {
+  if (!started_ || task_.done()) return;
+  last_step_ = task_.diverge();
+  recorder_.add(last_, last_step_);
+  ++ticks_;
+}
+
+}  // namespace asc_fish

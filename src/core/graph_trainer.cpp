@@ -1,0 +1,259 @@
+#include "asc_fish/core/graph_trainer.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "asc_fish/core/compensator_observation.h"
+#include "asc_fish/core/evolution_strategy.h"
+
+namespace asc_fish {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr int kGraphCheckpointFormat = 1;
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double fitnessOf(const EpisodeMetrics& m) { return m.duration_s > 0.0 ? m.score / m.duration_s : 0.0; }
+
+}  // namespace
+
+GraphTrainer::GraphTrainer(EpisodeBackend& backend, const TaskSpec& task, const TrainConfig& config,
+                           const CpgParams& initial, const std::string& results_dir)
+    : backend_(backend), task_(task), config_(config), dir_(results_dir), initial_(initial), params_(initial) {
+  task_.validate();
+  config_.validate();
+  initial_.validate();
+  phases_ = buildSchedule(config_);
+  fs::create_directories(path("checkpoint"));
+  resumed_ = loadCheckpoint();
+}
+
+std::string GraphTrainer::path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
+
+double GraphTrainer::elapsed() const { return wall_before_ + (started_ > 0.0 ? now() - started_ : 0.0); }
+
+std::string GraphTrainer::fingerprint() const {
+  // "graph|" first: an in-process checkpoint is not resumed by the graph backend, nor the reverse.
+  std::ostringstream s;
+  s << "graph|" << task_.name << "|" << task_.targets.size() << "|" << config_.rounds << "|"
+    << config_.es0_generations << "|" << config_.es_generations << "|" << config_.compensator_episodes << "|"
+    << config_.es.population << "|" << config_.es.sigma << "|" << config_.seed << "|" << cpgParamsToYaml(initial_);
+  return s.str();
+}
+
+bool GraphTrainer::run(const TrainerProgressFn& progress, const std::atomic<bool>* stop,
+                       const PhaseDoneFn& phase_done) {
+  started_ = now();
+  auto pause = [&] {
+    wall_before_ = elapsed();
+    started_ = 0.0;
+  };
+  if (!initial_metrics_.present) {
+    // The initial gait, before any training (the compensator has not learnt yet).
+    backend_.setLearning(false);
+    initial_metrics_.metrics = backend_.runEpisode(initial_);
+    initial_metrics_.present = true;
+  }
+  while (completed_ < static_cast<int>(phases_.size())) {
+    if (stop && *stop) {
+      pause();
+      return false;
+    }
+    const Phase& phase = phases_[completed_];
+    if (phase.module == Module::kCpg) runEsPhase(phase, completed_, progress, stop);
+    else runCompensatorPhase(phase, completed_, progress, stop);
+    if (stop && *stop) {
+      pause();
+      if (!loadCheckpoint()) {
+        rows_.clear();
+        episodes_ = 0;
+        params_ = initial_;
+        compensator_trained_ = false;
+        wall_before_ = 0.0;
+      }
+      return false;
+    }
+    if (phase.name == "es0") {
+      after_es0_.metrics = backend_.runEpisode(params_);
+      after_es0_.present = true;
+    }
+    ++completed_;
+    writeCheckpoint();
+    if (phase_done) phase_done(phase, params_, compensator_trained_ ? path("policy.bin") : "");
+  }
+  pause();
+  writeResults();
+  return true;
+}
+
+void GraphTrainer::addRow(const Phase& phase, const EpisodeMetrics& m, double fitness) {
+  EpisodeRow row;
+  row.episode = ++episodes_;
+  row.phase = phase.name;
+  row.round = phase.round;
+  row.module = phase.module;
+  row.metrics = m;
+  row.fitness = fitness;
+  rows_.push_back(row);
+}
+
+void GraphTrainer::report(const TrainerProgressFn& progress, const Phase& phase, int index, double score,
+                          const EpisodeMetrics& m) const {
+  if (!progress) return;
+  TrainerProgress p;
+  p.phase = &phase;
+  p.phase_index = index;
+  p.num_phases = static_cast<int>(phases_.size());
+  p.episode = episodes_;
+  p.total_episodes = plannedEpisodes(phases_);
+  p.score = score;
+  p.speed_mps = m.speed_mps;
+  p.energy_j = m.energy_j;
+  p.elapsed_s = elapsed();
+  p.eta_s = episodes_ > 0 ? p.elapsed_s / episodes_ * (p.total_episodes - episodes_) : 0.0;
+  progress(p);
+}
+
+void GraphTrainer::runEsPhase(const Phase& phase, int index, const TrainerProgressFn& progress,
+                              const std::atomic<bool>* stop) {
+  EvolutionStrategy::Options o = config_.es;
+  o.seed = config_.seed * 1000003ULL + static_cast<std::uint64_t>(index);  // as AscTrainer
+  o.threads = 1;
+  EvolutionStrategy es(params_.toVector(), CpgParams::lowerBounds(), CpgParams::upperBounds(), o);
+  backend_.setLearning(false);
+  Eigen::VectorXd best = params_.toVector();
+  double best_fitness = -std::numeric_limits<double>::infinity();
+  for (int g = 0; g < phase.units; ++g) {
+    const std::vector<Eigen::VectorXd> candidates = es.ask();
+    std::vector<Eigen::VectorXd> evaluated = candidates;
+    if (o.evaluate_mean) evaluated.push_back(es.mean());
+    std::vector<double> fitness;
+    double gen_best = -std::numeric_limits<double>::infinity();
+    EpisodeMetrics gen_best_metrics;
+    for (const Eigen::VectorXd& x : evaluated) {
+      if (stop && *stop) return;  // the generation is incomplete: the phase is dropped
+      const EpisodeMetrics m = backend_.runEpisode(CpgParams::fromVector(x));
+      const double f = fitnessOf(m);
+      addRow(phase, m, f);
+      fitness.push_back(f);
+      if (f > best_fitness) {
+        best_fitness = f;
+        best = x;
+      }
+      if (fitness.size() <= candidates.size() && f > gen_best) {
+        gen_best = f;
+        gen_best_metrics = m;
+      }
+    }
+    fitness.resize(candidates.size());
+    es.tell(fitness);
+    report(progress, phase, index, gen_best, gen_best_metrics);
+  }
+  params_ = CpgParams::fromVector(best);
+}
+
+void GraphTrainer::runCompensatorPhase(const Phase& phase, int index, const TrainerProgressFn& progress,
+                                       const std::atomic<bool>* stop) {
+  backend_.setLearning(true);
+  for (int e = 0; e < phase.units && !(stop && *stop); ++e) {
+    const EpisodeMetrics m = backend_.runEpisode(params_);
+    addRow(phase, m, m.total_reward);
+    report(progress, phase, index, fitnessOf(m), m);
+  }
+  backend_.setLearning(false);
+  compensator_trained_ = true;
+}
+
+void GraphTrainer::writeCheckpoint() {
+  YAML::Node state;
+  state["format"] = kGraphCheckpointFormat;
+  state["backend"] = "graph";
+  state["fingerprint"] = fingerprint();
+  state["completed_phases"] = completed_;
+  state["episodes"] = episodes_;
+  state["wall_clock_s"] = elapsed();
+  state["compensator_trained"] = compensator_trained_;
+  state["cpg_params"] = YAML::Load(cpgParamsToYaml(params_));
+  if (initial_metrics_.present) state["initial"] = metricsYaml(initial_metrics_.metrics);
+  if (after_es0_.present) state["after_es0"] = metricsYaml(after_es0_.metrics);
+  if (compensator_trained_) {
+    const std::string policy = "policy_" + std::to_string(completed_) + ".bin";
+    backend_.savePolicy(path("checkpoint/" + policy));
+    state["policy"] = policy;
+  }
+  writeEpisodesCsv(path("checkpoint/episodes.csv"), rows_);
+  YAML::Emitter out;
+  out << state;
+  writeFileAtomically(path("checkpoint/state.yaml"), std::string(out.c_str()) + "\n");
+  for (const auto& entry : fs::directory_iterator(path("checkpoint"))) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("policy_", 0) == 0 && (!state["policy"] || name != state["policy"].as<std::string>())) {
+      fs::remove(entry.path());
+    }
+  }
+  saveCpgParams(path("cpg_params.yaml"), params_, "CPG parameters after phase " + phases_[completed_ - 1].name);
+  if (compensator_trained_) fs::copy_file(path("checkpoint/" + state["policy"].as<std::string>()), path("policy.bin"),
+                                          fs::copy_options::overwrite_existing);
+  writeEpisodesCsv(path("episodes.csv"), rows_);
+}
+
+bool GraphTrainer::loadCheckpoint() {
+  const std::string state_path = path("checkpoint/state.yaml");
+  if (!fs::exists(state_path)) return false;
+  YAML::Node state;
+  try {
+    state = YAML::LoadFile(state_path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error("cannot read checkpoint '" + state_path + "': " + e.what());
+  }
+  if (!state["backend"] || state["backend"].as<std::string>() != "graph" ||
+      state["fingerprint"].as<std::string>() != fingerprint()) {
+    throw std::runtime_error("results folder '" + dir_ +
+                             "' holds a checkpoint of another backend, task, config or initial gait: give "
+                             "another results_dir or delete it");
+  }
+  if (state["format"].as<int>() != kGraphCheckpointFormat) {
+    throw std::runtime_error("checkpoint '" + state_path + "' has another format version");
+  }
+  completed_ = state["completed_phases"].as<int>();
+  episodes_ = state["episodes"].as<long>();
+  wall_before_ = state["wall_clock_s"].as<double>();
+  compensator_trained_ = state["compensator_trained"].as<bool>();
+  params_ = cpgParamsFromYaml(state["cpg_params"], state_path);
+  initial_metrics_.present = static_cast<bool>(state["initial"]);
+  if (initial_metrics_.present) initial_metrics_.metrics = metricsFromYaml(state["initial"]);
+  after_es0_.present = static_cast<bool>(state["after_es0"]);
+  if (after_es0_.present) after_es0_.metrics = metricsFromYaml(state["after_es0"]);
+  if (compensator_trained_) backend_.loadPolicy(path("checkpoint/" + state["policy"].as<std::string>()));
+  rows_ = readEpisodesCsv(path("checkpoint/episodes.csv"), episodes_);
+  if (static_cast<long>(rows_.size()) != episodes_) {
+    throw std::runtime_error("checkpoint episodes.csv holds fewer rows than state.yaml counts");
+  }
+  return true;
+}
+
+void GraphTrainer::writeResults() {
+  backend_.setLearning(false);
+  const EpisodeMetrics final_metrics = backend_.runEpisode(params_);
+  std::ofstream(path("task.yaml")) << taskSpecToYaml(task_);
+  std::ostringstream s;
+  s << "{\n  \"task\": \"" << task_.name << "\",\n  \"backend\": \"graph\",\n  \"initial\": "
+    << metricsJson(initial_metrics_.metrics)
+    << ",\n  \"after_es\": " << (after_es0_.present ? metricsJson(after_es0_.metrics) : "null")
+    << ",\n  \"final\": " << metricsJson(final_metrics) << ",\n  \"episodes\": " << episodes_
+    << ",\n  \"planned_episodes\": " << plannedEpisodes(phases_) << ",\n  \"wall_clock_s\": " << wall_before_
+    << ",\n  \"phases\": [";
+  for (size_t i = 0; i < phases_.size(); ++i) s << (i ? ", " : "") << "\"" << phases_[i].name << "\"";
+  s << "],\n  \"seed\": " << config_.seed << "\n}\n";
+  writeFileAtomically(path("summary.json"), s.str());
+}
+
+}  // namespace asc_fish
