@@ -77,6 +77,8 @@ class TrainerNode : public EpisodeBackend {
 
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
   void onJointStates(const sensor_msgs::JointState::ConstPtr& msg);
+  // One tick's state from its odometry and joint states (caller holds state_mutex_).
+  void pair(const nav_msgs::Odometry& odom, const sensor_msgs::JointState& js);
   bool onStart(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onStop(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
 
@@ -117,7 +119,9 @@ class TrainerNode : public EpisodeBackend {
   bool collecting_ = false;
   bool operator_ready_ = false;
   std::deque<Received> received_;
-  nav_msgs::Odometry::ConstPtr odom_;
+  static constexpr std::size_t kPairWindow = 20;
+  std::deque<nav_msgs::Odometry::ConstPtr> odoms_;
+  std::deque<sensor_msgs::JointState::ConstPtr> joints_;
 };
 
 }  // namespace asc_fish

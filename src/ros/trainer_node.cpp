@@ -1,0 +1,490 @@
+#include "asc_fish/ros/trainer_node.h"
+
+#include <asc_fish/FilePath.h>
+#include <asc_fish/ResetSim.h>
+#include <asc_fish/SetCpgParams.h>
+#include <asc_fish/TrainerStatus.h>
+#include <std_srvs/SetBool.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "asc_fish/core/fish_sim.h"
+#include "asc_fish/core/random_gait.h"
+#include "asc_fish/ros/param_reader.h"
+
+namespace asc_fish {
+namespace {
+
+const std::string kSource = ASC_FISH_SOURCE_DIR;
+const char* kSimReset = "/mujoco_fish_sim/reset";
+const char* kSimPause = "/mujoco_fish_sim/pause";
+const char* kCpgSet = "/cpg_global/set_params";
+const char* kLoadPolicy = "/sac_compensator/load_policy";
+const char* kSavePolicy = "/sac_compensator/save_policy";
+const char* kSetLearning = "/sac_compensator/set_learning";
+
+std::string fmtTime(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%d:%02d", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  return buf;
+}
+
+}  // namespace
+
+TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
+  const ParamReader r(pnh);
+  Params p;
+  p.task_path = r.required<std::string>("task");
+  p.train_config_path = r.get<std::string>("train_config", kSource + "/config/train.yaml");
+  p.init = r.get<std::string>("init", "hand");
+  p.seed = r.intInRange("seed", -1, -1, 2000000000);
+  p.threads = r.intInRange("threads", 2, 1, 64);
+  p.results_dir = r.required<std::string>("results_dir");
+  if (p.results_dir.empty()) r.fail("results_dir", "is empty: give a folder for the results");
+  const std::string backend = r.get<std::string>("backend", "inproc");
+  if (backend == "inproc") p.backend = Backend::kInproc;
+  else if (backend == "graph") p.backend = Backend::kGraph;
+  else r.fail("backend", "= '" + backend + "' must be 'inproc' or 'graph'");
+  p.model_path = r.get<std::string>("model_path", defaultModelPath());
+  p.demo = r.get<bool>("demo", true);
+  p.autostart = r.get<bool>("autostart", true);
+  p.shutdown_when_done = r.get<bool>("shutdown_when_done", true);
+  p.real_fish = r.get<bool>("real_fish", false);
+  p.episode_timeout = r.inRange("episode_timeout", 300.0, 1e-3, 86400.0);
+  if (p.real_fish && p.backend != Backend::kGraph) r.fail("real_fish", "= true needs ~backend graph");
+
+  // The files: a missing or malformed one stops the node, naming the parameter and the file.
+  try {
+    p.task = loadTaskSpec(p.task_path);
+  } catch (const std::exception& e) {
+    r.fail("task", "= '" + p.task_path + "': " + e.what());
+  }
+  try {
+    p.config = loadTrainConfig(p.train_config_path);
+    if (p.seed >= 0) p.config.seed = p.config.es.seed = p.config.compensator.seed = static_cast<std::uint64_t>(p.seed);
+    p.config.threads = p.config.es.threads = p.threads;
+    p.config.validate();
+  } catch (const std::exception& e) {
+    r.fail("train_config", "= '" + p.train_config_path + "': " + e.what());
+  }
+  try {
+    if (p.init == "hand") p.initial = loadCpgParams(kSource + "/config/cpg_hand_gait.yaml");
+    else if (p.init == "random") p.initial = randomCpgParams(p.config.seed);
+    else p.initial = loadCpgParams(p.init);
+  } catch (const std::exception& e) {
+    r.fail("init", "= '" + p.init + "' (hand, random or a CPG parameter file): " + e.what());
+  }
+  if (p.backend == Backend::kInproc && !std::filesystem::exists(p.model_path)) {
+    r.fail("model_path", "= '" + p.model_path + "': no such file");
+  }
+  return p;
+}
+
+TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), pnh_(pnh), params_(readParams(pnh)) {
+  // The trainer is built (and a checkpoint of another run refused) before anything is advertised.
+  try {
+    if (params_.backend == Backend::kInproc) {
+      const FishSim sim(params_.model_path);
+      inproc_ = std::make_unique<AscTrainer>(sim, params_.task, params_.config, params_.initial, params_.results_dir);
+    } else {
+      graph_ = std::make_unique<GraphTrainer>(*this, params_.task, params_.config, params_.initial, params_.results_dir);
+    }
+  } catch (const std::exception& e) {
+    throw ParameterError("parameter " + pnh_.resolveName("results_dir") + " = '" + params_.results_dir + "': " + e.what());
+  }
+  status_pub_ = nh_.advertise<TrainerStatus>("/trainer/status", 100, true);
+  target_pub_ = nh_.advertise<geometry_msgs::PointStamped>("/fish/target", 1, true);
+  odom_sub_ = nh_.subscribe("/fish/odom", 1000, &TrainerNode::onOdom, this, ros::TransportHints().tcpNoDelay());
+  joints_sub_ = nh_.subscribe("/fish/joint_states", 1000, &TrainerNode::onJointStates, this, ros::TransportHints().tcpNoDelay());
+  start_srv_ = pnh_.advertiseService("start", &TrainerNode::onStart, this);
+  stop_srv_ = pnh_.advertiseService("stop", &TrainerNode::onStop, this);
+  publishTarget(params_.task.targets.front());
+
+  const auto& phases = inproc_ ? inproc_->phases() : graph_->phases();
+  const bool resumed = inproc_ ? inproc_->resumed() : graph_->resumed();
+  ROS_INFO("trainer: backend %s, task %s, %zu phases, %ld training episodes planned, %d threads, seed %lu -> %s",
+           params_.backend == Backend::kInproc ? "inproc" : "graph", params_.task.name.c_str(), phases.size(),
+           plannedEpisodes(phases), params_.config.threads, static_cast<unsigned long>(params_.config.seed),
+           params_.results_dir.c_str());
+  if (resumed) {
+    ROS_INFO("trainer: resuming after phase %d of %zu (%ld episodes done)",
+             inproc_ ? inproc_->completedPhases() : graph_->completedPhases(), phases.size(),
+             inproc_ ? inproc_->episodes() : graph_->episodes());
+  }
+  {
+    std::lock_guard<std::mutex> lock(status_mutex_);
+    last_progress_.episode = inproc_ ? inproc_->episodes() : graph_->episodes();
+    last_progress_.total_episodes = plannedEpisodes(phases);
+  }
+  publishStatus("stopped");
+}
+
+TrainerNode::~TrainerNode() {
+  stop_ = true;
+  state_cv_.notify_all();
+  if (worker_.joinable()) worker_.join();
+}
+
+void TrainerNode::run() {
+  if (params_.autostart) startWorker();
+  else ROS_INFO("trainer: waiting for ~start");
+  ros::spin();
+  stop_ = true;
+  state_cv_.notify_all();
+  if (worker_.joinable()) worker_.join();
+  if (failed_) throw std::runtime_error("training failed (see the error above)");
+}
+
+void TrainerNode::startWorker() {
+  if (worker_.joinable()) worker_.join();
+  stop_ = false;
+  running_ = true;
+  worker_ = std::thread(&TrainerNode::work, this);
+}
+
+void TrainerNode::work() {
+  try {
+    // The graph runs only during demonstration (or graph) episodes: paused, it does not take CPU
+    // from the in-process rollouts.
+    pauseSim(true);
+    const bool done = params_.backend == Backend::kInproc ? trainInproc() : trainGraph();
+    if (done) {
+      done_ = true;
+      publishStatus("done");
+      ROS_INFO("trainer: done: %ld episodes; results in %s (summary.json, episodes.csv, cpg_params.yaml)",
+               inproc_ ? inproc_->episodes() : graph_->episodes(), params_.results_dir.c_str());
+    } else {
+      publishStatus("stopped");
+      ROS_INFO("trainer: stopped after phase %d; call ~start (or start the node again) to resume",
+               inproc_ ? inproc_->completedPhases() : graph_->completedPhases());
+    }
+    running_ = false;
+    if (done && params_.shutdown_when_done) ros::shutdown();
+  } catch (const std::exception& e) {
+    ROS_FATAL("trainer: training failed: %s", e.what());
+    failed_ = true;
+    running_ = false;
+    publishStatus("error");
+    ros::shutdown();
+  }
+}
+
+bool TrainerNode::trainInproc() {
+  return inproc_->run([this](const TrainerProgress& p) { onProgress(p); }, &stop_, -1,
+                      [this](const Phase& ph, const CpgParams& c, const std::string& pol) { onPhaseDone(ph, c, pol); });
+}
+
+bool TrainerNode::trainGraph() {
+  return graph_->run([this](const TrainerProgress& p) { onProgress(p); }, &stop_,
+                     [this](const Phase& ph, const CpgParams& c, const std::string& pol) { onPhaseDone(ph, c, pol); });
+}
+
+void TrainerNode::onProgress(const TrainerProgress& p) {
+  {
+    std::lock_guard<std::mutex> lock(status_mutex_);
+    last_progress_ = p;
+    last_phase_ = p.phase->name;
+    last_module_ = toString(p.phase->module);
+    last_round_ = p.phase->round;
+  }
+  publishStatus("running");
+  ROS_INFO("trainer: [%s] phase %d/%d %-6s round %d  episode %4ld/%ld  score %+.4f  speed %.3f m/s  energy %6.2f J"
+           "  elapsed %s  ETA %s",
+           toString(p.phase->module), p.phase_index + 1, p.num_phases, p.phase->name.c_str(), p.phase->round,
+           p.episode, p.total_episodes, p.score, p.speed_mps, p.energy_j, fmtTime(p.elapsed_s).c_str(),
+           fmtTime(p.eta_s).c_str());
+}
+
+void TrainerNode::onPhaseDone(const Phase& phase, const CpgParams& params, const std::string& policy_path) {
+  ROS_INFO("trainer: phase %s done; checkpoint written", phase.name.c_str());
+  if (params_.backend != Backend::kInproc) return;  // the graph nodes already run the controller
+  // Push the new controller to the live nodes; without them (no graph running) only warn.
+  setCpgParams(params, false);
+  if (!policy_path.empty()) {
+    FilePath srv;
+    srv.request.path = policy_path;
+    if (call(kLoadPolicy, srv, false) && !srv.response.success) {
+      ROS_WARN("trainer: %s refused %s: %s", kLoadPolicy, policy_path.c_str(), srv.response.message.c_str());
+    }
+  }
+  if (!params_.demo) return;
+  if (!ros::service::exists(kSimReset, false)) {
+    ROS_WARN_THROTTLE(60.0, "trainer: no %s: demonstration episode skipped", kSimReset);
+    return;
+  }
+  try {
+    const EpisodeMetrics m = runEpisode(params);
+    ROS_INFO("trainer: demonstration after %s: %s", phase.name.c_str(), m.summary().c_str());
+  } catch (const std::exception& e) {
+    ROS_WARN("trainer: demonstration after %s failed: %s", phase.name.c_str(), e.what());
+  }
+}
+
+void TrainerNode::publishStatus(const std::string& state) {
+  TrainerStatus s;
+  s.header.stamp = ros::Time::now();
+  {
+    std::lock_guard<std::mutex> lock(status_mutex_);
+    s.phase = last_phase_;
+    s.module = last_module_;
+    s.round = last_round_;
+    s.episode = last_progress_.episode;
+    s.episodes_total = last_progress_.total_episodes;
+    s.score = last_progress_.score;
+    s.speed_mps = last_progress_.speed_mps;
+    s.energy_j = last_progress_.energy_j;
+    s.elapsed_s = last_progress_.elapsed_s;
+    s.eta_s = last_progress_.eta_s;
+  }
+  s.backend = params_.backend == Backend::kInproc ? "inproc" : "graph";
+  s.state = state;
+  status_pub_.publish(s);
+}
+
+void TrainerNode::publishTarget(const Eigen::Vector2d& target) {
+  geometry_msgs::PointStamped t;
+  t.header.stamp = ros::Time::now();
+  t.header.frame_id = "world";
+  t.point.x = target.x();
+  t.point.y = target.y();
+  target_pub_.publish(t);
+}
+
+template <class Srv>
+bool TrainerNode::call(const std::string& name, Srv& srv, bool required) {
+  if (!ros::service::exists(name, false)) {
+    if (required) throw std::runtime_error("service " + name + " is not available");
+    ROS_WARN_THROTTLE(60.0, "trainer: no %s (is the graph running?): skipped", name.c_str());
+    return false;
+  }
+  if (!ros::service::call(name, srv)) {
+    if (required) throw std::runtime_error("call to " + name + " failed");
+    ROS_WARN_THROTTLE(60.0, "trainer: call to %s failed", name.c_str());
+    return false;
+  }
+  return true;
+}
+
+void TrainerNode::setCpgParams(const CpgParams& params, bool required) {
+  SetCpgParams srv;
+  const CpgVector v = params.toVector();
+  for (int i = 0; i < kNumCpgParams; ++i) srv.request.params[i] = v(i);
+  if (call(kCpgSet, srv, required) && !srv.response.success) {
+    const std::string why = std::string(kCpgSet) + " refused the parameters: " + srv.response.message;
+    if (required) throw std::runtime_error(why);
+    ROS_WARN("trainer: %s", why.c_str());
+  }
+}
+
+void TrainerNode::pauseSim(bool pause) {
+  if (params_.real_fish || !ros::service::exists(kSimPause, false)) return;
+  std_srvs::SetBool srv;
+  srv.request.data = pause;
+  ros::service::call(kSimPause, srv);
+}
+
+EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
+  const bool required = params_.backend == Backend::kGraph;
+  setCpgParams(params, required);
+  GraphEpisode episode(params_.task);
+  publishTarget(episode.currentTarget());
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    received_.clear();
+    collecting_ = true;
+    operator_ready_ = false;
+  }
+  ros::Time start;
+  if (params_.real_fish) {
+    ROS_WARN("trainer: place the fish at the start pose (%.2f, %.2f, %.2f) and call ~start for the next episode",
+             params_.task.start.x, params_.task.start.y, params_.task.start.yaw);
+    std::unique_lock<std::mutex> lock(state_mutex_);
+    state_cv_.wait(lock, [&] { return operator_ready_ || stop_ || !ros::ok(); });
+    if (!operator_ready_) throw std::runtime_error("stopped while waiting for the operator");
+    received_.clear();
+  } else {
+    ResetSim srv;
+    srv.request.x = params_.task.start.x;
+    srv.request.y = params_.task.start.y;
+    srv.request.yaw = params_.task.start.yaw;
+    call(kSimReset, srv, true);
+    if (!srv.response.success) throw std::runtime_error(std::string(kSimReset) + " failed: " + srv.response.message);
+    start = srv.response.stamp;
+    pauseSim(false);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(params_.episode_timeout);
+  std::unique_lock<std::mutex> lock(state_mutex_);
+  while (!episode.done()) {
+    if (!state_cv_.wait_until(lock, deadline, [&] { return !received_.empty() || !ros::ok(); })) {
+      collecting_ = false;
+      lock.unlock();
+      pauseSim(true);
+      throw std::runtime_error("episode timed out after " + std::to_string(params_.episode_timeout) +
+                               " s (wall) at t = " + std::to_string(episode.ticks() * 0.02) + " s: is the fish reporting?");
+    }
+    if (!ros::ok()) break;
+    Received r = received_.front();
+    received_.pop_front();
+    if (!episode.started()) {
+      if (params_.real_fish) start = r.stamp;
+      if (r.stamp < start) continue;  // a state from before the reset
+      r.state.time = (r.stamp - start).toSec();
+      episode.begin(r.state);
+      continue;
+    }
+    r.state.time = (r.stamp - start).toSec();
+    const int target_before = episode.task().currentIndex();
+    if (episode.add(r.state) && episode.task().currentIndex() != target_before) {
+      publishTarget(episode.currentTarget());
+    }
+  }
+  collecting_ = false;
+  received_.clear();
+  lock.unlock();
+  pauseSim(true);
+  if (!episode.done()) throw std::runtime_error("shut down during an episode");
+  return episode.metrics();
+}
+
+void TrainerNode::setLearning(bool on) {
+  std_srvs::SetBool srv;
+  srv.request.data = on;
+  call(kSetLearning, srv, true);
+  if (!srv.response.success) throw std::runtime_error(std::string(kSetLearning) + " refused: " + srv.response.message);
+}
+
+void TrainerNode::savePolicy(const std::string& path) {
+  FilePath srv;
+  srv.request.path = path;
+  call(kSavePolicy, srv, true);
+  if (!srv.response.success) throw std::runtime_error(std::string(kSavePolicy) + " failed: " + srv.response.message);
+}
+
+void TrainerNode::loadPolicy(const std::string& path) {
+  FilePath srv;
+  srv.request.path = path;
+  // On resume the node may be starting together with sac_compensator: give it time to appear.
+  if (!ros::service::waitForService(kLoadPolicy, ros::Duration(30.0))) {
+    throw std::runtime_error(std::string("service ") + kLoadPolicy + " is not available");
+  }
+  call(kLoadPolicy, srv, true);
+  if (!srv.response.success) throw std::runtime_error(std::string(kLoadPolicy) + " failed: " + srv.response.message);
+}
+
+void TrainerNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  odoms_.push_back(msg);
+  if (odoms_.size() > kPairWindow) odoms_.pop_front();
+  for (auto it = joints_.begin(); it != joints_.end(); ++it) {
+    if ((*it)->header.stamp == msg->header.stamp) {
+      pair(*msg, **it);
+      joints_.erase(it);
+      return;
+    }
+  }
+}
+
+void TrainerNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  // Odometry and joint states of a tick come on two connections, in either order: pair by stamp.
+  for (auto it = odoms_.rbegin(); it != odoms_.rend(); ++it) {
+    if ((*it)->header.stamp == msg->header.stamp) {
+      pair(**it, *msg);
+      return;
+    }
+  }
+  joints_.push_back(msg);
+  if (joints_.size() > kPairWindow) {
+    ROS_WARN_THROTTLE(5.0, "trainer: /fish/joint_states at %.3f s without /fish/odom of the same stamp: skipped",
+                      joints_.front()->header.stamp.toSec());
+    joints_.pop_front();
+  }
+}
+
+void TrainerNode::pair(const nav_msgs::Odometry& odom, const sensor_msgs::JointState& js) {
+  if (!collecting_) return;
+  const std::size_t n = js.name.size();
+  if (js.position.size() != n || js.velocity.size() != n || (!js.effort.empty() && js.effort.size() != n)) {
+    ROS_WARN_THROTTLE(5.0, "trainer: /fish/joint_states with mismatched array sizes: skipped");
+    return;
+  }
+  Received r;
+  r.stamp = js.header.stamp;
+  FishState& s = r.state;
+  std::array<bool, kNumJoints> seen{};
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      if (js.name[i] != jointNames()[j]) continue;
+      s.q[j] = js.position[i];
+      s.dq[j] = js.velocity[i];
+      s.tau[j] = js.effort.empty() ? 0.0 : js.effort[i];
+      seen[j] = true;
+    }
+  }
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (!seen[j]) {
+      ROS_WARN_THROTTLE(5.0, "trainer: /fish/joint_states without %s: skipped", jointNames()[j].c_str());
+      return;
+    }
+  }
+  const auto& p = odom.pose.pose.position;
+  const auto& o = odom.pose.pose.orientation;
+  const auto& v = odom.twist.twist.linear;
+  const double yaw = std::atan2(2.0 * (o.w * o.z + o.x * o.y), 1.0 - 2.0 * (o.y * o.y + o.z * o.z));
+  s.pose = {p.x, p.y, yaw};
+  // nav_msgs/Odometry's twist is in the child frame (fish/head): x forward, y left.
+  s.v_forward = v.x;
+  s.v_lateral = v.y;
+  s.yaw_rate = odom.twist.twist.angular.z;
+  s.vx_world = std::cos(yaw) * v.x - std::sin(yaw) * v.y;
+  s.vy_world = std::sin(yaw) * v.x + std::cos(yaw) * v.y;
+  // Non-finite values pass on: the core Task ends the episode as diverged on them.
+  received_.push_back(r);
+  state_cv_.notify_all();
+}
+
+bool TrainerNode::onStart(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  if (running_) {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (params_.real_fish && collecting_) {
+      operator_ready_ = true;
+      state_cv_.notify_all();
+      res.success = true;
+      res.message = "operator ready: episode starts";
+      return true;
+    }
+    res.success = false;
+    res.message = "already training";
+    return true;
+  }
+  if (done_) {
+    res.success = false;
+    res.message = "training is complete";
+    return true;
+  }
+  startWorker();
+  res.success = true;
+  res.message = "training started";
+  return true;
+}
+
+bool TrainerNode::onStop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  if (!running_) {
+    res.success = false;
+    res.message = "not training";
+    return true;
+  }
+  stop_ = true;
+  state_cv_.notify_all();
+  res.success = true;
+  res.message = "stopping after the current generation or episode; the checkpoint is the last finished phase";
+  return true;
+}
+
+}  // namespace asc_fish

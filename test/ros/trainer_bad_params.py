@@ -1,0 +1,62 @@
+#!/usr/bin/python3
+"""The trainer refuses to start on a bad parameter or a missing file, naming it, and exits 1."""
+import os
+import tempfile
+import unittest
+
+import rostest
+
+import trainer_proc
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+STARTED = "training episodes planned"
+
+
+class TrainerBadParams(unittest.TestCase):
+    def good(self, **changes):
+        p = dict(task=trainer_proc.TASK, train_config=os.path.join(HERE, "trainer_tiny.yaml"),
+                 results_dir=tempfile.mkdtemp(prefix="trainer_bad_"), demo="false")
+        p.update(changes)
+        return {k: v for k, v in p.items() if v is not None}
+
+    def assert_refused(self, needles, **changes):
+        rc, out = trainer_proc.run(30, **self.good(**changes))
+        self.assertEqual(rc, 1, out)
+        for n in needles:
+            self.assertIn(n, out)
+        self.assertNotIn(STARTED, out, "it started")
+
+    def test_unknown_backend(self):
+        self.assert_refused(["backend", "foo"], backend="foo")
+
+    def test_missing_results_dir(self):
+        self.assert_refused(["results_dir", "required"], results_dir=None)
+
+    def test_missing_task_file(self):
+        self.assert_refused(["task", "/no/such/task.yaml"], task="/no/such/task.yaml")
+
+    def test_missing_task(self):
+        self.assert_refused(["task", "required"], task=None)
+
+    def test_bad_init(self):
+        self.assert_refused(["init", "/no/such/gait.yaml"], init="/no/such/gait.yaml")
+
+    def test_threads_out_of_range(self):
+        self.assert_refused(["threads", "0"], threads=0)
+
+    def test_wrong_type(self):
+        self.assert_refused(["demo", "wrong type"], demo="maybe")
+
+    def test_bad_train_config(self):
+        self.assert_refused(["train_config", trainer_proc.TASK], train_config=trainer_proc.TASK)
+
+    def test_another_runs_checkpoint(self):
+        d = tempfile.mkdtemp(prefix="trainer_bad_ckpt_")
+        os.makedirs(os.path.join(d, "checkpoint"))
+        with open(os.path.join(d, "checkpoint", "state.yaml"), "w") as f:
+            f.write("format: 1\nfingerprint: something else\ncompleted_phases: 1\n")
+        self.assert_refused(["results_dir", "another task"], results_dir=d)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("asc_fish", "trainer_bad_params", TrainerBadParams)

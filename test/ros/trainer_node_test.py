@@ -1,0 +1,113 @@
+#!/usr/bin/python3
+"""The trainer node trains (tiny schedule; backend ~backend: inproc, or graph where every episode
+runs through the topics), publishes /trainer/status with increasing
+episodes and /fish/target, writes the results folder, and runs its demonstration episodes through
+the graph (the simulated fish moves)."""
+import csv
+import json
+import os
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+from asc_fish.msg import TrainerStatus
+from geometry_msgs.msg import PointStamped
+from nav_msgs.msg import Odometry
+from std_srvs.srv import Trigger
+
+PLANNED = 2 * 5 + 2 + 1 * 5  # test/ros/trainer_tiny.yaml
+
+
+class TrainerNodeTest(unittest.TestCase):
+    def setUp(self):
+        self.lock = threading.Lock()
+        self.statuses = []
+        self.targets = []
+        self.max_x = 0.0
+        rospy.Subscriber("/trainer/status", TrainerStatus, self.on_status, queue_size=100)
+        rospy.Subscriber("/fish/target", PointStamped, self.on_target, queue_size=10)
+        rospy.Subscriber("/fish/odom", Odometry, self.on_odom, queue_size=100)
+        self.dir = rospy.get_param("/trainer/results_dir")
+
+    def on_status(self, msg):
+        with self.lock:
+            self.statuses.append(msg)
+
+    def on_target(self, msg):
+        with self.lock:
+            self.targets.append(msg)
+
+    def on_odom(self, msg):
+        with self.lock:
+            self.max_x = max(self.max_x, msg.pose.pose.position.x)
+
+    def wait_done(self, seconds):
+        end = time.time() + seconds
+        while time.time() < end and not rospy.is_shutdown():
+            with self.lock:
+                if self.statuses and self.statuses[-1].state in ("done", "error"):
+                    return self.statuses[-1]
+            time.sleep(0.05)
+        return None
+
+    def start(self):
+        rospy.wait_for_service("/trainer/start", 20.0)
+        # Let the subscriptions connect before the first status is published.
+        end = time.time() + 10.0
+        while time.time() < end:
+            with self.lock:
+                if self.statuses and self.targets:
+                    break
+            time.sleep(0.05)
+        reply = rospy.ServiceProxy("/trainer/start", Trigger)()
+        self.assertTrue(reply.success, reply.message)
+        again = rospy.ServiceProxy("/trainer/start", Trigger)()
+        self.assertFalse(again.success, "a second start while training must be refused")
+
+    def test_trains_publishes_and_writes_results(self):
+        self.start()
+        last = self.wait_done(75.0)
+        self.assertIsNotNone(last, "no final /trainer/status")
+        self.assertEqual(last.state, "done")
+        self.assertEqual(last.backend, rospy.get_param("~backend"))
+        with self.lock:
+            running = [s for s in self.statuses if s.state == "running"]
+            targets = list(self.targets)
+            max_x = self.max_x
+        # One status per ES generation (3) and per compensator episode (2).
+        self.assertGreaterEqual(len(running), 5, [s.episode for s in running])
+        episodes = [s.episode for s in running]
+        self.assertEqual(episodes, sorted(set(episodes)), "episodes must increase")
+        self.assertEqual(running[-1].episode, PLANNED)
+        self.assertTrue(all(s.episodes_total == PLANNED for s in running))
+        self.assertEqual({s.module for s in running}, {"cpg", "compensator"})
+        self.assertEqual([s.phase for s in running][0], "es0")
+        self.assertIn("sac1", [s.phase for s in running])
+        self.assertEqual(last.episode, PLANNED)
+
+        self.assertTrue(targets, "no /fish/target")
+        self.assertEqual(targets[-1].header.frame_id, "world")
+        self.assertAlmostEqual(targets[-1].point.x, 0.5)
+        self.assertAlmostEqual(targets[-1].point.y, 0.0)
+
+        with open(os.path.join(self.dir, "summary.json")) as f:
+            summary = json.load(f)
+        self.assertEqual(summary["episodes"], PLANNED)
+        for key in ("initial", "final"):
+            for field in ("speed_mps", "energy_j", "energy_per_m", "deviation_pct", "success"):
+                self.assertIn(field, summary[key])
+        self.assertGreater(summary["initial"]["speed_mps"], 0.05)
+        with open(os.path.join(self.dir, "episodes.csv")) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual([int(r["episode"]) for r in rows], list(range(1, PLANNED + 1)))
+        self.assertEqual(rows[0]["phase"], "es0")
+        self.assertEqual(rows[-1]["phase"], "es1")
+        # Episodes ran through the graph (inproc: the demonstrations): the simulated fish swam.
+        self.assertGreater(max_x, 0.2)
+
+
+if __name__ == "__main__":
+    rospy.init_node("trainer_node_test")
+    rostest.rosrun("asc_fish", "trainer_node", TrainerNodeTest)
