@@ -19,27 +19,11 @@
   <arg name="backend_is_known" value="$(eval {'inproc': True, 'graph': True}[backend])"/>
   <arg name="task_is_known" value="$(eval {'task1': True, 'task2': True, 'task_waypoints': True}[task])"/>
 
-  <param name="/use_sim_time" value="true"/>
-  <node pkg="asc_fish" type="mujoco_fish_sim" name="mujoco_fish_sim" output="screen" required="true">
-    <rosparam command="load" file="$(find asc_fish)/config/sim.yaml"/>
-    <param name="mode" value="lockstep"/>
-  </node>
-  <node pkg="asc_fish" type="cpg_global" name="cpg_global" output="screen" required="true">
-    <rosparam command="load" file="$(find asc_fish)/config/cpg_global.yaml"/>
-    <param name="params_file" value="$(find asc_fish)/config/cpg_hand_gait.yaml"/>
-    <param name="trigger" value="state"/>
-  </node>
-  <node pkg="asc_fish" type="sac_compensator" name="sac_compensator" output="screen" required="true">
-    <rosparam command="load" file="$(find asc_fish)/config/sac.yaml"/>
-  </node>
-  <node pkg="asc_fish" type="servo_mux" name="servo_mux" output="screen" required="true">
-    <rosparam command="load" file="$(find asc_fish)/config/servo_mux.yaml"/>
-    <param name="trigger" value="cpg"/>
-    <param name="wait_for_compensation" value="true"/>
-    <!-- Sim time stands still while the mux waits: be generous in lockstep. -->
-    <param name="compensation_wait" value="0.5"/>
-    <param name="restart_on_clock_jump" value="true"/>
-  </node>
+  <!-- The graph of one deterministic episode at a time (docs/graph.md): lockstep sim, cpg_global,
+       sac_compensator and servo_mux. The trainer publishes /fish/target itself. -->
+  <include file="$(find asc_fish)/launch/graph_episode.launch">
+    <arg name="task" value="none"/>
+  </include>
 
   <node pkg="asc_fish" type="trainer" name="trainer" output="screen" required="true">
     <param name="task" value="$(find asc_fish)/config/$(arg task).yaml"/>
