@@ -12,7 +12,13 @@
   <arg name="sac_params" default="$(find asc_fish)/config/sac.yaml"/>
   <arg name="mux_params" default="$(find asc_fish)/config/servo_mux.yaml"/>
   <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>
-  <arg name="policy" default=""/>              <!-- a saved compensator policy to load, if any -->
+  <!-- The controller: "trained" loads cpg_params.yaml and policy.bin from a training run's results
+       folder (train.launch's default folder for this task and seed 1); "hand" runs the hand gait
+       with no compensator. A missing file stops the node that needs it, naming the file. -->
+  <arg name="controller" default="trained"/>    <!-- trained | hand -->
+  <arg name="results_dir" default="$(env HOME)/.ros/asc_fish_results/$(arg task)_seed1"/>
+  <arg name="params_file" default="$(eval results_dir + '/cpg_params.yaml' if controller == 'trained' else find('asc_fish') + '/config/cpg_hand_gait.yaml')"/>
+  <arg name="policy" default="$(eval results_dir + '/policy.bin' if controller == 'trained' else '')"/>
 
   <!-- Refuse a misspelt driver instead of silently starting neither. -->
   <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
@@ -21,8 +27,11 @@
   <param name="/use_sim_time" value="$(eval driver == 'sim')"/>
 
   <group if="$(eval driver == 'sim')">
-    <!-- sim.launch starts mujoco_fish_sim with config/sim.yaml (lockstep there). -->
-    <include file="$(find asc_fish)/launch/sim.launch"/>
+    <!-- The simulator in real time, on sim time (it is the clock). -->
+    <include file="$(find asc_fish)/launch/sim.launch">
+      <arg name="mode" value="paced"/>
+      <arg name="use_sim_time" value="true"/>
+    </include>
   </group>
   <group if="$(eval driver == 'maestro')">
     <include file="$(find asc_fish)/launch/servo_driver.launch">
@@ -31,10 +40,12 @@
     </include>
   </group>
 
-  <node pkg="asc_fish" type="cpg_global" name="cpg_global" output="screen">
+  <arg name="controller_is_known" value="$(eval {'trained': True, 'hand': True}[controller])"/>
+  <node pkg="asc_fish" type="cpg_global" name="cpg_global" output="screen" required="true">
     <rosparam command="load" file="$(arg cpg_params)"/>
+    <param name="params_file" value="$(arg params_file)"/>
   </node>
-  <node pkg="asc_fish" type="sac_compensator" name="sac_compensator" output="screen">
+  <node pkg="asc_fish" type="sac_compensator" name="sac_compensator" output="screen" required="true">
     <rosparam command="load" file="$(arg sac_params)"/>
     <param name="policy_file" value="$(arg policy)" if="$(eval policy != '')"/>
   </node>
