@@ -27,8 +27,8 @@ const char* kUsage =
     "                    [--sigma S] [--lr L] [--model MODEL.xml] [--trajectory-prefix P]\n"
     "  --init       initial CPG parameters (default config/cpg_hand_gait.yaml), or 'random':\n"
     "               uniform in the parameter box, drawn from --seed\n"
-    "  --sigma      ES perturbation, fraction of each parameter's half range (default 0.05)\n"
-    "  --lr         Adam step, same units (default 0.05)\n"
+    "  --sigma      ES perturbation, fraction of each parameter's half range (default 0.03)\n"
+    "  --lr         Adam step, same units (default 0.02)\n"
     "  --trajectory-prefix P  also writes P_initial.csv and P_final.csv (docs/formats.md)\n";
 
 struct Args {
@@ -36,7 +36,7 @@ struct Args {
   std::string model = defaultModelPath(), trajectory_prefix;
   std::uint64_t seed = 1;
   int generations = 50, population = 16, threads = 1;
-  double sigma = 0.05, lr = 0.05;
+  double sigma = 0.03, lr = 0.02;
 };
 
 [[noreturn]] void usageError(const std::string& why) {
