@@ -1,11 +1,11 @@
 #include "asc_fish/core/cpg_params.h"
 
+#include "asc_fish/core/atomic_file.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -168,18 +168,7 @@ std::string cpgParamsToYaml(const CpgParams& params, const std::string& comment)
 
 void saveCpgParams(const std::string& path, const CpgParams& params, const std::string& comment) {
   params.validate();
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-    f << cpgParamsToYaml(params, comment);
-    f.flush();
-    if (!f) throw std::runtime_error("write failed: " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
-  }
+  writeFileAtomically(path, cpgParamsToYaml(params, comment));
 }
 
 }  // namespace asc_fish

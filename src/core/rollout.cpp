@@ -1,10 +1,11 @@
 #include "asc_fish/core/rollout.h"
 
+#include "asc_fish/core/atomic_file.h"
+
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <iomanip>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 
 namespace asc_fish {
@@ -82,18 +83,9 @@ void writeTrajectoryCsv(std::ostream& out, const std::vector<TrajectoryRow>& row
 }
 
 void writeTrajectoryCsv(const std::string& path, const std::vector<TrajectoryRow>& rows) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-    writeTrajectoryCsv(f, rows);
-    f.flush();
-    if (!f) throw std::runtime_error("write failed: " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
-  }
+  std::ostringstream csv;
+  writeTrajectoryCsv(csv, rows);
+  writeFileAtomically(path, csv.str());
 }
 
 }  // namespace asc_fish

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <limits>
 #include <sstream>
 #include <thread>
@@ -118,6 +120,13 @@ TEST_F(RolloutTest, TrajectoryFollowsTheSharedFormat) {
   EXPECT_EQ(header, "t,x,y,yaw,q1,q2,q3,q4,dq1,dq2,dq3,dq4,tau1,tau2,tau3,tau4,energy,cmd1,cmd2,cmd3,cmd4");
   std::getline(lines, row);
   EXPECT_EQ(std::count(row.begin(), row.end(), ','), 20);
+  const std::string path = ::testing::TempDir() + "rollout_test_trajectory.csv";
+  writeTrajectoryCsv(path, res.trajectory);
+  std::ifstream f(path);
+  std::stringstream back;
+  back << f.rdbuf();
+  EXPECT_EQ(back.str(), csv.str());
+  std::remove(path.c_str());
 }
 
 TEST_F(RolloutTest, RefusesBadParameters) {
