@@ -9,6 +9,21 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-Wall -Wextra -Werror)
+# The compensator's small networks (Eigen, float) run about 2x faster with AVX2 + FMA than with the
+# x86-64 baseline (SSE2); see docs/sac.md. Enabled only when the building machine has both, so a
+# binary never meets an instruction its CPU lacks. (-march=native is avoided: GCC 12 raises a
+# false -Wmaybe-uninitialized in its AVX-512 headers under -Werror.) Every target gets the same
+# flags, which Eigen's fixed-size types need for one memory layout across the program.
+option(ASC_FISH_AVX2 "Compile with -mavx2 -mfma when the build machine supports them" ON)
+if(ASC_FISH_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS "-mavx2 -mfma")
+  check_cxx_source_runs("int main() { __builtin_cpu_init(); return (__builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\")) ? 0 : 1; }" ASC_FISH_HAVE_AVX2_FMA)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(ASC_FISH_HAVE_AVX2_FMA)
+    add_compile_options(-mavx2 -mfma)
+  endif()
+endif()
 
 # ASC_FISH_CORE_ONLY builds the ROS-free core, its tests and benchmarks with plain CMake:
 #   cmake -S . -B build -DASC_FISH_CORE_ONLY=ON && cmake --build build && ctest --test-dir build
@@ -45,6 +60,15 @@ foreach(tool_src ${ASC_FISH_TOOLS})
   target_link_libraries(${tool_name} asc_fish_core)
   list(APPEND ASC_FISH_TOOL_TARGETS ${tool_name})
 endforeach()
+# render_episode draws offscreen through OSMesa (no display) and writes PNG with zlib: only it links them.
+if(TARGET render_episode)
+  find_library(OSMESA_LIBRARY OSMesa)
+  find_package(ZLIB REQUIRED)
+  if(NOT OSMESA_LIBRARY)
+    message(FATAL_ERROR "render_episode needs OSMesa (Debian: libosmesa6-dev)")
+  endif()
+  target_link_libraries(render_episode ${OSMESA_LIBRARY} ZLIB::ZLIB)
+endif()
 
 if(ASC_FISH_CORE_ONLY)
   enable_testing()
@@ -82,6 +106,12 @@ catkin_package(
   CATKIN_DEPENDS roscpp std_msgs std_srvs sensor_msgs nav_msgs geometry_msgs diagnostic_msgs
                  visualization_msgs rosgraph_msgs tf2 tf2_ros rosbag message_runtime)
 
+# The tools were defined before catkin_package(), so they would land in build/: put them next to the nodes.
+if(ASC_FISH_TOOL_TARGETS)
+  set_target_properties(${ASC_FISH_TOOL_TARGETS} PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
 # Node classes: parameters in, topics out; all computation is in asc_fish_core.
 file(GLOB ASC_FISH_ROS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/ros/*.cpp)
 add_library(asc_fish_ros ${ASC_FISH_ROS_SOURCES})
@@ -113,7 +143,9 @@ if(CATKIN_ENABLE_TESTING)
   foreach(test_src ${ASC_FISH_CORE_TESTS})
     get_filename_component(test_name ${test_src} NAME_WE)
     catkin_add_gtest(${test_name} ${test_src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${test_name} asc_fish_core gmock)
+    # catkin_add_gtest links gtest without a main; the core tests use gmock's main, as in the
+    # core-only build.
+    target_link_libraries(${test_name} asc_fish_core gmock_main gmock gtest)
   endforeach()
   # A rostest is test/ros/<name>.test; when test/ros/<name>.cpp exists it is the gtest it runs.
   file(GLOB ASC_FISH_ROSTESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/*.test)
@@ -138,7 +170,7 @@ if(ASC_FISH_NODE_TARGETS OR ASC_FISH_TOOL_TARGETS)
   install(TARGETS ${ASC_FISH_NODE_TARGETS} ${ASC_FISH_TOOL_TARGETS} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 install(DIRECTORY include/asc_fish/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY launch models config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch models config rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # scripts/ holds the Python ROS scripts (analysis); bin/ holds the shell entry points.
 file(GLOB ASC_FISH_SCRIPTS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*)
 if(ASC_FISH_SCRIPTS)
