@@ -92,20 +92,6 @@ CpgParams paramsFromYaml(const YAML::Node& n) {
 
 }  // namespace
 
-void writeFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write '" + tmp + "'");
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write '" + tmp + "'");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
-}
-
 std::string metricsJson(const EpisodeMetrics& m) {
   std::ostringstream s;
   s << "{\"speed_mps\": " << num(m.speed_mps) << ", \"energy_j\": " << num(m.energy_j)

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "asc_fish/core/adversarial_schedule.h"
+#include "asc_fish/core/atomic_file.h"
 #include "asc_fish/core/compensator.h"
 #include "asc_fish/core/cpg_params.h"
 #include "asc_fish/core/fish_sim.h"
@@ -115,8 +116,6 @@ class AscTrainer {
 
 // Files of a results folder.
 void writeEpisodesCsv(const std::string& path, const std::vector<EpisodeRow>& rows);
-// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
-void writeFileAtomically(const std::string& path, const std::string& text);
 std::string metricsJson(const EpisodeMetrics& m);
 
 }  // namespace asc_fish
