@@ -1,6 +1,7 @@
 #include "asc_fish/core/rollout.h"
 
 #include "asc_fish/core/atomic_file.h"
+#include "asc_fish/core/trajectory_io.h"
 
 #include <cmath>
 #include <iomanip>
@@ -64,12 +65,8 @@ RolloutResult Rollout::run(const CpgParams& params, const Options& options) {
   return result;
 }
 
-const char* trajectoryCsvHeader() {
-  return "t,x,y,yaw,q1,q2,q3,q4,dq1,dq2,dq3,dq4,tau1,tau2,tau3,tau4,energy,cmd1,cmd2,cmd3,cmd4";
-}
-
 void writeTrajectoryCsv(std::ostream& out, const std::vector<TrajectoryRow>& rows) {
-  out << trajectoryCsvHeader() << "\n" << std::setprecision(9);
+  out << trajectoryColumns() << "\n" << std::setprecision(9);
   for (const TrajectoryRow& r : rows) {
     const FishState& s = r.state;
     out << s.time << "," << s.pose.x << "," << s.pose.y << "," << s.pose.yaw;

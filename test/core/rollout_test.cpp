@@ -1,6 +1,8 @@
 // Rollout: an in-process episode of the real fish model with the CPG, a compensator hook and a task.
 #include "asc_fish/core/rollout.h"
 
+#include "asc_fish/core/trajectory_io.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -120,6 +122,10 @@ TEST_F(RolloutTest, TrajectoryFollowsTheSharedFormat) {
   EXPECT_EQ(header, "t,x,y,yaw,q1,q2,q3,q4,dq1,dq2,dq3,dq4,tau1,tau2,tau3,tau4,energy,cmd1,cmd2,cmd3,cmd4");
   std::getline(lines, row);
   EXPECT_EQ(std::count(row.begin(), row.end(), ','), 20);
+  // The strict reader of the same format takes it back.
+  const auto samples = parseTrajectoryCsv(csv.str(), "rollout");
+  ASSERT_EQ(samples.size(), res.trajectory.size());
+  EXPECT_NEAR(samples.back().pose.x, res.trajectory.back().state.pose.x, 1e-8);
   const std::string path = ::testing::TempDir() + "rollout_test_trajectory.csv";
   writeTrajectoryCsv(path, res.trajectory);
   std::ifstream f(path);

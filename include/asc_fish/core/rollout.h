@@ -72,8 +72,7 @@ class Rollout {
   HopfCpg cpg_;
 };
 
-// trajectory.csv of docs/formats.md.
-const char* trajectoryCsvHeader();
+// trajectory.csv of docs/formats.md (header: trajectoryColumns() of trajectory_io.h, which reads it).
 void writeTrajectoryCsv(std::ostream& out, const std::vector<TrajectoryRow>& rows);
 // Atomic (temporary file, then rename). Throws std::runtime_error on an I/O failure.
 void writeTrajectoryCsv(const std::string& path, const std::vector<TrajectoryRow>& rows);
