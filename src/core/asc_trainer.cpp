@@ -93,6 +93,7 @@ EpisodeMetrics metricsFromYaml(const YAML::Node& n) {
   return m;
 }
 
+<<<<<<< HEAD
 void writeFileAtomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
   {
@@ -107,6 +108,23 @@ void writeFileAtomically(const std::string& path, const std::string& text) {
   if (ec) throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
 }
 
+=======
+YAML::Node paramsYaml(const CpgParams& p) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  const CpgVector v = p.toVector();
+  for (int i = 0; i < v.size(); ++i) n.push_back(v[i]);
+  return n;
+}
+
+CpgParams paramsFromYaml(const YAML::Node& n) {
+  Eigen::VectorXd v(kNumCpgParams);
+  for (int i = 0; i < kNumCpgParams; ++i) v[i] = n[i].as<double>();
+  return CpgParams::fromVector(v);
+}
+
+}  // namespace
+
+>>>>>>> es
 std::string metricsJson(const EpisodeMetrics& m) {
   std::ostringstream s;
   s << "{\"speed_mps\": " << num(m.speed_mps) << ", \"energy_j\": " << num(m.energy_j)

@@ -1,10 +1,12 @@
 #include "asc_fish/core/rollout.h"
 
+#include "asc_fish/core/atomic_file.h"
+#include "asc_fish/core/trajectory_io.h"
+
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <iomanip>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -86,12 +88,8 @@ RolloutResult Rollout::run(const CpgParams& params, const Options& options) {
   return result;
 }
 
-const char* trajectoryCsvHeader() {
-  return "t,x,y,yaw,q1,q2,q3,q4,dq1,dq2,dq3,dq4,tau1,tau2,tau3,tau4,energy,cmd1,cmd2,cmd3,cmd4";
-}
-
 void writeTrajectoryCsv(std::ostream& out, const std::vector<TrajectoryRow>& rows) {
-  out << trajectoryCsvHeader() << "\n" << std::setprecision(9);
+  out << trajectoryColumns() << "\n" << std::setprecision(9);
   for (const TrajectoryRow& r : rows) {
     const FishState& s = r.state;
     out << s.time << "," << s.pose.x << "," << s.pose.y << "," << s.pose.yaw;
@@ -105,18 +103,9 @@ void writeTrajectoryCsv(std::ostream& out, const std::vector<TrajectoryRow>& row
 }
 
 void writeTrajectoryCsv(const std::string& path, const std::vector<TrajectoryRow>& rows) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-    writeTrajectoryCsv(f, rows);
-    f.flush();
-    if (!f) throw std::runtime_error("write failed: " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
-  }
+  std::ostringstream csv;
+  writeTrajectoryCsv(csv, rows);
+  writeFileAtomically(path, csv.str());
 }
 
 }  // namespace asc_fish

@@ -3,10 +3,14 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "asc_fish/core/trajectory_io.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <limits>
 #include <sstream>
 #include <thread>
@@ -231,6 +235,17 @@ TEST_F(RolloutTest, TrajectoryFollowsTheSharedFormat) {
   EXPECT_EQ(header, "t,x,y,yaw,q1,q2,q3,q4,dq1,dq2,dq3,dq4,tau1,tau2,tau3,tau4,energy,cmd1,cmd2,cmd3,cmd4");
   std::getline(lines, row);
   EXPECT_EQ(std::count(row.begin(), row.end(), ','), 20);
+  // The strict reader of the same format takes it back.
+  const auto samples = parseTrajectoryCsv(csv.str(), "rollout");
+  ASSERT_EQ(samples.size(), res.trajectory.size());
+  EXPECT_NEAR(samples.back().pose.x, res.trajectory.back().state.pose.x, 1e-8);
+  const std::string path = ::testing::TempDir() + "rollout_test_trajectory.csv";
+  writeTrajectoryCsv(path, res.trajectory);
+  std::ifstream f(path);
+  std::stringstream back;
+  back << f.rdbuf();
+  EXPECT_EQ(back.str(), csv.str());
+  std::remove(path.c_str());
 }
 
 TEST_F(RolloutTest, RefusesBadParameters) {
