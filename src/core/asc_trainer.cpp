@@ -26,7 +26,6 @@ double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-double fitnessOf(const EpisodeMetrics& m) { return m.duration_s > 0.0 ? m.score / m.duration_s : 0.0; }
 
 JointVector toJoints(const Eigen::VectorXd& v) {
   JointVector j;
@@ -93,38 +92,8 @@ EpisodeMetrics metricsFromYaml(const YAML::Node& n) {
   return m;
 }
 
-<<<<<<< HEAD
-void writeFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write '" + tmp + "'");
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write '" + tmp + "'");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
-}
+double esFitness(const EpisodeMetrics& m) { return m.score; }
 
-=======
-YAML::Node paramsYaml(const CpgParams& p) {
-  YAML::Node n(YAML::NodeType::Sequence);
-  const CpgVector v = p.toVector();
-  for (int i = 0; i < v.size(); ++i) n.push_back(v[i]);
-  return n;
-}
-
-CpgParams paramsFromYaml(const YAML::Node& n) {
-  Eigen::VectorXd v(kNumCpgParams);
-  for (int i = 0; i < kNumCpgParams; ++i) v[i] = n[i].as<double>();
-  return CpgParams::fromVector(v);
-}
-
-}  // namespace
-
->>>>>>> es
 std::string metricsJson(const EpisodeMetrics& m) {
   std::ostringstream s;
   s << "{\"speed_mps\": " << num(m.speed_mps) << ", \"energy_j\": " << num(m.energy_j)
@@ -303,7 +272,7 @@ void AscTrainer::runEsPhase(const Phase& phase, int phase_index, const TrainerPr
     row.round = phase.round;
     row.module = Module::kCpg;
     row.metrics = r.metrics;
-    row.fitness = fitnessOf(r.metrics);
+    row.fitness = esFitness(r.metrics);
     std::lock_guard<std::mutex> lock(mutex);
     pending[index] = row;
     return row.fitness;
@@ -386,7 +355,7 @@ void AscTrainer::runCompensatorPhase(const Phase& phase, int phase_index, const 
       p.num_phases = static_cast<int>(phases_.size());
       p.episode = episodes_;
       p.total_episodes = total;
-      p.score = fitnessOf(result.metrics);
+      p.score = esFitness(result.metrics);
       p.speed_mps = result.metrics.speed_mps;
       p.energy_j = result.metrics.energy_j;
       p.elapsed_s = elapsed();

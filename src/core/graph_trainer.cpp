@@ -21,7 +21,6 @@ double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-double fitnessOf(const EpisodeMetrics& m) { return m.duration_s > 0.0 ? m.score / m.duration_s : 0.0; }
 
 }  // namespace
 
@@ -141,7 +140,7 @@ void GraphTrainer::runEsPhase(const Phase& phase, int index, const TrainerProgre
     for (const Eigen::VectorXd& x : evaluated) {
       if (stop && *stop) return;  // the generation is incomplete: the phase is dropped
       const EpisodeMetrics m = backend_.runEpisode(CpgParams::fromVector(x));
-      const double f = fitnessOf(m);
+      const double f = esFitness(m);
       addRow(phase, m, f);
       fitness.push_back(f);
       if (f > best_fitness) {
@@ -166,7 +165,7 @@ void GraphTrainer::runCompensatorPhase(const Phase& phase, int index, const Trai
   for (int e = 0; e < phase.units && !(stop && *stop); ++e) {
     const EpisodeMetrics m = backend_.runEpisode(params_);
     addRow(phase, m, m.total_reward);
-    report(progress, phase, index, fitnessOf(m), m);
+    report(progress, phase, index, esFitness(m), m);
   }
   backend_.setLearning(false);
   compensator_trained_ = true;

@@ -75,7 +75,7 @@ TEST(AscTrainer, RunsTheScheduleAndWritesTheResultsFolder) {
   // ES keeps the best it evaluated, and the starting gait is among them: never worse than it started.
   const EpisodeMetrics start = trainer.evaluate(handGaitParams(), false, false).metrics;
   const EpisodeMetrics after = trainer.evaluate(trainer.params(), false, false).metrics;
-  EXPECT_GE(after.score / after.duration_s, start.score / start.duration_s - 1e-12);
+  EXPECT_GE(after.score, start.score - 1e-12);
 }
 
 TEST(AscTrainer, AStoppedRunResumesFromItsCheckpointWithNothingLost) {

@@ -4,7 +4,7 @@
 // threads, each with its own FishSim and its own frozen copy of the compensator), and after every
 // phase writes a checkpoint atomically, so a killed run resumes from its last finished phase.
 //
-// ES fitness is the episode's mean reward rate, score / duration (eq. 7 averaged over the episode):
+// ES fitness is the episode's mean reward per tick, EpisodeMetrics::score (eq. 7 averaged over the episode):
 // with the speed cap v_o this is the paper's objective "as fast as v_o, then as little power as
 // possible". The episode's return (a sum) would instead reward slow swimming that arrives just
 // before the time limit.
@@ -35,7 +35,7 @@ struct EpisodeRow {
   int round = 0;
   Module module = Module::kCpg;
   EpisodeMetrics metrics;
-  double fitness = 0.0;  // what the phase optimised (ES: mean reward rate; compensator: return)
+  double fitness = 0.0;  // what the phase optimised (ES: mean reward per tick; compensator: return)
 };
 
 struct TrainerProgress {
@@ -121,6 +121,8 @@ class AscTrainer {
 // Files of a results folder.
 void writeEpisodesCsv(const std::string& path, const std::vector<EpisodeRow>& rows);
 std::string metricsJson(const EpisodeMetrics& m);
+// What ES maximises for an episode: EpisodeMetrics::score, the mean reward per tick (both backends).
+double esFitness(const EpisodeMetrics& m);
 // Up to max_rows rows of an episodes.csv written by writeEpisodesCsv (throws on a truncated row).
 std::vector<EpisodeRow> readEpisodesCsv(const std::string& path, long max_rows);
 // Metrics in a checkpoint's state.yaml, and back.
