@@ -15,6 +15,6 @@ buffer_capacity: 200000
 update_after: 1000
 initial_alpha: 1.0
 exploration_noise: 0.1  # ddpg only, in units of k_l
-v_cap: 0.19             # m/s, eq. 7's speed cap v_o
+v_cap: 0.22             # m/s, eq. 7's speed cap v_o (as config/task*.yaml)
 reward_beta: 0.05       # eq. 7's energy weight
 seed: 1

@@ -1,5 +1,7 @@
 #include "asc_fish/core/compensator_observation.h"
 
+#include "asc_fish/core/reward.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -76,9 +78,8 @@ double compensatorReward(const FishState& s, const Eigen::Vector2d& target, doub
     throw std::invalid_argument("compensatorReward: non-finite input " +
                                 (bad.empty() ? std::string("state.vx_world/vy_world/tau") : bad));
   }
-  const double speed = std::hypot(s.vx_world, s.vy_world);
-  const double power = (s.tau.array() * s.dq.array()).abs().sum();
-  return std::cos(headingError(s.pose, target)) * std::min(speed, v_cap) - beta * power;
+  // The same eq. 7 as the in-process trainer's Task (core Reward), at this instant's power.
+  return Reward(RewardParams{v_cap, beta})(s, target, servoPower(s)).reward;
 }
 
 }  // namespace asc_fish

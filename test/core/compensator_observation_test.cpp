@@ -75,16 +75,16 @@ TEST(CompensatorReward, IsEquationSeven) {
   // Heading straight at the target at 0.3 m/s with the cap at 0.2: speed term 0.2; power
   // |0.5 * 2| + |-0.1 * 3| = 1.3 W; beta 0.1.
   FishState s = stateAt(0, 0, 0);
-  s.vx_world = 0.3;
+  s.vx_world = s.v_forward = 0.3;
   s.tau << 0.5, -0.1, 0.0, 0.0;
   s.dq << 2.0, 3.0, 0.0, 5.0;
   EXPECT_NEAR(compensatorReward(s, Eigen::Vector2d(4, 0), 0.2, 0.1), 0.2 - 0.13, 1e-12);
   // Target behind: the speed term is negative; under the cap the speed itself counts.
-  s.vx_world = 0.1;
+  s.vx_world = s.v_forward = 0.1;
   EXPECT_NEAR(compensatorReward(s, Eigen::Vector2d(-4, 0), 0.2, 0.0), -0.1, 1e-12);
-  // Speed over ground, not along the heading: sideways at 0.1 towards a target on the left.
-  s.vx_world = 0.0;
-  s.vy_world = 0.1;
+  // Speed along the heading (core Reward's v_m): sideways at 0.1 towards a target on the left.
+  s.vx_world = s.v_forward = 0.0;
+  s.vy_world = s.v_lateral = 0.1;
   EXPECT_NEAR(compensatorReward(s, Eigen::Vector2d(0, 4), 0.2, 0.0), 0.0, 1e-12);  // cos(pi/2)
   EXPECT_THROW(compensatorReward(s, Eigen::Vector2d(4, 0), -0.1, 0.1), std::invalid_argument);
   EXPECT_THROW(compensatorReward(s, Eigen::Vector2d(4, 0), 0.2, NAN), std::invalid_argument);
