@@ -39,7 +39,7 @@ class SacCompensatorNode {
     bool learning = false;          // learning at start
     bool wait_for_state = false;    // hold a tick until the state of its stamp has arrived
     int updates_per_tick = 1;
-    double v_cap = 0.19;            // m/s, eq. 7's v_o
+    double v_cap = 0.22;            // m/s, eq. 7's v_o (as config/task*.yaml)
     double reward_beta = 0.05;      // eq. 7's beta, 1/(m/s) per W
   };
 
