@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "asc_fish/core/atomic_file.h"
 #include "asc_fish/core/compensator_observation.h"
 
 namespace asc_fish {
@@ -93,38 +94,6 @@ EpisodeMetrics metricsFromYaml(const YAML::Node& n) {
   return m;
 }
 
-<<<<<<< HEAD
-void writeFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write '" + tmp + "'");
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write '" + tmp + "'");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
-}
-
-=======
-YAML::Node paramsYaml(const CpgParams& p) {
-  YAML::Node n(YAML::NodeType::Sequence);
-  const CpgVector v = p.toVector();
-  for (int i = 0; i < v.size(); ++i) n.push_back(v[i]);
-  return n;
-}
-
-CpgParams paramsFromYaml(const YAML::Node& n) {
-  Eigen::VectorXd v(kNumCpgParams);
-  for (int i = 0; i < kNumCpgParams; ++i) v[i] = n[i].as<double>();
-  return CpgParams::fromVector(v);
-}
-
-}  // namespace
-
->>>>>>> es
 std::string metricsJson(const EpisodeMetrics& m) {
   std::ostringstream s;
   s << "{\"speed_mps\": " << num(m.speed_mps) << ", \"energy_j\": " << num(m.energy_j)
