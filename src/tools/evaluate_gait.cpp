@@ -1,0 +1,108 @@
+// evaluate_gait: the trainer's own numbers for one episode. Runs one in-process core Rollout of a task
+// with CPG parameters (and optionally a compensator policy acting with its mean, as
+// AscTrainer::evaluate does) and prints its EpisodeMetrics as one JSON object on stdout. The mux is
+// the trainer's: ServoMuxConfig{} with the compensation clamp widened to the policy's action scale.
+// test/ros/bag_metrics.test compares it with scripts/analyze on a bag of the same episode.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "asc_fish/core/compensator.h"
+#include "asc_fish/core/compensator_observation.h"
+#include "asc_fish/core/cpg_params.h"
+#include "asc_fish/core/fish_sim.h"
+#include "asc_fish/core/rollout.h"
+#include "asc_fish/core/task.h"
+
+using namespace asc_fish;
+
+namespace {
+
+const char* kUsage =
+    "usage: evaluate_gait --task TASK.yaml --params PARAMS.yaml [--policy POLICY.bin] [--model MODEL.xml]\n"
+    "  --policy  a compensator policy file (Compensator::save, sac_compensator/save_policy); its\n"
+    "            mean action is added to the CPG's command. Default: no compensation.\n"
+    "Prints {\"score\":..,\"speed_mps\":..,\"energy_j\":..,\"energy_per_m\":..,\"deviation_pct\":..,\n"
+    "        \"success\":..,\"steps\":..,\"duration_s\":..,\"progress_m\":..,\"reason\":..}\n";
+
+[[noreturn]] void usageError(const std::string& why) {
+  std::cerr << "evaluate_gait: " << why << "\n" << kUsage;
+  std::exit(2);
+}
+
+// JSON has no inf: energy_per_m without progress is written as null.
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string task_path, params_path, policy_path, model = defaultModelPath();
+  for (int i = 1; i < argc; ++i) {
+    const std::string f = argv[i];
+    if (f == "--help" || f == "-h") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (i + 1 >= argc) usageError(f + " needs a value");
+    const std::string v = argv[++i];
+    if (f == "--task") task_path = v;
+    else if (f == "--params") params_path = v;
+    else if (f == "--policy") policy_path = v;
+    else if (f == "--model") model = v;
+    else usageError("unknown flag '" + f + "'");
+  }
+  if (task_path.empty()) usageError("--task is required");
+  if (params_path.empty()) usageError("--params is required");
+  try {
+    const TaskSpec task = loadTaskSpec(task_path);
+    const CpgParams params = loadCpgParams(params_path);
+    const FishSim sim(model);
+    ServoMuxConfig mux;
+    std::unique_ptr<Compensator> policy;
+    if (!policy_path.empty()) {
+      // The file names its own algorithm, sizes and scale; load() checks them again.
+      const PolicyFileContents c = readPolicyFile(policy_path);
+      CompensatorConfig cc;
+      cc.algorithm = c.algorithm;
+      cc.obs_dim = kCompensatorObsDim;
+      cc.act_dim = kNumJoints;
+      cc.hidden_sizes = c.hidden_sizes;
+      cc.action_scale = c.action_scale;
+      policy = makeCompensator(cc);
+      policy->load(policy_path);
+      mux.compensation_limit = std::max(mux.compensation_limit, cc.action_scale);
+    }
+    Rollout rollout(sim, task, HopfCpg::Options{}, mux);
+    Rollout::Options o;
+    if (policy) {
+      Compensator* p = policy.get();
+      o.compensator = [p](const FishState& s, const Eigen::Vector2d& target, const JointVector& u_g) {
+        return JointVector(p->act(compensatorObservation(s, target, u_g), true));
+      };
+    }
+    const RolloutResult r = rollout.run(params, o);
+    const EpisodeMetrics& m = r.metrics;
+    std::cout << "{\"score\": " << num(m.score) << ", \"speed_mps\": " << num(m.speed_mps)
+              << ", \"energy_j\": " << num(m.energy_j) << ", \"energy_per_m\": " << num(m.energy_per_m)
+              << ", \"deviation_pct\": " << num(m.deviation_pct) << ", \"success\": " << (m.success ? "true" : "false")
+              << ", \"steps\": " << m.steps << ", \"duration_s\": " << num(m.duration_s)
+              << ", \"progress_m\": " << num(m.progress_m) << ", \"reason\": \"" << toString(m.reason) << "\"}"
+              << std::endl;
+    if (m.reason == DoneReason::kDiverged) {
+      std::cerr << "evaluate_gait: the simulation diverged: " << r.sim_message << "\n";
+      return 1;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "evaluate_gait: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
