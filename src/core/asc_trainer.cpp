@@ -279,14 +279,17 @@ void AscTrainer::runEsPhase(const Phase& phase, int phase_index, const TrainerPr
   };
   auto on_generation = [&](const EvolutionStrategy::GenerationStats& g) {
     std::lock_guard<std::mutex> lock(mutex);
-    const EpisodeRow* best = nullptr;
+    // The generation's best by index: a pointer into rows_ would dangle when push_back reallocates.
+    long best_index = -1;
     for (auto& kv : pending) {
       kv.second.episode = ++episodes_;
       rows_.push_back(kv.second);
-      if (!best || kv.second.fitness > best->fitness) best = &rows_.back();
+      const long index = static_cast<long>(rows_.size()) - 1;
+      if (best_index < 0 || kv.second.fitness > rows_[best_index].fitness) best_index = index;
     }
     pending.clear();
-    if (progress && best) {
+    if (progress && best_index >= 0) {
+      const EpisodeRow* best = &rows_[best_index];
       TrainerProgress p;
       p.phase = &phase;
       p.phase_index = phase_index;
