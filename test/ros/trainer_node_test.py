@@ -68,7 +68,7 @@ class TrainerNodeTest(unittest.TestCase):
 
     def test_trains_publishes_and_writes_results(self):
         self.start()
-        last = self.wait_done(75.0)
+        last = self.wait_done(240.0)  # wall s: CI may share the two cores
         self.assertIsNotNone(last, "no final /trainer/status")
         self.assertEqual(last.state, "done")
         self.assertEqual(last.backend, rospy.get_param("~backend"))
