@@ -213,4 +213,26 @@ void checkPolicyMatches(const PolicyFileContents& c, const CompensatorConfig& co
   }
 }
 
+void savePolicyValues(const std::string& path, const std::string& algorithm, const CompensatorConfig& config,
+                      std::vector<double> values) {
+  PolicyFileContents c;
+  c.algorithm = algorithm;
+  c.obs_dim = config.obs_dim;
+  c.act_dim = config.act_dim;
+  c.hidden_sizes = config.hidden_sizes;
+  c.action_scale = config.action_scale;
+  c.values = std::move(values);
+  writePolicyFile(path, c);
+}
+
+std::vector<double> loadPolicyValues(const std::string& path, const CompensatorConfig& config,
+                                     std::size_t expected_values) {
+  PolicyFileContents c = readPolicyFile(path);
+  checkPolicyMatches(c, config, expected_values, path);
+  for (double v : c.values) {
+    if (!std::isfinite(v)) throw std::runtime_error("policy file " + path + " holds non-finite parameters");
+  }
+  return std::move(c.values);
+}
+
 }  // namespace asc_fish

@@ -141,26 +141,15 @@ std::vector<double> DdpgT<S>::packValues() const {
 
 template <typename S>
 void DdpgT<S>::save(const std::string& path) const {
-  PolicyFileContents c;
-  c.algorithm = "ddpg";
-  c.obs_dim = obs_dim_;
-  c.act_dim = act_dim_;
-  c.hidden_sizes = config_.hidden_sizes;
-  c.action_scale = config_.action_scale;
-  c.values = packValues();
-  writePolicyFile(path, c);
+  savePolicyValues(path, "ddpg", config_, packValues());
 }
 
 template <typename S>
 void DdpgT<S>::load(const std::string& path) {
-  const PolicyFileContents c = readPolicyFile(path);
-  checkPolicyMatches(c, config_, packValues().size(), path);
-  for (double v : c.values) {
-    if (!std::isfinite(v)) throw std::runtime_error("policy file " + path + " holds non-finite parameters");
-  }
+  const std::vector<double> values = loadPolicyValues(path, config_, packValues().size());
   std::size_t k = 0;
   for (Mlp<S>* net : {&actor_, &q_, &actor_target_, &q_target_}) {
-    for (Eigen::Index i = 0; i < net->numParams(); ++i) net->params()[i] = static_cast<S>(c.values[k++]);
+    for (Eigen::Index i = 0; i < net->numParams(); ++i) net->params()[i] = static_cast<S>(values[k++]);
   }
   actor_opt_.reset();
   q_opt_.reset();

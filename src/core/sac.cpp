@@ -249,28 +249,17 @@ std::vector<double> SacT<S>::packValues() const {
 
 template <typename S>
 void SacT<S>::save(const std::string& path) const {
-  PolicyFileContents c;
-  c.algorithm = "sac";
-  c.obs_dim = obs_dim_;
-  c.act_dim = act_dim_;
-  c.hidden_sizes = config_.hidden_sizes;
-  c.action_scale = config_.action_scale;
-  c.values = packValues();
-  writePolicyFile(path, c);
+  savePolicyValues(path, "sac", config_, packValues());
 }
 
 template <typename S>
 void SacT<S>::load(const std::string& path) {
-  const PolicyFileContents c = readPolicyFile(path);
-  checkPolicyMatches(c, config_, packValues().size(), path);
-  for (double v : c.values) {
-    if (!std::isfinite(v)) throw std::runtime_error("policy file " + path + " holds non-finite parameters");
-  }
+  const std::vector<double> values = loadPolicyValues(path, config_, packValues().size());
   std::size_t k = 0;
   for (Mlp<S>* net : {&actor_, &q1_, &q2_, &q1_target_, &q2_target_}) {
-    for (Eigen::Index i = 0; i < net->numParams(); ++i) net->params()[i] = static_cast<S>(c.values[k++]);
+    for (Eigen::Index i = 0; i < net->numParams(); ++i) net->params()[i] = static_cast<S>(values[k++]);
   }
-  log_alpha_[0] = static_cast<S>(c.values[k]);
+  log_alpha_[0] = static_cast<S>(values[k]);
   // The optimiser moments belong to the parameters they were accumulated for.
   actor_opt_.reset();
   q1_opt_.reset();

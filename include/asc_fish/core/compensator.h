@@ -104,5 +104,11 @@ PolicyFileContents readPolicyFile(const std::string& path);
 // Throws std::runtime_error when the file's algorithm, sizes or action scale differ from config.
 void checkPolicyMatches(const PolicyFileContents& contents, const CompensatorConfig& config,
                         std::size_t expected_values, const std::string& path);
+// What Sac and Ddpg share: writes a policy file of `algorithm` with config's sizes and scale, and
+// reads one back checked against config (readPolicyFile + checkPolicyMatches + finite values).
+void savePolicyValues(const std::string& path, const std::string& algorithm, const CompensatorConfig& config,
+                      std::vector<double> values);
+std::vector<double> loadPolicyValues(const std::string& path, const CompensatorConfig& config,
+                                     std::size_t expected_values);
 
 }  // namespace asc_fish
