@@ -49,6 +49,24 @@ void Adam<S>::step(Vector& params, const Vector& grad) {
   params.array() -= step * m_.array() / (v_.array().sqrt() / sqrt_c2 + eps);
 }
 
+template <typename S>
+void Adam<S>::save(BinaryWriter& w) const {
+  w.put(static_cast<std::int64_t>(t_));
+  w.putArray(m_.data(), static_cast<std::uint64_t>(m_.size()));
+  w.putArray(v_.data(), static_cast<std::uint64_t>(v_.size()));
+}
+
+template <typename S>
+void Adam<S>::load(BinaryReader& r) {
+  const auto t = r.get<std::int64_t>("the optimiser's step count");
+  const std::vector<S> m = r.getArray<S>("the optimiser's first moments", m_.size());
+  const std::vector<S> v = r.getArray<S>("the optimiser's second moments", v_.size());
+  if (t < 0) r.fail("is corrupted (negative optimiser step count)");
+  t_ = static_cast<long>(t);
+  m_ = Eigen::Map<const Vector>(m.data(), m_.size());
+  v_ = Eigen::Map<const Vector>(v.data(), v_.size());
+}
+
 template class Adam<float>;
 template class Adam<double>;
 

@@ -20,7 +20,8 @@ namespace asc_fish {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr int kCheckpointFormat = 1;
+// 2: the checkpoint holds the whole compensator learner (learner_N.bin), not only its policy.
+constexpr int kCheckpointFormat = 2;
 
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -371,8 +372,9 @@ void AscTrainer::runCompensatorPhase(const Phase& phase, int phase_index, const 
 }
 
 void AscTrainer::writeCheckpoint() {
-  // The policy file is named after the phase, and state.yaml is written last: it is the commit
-  // point, so a run killed mid-write resumes from the previous consistent checkpoint.
+  // The learner file (the whole compensator learner: networks, optimisers, replay buffer, random
+  // stream) is named after the phase, and state.yaml is written last: it is the commit point, so a
+  // run killed mid-write resumes from the previous consistent checkpoint.
   YAML::Node state;
   state["format"] = kCheckpointFormat;
   state["fingerprint"] = configFingerprint();
@@ -383,18 +385,18 @@ void AscTrainer::writeCheckpoint() {
   state["cpg_params"] = paramsYaml(params_);
   if (after_es0_.present) state["after_es0"] = metricsYaml(after_es0_.metrics);
   if (compensator_trained_) {
-    const std::string policy = "policy_" + std::to_string(completed_) + ".bin";
-    compensator_->save(path("checkpoint/" + policy));
-    state["policy"] = policy;
+    const std::string learner = "learner_" + std::to_string(completed_) + ".bin";
+    compensator_->saveLearner(path("checkpoint/" + learner));
+    state["learner"] = learner;
   }
   writeEpisodesCsv(path("checkpoint/episodes.csv"), rows_);
   YAML::Emitter out;
   out << state;
   writeFileAtomically(path("checkpoint/state.yaml"), std::string(out.c_str()) + "\n");
-  // Keep only the newest policy file.
+  // Keep only the newest learner file.
   for (const auto& entry : fs::directory_iterator(path("checkpoint"))) {
     const std::string name = entry.path().filename().string();
-    if (name.rfind("policy_", 0) == 0 && (!state["policy"] || name != state["policy"].as<std::string>())) {
+    if (name.rfind("learner_", 0) == 0 && (!state["learner"] || name != state["learner"].as<std::string>())) {
       fs::remove(entry.path());
     }
   }
@@ -428,7 +430,7 @@ bool AscTrainer::loadCheckpoint() {
   after_es0_.present = static_cast<bool>(state["after_es0"]);
   if (after_es0_.present) after_es0_.metrics = metricsFromYaml(state["after_es0"]);
   if (compensator_trained_) {
-    compensator_->load(path("checkpoint/" + state["policy"].as<std::string>()));
+    compensator_->loadLearner(path("checkpoint/" + state["learner"].as<std::string>()));
     cloneCompensatorForWorkers();
   }
   rows_ = readEpisodesCsv(path("checkpoint/episodes.csv"), episodes_);

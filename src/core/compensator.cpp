@@ -1,14 +1,13 @@
 #include "asc_fish/core/compensator.h"
 
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <sstream>
 #include <stdexcept>
 
+#include "asc_fish/core/atomic_file.h"
+#include "asc_fish/core/binary_io.h"
 #include "asc_fish/core/ddpg.h"
 #include "asc_fish/core/sac.h"
 
@@ -31,54 +30,7 @@ void require(bool ok, const std::string& field, const std::string& value, const 
 }
 
 constexpr char kMagic[8] = {'A', 'S', 'C', 'F', 'P', 'O', 'L', '\0'};
-
-std::uint64_t fnv1a(const std::string& bytes) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
-
-template <typename T>
-void put(std::string& out, const T& v) {
-  char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  out.append(b, sizeof(T));
-}
-
-// Reads fixed-size fields from the file's bytes; running past the end means a truncated file.
-class Reader {
- public:
-  Reader(const std::string& bytes, const std::string& path) : bytes_(bytes), path_(path) {}
-  template <typename T>
-  T get(const char* what) {
-    if (pos_ + sizeof(T) > bytes_.size()) {
-      throw std::runtime_error("policy file " + path_ + " is truncated (ends inside " + what +
-                               " at byte " + str(pos_) + " of " + str(bytes_.size()) + ")");
-    }
-    T v;
-    std::memcpy(&v, bytes_.data() + pos_, sizeof(T));
-    pos_ += sizeof(T);
-    return v;
-  }
-  std::string bytes(std::size_t n, const char* what) {
-    if (pos_ + n > bytes_.size()) {
-      throw std::runtime_error("policy file " + path_ + " is truncated (ends inside " + what + ")");
-    }
-    std::string s = bytes_.substr(pos_, n);
-    pos_ += n;
-    return s;
-  }
-  std::size_t pos() const { return pos_; }
-  std::size_t remaining() const { return bytes_.size() - pos_; }
-
- private:
-  const std::string& bytes_;
-  const std::string& path_;
-  std::size_t pos_ = 0;
-};
+constexpr char kLearnerMagic[8] = {'A', 'S', 'C', 'F', 'L', 'R', 'N', '\0'};
 
 }  // namespace
 
@@ -112,76 +64,60 @@ std::unique_ptr<Compensator> makeCompensator(const CompensatorConfig& config) {
   return std::make_unique<Ddpg>(config);
 }
 
+std::string policyFileBytes(const PolicyFileContents& c) {
+  BinaryWriter w;
+  w.putBytes(std::string(kMagic, sizeof(kMagic)));
+  w.put(kPolicyFileVersion);
+  w.put(static_cast<std::uint32_t>(c.algorithm.size()));
+  w.putBytes(c.algorithm);
+  w.put(static_cast<std::uint32_t>(c.obs_dim));
+  w.put(static_cast<std::uint32_t>(c.act_dim));
+  w.put(static_cast<std::uint32_t>(c.hidden_sizes.size()));
+  for (int h : c.hidden_sizes) w.put(static_cast<std::uint32_t>(h));
+  w.put(c.action_scale);
+  w.putArray(c.values.data(), c.values.size());
+  return w.finish();
+}
+
 void writePolicyFile(const std::string& path, const PolicyFileContents& c) {
-  std::string out(kMagic, sizeof(kMagic));
-  put(out, kPolicyFileVersion);
-  put(out, static_cast<std::uint32_t>(c.algorithm.size()));
-  out += c.algorithm;
-  put(out, static_cast<std::uint32_t>(c.obs_dim));
-  put(out, static_cast<std::uint32_t>(c.act_dim));
-  put(out, static_cast<std::uint32_t>(c.hidden_sizes.size()));
-  for (int h : c.hidden_sizes) put(out, static_cast<std::uint32_t>(h));
-  put(out, c.action_scale);
-  put(out, static_cast<std::uint64_t>(c.values.size()));
-  for (double v : c.values) put(out, v);
-  put(out, fnv1a(out));
   // Written beside the target and renamed, so a crash never leaves half a policy under its name.
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot write policy file " + path + " (cannot open " + tmp + ")");
-    f.write(out.data(), static_cast<std::streamsize>(out.size()));
-    if (!f) throw std::runtime_error("cannot write policy file " + path + " (write failed)");
+  try {
+    writeFileAtomically(path, policyFileBytes(c));
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot write policy file " + path + " (" + e.what() + ")");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot write policy file " + path + " (rename failed: " +
-                             std::strerror(errno) + ")");
+}
+
+PolicyFileContents parsePolicyFile(const std::string& bytes, const std::string& path) {
+  BinaryReader r(bytes, "policy file " + path);
+  if (r.bytes(sizeof(kMagic), "the magic") != std::string(kMagic, sizeof(kMagic))) {
+    r.fail("is not an asc_fish policy (bad magic)");
   }
+  const auto version = r.get<std::uint32_t>("the version");
+  if (version != kPolicyFileVersion) {
+    r.fail("has format version " + str(version) + "; this build reads version " + str(kPolicyFileVersion));
+  }
+  PolicyFileContents c;
+  const auto name_len = r.get<std::uint32_t>("the algorithm name");
+  if (name_len > 64) r.fail("is corrupted (algorithm name)");
+  c.algorithm = r.bytes(name_len, "the algorithm name");
+  c.obs_dim = static_cast<int>(r.get<std::uint32_t>("obs_dim"));
+  c.act_dim = static_cast<int>(r.get<std::uint32_t>("act_dim"));
+  const auto layers = r.get<std::uint32_t>("the layer count");
+  if (layers > 64) r.fail("is corrupted (layer count)");
+  for (std::uint32_t i = 0; i < layers; ++i) {
+    c.hidden_sizes.push_back(static_cast<int>(r.get<std::uint32_t>("the hidden sizes")));
+  }
+  c.action_scale = r.get<double>("action_scale");
+  c.values = r.getArray<double>("the values");
+  r.verifyChecksum();
+  return c;
 }
 
 PolicyFileContents readPolicyFile(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw std::runtime_error("cannot open policy file " + path);
-  const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  Reader r(bytes, path);
-  if (r.bytes(sizeof(kMagic), "the magic") != std::string(kMagic, sizeof(kMagic))) {
-    throw std::runtime_error("policy file " + path + " is not an asc_fish policy (bad magic)");
-  }
-  const auto version = r.get<std::uint32_t>("the version");
-  if (version != kPolicyFileVersion) {
-    throw std::runtime_error("policy file " + path + " has format version " + str(version) +
-                             "; this build reads version " + str(kPolicyFileVersion));
-  }
-  PolicyFileContents c;
-  const auto name_len = r.get<std::uint32_t>("the algorithm name");
-  if (name_len > 64) throw std::runtime_error("policy file " + path + " is corrupted (algorithm name)");
-  c.algorithm = r.bytes(name_len, "the algorithm name");
-  c.obs_dim = static_cast<int>(r.get<std::uint32_t>("obs_dim"));
-  c.act_dim = static_cast<int>(r.get<std::uint32_t>("act_dim"));
-  const auto layers = r.get<std::uint32_t>("the layer count");
-  if (layers > 64) throw std::runtime_error("policy file " + path + " is corrupted (layer count)");
-  for (std::uint32_t i = 0; i < layers; ++i) {
-    c.hidden_sizes.push_back(static_cast<int>(r.get<std::uint32_t>("the hidden sizes")));
-  }
-  c.action_scale = r.get<double>("action_scale");
-  const auto count = r.get<std::uint64_t>("the value count");
-  if (count > r.remaining() / sizeof(double)) {
-    throw std::runtime_error("policy file " + path + " is truncated (declares " + str(count) +
-                             " values, holds " + str(r.remaining() / sizeof(double)) + ")");
-  }
-  c.values.resize(count);
-  for (auto& v : c.values) v = r.get<double>("the values");
-  const std::size_t hashed = r.pos();
-  const auto hash = r.get<std::uint64_t>("the checksum");
-  if (r.remaining() != 0) {
-    throw std::runtime_error("policy file " + path + " has " + str(r.remaining()) +
-                             " unexpected bytes after the checksum");
-  }
-  if (hash != fnv1a(bytes.substr(0, hashed))) {
-    throw std::runtime_error("policy file " + path + " is corrupted (checksum mismatch)");
-  }
-  return c;
+  return parsePolicyFile(std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>()), path);
 }
 
 void checkPolicyMatches(const PolicyFileContents& c, const CompensatorConfig& config,
@@ -213,8 +149,8 @@ void checkPolicyMatches(const PolicyFileContents& c, const CompensatorConfig& co
   }
 }
 
-void savePolicyValues(const std::string& path, const std::string& algorithm, const CompensatorConfig& config,
-                      std::vector<double> values) {
+PolicyFileContents policyContents(const std::string& algorithm, const CompensatorConfig& config,
+                                  std::vector<double> values) {
   PolicyFileContents c;
   c.algorithm = algorithm;
   c.obs_dim = config.obs_dim;
@@ -222,7 +158,12 @@ void savePolicyValues(const std::string& path, const std::string& algorithm, con
   c.hidden_sizes = config.hidden_sizes;
   c.action_scale = config.action_scale;
   c.values = std::move(values);
-  writePolicyFile(path, c);
+  return c;
+}
+
+void savePolicyValues(const std::string& path, const std::string& algorithm, const CompensatorConfig& config,
+                      std::vector<double> values) {
+  writePolicyFile(path, policyContents(algorithm, config, std::move(values)));
 }
 
 std::vector<double> loadPolicyValues(const std::string& path, const CompensatorConfig& config,
@@ -233,6 +174,39 @@ std::vector<double> loadPolicyValues(const std::string& path, const CompensatorC
     if (!std::isfinite(v)) throw std::runtime_error("policy file " + path + " holds non-finite parameters");
   }
   return std::move(c.values);
+}
+
+BinaryWriter beginLearnerFile(const std::string& algorithm, const CompensatorConfig& config,
+                              std::vector<double> values) {
+  BinaryWriter w;
+  w.putBytes(std::string(kLearnerMagic, sizeof(kLearnerMagic)));
+  w.put(kLearnerFileVersion);
+  w.putString(policyFileBytes(policyContents(algorithm, config, std::move(values))));
+  return w;
+}
+
+void writeLearnerFile(const std::string& path, const BinaryWriter& w) {
+  try {
+    writeFileAtomically(path, w.finish());
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot write learner file " + path + " (" + e.what() + ")");
+  }
+}
+
+BinaryReader openLearnerFile(const std::string& path, const CompensatorConfig& config, std::size_t expected_values,
+                             std::vector<double>& values) {
+  BinaryReader r = BinaryReader::fromFile(path, "learner file " + path);
+  if (r.bytes(sizeof(kLearnerMagic), "the magic") != std::string(kLearnerMagic, sizeof(kLearnerMagic))) {
+    r.fail("is not an asc_fish learner checkpoint (bad magic)");
+  }
+  const auto version = r.get<std::uint32_t>("the version");
+  if (version != kLearnerFileVersion) {
+    r.fail("has format version " + str(version) + "; this build reads version " + str(kLearnerFileVersion));
+  }
+  PolicyFileContents c = parsePolicyFile(r.getString("the policy"), path);
+  checkPolicyMatches(c, config, expected_values, path);
+  values = std::move(c.values);
+  return r;
 }
 
 }  // namespace asc_fish

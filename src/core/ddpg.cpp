@@ -145,14 +145,30 @@ void DdpgT<S>::save(const std::string& path) const {
 }
 
 template <typename S>
-void DdpgT<S>::load(const std::string& path) {
-  const std::vector<double> values = loadPolicyValues(path, config_, packValues().size());
+void DdpgT<S>::unpackValues(const std::vector<double>& values) {
   std::size_t k = 0;
   for (Mlp<S>* net : {&actor_, &q_, &actor_target_, &q_target_}) {
     for (Eigen::Index i = 0; i < net->numParams(); ++i) net->params()[i] = static_cast<S>(values[k++]);
   }
+}
+
+template <typename S>
+void DdpgT<S>::load(const std::string& path) {
+  unpackValues(loadPolicyValues(path, config_, packValues().size()));
+  // The optimiser moments belong to the parameters they were accumulated for.
   actor_opt_.reset();
   q_opt_.reset();
+}
+
+template <typename S>
+void DdpgT<S>::saveLearner(const std::string& path) const {
+  saveLearnerFile<S>(path, "ddpg", config_, packValues(), {&actor_opt_, &q_opt_}, buffer_, rng_, steps_seen_, updates_);
+}
+
+template <typename S>
+void DdpgT<S>::loadLearner(const std::string& path) {
+  const LearnerRefs<S> refs{{&actor_opt_, &q_opt_}, &buffer_, &rng_, &steps_seen_, &updates_};
+  unpackValues(loadLearnerFile(path, config_, packValues().size(), refs));
 }
 
 template class DdpgT<float>;

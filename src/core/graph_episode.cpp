@@ -4,12 +4,14 @@
 
 namespace asc_fish {
 
-GraphEpisode::GraphEpisode(const TaskSpec& spec) : task_(spec), recorder_(task_) {}
+GraphEpisode::GraphEpisode(const TaskSpec& spec, Energy energy)
+    : task_(spec), recorder_(task_), energy_source_(energy) {}
 
 double GraphEpisode::power(const FishState& s) { return (s.tau.cwiseProduct(s.dq)).cwiseAbs().sum(); }
 
 void GraphEpisode::begin(const FishState& first) {
   task_.reset();
+  energy_at_begin_ = energy_source_ == Energy::kMeasured ? first.energy : 0.0;
   last_ = first;
   last_.energy = 0.0;
   recorder_.reset(last_);
@@ -22,8 +24,11 @@ bool GraphEpisode::add(FishState state) {
   if (!started_ || task_.done()) return false;
   const double dt = state.time - last_.time;
   if (!(dt > 0.0)) return false;
-  const double p0 = power(last_), p1 = power(state);
-  state.energy = last_.energy + 0.5 * (p0 + p1) * dt;
+  if (energy_source_ == Energy::kMeasured) {
+    state.energy -= energy_at_begin_;
+  } else {
+    state.energy = last_.energy + 0.5 * (power(last_) + power(state)) * dt;
+  }
   // A non-finite state (a NaN from the tracker) ends the episode as diverged inside Task::update.
   last_step_ = task_.update(state, dt);
   recorder_.add(state, last_step_);

@@ -56,8 +56,9 @@ bool GraphTrainer::run(const TrainerProgressFn& progress, const std::atomic<bool
     started_ = 0.0;
   };
   if (!initial_metrics_.present) {
-    // The initial gait, before any training (the compensator has not learnt yet).
+    // The initial gait, open loop, before any training.
     backend_.setLearning(false);
+    backend_.setCompensating(false);
     initial_metrics_.metrics = backend_.runEpisode(initial_);
     initial_metrics_.present = true;
   }
@@ -128,6 +129,7 @@ void GraphTrainer::runEsPhase(const Phase& phase, int index, const TrainerProgre
   o.threads = 1;
   EvolutionStrategy es(params_.toVector(), CpgParams::lowerBounds(), CpgParams::upperBounds(), o);
   backend_.setLearning(false);
+  backend_.setCompensating(compensator_trained_);
   Eigen::VectorXd best = params_.toVector();
   double best_fitness = -std::numeric_limits<double>::infinity();
   for (int g = 0; g < phase.units; ++g) {
@@ -161,6 +163,7 @@ void GraphTrainer::runEsPhase(const Phase& phase, int index, const TrainerProgre
 
 void GraphTrainer::runCompensatorPhase(const Phase& phase, int index, const TrainerProgressFn& progress,
                                        const std::atomic<bool>* stop) {
+  backend_.setCompensating(true);
   backend_.setLearning(true);
   for (int e = 0; e < phase.units && !(stop && *stop); ++e) {
     const EpisodeMetrics m = backend_.runEpisode(params_);
@@ -241,6 +244,7 @@ bool GraphTrainer::loadCheckpoint() {
 
 void GraphTrainer::writeResults() {
   backend_.setLearning(false);
+  backend_.setCompensating(compensator_trained_);
   const EpisodeMetrics final_metrics = backend_.runEpisode(params_);
   std::ofstream(path("task.yaml")) << taskSpecToYaml(task_);
   std::ostringstream s;

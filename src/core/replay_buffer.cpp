@@ -1,5 +1,6 @@
 #include "asc_fish/core/replay_buffer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -70,6 +71,51 @@ void ReplayBuffer<S>::sample(Eigen::Index n, Rng& rng, Batch& batch) const {
     batch.reward[j] = reward_[i];
     batch.done[j] = done_[i];
   }
+}
+
+template <typename S>
+void ReplayBuffer<S>::save(BinaryWriter& w) const {
+  w.put(static_cast<std::int64_t>(obs_.rows()));
+  w.put(static_cast<std::int64_t>(action_.rows()));
+  w.put(static_cast<std::int64_t>(capacity()));
+  w.put(static_cast<std::int64_t>(size_));
+  w.put(static_cast<std::int64_t>(next_));
+  // The filled columns only: the ring fills from column 0, so they are the first size_.
+  const auto n = static_cast<std::uint64_t>(size_);
+  w.putArray(obs_.data(), n * obs_.rows());
+  w.putArray(action_.data(), n * action_.rows());
+  w.putArray(next_obs_.data(), n * next_obs_.rows());
+  w.putArray(reward_.data(), n);
+  w.putArray(done_.data(), n);
+}
+
+template <typename S>
+void ReplayBuffer<S>::load(BinaryReader& r) {
+  const auto obs_dim = r.get<std::int64_t>("the replay buffer's shape");
+  const auto act_dim = r.get<std::int64_t>("the replay buffer's shape");
+  const auto capacity = r.get<std::int64_t>("the replay buffer's shape");
+  const auto size = r.get<std::int64_t>("the replay buffer's size");
+  const auto next = r.get<std::int64_t>("the replay buffer's position");
+  if (obs_dim != obs_.rows() || act_dim != action_.rows() || capacity != this->capacity()) {
+    r.fail("holds a replay buffer of obs " + std::to_string(obs_dim) + ", action " + std::to_string(act_dim) +
+           ", capacity " + std::to_string(capacity) + "; this one is " + std::to_string(obs_.rows()) + ", " +
+           std::to_string(action_.rows()) + ", " + std::to_string(this->capacity()));
+  }
+  if (size < 0 || size > capacity || next < 0 || next >= capacity || (size < capacity && next != size)) {
+    r.fail("is corrupted (replay buffer size " + std::to_string(size) + ", position " + std::to_string(next) + ")");
+  }
+  const std::vector<S> obs = r.getArray<S>("the replay buffer's observations", size * obs_dim);
+  const std::vector<S> action = r.getArray<S>("the replay buffer's actions", size * act_dim);
+  const std::vector<S> next_obs = r.getArray<S>("the replay buffer's next observations", size * obs_dim);
+  const std::vector<S> reward = r.getArray<S>("the replay buffer's rewards", size);
+  const std::vector<S> done = r.getArray<S>("the replay buffer's done flags", size);
+  std::copy(obs.begin(), obs.end(), obs_.data());
+  std::copy(action.begin(), action.end(), action_.data());
+  std::copy(next_obs.begin(), next_obs.end(), next_obs_.data());
+  std::copy(reward.begin(), reward.end(), reward_.data());
+  std::copy(done.begin(), done.end(), done_.data());
+  size_ = size;
+  next_ = next;
 }
 
 template class ReplayBuffer<float>;

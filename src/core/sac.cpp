@@ -253,18 +253,33 @@ void SacT<S>::save(const std::string& path) const {
 }
 
 template <typename S>
-void SacT<S>::load(const std::string& path) {
-  const std::vector<double> values = loadPolicyValues(path, config_, packValues().size());
+void SacT<S>::unpackValues(const std::vector<double>& values) {
   std::size_t k = 0;
   for (Mlp<S>* net : {&actor_, &q1_, &q2_, &q1_target_, &q2_target_}) {
     for (Eigen::Index i = 0; i < net->numParams(); ++i) net->params()[i] = static_cast<S>(values[k++]);
   }
   log_alpha_[0] = static_cast<S>(values[k]);
+}
+
+template <typename S>
+void SacT<S>::load(const std::string& path) {
+  unpackValues(loadPolicyValues(path, config_, packValues().size()));
   // The optimiser moments belong to the parameters they were accumulated for.
   actor_opt_.reset();
   q1_opt_.reset();
   q2_opt_.reset();
   alpha_opt_.reset();
+}
+
+template <typename S>
+void SacT<S>::saveLearner(const std::string& path) const {
+  saveLearnerFile<S>(path, "sac", config_, packValues(), {&actor_opt_, &q1_opt_, &q2_opt_, &alpha_opt_}, buffer_, rng_, steps_seen_, updates_);
+}
+
+template <typename S>
+void SacT<S>::loadLearner(const std::string& path) {
+  const LearnerRefs<S> refs{{&actor_opt_, &q1_opt_, &q2_opt_, &alpha_opt_}, &buffer_, &rng_, &steps_seen_, &updates_};
+  unpackValues(loadLearnerFile(path, config_, packValues().size(), refs));
 }
 
 template class SacT<float>;

@@ -64,9 +64,13 @@ MujocoFishSimNode::MujocoFishSimNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       sim_(config_.model_path, FishSimOptions{config_.control_period}) {
   sim_.reset(config_.start);
   if (config_.publish_clock) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
-  joint_pub_ = nh_.advertise<sensor_msgs::JointState>("fish/joint_states", 10);
-  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("fish/odom", 10);
-  energy_pub_ = nh_.advertise<FishEnergy>("fish/energy", 10);
+  // In lockstep the simulator waits for the controllers, not for listeners (the trainer, rosbag):
+  // a listener on a loaded machine can fall many ticks behind, and a publisher drops what its
+  // queue cannot hold. 1000 ticks (20 s of states) keeps every tick for it.
+  constexpr int kStateQueue = 1000;
+  joint_pub_ = nh_.advertise<sensor_msgs::JointState>("fish/joint_states", kStateQueue);
+  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("fish/odom", kStateQueue);
+  energy_pub_ = nh_.advertise<FishEnergy>("fish/energy", kStateQueue);
   rejected_pub_ = pnh_.advertise<std_msgs::UInt64>("rejected_commands", 1, true);
   publishRejected();
   command_sub_ = nh_.subscribe("fish/servo_command", 10, &MujocoFishSimNode::onCommand, this,

@@ -97,6 +97,7 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
         "input_timeout", p.input_timeout, "must be in (0, 10] s");
   get(pnh, "deterministic", p.deterministic);
   get(pnh, "learning", p.learning);
+  get(pnh, "active", p.active);
   get(pnh, "wait_for_state", p.wait_for_state);
   get(pnh, "updates_per_tick", p.updates_per_tick);
   check(p.updates_per_tick >= 0 && p.updates_per_tick <= 64, "updates_per_tick",
@@ -121,17 +122,20 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     ROS_INFO("sac_compensator: loaded policy %s", params_.policy_file.c_str());
   }
   learning_ = params_.learning;
+  active_ = params_.active;
   compensation_pub_ = nh.advertise<asc_fish::JointCommand>("/fish/compensation", 10);
   odom_sub_ = nh.subscribe("/fish/odom", 10, &SacCompensatorNode::onOdom, this);
   joints_sub_ = nh.subscribe("/fish/joint_states", 10, &SacCompensatorNode::onJointStates, this);
   target_sub_ = nh.subscribe("/fish/target", 1, &SacCompensatorNode::onTarget, this);
   cpg_sub_ = nh.subscribe("/fish/cpg_command", 10, &SacCompensatorNode::onCpgCommand, this);
   set_learning_srv_ = pnh.advertiseService("set_learning", &SacCompensatorNode::onSetLearning, this);
+  set_active_srv_ = pnh.advertiseService("set_active", &SacCompensatorNode::onSetActive, this);
   load_srv_ = pnh.advertiseService("load_policy", &SacCompensatorNode::onLoadPolicy, this);
   save_srv_ = pnh.advertiseService("save_policy", &SacCompensatorNode::onSavePolicy, this);
-  ROS_INFO("sac_compensator: %s, k_l %.4f rad, hidden %s, learning %s",
+  ROS_INFO("sac_compensator: %s, k_l %.4f rad, hidden %s, learning %s, %s",
            params_.compensator.algorithm.c_str(), params_.compensator.action_scale,
-           show(params_.compensator.hidden_sizes).c_str(), learning_ ? "on" : "off");
+           show(params_.compensator.hidden_sizes).c_str(), learning_ ? "on" : "off",
+           active_ ? "active" : "inactive (zero output)");
 }
 
 void SacCompensatorNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
@@ -257,6 +261,12 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
     publish(msg->header, zero);
     return;
   }
+  if (!active_) {
+    // Switched off (the trainer's open-loop episodes): zero, and nothing learnt from them.
+    have_previous_ = false;
+    publish(msg->header, zero);
+    return;
+  }
   const ros::Time tick = msg->header.stamp;
   if (!have_odom_ || !have_joints_ || !have_target_ || !fresh(tick, odom_stamp_) ||
       !fresh(tick, joints_stamp_)) {
@@ -311,6 +321,15 @@ bool SacCompensatorNode::onSetLearning(std_srvs::SetBool::Request& req,
   res.message = std::string("learning ") + (learning_ ? "on" : "off") + ", " +
                 std::to_string(compensator_->bufferSize()) + " transitions stored, " +
                 std::to_string(compensator_->updates()) + " updates so far";
+  ROS_INFO("sac_compensator: %s", res.message.c_str());
+  return true;
+}
+
+bool SacCompensatorNode::onSetActive(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+  active_ = req.data;
+  have_previous_ = false;
+  res.success = true;
+  res.message = active_ ? "active: the policy compensates" : "inactive: zero compensation, no learning";
   ROS_INFO("sac_compensator: %s", res.message.c_str());
   return true;
 }

@@ -1,11 +1,13 @@
 #include "asc_fish/ros/trainer_node.h"
 
 #include <asc_fish/FilePath.h>
+#include <asc_fish/FishEnergy.h>
 #include <asc_fish/ResetSim.h>
 #include <asc_fish/SetCpgParams.h>
 #include <asc_fish/TrainerStatus.h>
 #include <std_srvs/SetBool.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -27,6 +29,7 @@ const char* kCpgSet = "/cpg_global/set_params";
 const char* kLoadPolicy = "/sac_compensator/load_policy";
 const char* kSavePolicy = "/sac_compensator/save_policy";
 const char* kSetLearning = "/sac_compensator/set_learning";
+const char* kSetActive = "/sac_compensator/set_active";
 
 std::string fmtTime(double s) {
   char buf[32];
@@ -55,6 +58,10 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
   p.autostart = r.get<bool>("autostart", true);
   p.shutdown_when_done = r.get<bool>("shutdown_when_done", true);
   p.real_fish = r.get<bool>("real_fish", false);
+  const std::string energy = r.get<std::string>("energy_source", p.real_fish ? "efforts" : "measured");
+  if (energy == "measured") p.measured_energy = true;
+  else if (energy == "efforts") p.measured_energy = false;
+  else r.fail("energy_source", "= '" + energy + "' must be 'measured' (/fish/energy) or 'efforts' (from /fish/joint_states)");
   p.episode_timeout = r.inRange("episode_timeout", 300.0, 1e-3, 86400.0);
   if (p.real_fish && p.backend != Backend::kGraph) r.fail("real_fish", "= true needs ~backend graph");
 
@@ -102,6 +109,9 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   target_pub_ = nh_.advertise<geometry_msgs::PointStamped>("/fish/target", 1, true);
   odom_sub_ = nh_.subscribe("/fish/odom", 1000, &TrainerNode::onOdom, this, ros::TransportHints().tcpNoDelay());
   joints_sub_ = nh_.subscribe("/fish/joint_states", 1000, &TrainerNode::onJointStates, this, ros::TransportHints().tcpNoDelay());
+  if (params_.measured_energy) {
+    energy_sub_ = nh_.subscribe("/fish/energy", 1000, &TrainerNode::onEnergy, this, ros::TransportHints().tcpNoDelay());
+  }
   start_srv_ = pnh_.advertiseService("start", &TrainerNode::onStart, this);
   stop_srv_ = pnh_.advertiseService("stop", &TrainerNode::onStop, this);
   publishTarget(params_.task.targets.front());
@@ -206,6 +216,8 @@ void TrainerNode::onPhaseDone(const Phase& phase, const CpgParams& params, const
   if (params_.backend != Backend::kInproc) return;  // the graph nodes already run the controller
   // Push the new controller to the live nodes; without them (no graph running) only warn.
   setCpgParams(params, false);
+  // Before the first compensator phase the demonstration runs open loop, as the phase did.
+  setCompensating(!policy_path.empty());
   if (!policy_path.empty()) {
     FilePath srv;
     srv.request.path = policy_path;
@@ -292,11 +304,14 @@ void TrainerNode::pauseSim(bool pause) {
 EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
   const bool required = params_.backend == Backend::kGraph;
   setCpgParams(params, required);
-  GraphEpisode episode(params_.task);
+  GraphEpisode episode(params_.task, params_.measured_energy ? GraphEpisode::Energy::kMeasured
+                                                             : GraphEpisode::Energy::kFromEfforts);
   publishTarget(episode.currentTarget());
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     received_.clear();
+    pending_.clear();
+    skipped_ticks_ = 0;
     collecting_ = true;
     operator_ready_ = false;
   }
@@ -349,6 +364,10 @@ EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
   lock.unlock();
   pauseSim(true);
   if (!episode.done()) throw std::runtime_error("shut down during an episode");
+  if (skipped_ticks_ > 0) {
+    ROS_WARN("trainer: %ld ticks of this episode were skipped (incomplete): its score is over %d ticks", skipped_ticks_,
+             episode.ticks());
+  }
   return episode.metrics();
 }
 
@@ -357,6 +376,12 @@ void TrainerNode::setLearning(bool on) {
   srv.request.data = on;
   call(kSetLearning, srv, true);
   if (!srv.response.success) throw std::runtime_error(std::string(kSetLearning) + " refused: " + srv.response.message);
+}
+
+void TrainerNode::setCompensating(bool on) {
+  std_srvs::SetBool srv;
+  srv.request.data = on;
+  call(kSetActive, srv, params_.backend == Backend::kGraph);
 }
 
 void TrainerNode::savePolicy(const std::string& path) {
@@ -379,35 +404,58 @@ void TrainerNode::loadPolicy(const std::string& path) {
 
 void TrainerNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(state_mutex_);
-  odoms_.push_back(msg);
-  if (odoms_.size() > kPairWindow) odoms_.pop_front();
-  for (auto it = joints_.begin(); it != joints_.end(); ++it) {
-    if ((*it)->header.stamp == msg->header.stamp) {
-      pair(*msg, **it);
-      joints_.erase(it);
-      return;
-    }
-  }
+  pending_[msg->header.stamp].odom = msg;
+  last_odom_ = std::max(last_odom_, msg->header.stamp);
+  handOnTicks();
 }
 
 void TrainerNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(state_mutex_);
-  // Odometry and joint states of a tick come on two connections, in either order: pair by stamp.
-  for (auto it = odoms_.rbegin(); it != odoms_.rend(); ++it) {
-    if ((*it)->header.stamp == msg->header.stamp) {
-      pair(**it, *msg);
-      return;
+  pending_[msg->header.stamp].joints = msg;
+  last_joints_ = std::max(last_joints_, msg->header.stamp);
+  handOnTicks();
+}
+
+void TrainerNode::onEnergy(const FishEnergy::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  Pending& p = pending_[msg->header.stamp];
+  p.energy = msg->energy;
+  p.has_energy = true;
+  last_energy_ = std::max(last_energy_, msg->header.stamp);
+  handOnTicks();
+}
+
+void TrainerNode::handOnTicks() {
+  // A tick's odometry, joint states (and energy) come on separate connections, so in any order,
+  // and a connection may lag the others by a tick or more: ticks are paired by stamp and handed on
+  // in stamp order (GraphEpisode skips a tick older than the last it scored). The oldest tick waits
+  // for its missing messages while they may still come; each connection delivers in order, so a
+  // message missing from a topic that has already sent a later stamp never will.
+  const bool need_energy = params_.measured_energy;
+  while (!pending_.empty()) {
+    const auto it = pending_.begin();
+    const ros::Time& stamp = it->first;
+    const Pending& p = it->second;
+    if (p.odom && p.joints && (p.has_energy || !need_energy)) {
+      pair(*p.odom, *p.joints, p.has_energy ? p.energy : 0.0);
+      pending_.erase(it);
+      continue;
     }
-  }
-  joints_.push_back(msg);
-  if (joints_.size() > kPairWindow) {
-    ROS_WARN_THROTTLE(5.0, "trainer: /fish/joint_states at %.3f s without /fish/odom of the same stamp: skipped",
-                      joints_.front()->header.stamp.toSec());
-    joints_.pop_front();
+    const bool no_odom = !p.odom && last_odom_ > stamp;
+    const bool no_joints = !p.joints && last_joints_ > stamp;
+    const bool no_energy = need_energy && !p.has_energy && last_energy_ > stamp;
+    if (!no_odom && !no_joints && !no_energy && pending_.size() <= kPairWindow) break;
+    if (collecting_) {
+      ++skipped_ticks_;
+      ROS_WARN_THROTTLE(5.0, "trainer: the tick at %.3f s came without %s%s%s: skipped", stamp.toSec(),
+                        p.odom ? "" : "/fish/odom ", p.joints ? "" : "/fish/joint_states ",
+                        p.has_energy || !need_energy ? "" : "/fish/energy (no simulator? set energy_source:=efforts)");
+    }
+    pending_.erase(it);
   }
 }
 
-void TrainerNode::pair(const nav_msgs::Odometry& odom, const sensor_msgs::JointState& js) {
+void TrainerNode::pair(const nav_msgs::Odometry& odom, const sensor_msgs::JointState& js, double energy) {
   if (!collecting_) return;
   const std::size_t n = js.name.size();
   if (js.position.size() != n || js.velocity.size() != n || (!js.effort.empty() && js.effort.size() != n)) {
@@ -433,6 +481,7 @@ void TrainerNode::pair(const nav_msgs::Odometry& odom, const sensor_msgs::JointS
       return;
     }
   }
+  s.energy = energy;
   const auto& p = odom.pose.pose.position;
   const auto& o = odom.pose.pose.orientation;
   const auto& v = odom.twist.twist.linear;

@@ -100,6 +100,30 @@ TEST(AscTrainer, AStoppedRunResumesFromItsCheckpointWithNothingLost) {
   EXPECT_EQ(slurp(a + "/cpg_params.yaml"), slurp(b + "/cpg_params.yaml"));
 }
 
+// Killed after a compensator phase, the run goes on with the learner as it was: its networks, the
+// optimisers' moments, the temperature, the replay buffer and the random stream, so the next
+// compensator phase learns exactly as in the uninterrupted run.
+TEST(AscTrainer, ARunKilledAfterACompensatorPhaseResumesWithTheWholeLearner) {
+  FishSim sim(defaultModelPath());
+  TrainConfig config = tinyConfig();
+  config.rounds = 2;  // es0, sac1, es1, sac2, es2
+  const std::string a = freshDir("uninterrupted2"), b = freshDir("interrupted2");
+  {
+    AscTrainer trainer(sim, shortTask(), config, handGaitParams(), a);
+    ASSERT_TRUE(trainer.run());
+  }
+  {
+    AscTrainer trainer(sim, shortTask(), config, handGaitParams(), b);
+    EXPECT_FALSE(trainer.run(nullptr, nullptr, /*max_phases=*/2));  // "killed" after sac1
+  }
+  AscTrainer resumed(sim, shortTask(), config, handGaitParams(), b);
+  EXPECT_EQ(resumed.completedPhases(), 2);
+  ASSERT_TRUE(resumed.run());
+  EXPECT_EQ(slurp(a + "/episodes.csv"), slurp(b + "/episodes.csv"));
+  EXPECT_EQ(slurp(a + "/cpg_params.yaml"), slurp(b + "/cpg_params.yaml"));
+  EXPECT_TRUE(slurp(a + "/policy.bin") == slurp(b + "/policy.bin")) << "the final policies differ";
+}
+
 TEST(AscTrainer, AStopRequestMidPhaseDropsOnlyThatPhase) {
   FishSim sim(defaultModelPath());
   const std::string d = freshDir("stop");

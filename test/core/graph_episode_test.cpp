@@ -1,6 +1,6 @@
 // GraphEpisode scores the states a graph reports as core Rollout scores its own episode: same ticks,
-// same end, same position metrics; the energy (integrated here at the tick rate) below the
-// simulator's per-physics-step integral, within 35 %.
+// same end, same position metrics; with the simulator's energy (/fish/energy) the same energy, and
+// with the energy integrated here at the tick rate from efforts, below it, within 35 %.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,14 +22,19 @@ TaskSpec shortTask() {
 
 CpgParams handGait() { return loadCpgParams(std::string(ASC_FISH_SOURCE_DIR) + "/config/cpg_hand_gait.yaml"); }
 
-}  // namespace
-
-TEST(GraphEpisode, ReproducesTheRolloutsMetricsFromTheReportedStates) {
+// The in-process episode the graph's states are taken from.
+RolloutResult recordedRollout() {
   FishSim sim(defaultModelPath());
   Rollout rollout(sim, shortTask());
   Rollout::Options o;
   o.record_trajectory = true;
-  const RolloutResult r = rollout.run(handGait(), o);
+  return rollout.run(handGait(), o);
+}
+
+}  // namespace
+
+TEST(GraphEpisode, ReproducesTheRolloutsMetricsFromTheReportedStates) {
+  const RolloutResult r = recordedRollout();
   ASSERT_TRUE(r.metrics.success);
 
   GraphEpisode episode(shortTask());
@@ -55,6 +60,30 @@ TEST(GraphEpisode, ReproducesTheRolloutsMetricsFromTheReportedStates) {
   EXPECT_LT(g.energy_j, m.energy_j);
   EXPECT_GT(g.energy_j, 0.65 * m.energy_j);
   EXPECT_FALSE(episode.add(r.trajectory.back().state)) << "no tick after the end";
+}
+
+TEST(GraphEpisode, WithMeasuredEnergyTheEpisodesEnergyIsTheSimulatorsSinceTheFirstState) {
+  const RolloutResult r = recordedRollout();
+  ASSERT_TRUE(r.metrics.success);
+
+  // The simulator's counter need not be zero at the episode's first state (a reset that came late).
+  const double offset = 7.5;
+  GraphEpisode episode(shortTask(), GraphEpisode::Energy::kMeasured);
+  FishState first = r.trajectory.front().state;
+  first.energy += offset;
+  episode.begin(first);
+  for (size_t i = 1; i < r.trajectory.size() && !episode.done(); ++i) {
+    FishState s = r.trajectory[i].state;
+    s.energy += offset;
+    s.tau.setZero();  // efforts are not used
+    EXPECT_TRUE(episode.add(s));
+  }
+  ASSERT_TRUE(episode.done());
+  const EpisodeMetrics g = episode.metrics(), m = r.metrics;
+  EXPECT_EQ(g.steps, m.steps);
+  EXPECT_NEAR(g.energy_j, m.energy_j, 1e-12 * m.energy_j);
+  EXPECT_NEAR(g.energy_per_m, m.energy_per_m, 1e-12 * m.energy_per_m);
+  EXPECT_NEAR(g.score, m.score, 1e-12);
 }
 
 TEST(GraphEpisode, ANonFiniteStateEndsTheEpisodeAsDiverged) {

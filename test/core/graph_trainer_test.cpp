@@ -38,6 +38,8 @@ class RolloutBackend : public EpisodeBackend {
   EpisodeMetrics runEpisode(const CpgParams& p) override {
     ++episodes;
     if (learning) ++learning_episodes;
+    if (compensating) ++compensated_episodes;
+    if (learning && !compensating) ++learning_without_compensating;
     if (stop_after > 0 && episodes == stop_after && stop) *stop = true;
     return rollout_.run(p).metrics;
   }
@@ -45,13 +47,14 @@ class RolloutBackend : public EpisodeBackend {
     learning = on;
     calls += on ? "L" : "l";
   }
+  void setCompensating(bool on) override { compensating = on; }
   void savePolicy(const std::string& path) override { std::ofstream(path) << "policy " << episodes; }
   void loadPolicy(const std::string& path) override {
     if (!fs::exists(path)) throw std::runtime_error("no policy " + path);
     loaded = path;
   }
-  int episodes = 0, learning_episodes = 0, stop_after = 0;
-  bool learning = false;
+  int episodes = 0, learning_episodes = 0, stop_after = 0, compensated_episodes = 0, learning_without_compensating = 0;
+  bool learning = false, compensating = true;
   std::string calls, loaded;
   std::atomic<bool>* stop = nullptr;
 
@@ -91,6 +94,10 @@ TEST(GraphTrainer, RunsEveryPlannedEpisodeThroughTheBackend) {
   // Training episodes plus the initial, after-es0 and final evaluations.
   EXPECT_EQ(backend.episodes, planned + 3);
   EXPECT_EQ(backend.learning_episodes, 2);
+  // Open loop for the initial gait, es0 and the after-es0 evaluation, as in process; the
+  // compensator acts from its first phase on: sac1 (2), es1 (5), the final evaluation.
+  EXPECT_EQ(backend.compensated_episodes, 2 + 5 + 1);
+  EXPECT_EQ(backend.learning_without_compensating, 0);
   ASSERT_EQ(trainer.rows().size(), static_cast<size_t>(planned));
   EXPECT_EQ(trainer.rows()[10].phase, "sac1");
   EXPECT_EQ(trainer.rows()[10].module, Module::kCompensator);

@@ -148,6 +148,75 @@ TEST_P(PolicyFileTest, RefusesWrongVersionTruncatedAndCorruptedFiles) {
   std::remove(bad.c_str());
 }
 
+// The learner checkpoint: a learner loaded from it goes on exactly as the saved one does (same
+// exploring actions, same updates), which a policy file alone does not give.
+TEST_P(PolicyFileTest, LearnerRoundTripGoesOnExactlyAsTheSavedLearner) {
+  auto a = makeCompensator(fishConfig(GetParam()));
+  trainABit(*a);
+  const std::string path = tempPath(GetParam() + "_learner");
+  a->saveLearner(path);
+  auto b = makeCompensator(fishConfig(GetParam()));
+  b->loadLearner(path);
+  EXPECT_EQ(b->bufferSize(), a->bufferSize());
+  EXPECT_EQ(b->updates(), a->updates());
+  auto policy_only = makeCompensator(fishConfig(GetParam()));
+  const std::string policy = tempPath(GetParam() + "_policy_only");
+  a->save(policy);
+  policy_only->load(policy);
+  trainABit(*a);
+  trainABit(*b);
+  trainABit(*policy_only);
+  EXPECT_EQ(b->act(probe(), true), a->act(probe(), true));
+  EXPECT_EQ(b->act(probe(), false), a->act(probe(), false)) << "the random streams differ";
+  EXPECT_NE(policy_only->act(probe(), true), a->act(probe(), true))
+      << "the policy file alone should not carry the learning state (the test would prove nothing)";
+  std::remove(path.c_str());
+  std::remove(policy.c_str());
+}
+
+TEST_P(PolicyFileTest, LearnerFileRefusesOtherFilesTruncationAndCorruption) {
+  auto a = makeCompensator(fishConfig(GetParam()));
+  trainABit(*a);
+  const std::string good = tempPath(GetParam() + "_learner_good");
+  const std::string bad = tempPath(GetParam() + "_learner_bad");
+  a->saveLearner(good);
+  const std::string bytes = readBytes(good);
+  const auto expectLearnerRefused = [&](Compensator& c, const std::string& why) {
+    const long buffer = c.bufferSize();
+    const Eigen::VectorXd before = c.act(probe(), true);
+    try {
+      c.loadLearner(bad);
+      FAIL() << "accepted a learner file that is " << why;
+    } catch (const std::runtime_error& e) {
+      EXPECT_THAT(e.what(), HasSubstr(why));
+      EXPECT_THAT(e.what(), HasSubstr(bad));
+    }
+    EXPECT_EQ(c.act(probe(), true), before) << "a refused load changed the policy";
+    EXPECT_EQ(c.bufferSize(), buffer) << "a refused load changed the replay buffer";
+  };
+  auto c = makeCompensator(fishConfig(GetParam()));
+  a->save(bad);  // a policy file is not a learner file
+  expectLearnerRefused(*c, "bad magic");
+  for (std::size_t cut : {std::size_t{10}, bytes.size() / 3, bytes.size() - 9}) {
+    writeBytes(bad, bytes.substr(0, cut));
+    expectLearnerRefused(*c, "truncated");
+  }
+  // In the networks, in the state after them (the random stream near the end), in the counters.
+  for (std::size_t at : {bytes.size() / 2, bytes.size() - 3000, bytes.size() - 12}) {
+    std::string flipped = bytes;
+    flipped[at] ^= 0x10;
+    writeBytes(bad, flipped);
+    expectLearnerRefused(*c, "corrupted");
+  }
+  CompensatorConfig wider = fishConfig(GetParam());
+  wider.hidden_sizes = {32, 16};
+  auto other = makeCompensator(wider);
+  writeBytes(bad, bytes);
+  expectLearnerRefused(*other, "hidden");
+  std::remove(good.c_str());
+  std::remove(bad.c_str());
+}
+
 INSTANTIATE_TEST_SUITE_P(Algorithms, PolicyFileTest, testing::Values("sac", "ddpg"));
 
 TEST(PolicyFile, SaveToAnUnwritablePathThrows) {

@@ -45,6 +45,37 @@ TEST(ReplayBuffer, OverwritesTheOldestWhenFull) {
   EXPECT_LE(b.obs.row(0).maxCoeff(), 6.0f);
 }
 
+// A checkpointed buffer, full and wrapped or partly filled, samples and goes on as the original.
+TEST(ReplayBuffer, SaveAndLoadRestoreTheTransitionsAndTheRingPosition) {
+  for (int stored : {2, 7}) {
+    ReplayBuffer<float> a(2, 1, 3);
+    for (int i = 0; i < stored; ++i) a.add(v2(i, -i), Eigen::VectorXd::Constant(1, i), i, v2(i, 1), i % 2 == 0);
+    BinaryWriter w;
+    a.save(w);
+    ReplayBuffer<float> b(2, 1, 3);
+    BinaryReader r(w.finish(), "test buffer");
+    b.load(r);
+    r.verifyChecksum();
+    a.add(v2(9, 9), Eigen::VectorXd::Constant(1, 9), 9, v2(9, 9), false);
+    b.add(v2(9, 9), Eigen::VectorXd::Constant(1, 9), 9, v2(9, 9), false);
+    ASSERT_EQ(a.size(), b.size());
+    Rng ra(5), rb(5);
+    ReplayBuffer<float>::Batch ba, bb;
+    a.sample(50, ra, ba);
+    b.sample(50, rb, bb);
+    EXPECT_EQ(ba.obs, bb.obs) << stored;
+    EXPECT_EQ(ba.action, bb.action);
+    EXPECT_EQ(ba.reward, bb.reward);
+    EXPECT_EQ(ba.next_obs, bb.next_obs);
+    EXPECT_EQ(ba.done, bb.done);
+
+    ReplayBuffer<float> other(2, 1, 4);
+    BinaryReader r2(w.finish(), "test buffer");
+    EXPECT_THROW(other.load(r2), std::runtime_error) << "another capacity";
+    EXPECT_EQ(other.size(), 0);
+  }
+}
+
 TEST(ReplayBuffer, RefusesBadTransitions) {
   ReplayBuffer<double> buf(2, 1, 3);
   const double nan = std::nan("");

@@ -209,6 +209,38 @@ TEST_F(SacCompensatorNodeTest, ServicesSaveLoadAndToggleLearning) {
   std::remove(path.c_str());
 }
 
+TEST_F(SacCompensatorNodeTest, SwitchedOffItCompensatesWithZeroAndLearnsNothing) {
+  sendTarget(4.0, 0.0);
+  sendFresh(300.0);
+  const auto on = tick(300.0);
+  ASSERT_FALSE(allZero(on));
+
+  std_srvs::SetBool sb;
+  sb.request.data = false;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/set_active", sb));
+  EXPECT_TRUE(sb.response.success);
+  std_srvs::SetBool learn;
+  learn.request.data = true;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/set_learning", learn));
+  const std::string stored_before = learn.response.message.substr(learn.response.message.find(','));
+  for (int i = 0; i < 5; ++i) {
+    const double t = 301.0 + 0.02 * i;
+    sendFresh(t);
+    const auto m = tick(t);
+    expectWellFormed(m);
+    EXPECT_TRUE(allZero(m)) << "inactive, tick " << i;
+  }
+  learn.request.data = false;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/set_learning", learn));
+  EXPECT_EQ(learn.response.message.substr(learn.response.message.find(',')), stored_before)
+      << "transitions were stored while inactive";
+
+  sb.request.data = true;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/set_active", sb));
+  sendFresh(310.0);
+  EXPECT_FALSE(allZero(tick(310.0)));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {

@@ -29,6 +29,9 @@ class TrainerBadParams(unittest.TestCase):
     def test_unknown_backend(self):
         self.assert_refused(["backend", "foo"], backend="foo")
 
+    def test_unknown_energy_source(self):
+        self.assert_refused(["energy_source", "joules", "measured", "efforts"], energy_source="joules")
+
     def test_missing_results_dir(self):
         self.assert_refused(["results_dir", "required"], results_dir=None)
 

@@ -3,16 +3,19 @@
 runs through the topics), publishes /trainer/status with increasing
 episodes and /fish/target, writes the results folder, and runs its demonstration episodes through
 the graph (the simulated fish moves)."""
+import bisect
 import csv
 import json
 import os
+import subprocess
+import tempfile
 import threading
 import time
 import unittest
 
 import rospy
 import rostest
-from asc_fish.msg import TrainerStatus
+from asc_fish.msg import FishEnergy, TrainerStatus
 from geometry_msgs.msg import PointStamped
 from nav_msgs.msg import Odometry
 from std_srvs.srv import Trigger
@@ -29,6 +32,8 @@ class TrainerNodeTest(unittest.TestCase):
         rospy.Subscriber("/trainer/status", TrainerStatus, self.on_status, queue_size=100)
         rospy.Subscriber("/fish/target", PointStamped, self.on_target, queue_size=10)
         rospy.Subscriber("/fish/odom", Odometry, self.on_odom, queue_size=100)
+        self.energies = []
+        rospy.Subscriber("/fish/energy", FishEnergy, self.on_energy, queue_size=1000)
         self.dir = rospy.get_param("/trainer/results_dir")
 
     def on_status(self, msg):
@@ -42,6 +47,10 @@ class TrainerNodeTest(unittest.TestCase):
     def on_odom(self, msg):
         with self.lock:
             self.max_x = max(self.max_x, msg.pose.pose.position.x)
+
+    def on_energy(self, msg):
+        with self.lock:
+            self.energies.append(msg.energy)
 
     def wait_done(self, seconds):
         end = time.time() + seconds
@@ -106,6 +115,36 @@ class TrainerNodeTest(unittest.TestCase):
         self.assertEqual(rows[-1]["phase"], "es1")
         # Episodes ran through the graph (inproc: the demonstrations): the simulated fish swam.
         self.assertGreater(max_x, 0.2)
+        if rospy.get_param("~backend") == "graph":
+            # Each episode's energy is the simulator's own integral at the episode's last tick (the
+            # sim resets it to 0), not the 50 Hz estimate from the joint states (about 25 % low).
+            with self.lock:
+                published = sorted(self.energies)
+            for r in rows:
+                e = float(r["energy_j"])
+                self.assertGreater(e, 0.0)
+                i = bisect.bisect_left(published, e * (1 - 1e-7))
+                self.assertTrue(i < len(published) and published[i] <= e * (1 + 1e-7),
+                                "episode %s: energy %s J was never published on /fish/energy" % (r["episode"], e))
+            self.assert_es0_equals_in_process(rows, summary["seed"])
+
+    def assert_es0_equals_in_process(self, rows, seed):
+        # The nodes are the core, for training too: phase es0 through the graph (open loop, the same
+        # ES seeded the same way) is the in-process es0 of train_asc, row for row, tick for tick.
+        out = tempfile.mkdtemp(prefix="trainer_graph_inproc_")
+        proc = subprocess.run(["rosrun", "asc_fish", "train_asc", "--results", os.path.join(out, "run"),
+                               "--task", rospy.get_param("/trainer/task"),
+                               "--config", rospy.get_param("/trainer/train_config"),
+                               "--seed", str(seed), "--threads", "1", "--quiet"],
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True, timeout=300)
+        self.assertEqual(proc.returncode, 0, proc.stdout)
+        with open(os.path.join(out, "run", "episodes.csv")) as f:
+            inproc = [r for r in csv.DictReader(f) if r["phase"] == "es0"]
+        graph = [r for r in rows if r["phase"] == "es0"]
+        self.assertEqual(len(graph), len(inproc))
+        fields = ("score", "speed_mps", "energy_j", "deviation_pct", "success", "steps", "fitness")
+        for g, i in zip(graph, inproc):
+            self.assertEqual([g[k] for k in fields], [i[k] for k in fields], "es0 episode %s" % g["episode"])
 
 
 if __name__ == "__main__":

@@ -3,6 +3,8 @@
 // torch.optim.Adam without weight decay.
 #include <Eigen/Core>
 
+#include "asc_fish/core/binary_io.h"
+
 namespace asc_fish {
 
 struct AdamOptions {
@@ -26,6 +28,9 @@ class Adam {
   void reset();
 
   long steps() const { return t_; }
+  // The moments and the step count (a checkpoint); load() throws on another size, unchanged.
+  void save(BinaryWriter& w) const;
+  void load(BinaryReader& r);
   const AdamOptions& options() const { return options_; }
 
  private:

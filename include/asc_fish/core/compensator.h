@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "asc_fish/core/binary_io.h"
+
 namespace asc_fish {
 
 struct CompensatorConfig {
@@ -77,6 +79,12 @@ class Compensator {
   // the compensator is unchanged when it refuses.
   virtual void save(const std::string& path) const = 0;
   virtual void load(const std::string& path) = 0;
+  // The whole learner, for a checkpoint: the networks, the optimisers' moments, the temperature,
+  // the replay buffer, the random stream and the counters, so a learner loaded from it goes on
+  // exactly as the one saved would have. Written atomically; loadLearner() refuses, as load() does,
+  // a file of another version, algorithm or sizes, a truncated or corrupted one, unchanged.
+  virtual void saveLearner(const std::string& path) const = 0;
+  virtual void loadLearner(const std::string& path) = 0;
 };
 
 // Builds the compensator config.algorithm names; throws std::invalid_argument for a bad config.
@@ -97,6 +105,9 @@ struct PolicyFileContents {
   std::vector<double> values;  // the networks' parameters, in the algorithm's own order
 };
 
+// The file's bytes, and the bytes parsed back (errors name `path`).
+std::string policyFileBytes(const PolicyFileContents& contents);
+PolicyFileContents parsePolicyFile(const std::string& bytes, const std::string& path);
 // Throws std::runtime_error naming the path when it cannot be written.
 void writePolicyFile(const std::string& path, const PolicyFileContents& contents);
 // Throws std::runtime_error naming the path and what is wrong.
@@ -104,11 +115,27 @@ PolicyFileContents readPolicyFile(const std::string& path);
 // Throws std::runtime_error when the file's algorithm, sizes or action scale differ from config.
 void checkPolicyMatches(const PolicyFileContents& contents, const CompensatorConfig& config,
                         std::size_t expected_values, const std::string& path);
+// The contents for a policy of `algorithm` with config's sizes and scale.
+PolicyFileContents policyContents(const std::string& algorithm, const CompensatorConfig& config,
+                                  std::vector<double> values);
 // What Sac and Ddpg share: writes a policy file of `algorithm` with config's sizes and scale, and
 // reads one back checked against config (readPolicyFile + checkPolicyMatches + finite values).
 void savePolicyValues(const std::string& path, const std::string& algorithm, const CompensatorConfig& config,
                       std::vector<double> values);
 std::vector<double> loadPolicyValues(const std::string& path, const CompensatorConfig& config,
                                      std::size_t expected_values);
+
+// ---------------------------------------------------------------- learner checkpoint
+// "ASCFLRN\0", uint32 version, the policy file's bytes (uint64 length + bytes), then the
+// algorithm's learning state in its own order, uint64 FNV-1a hash of everything before it.
+constexpr std::uint32_t kLearnerFileVersion = 1;
+
+// What Sac and Ddpg share: a writer holding the header and the policy, to which the algorithm
+// appends its learning state; and a reader past the policy (checked against config, values out).
+BinaryWriter beginLearnerFile(const std::string& algorithm, const CompensatorConfig& config,
+                              std::vector<double> values);
+void writeLearnerFile(const std::string& path, const BinaryWriter& w);
+BinaryReader openLearnerFile(const std::string& path, const CompensatorConfig& config, std::size_t expected_values,
+                             std::vector<double>& values);
 
 }  // namespace asc_fish

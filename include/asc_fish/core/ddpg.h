@@ -8,6 +8,7 @@
 
 #include "asc_fish/core/adam.h"
 #include "asc_fish/core/compensator.h"
+#include "asc_fish/core/learner_file.h"
 #include "asc_fish/core/mlp.h"
 #include "asc_fish/core/random.h"
 #include "asc_fish/core/replay_buffer.h"
@@ -35,6 +36,8 @@ class DdpgT : public Compensator {
   long updates() const override { return updates_; }
   void save(const std::string& path) const override;
   void load(const std::string& path) override;
+  void saveLearner(const std::string& path) const override;
+  void loadLearner(const std::string& path) override;
 
   // Critic loss mean((Q(s, a) - y)^2), y = r + gamma (1 - done) Q'(s', tanh(actor'(s'))).
   double criticLoss(const Batch& batch, Vector* grad_q);
@@ -48,6 +51,7 @@ class DdpgT : public Compensator {
 
  private:
   std::vector<double> packValues() const;
+  void unpackValues(const std::vector<double>& values);
 
   CompensatorConfig config_;
   int obs_dim_ = 0, act_dim_ = 0;

@@ -1,10 +1,11 @@
 #pragma once
 // GraphEpisode: scores an episode from the states the fish reports one control tick at a time
 // (the ROS graph: /fish/odom + /fish/joint_states), with the same Task and EpisodeMetricsRecorder
-// the in-process Rollout uses. The caller gives each state's time since the reset; the energy is
-// integrated here from the reported efforts and velocities (trapezoid over the ticks) because the
-// graph does not carry the simulator's per-physics-step integral: a graph episode's energy is an
-// estimate at the tick rate, and 0 on a fish whose servos report no effort.
+// the in-process Rollout uses. The caller gives each state's time since the reset. The energy is
+// either measured (each state's `energy` is the simulator's per-physics-step integral, from
+// /fish/energy: the episode's energy equals Rollout's) or, on a fish that reports no energy,
+// integrated here from the reported efforts and velocities (trapezoid over the ticks): an estimate
+// at the tick rate that misses the power's peaks between ticks, and 0 without efforts.
 #include <Eigen/Core>
 
 #include "asc_fish/core/episode_metrics.h"
@@ -15,9 +16,11 @@ namespace asc_fish {
 
 class GraphEpisode {
  public:
-  explicit GraphEpisode(const TaskSpec& spec);  // validates
+  enum class Energy { kMeasured, kFromEfforts };
+  explicit GraphEpisode(const TaskSpec& spec, Energy energy = Energy::kFromEfforts);  // validates
 
-  // The first state of the episode (time since reset, usually 0). Starts over.
+  // The first state of the episode (time since reset, usually 0). Starts over. With measured
+  // energy, the episode's energy counts from this state's.
   void begin(const FishState& first);
   // The state at the end of a tick. Its time must be later than the previous state's; a state with
   // a time that is not (a repeated or late message) is ignored and returns false. Returns true when
@@ -39,6 +42,8 @@ class GraphEpisode {
 
   Task task_;
   EpisodeMetricsRecorder recorder_;
+  Energy energy_source_;
+  double energy_at_begin_ = 0.0;
   FishState last_;
   TaskStep last_step_;
   bool started_ = false;

@@ -28,6 +28,9 @@ class EpisodeBackend {
   virtual EpisodeMetrics runEpisode(const CpgParams& params) = 0;
   // The compensator learns (exploring) during the following episodes, or acts on its mean.
   virtual void setLearning(bool on) = 0;
+  // Off: the compensator outputs zero (the initial open-loop episode and phase es0, before it has
+  // learnt anything, as in process); on: it acts.
+  virtual void setCompensating(bool on) = 0;
   virtual void savePolicy(const std::string& path) = 0;
   virtual void loadPolicy(const std::string& path) = 0;
 };

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <sstream>
+#include <string>
 #include <type_traits>
 
 namespace asc_fish {
@@ -14,6 +16,21 @@ class Rng {
   explicit Rng(std::uint64_t seed = 1) : engine_(seed) {}
 
   void seed(std::uint64_t s) { engine_.seed(s); }
+  // The engine's state as text (the standard's own format), for a checkpoint. setState() returns
+  // false, unchanged, on text that is not such a state.
+  std::string state() const {
+    std::ostringstream o;
+    o << engine_;
+    return o.str();
+  }
+  bool setState(const std::string& text) {
+    std::istringstream in(text);
+    std::mt19937_64 e;
+    in >> e;
+    if (in.fail()) return false;
+    engine_ = e;
+    return true;
+  }
 
   // Uniform in [0, 1).
   double uniform() { return static_cast<double>(engine_() >> 11) * (1.0 / 9007199254740992.0); }

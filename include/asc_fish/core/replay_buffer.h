@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "asc_fish/core/binary_io.h"
 #include "asc_fish/core/random.h"
 
 namespace asc_fish {
@@ -38,6 +39,10 @@ class ReplayBuffer {
   Eigen::Index size() const { return size_; }
   Eigen::Index capacity() const { return obs_.cols(); }
   void clear() { size_ = next_ = 0; }
+  // The stored transitions and the ring's position (a checkpoint); load() throws on another
+  // shape or capacity, unchanged.
+  void save(BinaryWriter& w) const;
+  void load(BinaryReader& r);
 
  private:
   Matrix obs_, action_, next_obs_;

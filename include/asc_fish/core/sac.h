@@ -19,6 +19,7 @@
 
 #include "asc_fish/core/adam.h"
 #include "asc_fish/core/compensator.h"
+#include "asc_fish/core/learner_file.h"
 #include "asc_fish/core/mlp.h"
 #include "asc_fish/core/random.h"
 #include "asc_fish/core/replay_buffer.h"
@@ -50,6 +51,8 @@ class SacT : public Compensator {
   long updates() const override { return updates_; }
   void save(const std::string& path) const override;
   void load(const std::string& path) override;
+  void saveLearner(const std::string& path) const override;
+  void loadLearner(const std::string& path) override;
 
   double alpha() const;
   double targetEntropy() const { return target_entropy_; }
@@ -88,6 +91,7 @@ class SacT : public Compensator {
   // Forward of the actor on obs with noise eps into w (y, log_prob, and what backward needs).
   void policyForward(const Matrix& obs, const Matrix& eps, PolicyWork& w);
   std::vector<double> packValues() const;
+  void unpackValues(const std::vector<double>& values);
 
   CompensatorConfig config_;
   int obs_dim_ = 0, act_dim_ = 0;

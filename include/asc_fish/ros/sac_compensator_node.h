@@ -37,6 +37,7 @@ class SacCompensatorNode {
     double input_timeout = 0.1;     // s
     bool deterministic = true;      // with learning off: the mean action (else a sample)
     bool learning = false;          // learning at start
+    bool active = true;             // compensating at start (false: zero output, no learning)
     bool wait_for_state = false;    // hold a tick until the state of its stamp has arrived
     int updates_per_tick = 1;
     double v_cap = 0.22;            // m/s, eq. 7's v_o (as config/task*.yaml)
@@ -58,6 +59,7 @@ class SacCompensatorNode {
   void answer(const asc_fish::JointCommand::ConstPtr& msg);
   void answerPendingIfStateArrived();
   bool onSetLearning(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
+  bool onSetActive(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
   bool onLoadPolicy(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res);
   bool onSavePolicy(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res);
 
@@ -67,6 +69,7 @@ class SacCompensatorNode {
   Params params_;
   std::unique_ptr<Compensator> compensator_;
   bool learning_ = false;
+  bool active_ = true;
 
   FishState state_;
   bool have_odom_ = false, have_joints_ = false, have_target_ = false;
@@ -80,7 +83,7 @@ class SacCompensatorNode {
 
   ros::Publisher compensation_pub_;
   ros::Subscriber odom_sub_, joints_sub_, target_sub_, cpg_sub_;
-  ros::ServiceServer set_learning_srv_, load_srv_, save_srv_;
+  ros::ServiceServer set_learning_srv_, set_active_srv_, load_srv_, save_srv_;
 };
 
 }  // namespace asc_fish

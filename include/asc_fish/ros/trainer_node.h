@@ -8,6 +8,7 @@
 // /fish/joint_states into a core GraphEpisode (demonstration episodes, and every graph episode).
 // Every parameter is read and checked in readParams() before anything is advertised.
 #include <geometry_msgs/PointStamped.h>
+#include <asc_fish/FishEnergy.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
@@ -17,6 +18,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -47,6 +49,9 @@ class TrainerNode : public EpisodeBackend {
     bool autostart = true;
     bool shutdown_when_done = true;
     bool real_fish = false;         // ~real_fish: no sim reset; each graph episode waits for ~start
+    // ~energy_source: measured (/fish/energy, the simulator's integral; default in simulation) or
+    // efforts (integrated from /fish/joint_states at the tick rate; default with real_fish)
+    bool measured_energy = true;
     double episode_timeout = 300.0; // ~episode_timeout: wall s for one graph episode, (0, 86400]
     // What the files above hold, loaded and validated.
     TaskSpec task;
@@ -66,6 +71,7 @@ class TrainerNode : public EpisodeBackend {
   // EpisodeBackend: one episode through the graph.
   EpisodeMetrics runEpisode(const CpgParams& params) override;
   void setLearning(bool on) override;
+  void setCompensating(bool on) override;
   void savePolicy(const std::string& path) override;
   void loadPolicy(const std::string& path) override;
 
@@ -77,8 +83,11 @@ class TrainerNode : public EpisodeBackend {
 
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
   void onJointStates(const sensor_msgs::JointState::ConstPtr& msg);
-  // One tick's state from its odometry and joint states (caller holds state_mutex_).
-  void pair(const nav_msgs::Odometry& odom, const sensor_msgs::JointState& js);
+  void onEnergy(const FishEnergy::ConstPtr& msg);
+  // Hands the complete ticks on to the worker in stamp order (caller holds state_mutex_).
+  void handOnTicks();
+  // One tick's state from its odometry, joint states and energy (caller holds state_mutex_).
+  void pair(const nav_msgs::Odometry& odom, const sensor_msgs::JointState& js, double energy);
   bool onStart(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onStop(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
 
@@ -103,7 +112,7 @@ class TrainerNode : public EpisodeBackend {
   std::unique_ptr<GraphTrainer> graph_;
 
   ros::Publisher status_pub_, target_pub_;
-  ros::Subscriber odom_sub_, joints_sub_;
+  ros::Subscriber odom_sub_, joints_sub_, energy_sub_;
   ros::ServiceServer start_srv_, stop_srv_;
 
   std::thread worker_;
@@ -119,9 +128,18 @@ class TrainerNode : public EpisodeBackend {
   bool collecting_ = false;
   bool operator_ready_ = false;
   std::deque<Received> received_;
-  static constexpr std::size_t kPairWindow = 20;
-  std::deque<nav_msgs::Odometry::ConstPtr> odoms_;
-  std::deque<sensor_msgs::JointState::ConstPtr> joints_;
+  // Ticks waiting for a message of a topic that has not sent a later stamp yet. Only a topic that
+  // stopped fills it: a connection that lags (a loaded machine) must not lose ticks, so it is wide.
+  static constexpr std::size_t kPairWindow = 3000;
+  long skipped_ticks_ = 0;  // in the current episode
+  struct Pending {
+    nav_msgs::Odometry::ConstPtr odom;
+    sensor_msgs::JointState::ConstPtr joints;
+    bool has_energy = false;
+    double energy = 0.0;
+  };
+  std::map<ros::Time, Pending> pending_;  // by stamp
+  ros::Time last_odom_, last_joints_, last_energy_;  // the newest stamp each topic has sent
 };
 
 }  // namespace asc_fish
