@@ -15,7 +15,8 @@ namespace asc_fish {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr int kGraphCheckpointFormat = 1;
+// 2: the checkpoint holds the compensator's whole learner (learner_N.bin), not only its policy.
+constexpr int kGraphCheckpointFormat = 2;
 
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -187,9 +188,9 @@ void GraphTrainer::writeCheckpoint() {
   if (initial_metrics_.present) state["initial"] = metricsYaml(initial_metrics_.metrics);
   if (after_es0_.present) state["after_es0"] = metricsYaml(after_es0_.metrics);
   if (compensator_trained_) {
-    const std::string policy = "policy_" + std::to_string(completed_) + ".bin";
-    backend_.savePolicy(path("checkpoint/" + policy));
-    state["policy"] = policy;
+    const std::string learner = "learner_" + std::to_string(completed_) + ".bin";
+    backend_.saveLearner(path("checkpoint/" + learner));
+    state["learner"] = learner;
   }
   writeEpisodesCsv(path("checkpoint/episodes.csv"), rows_);
   YAML::Emitter out;
@@ -197,13 +198,12 @@ void GraphTrainer::writeCheckpoint() {
   writeFileAtomically(path("checkpoint/state.yaml"), std::string(out.c_str()) + "\n");
   for (const auto& entry : fs::directory_iterator(path("checkpoint"))) {
     const std::string name = entry.path().filename().string();
-    if (name.rfind("policy_", 0) == 0 && (!state["policy"] || name != state["policy"].as<std::string>())) {
+    if (name.rfind("learner_", 0) == 0 && (!state["learner"] || name != state["learner"].as<std::string>())) {
       fs::remove(entry.path());
     }
   }
   saveCpgParams(path("cpg_params.yaml"), params_, "CPG parameters after phase " + phases_[completed_ - 1].name);
-  if (compensator_trained_) fs::copy_file(path("checkpoint/" + state["policy"].as<std::string>()), path("policy.bin"),
-                                          fs::copy_options::overwrite_existing);
+  if (compensator_trained_) backend_.savePolicy(path("policy.bin"));
   writeEpisodesCsv(path("episodes.csv"), rows_);
 }
 
@@ -234,7 +234,7 @@ bool GraphTrainer::loadCheckpoint() {
   if (initial_metrics_.present) initial_metrics_.metrics = metricsFromYaml(state["initial"]);
   after_es0_.present = static_cast<bool>(state["after_es0"]);
   if (after_es0_.present) after_es0_.metrics = metricsFromYaml(state["after_es0"]);
-  if (compensator_trained_) backend_.loadPolicy(path("checkpoint/" + state["policy"].as<std::string>()));
+  if (compensator_trained_) backend_.loadLearner(path("checkpoint/" + state["learner"].as<std::string>()));
   rows_ = readEpisodesCsv(path("checkpoint/episodes.csv"), episodes_);
   if (static_cast<long>(rows_.size()) != episodes_) {
     throw std::runtime_error("checkpoint episodes.csv holds fewer rows than state.yaml counts");

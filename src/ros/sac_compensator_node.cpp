@@ -132,6 +132,8 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   set_active_srv_ = pnh.advertiseService("set_active", &SacCompensatorNode::onSetActive, this);
   load_srv_ = pnh.advertiseService("load_policy", &SacCompensatorNode::onLoadPolicy, this);
   save_srv_ = pnh.advertiseService("save_policy", &SacCompensatorNode::onSavePolicy, this);
+  load_learner_srv_ = pnh.advertiseService("load_learner", &SacCompensatorNode::onLoadLearner, this);
+  save_learner_srv_ = pnh.advertiseService("save_learner", &SacCompensatorNode::onSaveLearner, this);
   ROS_INFO("sac_compensator: %s, k_l %.4f rad, hidden %s, learning %s, %s",
            params_.compensator.algorithm.c_str(), params_.compensator.action_scale,
            show(params_.compensator.hidden_sizes).c_str(), learning_ ? "on" : "off",
@@ -334,33 +336,40 @@ bool SacCompensatorNode::onSetActive(std_srvs::SetBool::Request& req, std_srvs::
   return true;
 }
 
-bool SacCompensatorNode::onLoadPolicy(asc_fish::FilePath::Request& req,
-                                      asc_fish::FilePath::Response& res) {
+bool SacCompensatorNode::fileService(const char* what, const std::string& path, asc_fish::FilePath::Response& res,
+                                     const std::function<void(const std::string&)>& action) {
   try {
-    compensator_->load(req.path);
-    have_previous_ = false;
+    action(path);
     res.success = true;
-    res.message = "loaded " + req.path;
+    res.message = std::string(what) + " " + path;
   } catch (const std::exception& e) {
     res.success = false;
     res.message = e.what();
   }
-  ROS_INFO("sac_compensator: load_policy: %s", res.message.c_str());
+  ROS_INFO("sac_compensator: %s: %s", what, res.message.c_str());
   return true;
 }
 
-bool SacCompensatorNode::onSavePolicy(asc_fish::FilePath::Request& req,
-                                      asc_fish::FilePath::Response& res) {
-  try {
-    compensator_->save(req.path);
-    res.success = true;
-    res.message = "saved " + req.path;
-  } catch (const std::exception& e) {
-    res.success = false;
-    res.message = e.what();
-  }
-  ROS_INFO("sac_compensator: save_policy: %s", res.message.c_str());
-  return true;
+bool SacCompensatorNode::onLoadPolicy(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res) {
+  return fileService("loaded", req.path, res, [this](const std::string& p) {
+    compensator_->load(p);
+    have_previous_ = false;
+  });
+}
+
+bool SacCompensatorNode::onSavePolicy(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res) {
+  return fileService("saved", req.path, res, [this](const std::string& p) { compensator_->save(p); });
+}
+
+bool SacCompensatorNode::onLoadLearner(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res) {
+  return fileService("loaded learner", req.path, res, [this](const std::string& p) {
+    compensator_->loadLearner(p);
+    have_previous_ = false;
+  });
+}
+
+bool SacCompensatorNode::onSaveLearner(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res) {
+  return fileService("saved learner", req.path, res, [this](const std::string& p) { compensator_->saveLearner(p); });
 }
 
 }  // namespace asc_fish

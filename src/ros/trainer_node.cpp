@@ -30,6 +30,8 @@ const char* kLoadPolicy = "/sac_compensator/load_policy";
 const char* kSavePolicy = "/sac_compensator/save_policy";
 const char* kSetLearning = "/sac_compensator/set_learning";
 const char* kSetActive = "/sac_compensator/set_active";
+const char* kSaveLearner = "/sac_compensator/save_learner";
+const char* kLoadLearner = "/sac_compensator/load_learner";
 
 std::string fmtTime(double s) {
   char buf[32];
@@ -384,23 +386,21 @@ void TrainerNode::setCompensating(bool on) {
   call(kSetActive, srv, params_.backend == Backend::kGraph);
 }
 
-void TrainerNode::savePolicy(const std::string& path) {
-  FilePath srv;
-  srv.request.path = path;
-  call(kSavePolicy, srv, true);
-  if (!srv.response.success) throw std::runtime_error(std::string(kSavePolicy) + " failed: " + srv.response.message);
-}
-
-void TrainerNode::loadPolicy(const std::string& path) {
+void TrainerNode::fileCall(const char* service, const std::string& path) {
   FilePath srv;
   srv.request.path = path;
   // On resume the node may be starting together with sac_compensator: give it time to appear.
-  if (!ros::service::waitForService(kLoadPolicy, ros::Duration(30.0))) {
-    throw std::runtime_error(std::string("service ") + kLoadPolicy + " is not available");
+  if (!ros::service::waitForService(service, ros::Duration(30.0))) {
+    throw std::runtime_error(std::string("service ") + service + " is not available");
   }
-  call(kLoadPolicy, srv, true);
-  if (!srv.response.success) throw std::runtime_error(std::string(kLoadPolicy) + " failed: " + srv.response.message);
+  call(service, srv, true);
+  if (!srv.response.success) throw std::runtime_error(std::string(service) + " failed: " + srv.response.message);
 }
+
+void TrainerNode::savePolicy(const std::string& path) { fileCall(kSavePolicy, path); }
+void TrainerNode::loadPolicy(const std::string& path) { fileCall(kLoadPolicy, path); }
+void TrainerNode::saveLearner(const std::string& path) { fileCall(kSaveLearner, path); }
+void TrainerNode::loadLearner(const std::string& path) { fileCall(kLoadLearner, path); }
 
 void TrainerNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(state_mutex_);

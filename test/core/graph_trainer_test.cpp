@@ -53,6 +53,11 @@ class RolloutBackend : public EpisodeBackend {
     if (!fs::exists(path)) throw std::runtime_error("no policy " + path);
     loaded = path;
   }
+  void saveLearner(const std::string& path) override { std::ofstream(path) << "learner " << episodes; }
+  void loadLearner(const std::string& path) override {
+    if (!fs::exists(path)) throw std::runtime_error("no learner " + path);
+    loaded = path;
+  }
   int episodes = 0, learning_episodes = 0, stop_after = 0, compensated_episodes = 0, learning_without_compensating = 0;
   bool learning = false, compensating = true;
   std::string calls, loaded;

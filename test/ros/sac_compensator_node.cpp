@@ -200,6 +200,19 @@ TEST_F(SacCompensatorNodeTest, ServicesSaveLoadAndToggleLearning) {
   const auto restored = tick(211.0);
   EXPECT_EQ(restored.position, before.position);
 
+  // The whole learner (the graph trainer's checkpoint): saved, loaded back; a policy file is not one.
+  asc_fish::FilePath learner;
+  learner.request.path = "/tmp/asc_fish_sac_compensator_rostest_learner.bin";
+  ASSERT_TRUE(ros::service::call("/sac_compensator/save_learner", learner));
+  EXPECT_TRUE(learner.response.success) << learner.response.message;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/load_learner", learner));
+  EXPECT_TRUE(learner.response.success) << learner.response.message;
+  asc_fish::FilePath not_learner = fp;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/load_learner", not_learner));
+  EXPECT_FALSE(not_learner.response.success);
+  EXPECT_NE(not_learner.response.message.find("bad magic"), std::string::npos) << not_learner.response.message;
+  std::remove(learner.request.path.c_str());
+
   // A missing file is refused with a message naming it; the node keeps running.
   asc_fish::FilePath missing;
   missing.request.path = "/tmp/asc_fish_no_such_policy.bin";

@@ -31,8 +31,11 @@ class EpisodeBackend {
   // Off: the compensator outputs zero (the initial open-loop episode and phase es0, before it has
   // learnt anything, as in process); on: it acts.
   virtual void setCompensating(bool on) = 0;
+  // The deployable policy (results policy.bin), and the whole learner (the checkpoint).
   virtual void savePolicy(const std::string& path) = 0;
   virtual void loadPolicy(const std::string& path) = 0;
+  virtual void saveLearner(const std::string& path) = 0;
+  virtual void loadLearner(const std::string& path) = 0;
 };
 
 class GraphTrainer {

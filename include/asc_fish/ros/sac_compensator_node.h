@@ -11,6 +11,7 @@
 // whatever order the three messages arrive in; a command still waiting when the next one arrives is
 // answered then with what there is. The compensation copies the CPG command's frame_id, so the
 // episode-start marker (episode_marker.h) reaches the mux; that marker also ends the transition chain.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -62,6 +63,12 @@ class SacCompensatorNode {
   bool onSetActive(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
   bool onLoadPolicy(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res);
   bool onSavePolicy(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res);
+  // The whole learner (networks, optimisers, replay buffer, random stream): the graph trainer's checkpoint.
+  bool onLoadLearner(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res);
+  bool onSaveLearner(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res);
+  // Runs a file action for a service: success, or the reason in the reply; the node keeps running.
+  bool fileService(const char* what, const std::string& path, asc_fish::FilePath::Response& res,
+                   const std::function<void(const std::string&)>& action);
 
   void publish(const std_msgs::Header& header, const JointVector& action);
   bool fresh(const ros::Time& tick, const ros::Time& stamp) const;
@@ -83,7 +90,7 @@ class SacCompensatorNode {
 
   ros::Publisher compensation_pub_;
   ros::Subscriber odom_sub_, joints_sub_, target_sub_, cpg_sub_;
-  ros::ServiceServer set_learning_srv_, set_active_srv_, load_srv_, save_srv_;
+  ros::ServiceServer set_learning_srv_, set_active_srv_, load_srv_, save_srv_, load_learner_srv_, save_learner_srv_;
 };
 
 }  // namespace asc_fish

@@ -74,6 +74,8 @@ class TrainerNode : public EpisodeBackend {
   void setCompensating(bool on) override;
   void savePolicy(const std::string& path) override;
   void loadPolicy(const std::string& path) override;
+  void saveLearner(const std::string& path) override;
+  void loadLearner(const std::string& path) override;
 
  private:
   struct Received {
@@ -104,6 +106,8 @@ class TrainerNode : public EpisodeBackend {
   template <class Srv>
   bool call(const std::string& name, Srv& srv, bool required);
   void setCpgParams(const CpgParams& params, bool required);
+  // A sac_compensator file service (waits up to 30 s for it); throws when it fails.
+  void fileCall(const char* service, const std::string& path);
   void pauseSim(bool pause);
 
   ros::NodeHandle nh_, pnh_;
