@@ -66,6 +66,11 @@ Eigen::VectorXd compensatorObservation(const FishState& s, const Eigen::Vector2d
 
 double compensatorReward(const FishState& s, const Eigen::Vector2d& target, double v_cap,
                          double beta) {
+  return compensatorReward(s, target, v_cap, beta, servoPower(s));
+}
+
+double compensatorReward(const FishState& s, const Eigen::Vector2d& target, double v_cap, double beta,
+                         double power) {
   if (!std::isfinite(v_cap) || v_cap < 0.0) {
     throw std::invalid_argument("compensatorReward: v_cap " + std::to_string(v_cap) + " must be >= 0");
   }
@@ -74,12 +79,12 @@ double compensatorReward(const FishState& s, const Eigen::Vector2d& target, doub
   }
   const std::string bad = firstNonFiniteInput(s, target, JointVector::Zero());
   if (!bad.empty() || !std::isfinite(s.vx_world) || !std::isfinite(s.vy_world) ||
-      !s.tau.allFinite()) {
+      !s.tau.allFinite() || !std::isfinite(power)) {
     throw std::invalid_argument("compensatorReward: non-finite input " +
-                                (bad.empty() ? std::string("state.vx_world/vy_world/tau") : bad));
+                                (bad.empty() ? std::string("state.vx_world/vy_world/tau or power") : bad));
   }
-  // The same eq. 7 as the in-process trainer's Task (core Reward), at this instant's power.
-  return Reward(RewardParams{v_cap, beta})(s, target, servoPower(s)).reward;
+  // The same eq. 7 as the in-process trainer's Task (core Reward).
+  return Reward(RewardParams{v_cap, beta})(s, target, power).reward;
 }
 
 }  // namespace asc_fish

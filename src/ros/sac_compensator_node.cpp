@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "asc_fish/core/compensator_observation.h"
+#include "asc_fish/core/reward.h"
 #include "asc_fish/ros/episode_marker.h"
 
 namespace asc_fish {
@@ -126,6 +127,7 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   compensation_pub_ = nh.advertise<asc_fish::JointCommand>("/fish/compensation", 10);
   odom_sub_ = nh.subscribe("/fish/odom", 10, &SacCompensatorNode::onOdom, this);
   joints_sub_ = nh.subscribe("/fish/joint_states", 10, &SacCompensatorNode::onJointStates, this);
+  energy_sub_ = nh.subscribe("/fish/energy", 10, &SacCompensatorNode::onEnergy, this);
   target_sub_ = nh.subscribe("/fish/target", 1, &SacCompensatorNode::onTarget, this);
   cpg_sub_ = nh.subscribe("/fish/cpg_command", 10, &SacCompensatorNode::onCpgCommand, this);
   set_learning_srv_ = pnh.advertiseService("set_learning", &SacCompensatorNode::onSetLearning, this);
@@ -200,6 +202,18 @@ void SacCompensatorNode::onJointStates(const sensor_msgs::JointState::ConstPtr& 
   answerPendingIfStateArrived();
 }
 
+void SacCompensatorNode::onEnergy(const FishEnergy::ConstPtr& msg) {
+  if (!finite(msg->power)) {
+    ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite /fish/energy dropped");
+    return;
+  }
+  if (!have_energy_) ROS_INFO("sac_compensator: /fish/energy is published: the reward uses each tick's mean power");
+  have_energy_ = true;
+  energy_stamp_ = msg->header.stamp;
+  tick_power_ = msg->power;
+  answerPendingIfStateArrived();
+}
+
 void SacCompensatorNode::onTarget(const geometry_msgs::PointStamped::ConstPtr& msg) {
   if (!finite(msg->point.x) || !finite(msg->point.y)) {
     ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite /fish/target dropped");
@@ -218,6 +232,7 @@ void SacCompensatorNode::answerPendingIfStateArrived() {
   if (!pending_) return;
   const ros::Time t = pending_->header.stamp;
   if (!have_odom_ || !have_joints_ || odom_stamp_ < t || joints_stamp_ < t) return;
+  if (have_energy_ && energy_stamp_ < t) return;  // the simulator publishes it: wait for it too
   const auto msg = pending_;
   pending_.reset();
   answer(msg);
@@ -286,7 +301,10 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
     const Eigen::VectorXd action = compensator_->act(obs, learning_ ? false : params_.deterministic);
     if (learning_) {
       if (have_previous_) {
-        const double reward = compensatorReward(state_, target_, params_.v_cap, params_.reward_beta);
+        // The tick's mean power from the simulator's energy integral, as in process; without
+        // /fish/energy (a real fish) the power at this instant from the joint states.
+        const double power = have_energy_ && energy_stamp_ == tick ? tick_power_ : servoPower(state_);
+        const double reward = compensatorReward(state_, target_, params_.v_cap, params_.reward_beta, power);
         compensator_->observe(previous_obs_, previous_action_, reward, obs, false);
         for (int k = 0; k < params_.updates_per_tick; ++k) compensator_->update();
       }

@@ -1,4 +1,5 @@
 #include "asc_fish/core/compensator_observation.h"
+#include "asc_fish/core/reward.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -90,6 +91,18 @@ TEST(CompensatorReward, IsEquationSeven) {
   EXPECT_THROW(compensatorReward(s, Eigen::Vector2d(4, 0), 0.2, NAN), std::invalid_argument);
   s.tau[3] = NAN;
   EXPECT_THROW(compensatorReward(s, Eigen::Vector2d(4, 0), 0.2, 0.1), std::invalid_argument);
+}
+
+TEST(CompensatorReward, WithTheTicksMeanPowerGivenItUsesThatInsteadOfTheInstantsPower) {
+  FishState s = stateAt(0, 0, 0);
+  s.vx_world = s.v_forward = 0.15;
+  s.tau << 0.5, -0.1, 0.0, 0.0;
+  s.dq << 2.0, 3.0, 0.0, 5.0;  // 1.3 W at this instant
+  EXPECT_NEAR(compensatorReward(s, Eigen::Vector2d(4, 0), 0.2, 0.1, 0.4), 0.15 - 0.04, 1e-12);
+  // The in-process trainer's Task reward for the same state and power: one eq. 7.
+  EXPECT_NEAR(compensatorReward(s, Eigen::Vector2d(4, 0), 0.2, 0.1, 0.4),
+              Reward(RewardParams{0.2, 0.1})(s, Eigen::Vector2d(4, 0), 0.4).reward, 1e-15);
+  EXPECT_THROW(compensatorReward(s, Eigen::Vector2d(4, 0), 0.2, 0.1, NAN), std::invalid_argument);
 }
 
 }  // namespace

@@ -45,5 +45,9 @@ Eigen::VectorXd compensatorObservation(const FishState& s, const Eigen::Vector2d
 // or a negative v_cap or beta.
 double compensatorReward(const FishState& s, const Eigen::Vector2d& target, double v_cap,
                          double beta);
+// The same with the tick's mean power given (W): what the in-process trainer's Task uses, from the
+// simulator's energy integral (/fish/energy's `power`), rather than the power at this instant.
+double compensatorReward(const FishState& s, const Eigen::Vector2d& target, double v_cap, double beta,
+                         double power);
 
 }  // namespace asc_fish

@@ -24,6 +24,7 @@
 #include <std_srvs/SetBool.h>
 
 #include "asc_fish/FilePath.h"
+#include "asc_fish/FishEnergy.h"
 #include "asc_fish/JointCommand.h"
 #include "asc_fish/core/compensator.h"
 #include "asc_fish/core/fish_types.h"
@@ -56,6 +57,7 @@ class SacCompensatorNode {
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
   void onJointStates(const sensor_msgs::JointState::ConstPtr& msg);
   void onTarget(const geometry_msgs::PointStamped::ConstPtr& msg);
+  void onEnergy(const FishEnergy::ConstPtr& msg);
   void onCpgCommand(const asc_fish::JointCommand::ConstPtr& msg);  // the control tick
   void answer(const asc_fish::JointCommand::ConstPtr& msg);
   void answerPendingIfStateArrived();
@@ -81,6 +83,10 @@ class SacCompensatorNode {
   FishState state_;
   bool have_odom_ = false, have_joints_ = false, have_target_ = false;
   ros::Time odom_stamp_, joints_stamp_;
+  // /fish/energy, once the simulator has published one: the tick's mean power for the reward.
+  bool have_energy_ = false;
+  ros::Time energy_stamp_;
+  double tick_power_ = 0.0;
   asc_fish::JointCommand::ConstPtr pending_;  // a tick waiting for its state (wait_for_state)
   Eigen::Vector2d target_ = Eigen::Vector2d::Zero();
 
@@ -89,7 +95,7 @@ class SacCompensatorNode {
   Eigen::VectorXd previous_obs_, previous_action_;
 
   ros::Publisher compensation_pub_;
-  ros::Subscriber odom_sub_, joints_sub_, target_sub_, cpg_sub_;
+  ros::Subscriber odom_sub_, joints_sub_, energy_sub_, target_sub_, cpg_sub_;
   ros::ServiceServer set_learning_srv_, set_active_srv_, load_srv_, save_srv_, load_learner_srv_, save_learner_srv_;
 };
 
