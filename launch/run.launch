@@ -48,6 +48,8 @@
   <node pkg="asc_fish" type="sac_compensator" name="sac_compensator" output="screen" required="true">
     <rosparam command="load" file="$(arg sac_params)"/>
     <param name="policy_file" value="$(arg policy)" if="$(eval policy != '')"/>
+    <!-- The hand gait runs open loop: the compensator outputs zero. -->
+    <param name="active" value="$(eval controller != 'hand')"/>
   </node>
   <include file="$(find asc_fish)/launch/servo_mux.launch">
     <arg name="config" value="$(arg mux_params)"/>
