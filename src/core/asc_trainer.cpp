@@ -414,13 +414,16 @@ bool AscTrainer::loadCheckpoint() {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error("cannot read checkpoint '" + state_path + "': " + e.what());
   }
-  if (!state["format"] || state["format"].as<int>() != kCheckpointFormat) {
-    throw std::runtime_error("checkpoint '" + state_path + "' has another format version");
-  }
-  if (state["fingerprint"].as<std::string>() != configFingerprint()) {
+  if (!state["fingerprint"] || state["fingerprint"].as<std::string>() != configFingerprint()) {
     throw std::runtime_error("results folder '" + dir_ +
                              "' holds a checkpoint of another task, config or initial gait: give another "
                              "results_dir or delete it");
+  }
+  // Another run's checkpoint is named as such whatever its format; this run's in an older format
+  // cannot be resumed.
+  if (!state["format"] || state["format"].as<int>() != kCheckpointFormat) {
+    throw std::runtime_error("checkpoint '" + state_path + "' has another format version (an older asc_fish wrote "
+                             "it): give another results_dir or delete it");
   }
   completed_ = state["completed_phases"].as<int>();
   episodes_ = state["episodes"].as<long>();

@@ -148,4 +148,16 @@ TEST(AscTrainer, ACheckpointOfAnotherConfigIsRefused) {
   TrainConfig other = tinyConfig();
   other.seed = 7;
   EXPECT_THROW(AscTrainer(sim, shortTask(), other, handGaitParams(), d), std::runtime_error);
+
+  // This run's own checkpoint, but written in an older format: refused, saying so.
+  const std::string state_path = d + "/checkpoint/state.yaml";
+  YAML::Node state = YAML::LoadFile(state_path);
+  state["format"] = 1;
+  std::ofstream(state_path) << state;
+  try {
+    AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), d);
+    ADD_FAILURE() << "an old-format checkpoint was resumed";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("format version"), std::string::npos) << e.what();
+  }
 }
