@@ -372,9 +372,6 @@ void AscTrainer::runCompensatorPhase(const Phase& phase, int phase_index, const 
 }
 
 void AscTrainer::writeCheckpoint() {
-  // The learner file (the whole compensator learner: networks, optimisers, replay buffer, random
-  // stream) is named after the phase, and state.yaml is written last: it is the commit point, so a
-  // run killed mid-write resumes from the previous consistent checkpoint.
   YAML::Node state;
   state["format"] = kCheckpointFormat;
   state["fingerprint"] = configFingerprint();
@@ -384,25 +381,37 @@ void AscTrainer::writeCheckpoint() {
   state["compensator_trained"] = compensator_trained_;
   state["cpg_params"] = paramsYaml(params_);
   if (after_es0_.present) state["after_es0"] = metricsYaml(after_es0_.metrics);
+  Compensator* c = compensator_.get();
+  SaveFileFn save_learner, save_policy;
   if (compensator_trained_) {
-    const std::string learner = "learner_" + std::to_string(completed_) + ".bin";
-    compensator_->saveLearner(path("checkpoint/" + learner));
+    save_learner = [c](const std::string& p) { c->saveLearner(p); };
+    save_policy = [c](const std::string& p) { c->save(p); };
+  }
+  writePhaseCheckpoint(dir_, state, completed_, rows_, params_, phases_[completed_ - 1].name, save_learner, save_policy);
+}
+
+void writePhaseCheckpoint(const std::string& dir, YAML::Node& state, int completed, const std::vector<EpisodeRow>& rows,
+                          const CpgParams& params, const std::string& phase_name, const SaveFileFn& save_learner,
+                          const SaveFileFn& save_policy) {
+  const auto path = [&dir](const std::string& name) { return (fs::path(dir) / name).string(); };
+  if (save_learner) {
+    const std::string learner = "learner_" + std::to_string(completed) + ".bin";
+    save_learner(path("checkpoint/" + learner));
     state["learner"] = learner;
   }
-  writeEpisodesCsv(path("checkpoint/episodes.csv"), rows_);
+  writeEpisodesCsv(path("checkpoint/episodes.csv"), rows);
   YAML::Emitter out;
   out << state;
   writeFileAtomically(path("checkpoint/state.yaml"), std::string(out.c_str()) + "\n");
-  // Keep only the newest learner file.
   for (const auto& entry : fs::directory_iterator(path("checkpoint"))) {
     const std::string name = entry.path().filename().string();
     if (name.rfind("learner_", 0) == 0 && (!state["learner"] || name != state["learner"].as<std::string>())) {
       fs::remove(entry.path());
     }
   }
-  saveCpgParams(path("cpg_params.yaml"), params_, "CPG parameters after phase " + phases_[completed_ - 1].name);
-  if (compensator_trained_) compensator_->save(path("policy.bin"));
-  writeEpisodesCsv(path("episodes.csv"), rows_);
+  saveCpgParams(path("cpg_params.yaml"), params, "CPG parameters after phase " + phase_name);
+  if (save_policy) save_policy(path("policy.bin"));
+  writeEpisodesCsv(path("episodes.csv"), rows);
 }
 
 bool AscTrainer::loadCheckpoint() {

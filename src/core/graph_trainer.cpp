@@ -187,24 +187,12 @@ void GraphTrainer::writeCheckpoint() {
   state["cpg_params"] = YAML::Load(cpgParamsToYaml(params_));
   if (initial_metrics_.present) state["initial"] = metricsYaml(initial_metrics_.metrics);
   if (after_es0_.present) state["after_es0"] = metricsYaml(after_es0_.metrics);
+  SaveFileFn save_learner, save_policy;
   if (compensator_trained_) {
-    const std::string learner = "learner_" + std::to_string(completed_) + ".bin";
-    backend_.saveLearner(path("checkpoint/" + learner));
-    state["learner"] = learner;
+    save_learner = [this](const std::string& p) { backend_.saveLearner(p); };
+    save_policy = [this](const std::string& p) { backend_.savePolicy(p); };
   }
-  writeEpisodesCsv(path("checkpoint/episodes.csv"), rows_);
-  YAML::Emitter out;
-  out << state;
-  writeFileAtomically(path("checkpoint/state.yaml"), std::string(out.c_str()) + "\n");
-  for (const auto& entry : fs::directory_iterator(path("checkpoint"))) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("learner_", 0) == 0 && (!state["learner"] || name != state["learner"].as<std::string>())) {
-      fs::remove(entry.path());
-    }
-  }
-  saveCpgParams(path("cpg_params.yaml"), params_, "CPG parameters after phase " + phases_[completed_ - 1].name);
-  if (compensator_trained_) backend_.savePolicy(path("policy.bin"));
-  writeEpisodesCsv(path("episodes.csv"), rows_);
+  writePhaseCheckpoint(dir_, state, completed_, rows_, params_, phases_[completed_ - 1].name, save_learner, save_policy);
 }
 
 bool GraphTrainer::loadCheckpoint() {

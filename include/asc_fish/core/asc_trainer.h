@@ -129,4 +129,14 @@ std::vector<EpisodeRow> readEpisodesCsv(const std::string& path, long max_rows);
 YAML::Node metricsYaml(const EpisodeMetrics& m);
 EpisodeMetrics metricsFromYaml(const YAML::Node& n);
 
+// The end of a phase on disk, for both backends. `state` is the checkpoint's state.yaml; with
+// save_learner (the compensator has learnt) the whole learner goes to checkpoint/learner_<completed>.bin
+// first and `state` names it. Then checkpoint/episodes.csv, then state.yaml, atomically and last: it
+// is the commit point, so a run killed mid-write resumes from the previous checkpoint. Older learner
+// files are removed; the results' cpg_params.yaml, policy.bin (with save_policy) and episodes.csv follow.
+using SaveFileFn = std::function<void(const std::string& path)>;
+void writePhaseCheckpoint(const std::string& dir, YAML::Node& state, int completed, const std::vector<EpisodeRow>& rows,
+                          const CpgParams& params, const std::string& phase_name, const SaveFileFn& save_learner,
+                          const SaveFileFn& save_policy);
+
 }  // namespace asc_fish
