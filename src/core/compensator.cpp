@@ -58,6 +58,13 @@ void CompensatorConfig::validate() const {
           str(exploration_noise), "finite and >= 0");
 }
 
+Eigen::VectorXd normalisedAction(const Eigen::VectorXd& action, double scale, const char* who) {
+  if (!(action.array().abs() <= scale * (1.0 + 1e-9)).all()) {
+    throw std::invalid_argument(std::string(who) + ": action outside +-" + std::to_string(scale));
+  }
+  return action / scale;
+}
+
 std::unique_ptr<Compensator> makeCompensator(const CompensatorConfig& config) {
   config.validate();
   if (config.algorithm == "sac") return std::make_unique<Sac>(config);

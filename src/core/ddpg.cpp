@@ -63,12 +63,7 @@ Eigen::VectorXd DdpgT<S>::act(const Eigen::VectorXd& obs, bool deterministic) {
 template <typename S>
 void DdpgT<S>::observe(const Eigen::VectorXd& obs, const Eigen::VectorXd& action, double reward,
                        const Eigen::VectorXd& next_obs, bool done) {
-  if (action.size() == act_dim_ &&
-      !(action.array().abs() <= config_.action_scale * (1.0 + 1e-9)).all()) {
-    throw std::invalid_argument("Ddpg::observe: action outside +-" +
-                                std::to_string(config_.action_scale));
-  }
-  buffer_.add(obs, action / config_.action_scale, reward, next_obs, done);
+  buffer_.add(obs, normalisedAction(action, config_.action_scale, "Ddpg::observe"), reward, next_obs, done);
   ++steps_seen_;
 }
 

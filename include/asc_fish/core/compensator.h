@@ -87,6 +87,10 @@ class Compensator {
   virtual void loadLearner(const std::string& path) = 0;
 };
 
+// action / scale, what the learners store; throws std::invalid_argument (naming `who`) for an
+// action outside +-scale (sizes are checked by the replay buffer).
+Eigen::VectorXd normalisedAction(const Eigen::VectorXd& action, double scale, const char* who);
+
 // Builds the compensator config.algorithm names; throws std::invalid_argument for a bad config.
 std::unique_ptr<Compensator> makeCompensator(const CompensatorConfig& config);
 
