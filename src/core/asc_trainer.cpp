@@ -23,11 +23,6 @@ namespace {
 // 2: the checkpoint holds the whole compensator learner (learner_N.bin), not only its policy.
 constexpr int kCheckpointFormat = 2;
 
-double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-
 JointVector toJoints(const Eigen::VectorXd& v) {
   JointVector j;
   for (int i = 0; i < kNumJoints; ++i) j[i] = v[i];
@@ -63,6 +58,10 @@ CpgParams paramsFromYaml(const YAML::Node& n) {
 }
 
 }  // namespace
+
+double steadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 YAML::Node metricsYaml(const EpisodeMetrics& m) {
   YAML::Node n;
@@ -169,7 +168,7 @@ AscTrainer::~AscTrainer() = default;
 
 std::string AscTrainer::path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
 
-double AscTrainer::elapsed() const { return wall_before_ + (started_ > 0.0 ? now() - started_ : 0.0); }
+double AscTrainer::elapsed() const { return wall_before_ + (started_ > 0.0 ? steadySeconds() - started_ : 0.0); }
 
 std::string AscTrainer::configFingerprint() const {
   std::ostringstream s;
@@ -206,7 +205,7 @@ RolloutResult AscTrainer::evaluate(const CpgParams& params, bool use_compensator
 
 bool AscTrainer::run(const TrainerProgressFn& progress, const std::atomic<bool>* stop, int max_phases,
                      const PhaseDoneFn& phase_done) {
-  started_ = now();
+  started_ = steadySeconds();
   int ran = 0;
   while (completed_ < static_cast<int>(phases_.size())) {
     if ((stop && *stop) || (max_phases >= 0 && ran >= max_phases)) {

@@ -58,6 +58,16 @@ void CompensatorConfig::validate() const {
           str(exploration_noise), "finite and >= 0");
 }
 
+CompensatorConfig checkedCompensatorConfig(const CompensatorConfig& config, const std::string& algorithm,
+                                           const char* who) {
+  config.validate();
+  if (config.algorithm != algorithm) {
+    throw std::invalid_argument(std::string(who) + ": config.algorithm is '" + config.algorithm + "', not '" +
+                                algorithm + "'");
+  }
+  return config;
+}
+
 Eigen::VectorXd normalisedAction(const Eigen::VectorXd& action, double scale, const char* who) {
   if (!(action.array().abs() <= scale * (1.0 + 1e-9)).all()) {
     throw std::invalid_argument(std::string(who) + ": action outside +-" + std::to_string(scale));

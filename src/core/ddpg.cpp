@@ -6,21 +6,9 @@
 
 namespace asc_fish {
 
-namespace {
-
-CompensatorConfig checkedDdpgConfig(const CompensatorConfig& config) {
-  config.validate();
-  if (config.algorithm != "ddpg") {
-    throw std::invalid_argument("Ddpg: config.algorithm is '" + config.algorithm + "', not 'ddpg'");
-  }
-  return config;
-}
-
-}  // namespace
-
 template <typename S>
 DdpgT<S>::DdpgT(const CompensatorConfig& config)
-    : config_(checkedDdpgConfig(config)),
+    : config_(checkedCompensatorConfig(config, "ddpg", "Ddpg")),
       obs_dim_(config.obs_dim),
       act_dim_(config.act_dim),
       actor_(config.obs_dim, config.hidden_sizes, config.act_dim),

@@ -2,7 +2,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -17,11 +16,6 @@ namespace {
 
 // 2: the checkpoint holds the compensator's whole learner (learner_N.bin), not only its policy.
 constexpr int kGraphCheckpointFormat = 2;
-
-double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 
 }  // namespace
 
@@ -38,7 +32,7 @@ GraphTrainer::GraphTrainer(EpisodeBackend& backend, const TaskSpec& task, const 
 
 std::string GraphTrainer::path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
 
-double GraphTrainer::elapsed() const { return wall_before_ + (started_ > 0.0 ? now() - started_ : 0.0); }
+double GraphTrainer::elapsed() const { return wall_before_ + (started_ > 0.0 ? steadySeconds() - started_ : 0.0); }
 
 std::string GraphTrainer::fingerprint() const {
   // "graph|" first: an in-process checkpoint is not resumed by the graph backend, nor the reverse.
@@ -51,7 +45,7 @@ std::string GraphTrainer::fingerprint() const {
 
 bool GraphTrainer::run(const TrainerProgressFn& progress, const std::atomic<bool>* stop,
                        const PhaseDoneFn& phase_done) {
-  started_ = now();
+  started_ = steadySeconds();
   auto pause = [&] {
     wall_before_ = elapsed();
     started_ = 0.0;

@@ -11,19 +11,11 @@ namespace {
 constexpr double kHalfLog2Pi = 0.91893853320467274178;
 constexpr double kLog2 = 0.69314718055994530942;
 
-CompensatorConfig checkedSacConfig(const CompensatorConfig& config) {
-  config.validate();
-  if (config.algorithm != "sac") {
-    throw std::invalid_argument("Sac: config.algorithm is '" + config.algorithm + "', not 'sac'");
-  }
-  return config;
-}
-
 }  // namespace
 
 template <typename S>
 SacT<S>::SacT(const CompensatorConfig& config)
-    : config_(checkedSacConfig(config)),
+    : config_(checkedCompensatorConfig(config, "sac", "Sac")),
       obs_dim_(config.obs_dim),
       act_dim_(config.act_dim),
       target_entropy_(config.target_entropy == 0.0 ? -static_cast<double>(config.act_dim)

@@ -118,6 +118,9 @@ class AscTrainer {
   EvaluationSet after_es0_;
 };
 
+// A monotonic clock in seconds, for the trainers' wall_clock_s (both backends).
+double steadySeconds();
+
 // Files of a results folder.
 void writeEpisodesCsv(const std::string& path, const std::vector<EpisodeRow>& rows);
 std::string metricsJson(const EpisodeMetrics& m);

@@ -91,6 +91,10 @@ class Compensator {
 // action outside +-scale (sizes are checked by the replay buffer).
 Eigen::VectorXd normalisedAction(const Eigen::VectorXd& action, double scale, const char* who);
 
+// config, validated, for the learner `who` of `algorithm`; throws std::invalid_argument otherwise.
+CompensatorConfig checkedCompensatorConfig(const CompensatorConfig& config, const std::string& algorithm,
+                                           const char* who);
+
 // Builds the compensator config.algorithm names; throws std::invalid_argument for a bad config.
 std::unique_ptr<Compensator> makeCompensator(const CompensatorConfig& config);
 
