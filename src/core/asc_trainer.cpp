@@ -59,6 +59,22 @@ CpgParams paramsFromYaml(const YAML::Node& n) {
 
 }  // namespace
 
+TrainerProgress trainerProgress(const Phase& phase, int phase_index, const std::vector<Phase>& phases, long episodes,
+                                double score, const EpisodeMetrics& m, double elapsed_s) {
+  TrainerProgress p;
+  p.phase = &phase;
+  p.phase_index = phase_index;
+  p.num_phases = static_cast<int>(phases.size());
+  p.episode = episodes;
+  p.total_episodes = plannedEpisodes(phases);
+  p.score = score;
+  p.speed_mps = m.speed_mps;
+  p.energy_j = m.energy_j;
+  p.elapsed_s = elapsed_s;
+  p.eta_s = episodes > 0 ? elapsed_s / episodes * (p.total_episodes - episodes) : 0.0;
+  return p;
+}
+
 double steadySeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -257,7 +273,6 @@ void AscTrainer::runEsPhase(const Phase& phase, int phase_index, const TrainerPr
   std::map<std::uint64_t, EpisodeRow> pending;
   const bool with_comp = compensator_trained_;
   const long start_episodes = episodes_;
-  const long total = plannedEpisodes(phases_);
   auto fitness = [&](const Eigen::VectorXd& x, std::uint64_t index, int worker) {
     Rollout::Options ro;
     if (with_comp) {
@@ -289,19 +304,8 @@ void AscTrainer::runEsPhase(const Phase& phase, int phase_index, const TrainerPr
     }
     pending.clear();
     if (progress && best_index >= 0) {
-      const EpisodeRow* best = &rows_[best_index];
-      TrainerProgress p;
-      p.phase = &phase;
-      p.phase_index = phase_index;
-      p.num_phases = static_cast<int>(phases_.size());
-      p.episode = episodes_;
-      p.total_episodes = total;
-      p.score = g.best_fitness;
-      p.speed_mps = best->metrics.speed_mps;
-      p.energy_j = best->metrics.energy_j;
-      p.elapsed_s = elapsed();
-      p.eta_s = episodes_ > 0 ? p.elapsed_s / episodes_ * (total - episodes_) : 0.0;
-      progress(p);
+      progress(trainerProgress(phase, phase_index, phases_, episodes_, g.best_fitness, rows_[best_index].metrics,
+                               elapsed()));
     }
   };
   int generations = 0;
@@ -317,7 +321,6 @@ void AscTrainer::runCompensatorPhase(const Phase& phase, int phase_index, const 
                                      const std::atomic<bool>* stop) {
   Rollout& rollout = *rollouts_[0];
   Compensator& comp = *compensator_;
-  const long total = plannedEpisodes(phases_);
   for (int e = 0; e < phase.units && !(stop && *stop); ++e) {
     Eigen::VectorXd p_obs, p_act;
     bool pending = false;
@@ -352,18 +355,8 @@ void AscTrainer::runCompensatorPhase(const Phase& phase, int phase_index, const 
     row.fitness = episode_return;
     rows_.push_back(row);
     if (progress) {
-      TrainerProgress p;
-      p.phase = &phase;
-      p.phase_index = phase_index;
-      p.num_phases = static_cast<int>(phases_.size());
-      p.episode = episodes_;
-      p.total_episodes = total;
-      p.score = esFitness(result.metrics);
-      p.speed_mps = result.metrics.speed_mps;
-      p.energy_j = result.metrics.energy_j;
-      p.elapsed_s = elapsed();
-      p.eta_s = p.elapsed_s / episodes_ * (total - episodes_);
-      progress(p);
+      progress(trainerProgress(phase, phase_index, phases_, episodes_, esFitness(result.metrics), result.metrics,
+                               elapsed()));
     }
   }
   compensator_trained_ = true;
@@ -387,6 +380,37 @@ void AscTrainer::writeCheckpoint() {
     save_policy = [c](const std::string& p) { c->save(p); };
   }
   writePhaseCheckpoint(dir_, state, completed_, rows_, params_, phases_[completed_ - 1].name, save_learner, save_policy);
+}
+
+YAML::Node readPhaseCheckpoint(const std::string& dir, const std::string& fingerprint, int format,
+                               const std::string& another) {
+  const std::string state_path = (fs::path(dir) / "checkpoint/state.yaml").string();
+  if (!fs::exists(state_path)) return YAML::Node();
+  YAML::Node state;
+  try {
+    state = YAML::LoadFile(state_path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error("cannot read checkpoint '" + state_path + "': " + e.what());
+  }
+  if (!state["fingerprint"] || state["fingerprint"].as<std::string>() != fingerprint) {
+    throw std::runtime_error("results folder '" + dir + "' holds a checkpoint of " + another +
+                             ": give another results_dir or delete it");
+  }
+  // Another run's checkpoint is named as such whatever its format; this run's in an older format
+  // cannot be resumed.
+  if (!state["format"] || state["format"].as<int>() != format) {
+    throw std::runtime_error("checkpoint '" + state_path + "' has another format version (an older asc_fish wrote "
+                             "it): give another results_dir or delete it");
+  }
+  return state;
+}
+
+std::vector<EpisodeRow> readCheckpointRows(const std::string& dir, long episodes) {
+  std::vector<EpisodeRow> rows = readEpisodesCsv((fs::path(dir) / "checkpoint/episodes.csv").string(), episodes);
+  if (static_cast<long>(rows.size()) != episodes) {
+    throw std::runtime_error("checkpoint episodes.csv holds fewer rows than state.yaml counts");
+  }
+  return rows;
 }
 
 void writePhaseCheckpoint(const std::string& dir, YAML::Node& state, int completed, const std::vector<EpisodeRow>& rows,
@@ -414,25 +438,9 @@ void writePhaseCheckpoint(const std::string& dir, YAML::Node& state, int complet
 }
 
 bool AscTrainer::loadCheckpoint() {
-  const std::string state_path = path("checkpoint/state.yaml");
-  if (!fs::exists(state_path)) return false;
-  YAML::Node state;
-  try {
-    state = YAML::LoadFile(state_path);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error("cannot read checkpoint '" + state_path + "': " + e.what());
-  }
-  if (!state["fingerprint"] || state["fingerprint"].as<std::string>() != configFingerprint()) {
-    throw std::runtime_error("results folder '" + dir_ +
-                             "' holds a checkpoint of another task, config or initial gait: give another "
-                             "results_dir or delete it");
-  }
-  // Another run's checkpoint is named as such whatever its format; this run's in an older format
-  // cannot be resumed.
-  if (!state["format"] || state["format"].as<int>() != kCheckpointFormat) {
-    throw std::runtime_error("checkpoint '" + state_path + "' has another format version (an older asc_fish wrote "
-                             "it): give another results_dir or delete it");
-  }
+  const YAML::Node state =
+      readPhaseCheckpoint(dir_, configFingerprint(), kCheckpointFormat, "another task, config or initial gait");
+  if (state.IsNull()) return false;
   completed_ = state["completed_phases"].as<int>();
   episodes_ = state["episodes"].as<long>();
   wall_before_ = state["wall_clock_s"].as<double>();
@@ -444,10 +452,7 @@ bool AscTrainer::loadCheckpoint() {
     compensator_->loadLearner(path("checkpoint/" + state["learner"].as<std::string>()));
     cloneCompensatorForWorkers();
   }
-  rows_ = readEpisodesCsv(path("checkpoint/episodes.csv"), episodes_);
-  if (static_cast<long>(rows_.size()) != episodes_) {
-    throw std::runtime_error("checkpoint episodes.csv holds fewer rows than state.yaml counts");
-  }
+  rows_ = readCheckpointRows(dir_, episodes_);
   return true;
 }
 

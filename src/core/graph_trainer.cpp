@@ -102,19 +102,7 @@ void GraphTrainer::addRow(const Phase& phase, const EpisodeMetrics& m, double fi
 
 void GraphTrainer::report(const TrainerProgressFn& progress, const Phase& phase, int index, double score,
                           const EpisodeMetrics& m) const {
-  if (!progress) return;
-  TrainerProgress p;
-  p.phase = &phase;
-  p.phase_index = index;
-  p.num_phases = static_cast<int>(phases_.size());
-  p.episode = episodes_;
-  p.total_episodes = plannedEpisodes(phases_);
-  p.score = score;
-  p.speed_mps = m.speed_mps;
-  p.energy_j = m.energy_j;
-  p.elapsed_s = elapsed();
-  p.eta_s = episodes_ > 0 ? p.elapsed_s / episodes_ * (p.total_episodes - episodes_) : 0.0;
-  progress(p);
+  if (progress) progress(trainerProgress(phase, index, phases_, episodes_, score, m, elapsed()));
 }
 
 void GraphTrainer::runEsPhase(const Phase& phase, int index, const TrainerProgressFn& progress,
@@ -190,23 +178,14 @@ void GraphTrainer::writeCheckpoint() {
 }
 
 bool GraphTrainer::loadCheckpoint() {
+  const std::string another = "another backend, task, config or initial gait";
+  const YAML::Node state = readPhaseCheckpoint(dir_, fingerprint(), kGraphCheckpointFormat, another);
+  if (state.IsNull()) return false;
+  if (!state["backend"] || state["backend"].as<std::string>() != "graph") {
+    throw std::runtime_error("results folder '" + dir_ + "' holds a checkpoint of " + another +
+                             ": give another results_dir or delete it");
+  }
   const std::string state_path = path("checkpoint/state.yaml");
-  if (!fs::exists(state_path)) return false;
-  YAML::Node state;
-  try {
-    state = YAML::LoadFile(state_path);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error("cannot read checkpoint '" + state_path + "': " + e.what());
-  }
-  if (!state["backend"] || state["backend"].as<std::string>() != "graph" ||
-      state["fingerprint"].as<std::string>() != fingerprint()) {
-    throw std::runtime_error("results folder '" + dir_ +
-                             "' holds a checkpoint of another backend, task, config or initial gait: give "
-                             "another results_dir or delete it");
-  }
-  if (state["format"].as<int>() != kGraphCheckpointFormat) {
-    throw std::runtime_error("checkpoint '" + state_path + "' has another format version");
-  }
   completed_ = state["completed_phases"].as<int>();
   episodes_ = state["episodes"].as<long>();
   wall_before_ = state["wall_clock_s"].as<double>();
@@ -217,10 +196,7 @@ bool GraphTrainer::loadCheckpoint() {
   after_es0_.present = static_cast<bool>(state["after_es0"]);
   if (after_es0_.present) after_es0_.metrics = metricsFromYaml(state["after_es0"]);
   if (compensator_trained_) backend_.loadLearner(path("checkpoint/" + state["learner"].as<std::string>()));
-  rows_ = readEpisodesCsv(path("checkpoint/episodes.csv"), episodes_);
-  if (static_cast<long>(rows_.size()) != episodes_) {
-    throw std::runtime_error("checkpoint episodes.csv holds fewer rows than state.yaml counts");
-  }
+  rows_ = readCheckpointRows(dir_, episodes_);
   return true;
 }
 

@@ -51,6 +51,10 @@ struct TrainerProgress {
   double eta_s = 0.0;
 };
 using TrainerProgressFn = std::function<void(const TrainerProgress&)>;
+// The progress after `episodes` training episodes of `phases` (both backends); the ETA from the
+// mean wall time per episode so far.
+TrainerProgress trainerProgress(const Phase& phase, int phase_index, const std::vector<Phase>& phases, long episodes,
+                                double score, const EpisodeMetrics& m, double elapsed_s);
 
 // Called when a phase ends, with the controller it produced (e.g. to push it to live nodes).
 using PhaseDoneFn = std::function<void(const Phase& phase, const CpgParams& params, const std::string& policy_path)>;
@@ -138,6 +142,12 @@ EpisodeMetrics metricsFromYaml(const YAML::Node& n);
 // is the commit point, so a run killed mid-write resumes from the previous checkpoint. Older learner
 // files are removed; the results' cpg_params.yaml, policy.bin (with save_policy) and episodes.csv follow.
 using SaveFileFn = std::function<void(const std::string& path)>;
+// The checkpoint/state.yaml in dir, or a null node when there is none. Refuses (std::runtime_error,
+// saying what to do) a checkpoint of `another` run (fingerprint), then one of this run in another format.
+YAML::Node readPhaseCheckpoint(const std::string& dir, const std::string& fingerprint, int format,
+                               const std::string& another);
+// The checkpoint's episodes.csv, which must hold the `episodes` rows state.yaml counts.
+std::vector<EpisodeRow> readCheckpointRows(const std::string& dir, long episodes);
 void writePhaseCheckpoint(const std::string& dir, YAML::Node& state, int completed, const std::vector<EpisodeRow>& rows,
                           const CpgParams& params, const std::string& phase_name, const SaveFileFn& save_learner,
                           const SaveFileFn& save_policy);
