@@ -11,11 +11,8 @@
   <arg name="params_file" default="$(find asc_fish)/config/cpg_hand_gait.yaml"/>  <!-- CPG parameters -->
   <arg name="policy_file" default=""/>   <!-- compensator policy (Compensator::save); "" = untrained -->
   <arg name="k_l" default="0.02"/>       <!-- rad, the compensator's action scale (must match the policy) -->
-  <arg name="task" default="task1"/>     <!-- task1: target (4, 0); task2: (2.5, 2.5); none: publish no target -->
+  <arg name="task" default="task1"/>     <!-- config/TASK.yaml's goal (task1: (4, 0); task2: (2.5, 2.5)); none: publish no target -->
 
-  <!-- A misspelt task is refused by roslaunch (KeyError) instead of swimming to a wrong target. -->
-  <arg name="target_x" value="$(eval {'task1': 4.0, 'task2': 2.5, 'none': 0.0}[task])"/>
-  <arg name="target_y" value="$(eval {'task1': 0.0, 'task2': 2.5, 'none': 0.0}[task])"/>
   <param name="/use_sim_time" value="true"/>
 
   <include file="$(find asc_fish)/launch/sim.launch">
@@ -48,7 +45,7 @@
     <param name="restart_on_clock_jump" value="true"/>
   </node>
 
-  <node if="$(eval task != 'none')" pkg="rostopic" type="rostopic" name="target_publisher"
-        args="pub -l /fish/target geometry_msgs/PointStamped
-              '{header: {frame_id: world}, point: {x: $(arg target_x), y: $(arg target_y), z: 0.0}}'"/>
+  <node if="$(eval task != 'none')" pkg="asc_fish" type="fish_goal" name="fish_goal" output="screen" required="true">
+    <param name="task" value="$(find asc_fish)/config/$(arg task).yaml"/>
+  </node>
 </launch>

@@ -1,5 +1,6 @@
 <launch>
-  <!-- Records what scripts/analyze needs (and the controller's topics) to
+  <!-- Topics are relative: inside a namespace the bag holds that fish's topics.
+       Records what scripts/analyze needs (and the controller's topics) to
        $(arg dir)/<task>_seed<seed>_<date-time>.bag (rosbag record -o adds the time). -->
   <arg name="task" default="task1" doc="task name, first part of the bag's name"/>
   <arg name="seed" default="0" doc="seed, second part of the bag's name"/>
@@ -8,6 +9,6 @@
   <node pkg="rosbag" type="record" name="record_$(arg task)_$(arg seed)" output="screen" required="true"
         launch-prefix="bash -c 'mkdir -p $(arg dir) &amp;&amp; $0 $@'"
         args="-o $(arg dir)/$(arg task)_seed$(arg seed)
-              /fish/odom /fish/joint_states /fish/energy /fish/target /fish/cpg_command /fish/compensation
-              /fish/servo_command /trainer/status /tf /tf_static /clock $(arg extra_topics)"/>
+              fish/odom fish/joint_states fish/energy fish/target fish/cpg_command fish/compensation
+              fish/servo_command trainer/status /tf /tf_static /clock $(arg extra_topics)"/>
 </launch>

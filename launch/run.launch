@@ -2,35 +2,60 @@
   <!-- The controller graph (cpg_global, sac_compensator, servo_mux) on either the simulator or the
        real fish, with the same topics:
          roslaunch asc_fish run.launch driver:=sim task:=task1
-         roslaunch asc_fish run.launch driver:=maestro port:=/dev/ttyACM0 task:=task2 -->
-  <arg name="driver" default="sim"/>           <!-- sim | maestro -->
-  <arg name="port" default="/dev/ttyACM0"/>    <!-- maestro only -->
-  <arg name="task" default="task1"/>           <!-- task1: (4, 0); task2: (2.5, 2.5) -->
-  <arg name="target_x" default="$(eval {'task1': 4.0, 'task2': 2.5}[task])"/>
-  <arg name="target_y" default="$(eval {'task1': 0.0, 'task2': 2.5}[task])"/>
+         roslaunch asc_fish run.launch driver:=maestro port:=/dev/ttyACM0 task:=task2
+       Names are relative: inside <group ns="fish_a"> every topic, service and tf frame of the graph
+       lives under fish_a/ (set frame_prefix to keep the tf frames apart too).
+
+       What may die, and what then happens:
+       - cpg_global and sac_compensator are respawned (respawn_delay), never required. While the
+         compensator is gone servo_mux runs the CPG alone (cpg_only, after compensation_timeout);
+         while the CPG is gone it takes the servos to the safe pose at their rated speed. The
+         respawned node reloads its parameters and policy, and the mux resumes.
+       - servo_driver is respawned too (servo_driver.launch): while it is gone the Maestro holds its
+         last target, and the new driver starts its rate limit where the board reports the servos.
+       - servo_mux, the simulator and fish_goal are required: the mux is the only safety layer
+         between the controllers and the servos (a graph without it must stop; on the real fish the
+         driver's own watchdog then takes the servos to the safe pose at the rated speed), the
+         simulator is the fish, and fish_goal refuses a run whose trained controller files do not
+         exist. -->
+  <arg name="driver" default="sim" doc="sim | maestro"/>
+  <arg name="port" default="/dev/ttyACM0" doc="maestro only: the board's command port"/>
+  <arg name="task" default="task1" doc="the goal: config/TASK.yaml (task1: (4, 0); task2: (2.5, 2.5))"/>
   <arg name="cpg_params" default="$(find asc_fish)/config/cpg_global.yaml"/>
   <arg name="sac_params" default="$(find asc_fish)/config/sac.yaml"/>
   <arg name="mux_params" default="$(find asc_fish)/config/servo_mux.yaml"/>
   <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>
+  <arg name="frame_prefix" default="fish/" doc="tf frames of the simulated fish: PREFIXhead, PREFIXlink1..4"/>
+  <arg name="respawn_delay" default="1.0" doc="s before a crashed controller is started again"/>
   <!-- The controller: "trained" loads cpg_params.yaml and policy.bin from a training run's results
        folder (train.launch's default folder for this task and seed 1); "hand" runs the hand gait
-       with no compensator. A missing file stops the node that needs it, naming the file. -->
-  <arg name="controller" default="trained"/>    <!-- trained | hand -->
+       with no compensator. -->
+  <arg name="controller" default="trained" doc="trained | hand"/>
   <arg name="results_dir" default="$(env HOME)/.ros/asc_fish_results/$(arg task)_seed1"/>
   <arg name="params_file" default="$(eval results_dir + '/cpg_params.yaml' if controller == 'trained' else find('asc_fish') + '/config/cpg_hand_gait.yaml')"/>
   <arg name="policy" default="$(eval results_dir + '/policy.bin' if controller == 'trained' else '')"/>
 
-  <!-- Refuse a misspelt driver instead of silently starting neither. -->
+  <!-- Refuse a misspelt driver or controller instead of silently starting neither. -->
   <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
+  <arg name="controller_is_known" value="$(eval {'trained': True, 'hand': True}[controller])"/>
 
   <!-- In simulation the mux runs on sim time and follows resets; on the fish, wall time. -->
   <param name="/use_sim_time" value="$(eval driver == 'sim')"/>
+
+  <!-- The goal, latched, in the world frame; first, so that a missing controller is the one line
+       the user reads. -->
+  <node pkg="asc_fish" type="fish_goal" name="fish_goal" output="screen" required="true">
+    <param name="task" value="$(find asc_fish)/config/$(arg task).yaml"/>
+    <rosparam param="required_files" subst_value="true" if="$(eval controller == 'trained')">['$(arg params_file)', '$(arg policy)']</rosparam>
+    <param name="missing_hint" value="no trained controller in $(arg results_dir). Train one with `roslaunch asc_fish train.launch task:=$(arg task) results_dir:=$(arg results_dir)`, or swim the hand gait with `roslaunch asc_fish run.launch controller:=hand`"/>
+  </node>
 
   <group if="$(eval driver == 'sim')">
     <!-- The simulator in real time, on sim time (it is the clock). -->
     <include file="$(find asc_fish)/launch/sim.launch">
       <arg name="mode" value="paced"/>
       <arg name="use_sim_time" value="true"/>
+      <arg name="frame_prefix" value="$(arg frame_prefix)"/>
     </include>
   </group>
   <group if="$(eval driver == 'maestro')">
@@ -40,14 +65,17 @@
     </include>
   </group>
 
-  <arg name="controller_is_known" value="$(eval {'trained': True, 'hand': True}[controller])"/>
-  <node pkg="asc_fish" type="cpg_global" name="cpg_global" output="screen" required="true">
+  <node pkg="asc_fish" type="cpg_global" name="cpg_global" output="screen"
+        respawn="true" respawn_delay="$(arg respawn_delay)">
     <rosparam command="load" file="$(arg cpg_params)"/>
     <param name="params_file" value="$(arg params_file)"/>
+    <param name="file_wait" value="2.0"/>
   </node>
-  <node pkg="asc_fish" type="sac_compensator" name="sac_compensator" output="screen" required="true">
+  <node pkg="asc_fish" type="sac_compensator" name="sac_compensator" output="screen"
+        respawn="true" respawn_delay="$(arg respawn_delay)">
     <rosparam command="load" file="$(arg sac_params)"/>
     <param name="policy_file" value="$(arg policy)" if="$(eval policy != '')"/>
+    <param name="file_wait" value="2.0"/>
     <!-- The hand gait runs open loop: the compensator outputs zero. -->
     <param name="active" value="$(eval controller != 'hand')"/>
   </node>
@@ -55,9 +83,4 @@
     <arg name="config" value="$(arg mux_params)"/>
     <arg name="restart_on_clock_jump" value="$(eval driver == 'sim')"/>
   </include>
-
-  <!-- The goal, latched, in the world frame. -->
-  <node pkg="rostopic" type="rostopic" name="target_publisher"
-        args="pub -l /fish/target geometry_msgs/PointStamped
-              '{header: {frame_id: world}, point: {x: $(arg target_x), y: $(arg target_y), z: 0.0}}'"/>
 </launch>

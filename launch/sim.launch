@@ -5,11 +5,13 @@
   <arg name="use_sim_time" default="$(eval arg('mode') == 'lockstep')"/>
   <arg name="model" default="$(find asc_fish)/models/fish.xml"/>
   <arg name="config" default="$(find asc_fish)/config/sim.yaml"/>
+  <arg name="frame_prefix" default="fish/" doc="tf frames PREFIXhead, PREFIXlink1..4 (one prefix per fish)"/>
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <node pkg="asc_fish" type="mujoco_fish_sim" name="mujoco_fish_sim" output="screen" required="true">
     <rosparam command="load" file="$(arg config)"/>
     <param name="model_path" value="$(arg model)"/>
     <param name="mode" value="$(arg mode)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="frame_prefix" value="$(arg frame_prefix)"/>
   </node>
 </launch>

@@ -107,6 +107,8 @@ def main():
     parser.add_argument("--link", required=True, help="path of the symlink to the pty slave")
     parser.add_argument("--log", help="append each received command here (hex)")
     parser.add_argument("--control", help="while this file exists the port is dropped")
+    parser.add_argument("--log-times", action="store_true",
+                        help="start each logged command with its arrival time (s, monotonic clock)")
     parser.add_argument("--channels", type=int, default=24)
     parser.add_argument("--serial-timeout", type=float, default=0.0,
                         help="s without a byte after the first one sets the serial timeout error")
@@ -156,7 +158,8 @@ def main():
         for b in data:
             cmd, out = maestro.feed(b)
             if cmd is not None and log:
-                log.write(" ".join("%02x" % x for x in cmd) + "\n")
+                stamp = "%.6f " % time.monotonic() if args.log_times else ""
+                log.write(stamp + " ".join("%02x" % x for x in cmd) + "\n")
             reply += out
         if reply:
             os.write(port.master, reply)

@@ -9,6 +9,8 @@
 
 #include "asc_fish/core/evolution_strategy.h"
 #include "asc_fish/ros/episode_marker.h"
+#include "asc_fish/ros/file_wait.h"
+#include "asc_fish/ros/param_reader.h"
 
 namespace asc_fish {
 namespace {
@@ -41,9 +43,13 @@ CpgParams paramsFromServer(const ros::NodeHandle& pnh) {
 }  // namespace
 
 CpgGlobalNode::Config CpgGlobalNode::readParameters(const ros::NodeHandle& pnh) {
+  // ParamReader: a parameter of the wrong type (`_control_rate:=fast`) stops the node naming it,
+  // instead of silently running at the default.
+  const ParamReader r(pnh);
   Config c;
-  std::string file;
-  pnh.param<std::string>("params_file", file, "");
+  const std::string file = r.get<std::string>("params_file", "");
+  const double file_wait = r.inRange("file_wait", 0.0, 0.0, 60.0);
+  if (!file.empty()) waitForFile(file, file_wait);
   try {
     if (!file.empty()) {
       c.params = loadCpgParams(file);
@@ -56,36 +62,29 @@ CpgGlobalNode::Config CpgGlobalNode::readParameters(const ros::NodeHandle& pnh) 
     throw std::invalid_argument(std::string("CPG parameters: ") + e.what());
   }
 
-  pnh.param("control_rate", c.control_rate, 50.0);
+  c.control_rate = r.get<double>("control_rate", 50.0);
   if (!std::isfinite(c.control_rate) || c.control_rate <= 0.0 || c.control_rate > 1000.0) {
-    throw std::invalid_argument("parameter ~control_rate = " + str(c.control_rate) + " must be in (0, 1000] Hz");
+    r.fail("control_rate", "= " + str(c.control_rate) + " must be in (0, 1000] Hz");
   }
-  std::string trigger;
-  pnh.param<std::string>("trigger", trigger, "state");
+  const std::string trigger = r.get<std::string>("trigger", "state");
   if (trigger == "state") c.trigger = Trigger::kState;
   else if (trigger == "timer") c.trigger = Trigger::kTimer;
-  else throw std::invalid_argument("parameter ~trigger = '" + trigger + "' must be 'state' or 'timer'");
+  else r.fail("trigger", "= '" + trigger + "' must be 'state' or 'timer'");
 
-  pnh.param("exploration_sigma", c.exploration_sigma, 0.05);
-  if (!std::isfinite(c.exploration_sigma) || c.exploration_sigma < 0.0 || c.exploration_sigma > 1.0) {
-    throw std::invalid_argument("parameter ~exploration_sigma = " + str(c.exploration_sigma) + " must be in [0, 1]");
-  }
-  int seed = 1;
-  pnh.param("exploration_seed", seed, 1);
-  if (seed < 0) throw std::invalid_argument("parameter ~exploration_seed = " + std::to_string(seed) + " must be >= 0");
-  c.exploration_seed = static_cast<std::uint64_t>(seed);
+  c.exploration_sigma = r.inRange("exploration_sigma", 0.05, 0.0, 1.0);
+  c.exploration_seed = static_cast<std::uint64_t>(r.intInRange("exploration_seed", 1, 0, 2147483647));
   return c;
 }
 
 CpgGlobalNode::CpgGlobalNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh), pnh_(pnh), config_(readParameters(pnh)), cpg_(config_.params), base_(config_.params) {
-  command_pub_ = nh_.advertise<JointCommand>("/fish/cpg_command", 10);
-  target_sub_ = nh_.subscribe("/fish/target", 1, &CpgGlobalNode::onTarget, this);
+  command_pub_ = nh_.advertise<JointCommand>("fish/cpg_command", 10);
+  target_sub_ = nh_.subscribe("fish/target", 1, &CpgGlobalNode::onTarget, this);
   set_srv_ = pnh_.advertiseService("set_params", &CpgGlobalNode::onSetParams, this);
   get_srv_ = pnh_.advertiseService("get_params", &CpgGlobalNode::onGetParams, this);
   explore_srv_ = pnh_.advertiseService("set_exploration", &CpgGlobalNode::onSetExploration, this);
   if (config_.trigger == Trigger::kState) {
-    state_sub_ = nh_.subscribe("/fish/joint_states", 10, &CpgGlobalNode::onJointState, this,
+    state_sub_ = nh_.subscribe("fish/joint_states", 10, &CpgGlobalNode::onJointState, this,
                                ros::TransportHints().tcpNoDelay());
   } else {
     timer_ = nh_.createTimer(ros::Duration(1.0 / config_.control_rate), &CpgGlobalNode::onTimer, this);

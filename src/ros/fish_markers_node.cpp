@@ -46,8 +46,8 @@ FishMarkersConfig FishMarkersNode::readConfig(const ros::NodeHandle& pnh) {
 
 FishMarkersNode::FishMarkersNode(ros::NodeHandle nh, ros::NodeHandle pnh) : config_(readConfig(pnh)) {
   pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1);
-  odom_sub_ = nh.subscribe("/fish/odom", 50, &FishMarkersNode::onOdom, this);
-  target_sub_ = nh.subscribe("/fish/target", 5, &FishMarkersNode::onTarget, this);
+  odom_sub_ = nh.subscribe("fish/odom", 50, &FishMarkersNode::onOdom, this);
+  target_sub_ = nh.subscribe("fish/target", 5, &FishMarkersNode::onTarget, this);
   timer_ = nh.createTimer(ros::Duration(1.0 / config_.rate), &FishMarkersNode::onTimer, this);
 }
 

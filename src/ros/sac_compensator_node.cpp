@@ -7,6 +7,7 @@
 #include "asc_fish/core/compensator_observation.h"
 #include "asc_fish/core/reward.h"
 #include "asc_fish/ros/episode_marker.h"
+#include "asc_fish/ros/file_wait.h"
 
 namespace asc_fish {
 
@@ -93,6 +94,9 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
   c.seed = static_cast<std::uint64_t>(seed);
 
   get(pnh, "policy_file", p.policy_file);
+  get(pnh, "file_wait", p.file_wait);
+  check(finite(p.file_wait) && p.file_wait >= 0.0 && p.file_wait <= 60.0, "file_wait", p.file_wait,
+        "must be in [0, 60] s");
   get(pnh, "input_timeout", p.input_timeout);
   check(finite(p.input_timeout) && p.input_timeout > 0.0 && p.input_timeout <= 10.0,
         "input_timeout", p.input_timeout, "must be in (0, 10] s");
@@ -114,6 +118,7 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
 SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : params_(readParams(pnh)), compensator_(makeCompensator(params_.compensator)) {
   if (!params_.policy_file.empty()) {
+    waitForFile(params_.policy_file, params_.file_wait);
     try {
       compensator_->load(params_.policy_file);
     } catch (const std::runtime_error& e) {
@@ -124,12 +129,12 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   }
   learning_ = params_.learning;
   active_ = params_.active;
-  compensation_pub_ = nh.advertise<asc_fish::JointCommand>("/fish/compensation", 10);
-  odom_sub_ = nh.subscribe("/fish/odom", 10, &SacCompensatorNode::onOdom, this);
-  joints_sub_ = nh.subscribe("/fish/joint_states", 10, &SacCompensatorNode::onJointStates, this);
-  energy_sub_ = nh.subscribe("/fish/energy", 10, &SacCompensatorNode::onEnergy, this);
-  target_sub_ = nh.subscribe("/fish/target", 1, &SacCompensatorNode::onTarget, this);
-  cpg_sub_ = nh.subscribe("/fish/cpg_command", 10, &SacCompensatorNode::onCpgCommand, this);
+  compensation_pub_ = nh.advertise<asc_fish::JointCommand>("fish/compensation", 10);
+  odom_sub_ = nh.subscribe("fish/odom", 10, &SacCompensatorNode::onOdom, this);
+  joints_sub_ = nh.subscribe("fish/joint_states", 10, &SacCompensatorNode::onJointStates, this);
+  energy_sub_ = nh.subscribe("fish/energy", 10, &SacCompensatorNode::onEnergy, this);
+  target_sub_ = nh.subscribe("fish/target", 1, &SacCompensatorNode::onTarget, this);
+  cpg_sub_ = nh.subscribe("fish/cpg_command", 10, &SacCompensatorNode::onCpgCommand, this);
   set_learning_srv_ = pnh.advertiseService("set_learning", &SacCompensatorNode::onSetLearning, this);
   set_active_srv_ = pnh.advertiseService("set_active", &SacCompensatorNode::onSetActive, this);
   load_srv_ = pnh.advertiseService("load_policy", &SacCompensatorNode::onLoadPolicy, this);
@@ -289,8 +294,8 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
       !fresh(tick, joints_stamp_)) {
     ROS_WARN_THROTTLE(2.0, "sac_compensator: %s; compensating with zero",
                       !have_target_                        ? "no /fish/target yet"
-                      : !have_odom_ || !fresh(tick, odom_stamp_) ? "/fish/odom missing or stale"
-                                                                 : "/fish/joint_states missing or stale");
+                      : !have_odom_ || !fresh(tick, odom_stamp_) ? "fish/odom missing or stale"
+                                                                 : "fish/joint_states missing or stale");
     have_previous_ = false;
     publish(msg->header, zero);
     return;

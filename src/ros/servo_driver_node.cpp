@@ -97,6 +97,30 @@ bool ServoDriverNode::init() {
   return true;
 }
 
+ServoDriverNode::~ServoDriverNode() {
+  if (port_.isOpen()) park();
+}
+
+void ServoDriverNode::park() {
+  maestro::Bytes out;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const auto& c = calibration_->channel(j);
+    const auto s = maestro::setSpeed(c.channel, maestro::speedForRate(params_.guard.limits.max_speed[j], c.us_per_rad));
+    out.insert(out.end(), s.begin(), s.end());
+  }
+  for (int j = 0; j < kNumJoints; ++j) {
+    const auto t = maestro::setTarget(calibration_->channel(j).channel,
+                                      calibration_->toTarget(j, params_.guard.safe_pose[j]));
+    out.insert(out.end(), t.begin(), t.end());
+  }
+  std::string error;
+  if (port_.write(out, replyTimeout(), &error)) {
+    ROS_INFO("servo_driver: shutting down: the board takes the servos to the safe pose at the rated speed");
+  } else {
+    ROS_ERROR("servo_driver: shutting down: could not park the servos: %s", error.c_str());
+  }
+}
+
 std::chrono::milliseconds ServoDriverNode::replyTimeout() const {
   return std::chrono::milliseconds(std::max<long>(1, std::lround(params_.reply_timeout * 1000.0)));
 }

@@ -23,15 +23,15 @@ namespace asc_fish {
 namespace {
 
 const std::string kSource = ASC_FISH_SOURCE_DIR;
-const char* kSimReset = "/mujoco_fish_sim/reset";
-const char* kSimPause = "/mujoco_fish_sim/pause";
-const char* kCpgSet = "/cpg_global/set_params";
-const char* kLoadPolicy = "/sac_compensator/load_policy";
-const char* kSavePolicy = "/sac_compensator/save_policy";
-const char* kSetLearning = "/sac_compensator/set_learning";
-const char* kSetActive = "/sac_compensator/set_active";
-const char* kSaveLearner = "/sac_compensator/save_learner";
-const char* kLoadLearner = "/sac_compensator/load_learner";
+const char* kSimReset = "mujoco_fish_sim/reset";
+const char* kSimPause = "mujoco_fish_sim/pause";
+const char* kCpgSet = "cpg_global/set_params";
+const char* kLoadPolicy = "sac_compensator/load_policy";
+const char* kSavePolicy = "sac_compensator/save_policy";
+const char* kSetLearning = "sac_compensator/set_learning";
+const char* kSetActive = "sac_compensator/set_active";
+const char* kSaveLearner = "sac_compensator/save_learner";
+const char* kLoadLearner = "sac_compensator/load_learner";
 
 std::string fmtTime(double s) {
   char buf[32];
@@ -107,12 +107,12 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   } catch (const std::exception& e) {
     throw ParameterError("parameter " + pnh_.resolveName("results_dir") + " = '" + params_.results_dir + "': " + e.what());
   }
-  status_pub_ = nh_.advertise<TrainerStatus>("/trainer/status", 100, true);
-  target_pub_ = nh_.advertise<geometry_msgs::PointStamped>("/fish/target", 1, true);
-  odom_sub_ = nh_.subscribe("/fish/odom", 1000, &TrainerNode::onOdom, this, ros::TransportHints().tcpNoDelay());
-  joints_sub_ = nh_.subscribe("/fish/joint_states", 1000, &TrainerNode::onJointStates, this, ros::TransportHints().tcpNoDelay());
+  status_pub_ = nh_.advertise<TrainerStatus>("trainer/status", 100, true);
+  target_pub_ = nh_.advertise<geometry_msgs::PointStamped>("fish/target", 1, true);
+  odom_sub_ = nh_.subscribe("fish/odom", 1000, &TrainerNode::onOdom, this, ros::TransportHints().tcpNoDelay());
+  joints_sub_ = nh_.subscribe("fish/joint_states", 1000, &TrainerNode::onJointStates, this, ros::TransportHints().tcpNoDelay());
   if (params_.measured_energy) {
-    energy_sub_ = nh_.subscribe("/fish/energy", 1000, &TrainerNode::onEnergy, this, ros::TransportHints().tcpNoDelay());
+    energy_sub_ = nh_.subscribe("fish/energy", 1000, &TrainerNode::onEnergy, this, ros::TransportHints().tcpNoDelay());
   }
   start_srv_ = pnh_.advertiseService("start", &TrainerNode::onStart, this);
   stop_srv_ = pnh_.advertiseService("stop", &TrainerNode::onStop, this);
@@ -448,8 +448,8 @@ void TrainerNode::handOnTicks() {
     if (collecting_) {
       ++skipped_ticks_;
       ROS_WARN_THROTTLE(5.0, "trainer: the tick at %.3f s came without %s%s%s: skipped", stamp.toSec(),
-                        p.odom ? "" : "/fish/odom ", p.joints ? "" : "/fish/joint_states ",
-                        p.has_energy || !need_energy ? "" : "/fish/energy (no simulator? set energy_source:=efforts)");
+                        p.odom ? "" : "fish/odom ", p.joints ? "" : "fish/joint_states ",
+                        p.has_energy || !need_energy ? "" : "fish/energy (no simulator? set energy_source:=efforts)");
     }
     pending_.erase(it);
   }

@@ -36,6 +36,7 @@ class SacCompensatorNode {
   struct Params {
     CompensatorConfig compensator;  // algorithm, k_l (action_scale), sizes, learner settings, seed
     std::string policy_file;        // loaded at start when not empty
+    double file_wait = 0.0;         // s to wait for policy_file to appear (file_wait.h)
     double input_timeout = 0.1;     // s
     bool deterministic = true;      // with learning off: the mean action (else a sample)
     bool learning = false;          // learning at start

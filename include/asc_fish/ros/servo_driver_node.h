@@ -41,6 +41,8 @@ bool readServoDriverParams(const ros::NodeHandle& pnh, ServoDriverParams* params
 class ServoDriverNode {
  public:
   ServoDriverNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {}
+  // Parks the servos (park()) when the node shuts down with the board connected.
+  ~ServoDriverNode();
   bool init();
 
  private:
@@ -54,6 +56,9 @@ class ServoDriverNode {
   // False on an I/O failure; `plausible` says whether every reply lies in the calibrated range.
   bool readPositions(JointVector* q, bool* plausible, std::string* error);
   std::chrono::milliseconds replyTimeout() const;
+  // The board's own speed limit set to the rated speed, then the safe pose as the target: the board
+  // ramps there by itself after this process has gone, never jumping.
+  void park();
 
   ros::NodeHandle nh_, pnh_;
   ServoDriverParams params_;
