@@ -24,6 +24,12 @@ if(ASC_FISH_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
     add_compile_options(-mavx2 -mfma)
   endif()
 endif()
+# Exported to packages that build against asc_fish (cmake/asc_fish-extras.cmake.in).
+if(ASC_FISH_HAVE_AVX2_FMA)
+  set(ASC_FISH_HAVE_AVX2_FMA_EXPORT TRUE)
+else()
+  set(ASC_FISH_HAVE_AVX2_FMA_EXPORT FALSE)
+endif()
 
 # ASC_FISH_CORE_ONLY builds the ROS-free core, its tests and benchmarks with plain CMake:
 #   cmake -S . -B build -DASC_FISH_CORE_ONLY=ON && cmake --build build && ctest --test-dir build
@@ -103,6 +109,7 @@ generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES asc_fish_core asc_fish_ros
+  CFG_EXTRAS asc_fish-extras.cmake
   CATKIN_DEPENDS roscpp std_msgs std_srvs sensor_msgs nav_msgs geometry_msgs diagnostic_msgs
                  visualization_msgs rosgraph_msgs tf2 tf2_ros rosbag message_runtime)
 

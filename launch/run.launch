@@ -25,6 +25,7 @@
   <arg name="sac_params" default="$(find asc_fish)/config/sac.yaml"/>
   <arg name="mux_params" default="$(find asc_fish)/config/servo_mux.yaml"/>
   <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>
+  <arg name="sim_time" default="$(eval arg('driver') == 'sim')" doc="the simulator is the clock (/clock); false to run several simulated fish in one roscore"/>
   <arg name="frame_prefix" default="fish/" doc="tf frames of the simulated fish: PREFIXhead, PREFIXlink1..4"/>
   <arg name="respawn_delay" default="1.0" doc="s before a crashed controller is started again"/>
   <!-- The controller: "trained" loads cpg_params.yaml and policy.bin from a training run's results
@@ -40,7 +41,7 @@
   <arg name="controller_is_known" value="$(eval {'trained': True, 'hand': True}[controller])"/>
 
   <!-- In simulation the mux runs on sim time and follows resets; on the fish, wall time. -->
-  <param name="/use_sim_time" value="$(eval driver == 'sim')"/>
+  <param name="/use_sim_time" value="$(arg sim_time)"/>
 
   <!-- The goal, latched, in the world frame; first, so that a missing controller is the one line
        the user reads. -->
@@ -51,10 +52,10 @@
   </node>
 
   <group if="$(eval driver == 'sim')">
-    <!-- The simulator in real time, on sim time (it is the clock). -->
+    <!-- The simulator in real time, on sim time (it is the clock) unless sim_time:=false. -->
     <include file="$(find asc_fish)/launch/sim.launch">
       <arg name="mode" value="paced"/>
-      <arg name="use_sim_time" value="true"/>
+      <arg name="use_sim_time" value="$(arg sim_time)"/>
       <arg name="frame_prefix" value="$(arg frame_prefix)"/>
     </include>
   </group>

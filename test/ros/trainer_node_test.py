@@ -29,12 +29,12 @@ class TrainerNodeTest(unittest.TestCase):
         self.statuses = []
         self.targets = []
         self.max_x = 0.0
-        rospy.Subscriber("/trainer/status", TrainerStatus, self.on_status, queue_size=100)
-        rospy.Subscriber("/fish/target", PointStamped, self.on_target, queue_size=10)
-        rospy.Subscriber("/fish/odom", Odometry, self.on_odom, queue_size=100)
+        rospy.Subscriber("trainer/status", TrainerStatus, self.on_status, queue_size=100)
+        rospy.Subscriber("fish/target", PointStamped, self.on_target, queue_size=10)
+        rospy.Subscriber("fish/odom", Odometry, self.on_odom, queue_size=100)
         self.energies = []
-        rospy.Subscriber("/fish/energy", FishEnergy, self.on_energy, queue_size=1000)
-        self.dir = rospy.get_param("/trainer/results_dir")
+        rospy.Subscriber("fish/energy", FishEnergy, self.on_energy, queue_size=1000)
+        self.dir = rospy.get_param("trainer/results_dir")
 
     def on_status(self, msg):
         with self.lock:
@@ -62,7 +62,7 @@ class TrainerNodeTest(unittest.TestCase):
         return None
 
     def start(self):
-        rospy.wait_for_service("/trainer/start", 20.0)
+        rospy.wait_for_service("trainer/start", 20.0)
         # Let the subscriptions connect before the first status is published.
         end = time.time() + 10.0
         while time.time() < end:
@@ -70,9 +70,9 @@ class TrainerNodeTest(unittest.TestCase):
                 if self.statuses and self.targets:
                     break
             time.sleep(0.05)
-        reply = rospy.ServiceProxy("/trainer/start", Trigger)()
+        reply = rospy.ServiceProxy("trainer/start", Trigger)()
         self.assertTrue(reply.success, reply.message)
-        again = rospy.ServiceProxy("/trainer/start", Trigger)()
+        again = rospy.ServiceProxy("trainer/start", Trigger)()
         self.assertFalse(again.success, "a second start while training must be refused")
 
     def test_trains_publishes_and_writes_results(self):
@@ -133,8 +133,8 @@ class TrainerNodeTest(unittest.TestCase):
         # ES seeded the same way) is the in-process es0 of train_asc, row for row, tick for tick.
         out = tempfile.mkdtemp(prefix="trainer_graph_inproc_")
         proc = subprocess.run(["rosrun", "asc_fish", "train_asc", "--results", os.path.join(out, "run"),
-                               "--task", rospy.get_param("/trainer/task"),
-                               "--config", rospy.get_param("/trainer/train_config"),
+                               "--task", rospy.get_param("trainer/task"),
+                               "--config", rospy.get_param("trainer/train_config"),
                                "--seed", str(seed), "--threads", "1", "--quiet"],
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True, timeout=300)
         self.assertEqual(proc.returncode, 0, proc.stdout)

@@ -1,0 +1,10 @@
+# A program of another package that links asc_fish's core with its own (default) compiler flags,
+# as a user's package would: find_package(catkin COMPONENTS asc_fish). Built by
+# test/ros/downstream_build_test.py against the devel space.
+cmake_minimum_required(VERSION 3.16)
+project(asc_fish_downstream CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(catkin REQUIRED COMPONENTS asc_fish)
+include_directories(${catkin_INCLUDE_DIRS})
+add_executable(downstream_pendulum downstream_pendulum.cpp)
+target_link_libraries(downstream_pendulum ${catkin_LIBRARIES})
