@@ -13,10 +13,19 @@
   <arg name="k_l" default="0.02"/>       <!-- rad, the compensator's action scale (must match the policy) -->
   <arg name="task" default="task1"/>     <!-- config/TASK.yaml's goal (task1: (4, 0); task2: (2.5, 2.5)); none: publish no target -->
 
-  <param name="/use_sim_time" value="true"/>
+  <arg name="driver" default="sim" doc="sim: the lockstep simulator; maestro: the real fish through servo_driver"/>
+  <arg name="port" default="/dev/ttyACM0" doc="maestro only"/>
+  <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>
+  <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
+  <param name="/use_sim_time" value="$(eval driver == 'sim')"/>
 
-  <include file="$(find asc_fish)/launch/sim.launch">
+  <include if="$(eval driver == 'sim')" file="$(find asc_fish)/launch/sim.launch">
     <arg name="mode" value="lockstep"/>
+  </include>
+  <!-- The real fish: the servo driver instead of the simulator, wall time, the pose from a tracker. -->
+  <include if="$(eval driver == 'maestro')" file="$(find asc_fish)/launch/servo_driver.launch">
+    <arg name="port" value="$(arg port)"/>
+    <arg name="config" value="$(arg maestro_params)"/>
   </include>
 
   <node pkg="asc_fish" type="cpg_global" name="cpg_global" output="screen" required="true">
@@ -31,8 +40,9 @@
     <param name="policy_file" value="$(arg policy_file)"/>
     <param name="deterministic" value="true"/>
     <param name="learning" value="false"/>
-    <!-- Answer each tick with the state of that tick, whatever order the messages arrive in. -->
-    <param name="wait_for_state" value="true"/>
+    <!-- Answer each tick with the state of that tick, whatever order the messages arrive in. On the
+         real fish the tracker's stamps are not the driver's: the newest fresh state is used. -->
+    <param name="wait_for_state" value="$(eval driver == 'sim')"/>
   </node>
 
   <node pkg="asc_fish" type="servo_mux" name="servo_mux" output="screen" required="true">
@@ -41,8 +51,8 @@
     <param name="wait_for_compensation" value="true"/>
     <!-- Sim time stands still while the mux waits, so waiting costs nothing but wall time; a short
          wait on a loaded machine would send a tick without its compensation. -->
-    <param name="compensation_wait" value="1.0"/>
-    <param name="restart_on_clock_jump" value="true"/>
+    <param name="compensation_wait" value="$(eval 1.0 if driver == 'sim' else 0.05)"/>
+    <param name="restart_on_clock_jump" value="$(eval driver == 'sim')"/>
   </node>
 
   <node if="$(eval task != 'none')" pkg="asc_fish" type="fish_goal" name="fish_goal" output="screen" required="true">

@@ -6,6 +6,11 @@
   <arg name="seed" default="0" doc="seed, second part of the bag's name"/>
   <arg name="dir" default="$(env HOME)/.ros/bags" doc="folder of the bag (created if missing)"/>
   <arg name="extra_topics" default="" doc="more topics, space separated"/>
+
+  <!-- Refuses an argument this file does not declare (roslaunch would ignore it): launch_check. -->
+  <node pkg="asc_fish" type="launch_check" name="launch_check_record" required="true">
+    <param name="launch_file" value="$(dirname)/record.launch"/>
+  </node>
   <node pkg="rosbag" type="record" name="record_$(arg task)_$(arg seed)" output="screen" required="true"
         launch-prefix="bash -c 'mkdir -p $(arg dir) &amp;&amp; $0 $@'"
         args="-o $(arg dir)/$(arg task)_seed$(arg seed)

@@ -40,6 +40,13 @@
   <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
   <arg name="controller_is_known" value="$(eval {'trained': True, 'hand': True}[controller])"/>
 
+  <!-- Refuses an argument this file does not declare (roslaunch would ignore it): launch_check. -->
+  <node pkg="asc_fish" type="launch_check" name="launch_check_run" required="true">
+    <param name="launch_file" value="$(dirname)/run.launch"/>
+    <rosparam param="require_one_of" if="$(eval driver == 'maestro')">[controller, results_dir, params_file]</rosparam>
+    <param name="require_one_of_reason" value="driver:=maestro drives a real fish with the controller you name"/>
+  </node>
+
   <!-- In simulation the mux runs on sim time and follows resets; on the fish, wall time. -->
   <param name="/use_sim_time" value="$(arg sim_time)"/>
 

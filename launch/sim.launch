@@ -6,6 +6,11 @@
   <arg name="model" default="$(find asc_fish)/models/fish.xml"/>
   <arg name="config" default="$(find asc_fish)/config/sim.yaml"/>
   <arg name="frame_prefix" default="fish/" doc="tf frames PREFIXhead, PREFIXlink1..4 (one prefix per fish)"/>
+
+  <!-- Refuses an argument this file does not declare (roslaunch would ignore it): launch_check. -->
+  <node pkg="asc_fish" type="launch_check" name="launch_check_sim" required="true">
+    <param name="launch_file" value="$(dirname)/sim.launch"/>
+  </node>
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <node pkg="asc_fish" type="mujoco_fish_sim" name="mujoco_fish_sim" output="screen" required="true">
     <rosparam command="load" file="$(arg config)"/>

@@ -14,15 +14,32 @@
   <arg name="threads" default="2"/>
   <arg name="demo" default="true" doc="inproc: a demonstration episode through the graph after each phase"/>
   <arg name="bag_dir" default="$(arg results_dir)"/>
+  <arg name="driver" default="sim" doc="sim | maestro: train the real fish (backend:=graph; pose from a tracker on fish/odom)"/>
+  <arg name="port" default="/dev/ttyACM0" doc="maestro only: the board's command port"/>
+  <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>
+  <arg name="energy_source" default="$(eval 'measured' if arg('driver') == 'sim' else 'efforts')"
+       doc="measured: the simulator's fish/energy; efforts: |tau dq| from fish/joint_states (a fish without a meter)"/>
+  <arg name="start_tolerance" default="0.2" doc="m, maestro only: an episode whose tracked start is farther from the task's start is not scored"/>
 
   <!-- A misspelt backend or task is refused by roslaunch. -->
   <arg name="backend_is_known" value="$(eval {'inproc': True, 'graph': True}[backend])"/>
   <arg name="task_is_known" value="$(eval {'task1': True, 'task2': True, 'task_waypoints': True}[task])"/>
+  <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
+  <!-- The real fish trains through the graph only (nothing to roll out in process). -->
+  <arg name="maestro_needs_graph" value="$(eval {True: True}[driver == 'sim' or backend == 'graph'])"/>
+
+  <!-- Refuses an argument this file does not declare (roslaunch would ignore it): launch_check. -->
+  <node pkg="asc_fish" type="launch_check" name="launch_check_train" required="true">
+    <param name="launch_file" value="$(dirname)/train.launch"/>
+  </node>
 
   <!-- The graph of one deterministic episode at a time (docs/graph.md): lockstep sim, cpg_global,
        sac_compensator and servo_mux. The trainer publishes /fish/target itself. -->
   <include file="$(find asc_fish)/launch/graph_episode.launch">
     <arg name="task" value="none"/>
+    <arg name="driver" value="$(arg driver)"/>
+    <arg name="port" value="$(arg port)"/>
+    <arg name="maestro_params" value="$(arg maestro_params)"/>
   </include>
 
   <node pkg="asc_fish" type="trainer" name="trainer" output="screen" required="true">
@@ -34,6 +51,9 @@
     <param name="results_dir" value="$(arg results_dir)"/>
     <param name="backend" value="$(arg backend)"/>
     <param name="demo" value="$(arg demo)"/>
+    <param name="real_fish" value="$(eval driver == 'maestro')"/>
+    <param name="energy_source" value="$(arg energy_source)"/>
+    <param name="start_tolerance" value="$(arg start_tolerance)"/>
   </node>
 
   <include if="$(arg record)" file="$(find asc_fish)/launch/record.launch">

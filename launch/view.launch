@@ -4,8 +4,13 @@
   <arg name="rviz" default="false" doc="start rviz with rviz/fish.rviz (needs a display)"/>
   <arg name="mode" default="paced"/>
   <arg name="real_time_factor" default="1.0"/>
-  <arg name="reach_radius" default="0.15" doc="m, the disc drawn around the target"/>
+  <arg name="reach_radius" default="0.1" doc="m, the disc drawn around the target (config/task1.yaml reach_radius)"/>
   <arg name="trail_length" default="2000" doc="odometry points kept for the nose's path"/>
+
+  <!-- Refuses an argument this file does not declare (roslaunch would ignore it): launch_check. -->
+  <node pkg="asc_fish" type="launch_check" name="launch_check_view" required="true">
+    <param name="launch_file" value="$(dirname)/view.launch"/>
+  </node>
 
   <include if="$(arg sim)" file="$(find asc_fish)/launch/sim.launch">
     <arg name="mode" value="$(arg mode)"/>

@@ -65,6 +65,8 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
   else if (energy == "efforts") p.measured_energy = false;
   else r.fail("energy_source", "= '" + energy + "' must be 'measured' (/fish/energy) or 'efforts' (from /fish/joint_states)");
   p.episode_timeout = r.inRange("episode_timeout", 300.0, 1e-3, 86400.0);
+  p.start_tolerance = r.inRange("start_tolerance", p.start_tolerance, 1e-6, 100.0);
+  p.tracker_timeout = r.inRange("tracker_timeout", p.tracker_timeout, 1e-6, 10.0);
   if (p.real_fish && p.backend != Backend::kGraph) r.fail("real_fish", "= true needs ~backend graph");
 
   // The files: a missing or malformed one stops the node, naming the parameter and the file.
@@ -116,6 +118,10 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   }
   start_srv_ = pnh_.advertiseService("start", &TrainerNode::onStart, this);
   stop_srv_ = pnh_.advertiseService("stop", &TrainerNode::onStop, this);
+  if (params_.real_fish) {
+    next_srv_ = pnh_.advertiseService("next_episode", &TrainerNode::onNextEpisode, this);
+    estop_pub_ = nh_.advertise<std_msgs::Bool>("fish/estop", 1, true);
+  }
   publishTarget(params_.task.targets.front());
 
   const auto& phases = inproc_ ? inproc_->phases() : graph_->phases();
@@ -319,12 +325,8 @@ EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
   }
   ros::Time start;
   if (params_.real_fish) {
-    ROS_WARN("trainer: place the fish at the start pose (%.2f, %.2f, %.2f) and call ~start for the next episode",
-             params_.task.start.x, params_.task.start.y, params_.task.start.yaw);
     std::unique_lock<std::mutex> lock(state_mutex_);
-    state_cv_.wait(lock, [&] { return operator_ready_ || stop_ || !ros::ok(); });
-    if (!operator_ready_) throw std::runtime_error("stopped while waiting for the operator");
-    received_.clear();
+    waitForOperator(lock);
   } else {
     ResetSim srv;
     srv.request.x = params_.task.start.x;
@@ -335,7 +337,8 @@ EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
     start = srv.response.stamp;
     pauseSim(false);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(params_.episode_timeout);
+  const auto timeout = std::chrono::duration<double>(params_.episode_timeout);
+  auto deadline = std::chrono::steady_clock::now() + timeout;
   std::unique_lock<std::mutex> lock(state_mutex_);
   while (!episode.done()) {
     if (!state_cv_.wait_until(lock, deadline, [&] { return !received_.empty() || !ros::ok(); })) {
@@ -349,7 +352,18 @@ EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
     Received r = received_.front();
     received_.pop_front();
     if (!episode.started()) {
-      if (params_.real_fish) start = r.stamp;
+      if (params_.real_fish) {
+        const double off = std::hypot(r.state.pose.x - params_.task.start.x, r.state.pose.y - params_.task.start.y);
+        if (off > params_.start_tolerance) {
+          ++refused_starts_;
+          ROS_WARN("trainer: episode not scored: the fish starts at (%.2f, %.2f), %.2f m from the task's start "
+                   "(start_tolerance %.2f m)", r.state.pose.x, r.state.pose.y, off, params_.start_tolerance);
+          waitForOperator(lock);
+          deadline = std::chrono::steady_clock::now() + timeout;
+          continue;
+        }
+        start = r.stamp;
+      }
       if (r.stamp < start) continue;  // a state from before the reset
       r.state.time = (r.stamp - start).toSec();
       episode.begin(r.state);
@@ -365,12 +379,50 @@ EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
   received_.clear();
   lock.unlock();
   pauseSim(true);
+  if (params_.real_fish) {  // hold the fish while the trainer thinks and the operator resets it
+    std_msgs::Bool hold;
+    hold.data = true;
+    estop_pub_.publish(hold);
+  }
   if (!episode.done()) throw std::runtime_error("shut down during an episode");
   if (skipped_ticks_ > 0) {
     ROS_WARN("trainer: %ld ticks of this episode were skipped (incomplete): its score is over %d ticks", skipped_ticks_,
              episode.ticks());
   }
   return episode.metrics();
+}
+
+void TrainerNode::waitForOperator(std::unique_lock<std::mutex>& lock) {
+  std_msgs::Bool hold;
+  hold.data = true;
+  estop_pub_.publish(hold);
+  operator_ready_ = false;
+  ROS_WARN("trainer: the fish is held at the safe pose. Place it at the start (%.2f, %.2f, heading %.2f rad) "
+           "and call %s for the next episode", params_.task.start.x, params_.task.start.y, params_.task.start.yaw,
+           pnh_.resolveName("next_episode").c_str());
+  std::printf("\n>>> place the fish at the start (%.2f, %.2f), then: rosservice call %s\n", params_.task.start.x,
+              params_.task.start.y, pnh_.resolveName("next_episode").c_str());
+  std::fflush(stdout);
+  waiting_for_operator_ = true;
+  publishStatus("waiting_for_operator");
+  state_cv_.wait(lock, [&] { return operator_ready_ || stop_ || !ros::ok(); });
+  waiting_for_operator_ = false;
+  if (!operator_ready_) throw std::runtime_error("stopped while waiting for the operator");
+  publishStatus("running");
+  received_.clear();
+  hold.data = false;
+  estop_pub_.publish(hold);
+}
+
+bool TrainerNode::onNextEpisode(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  res.success = waiting_for_operator_ && !operator_ready_;
+  res.message = res.success ? "operator ready: the episode starts" : "no episode is waiting for the operator";
+  if (res.success) {
+    operator_ready_ = true;
+    state_cv_.notify_all();
+  }
+  return true;
 }
 
 void TrainerNode::setLearning(bool on) {
@@ -404,6 +456,10 @@ void TrainerNode::loadLearner(const std::string& path) { fileCall(kLoadLearner, 
 
 void TrainerNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(state_mutex_);
+  if (params_.real_fish) {
+    tracker_ = msg;
+    return;
+  }
   pending_[msg->header.stamp].odom = msg;
   last_odom_ = std::max(last_odom_, msg->header.stamp);
   handOnTicks();
@@ -411,6 +467,17 @@ void TrainerNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
 
 void TrainerNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(state_mutex_);
+  if (params_.real_fish) {
+    // The driver's joint states are the ticks; the tracker's pose is the newest one, if fresh.
+    if (tracker_ && std::abs((msg->header.stamp - tracker_->header.stamp).toSec()) <= params_.tracker_timeout) {
+      pair(*tracker_, *msg, 0.0);
+    } else if (collecting_) {
+      ++skipped_ticks_;
+      ROS_WARN_THROTTLE(5.0, "trainer: no fish/odom within %.2f s of the joint states at %.3f s: tick skipped",
+                        params_.tracker_timeout, msg->header.stamp.toSec());
+    }
+    return;
+  }
   pending_[msg->header.stamp].joints = msg;
   last_joints_ = std::max(last_joints_, msg->header.stamp);
   handOnTicks();

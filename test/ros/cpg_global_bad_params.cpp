@@ -57,6 +57,10 @@ TEST(CpgGlobalBadParams, RefusesBadRateTriggerSigma) {
   expectRefused("cpg_bad_rate", file + " _control_rate:=-5.0", "control_rate = -5");
   expectRefused("cpg_bad_trigger", file + " _trigger:=sometimes", "trigger = 'sometimes'");
   expectRefused("cpg_bad_sigma", file + " _exploration_sigma:=2.0", "exploration_sigma = 2");
+  // A wrong type is refused too, never read as the default (it once ran at 50 Hz).
+  expectRefused("cpg_rate_text", file + " _control_rate:=fast", "control_rate has the wrong type");
+  expectRefused("cpg_seed_text", file + " _exploration_seed:=abc", "exploration_seed has the wrong type");
+  expectRefused("cpg_bad_wait", file + " _file_wait:=-1.0", "file_wait = -1");
 }
 
 TEST(CpgGlobalBadParams, RefusesBadOrMissingCpgParameters) {

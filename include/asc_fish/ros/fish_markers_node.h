@@ -21,7 +21,7 @@ struct FishMarkersConfig {
   std::string frame_prefix = "fish/";
   double rate = 10.0;                                               // Hz, (0, 100]
   int trail_length = 2000;                                          // odometry points kept, [0, 1e6]
-  double reach_radius = 0.15;                                       // m, (0, 10]
+  double reach_radius = 0.1;                                        // m, (0, 10]
   std::vector<double> link_lengths{0.291, 0.062, 0.062, 0.062, 0.137};  // head first, each (0, 2]
 };
 

@@ -12,6 +12,7 @@
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
+#include <std_msgs/Bool.h>
 #include <std_srvs/Trigger.h>
 
 #include <atomic>
@@ -48,7 +49,14 @@ class TrainerNode : public EpisodeBackend {
     bool demo = true;               // ~demo: a demonstration episode through the graph after each phase
     bool autostart = true;
     bool shutdown_when_done = true;
-    bool real_fish = false;         // ~real_fish: no sim reset; each graph episode waits for ~start
+    // ~real_fish: no sim reset. Before each graph episode the fish is held at the safe pose
+    // (fish/estop) until the operator calls ~next_episode; an episode whose tracked start is more
+    // than ~start_tolerance from the task's start is not scored and the operator is asked again.
+    // A tick is a joint-state message (the driver's) with the newest odometry (the tracker's, at
+    // most ~tracker_timeout old): a real tracker does not share the driver's stamps.
+    bool real_fish = false;
+    double start_tolerance = 0.2;   // m, (0, 100]
+    double tracker_timeout = 0.1;   // s, (0, 10]
     // ~energy_source: measured (/fish/energy, the simulator's integral; default in simulation) or
     // efforts (integrated from /fish/joint_states at the tick rate; default with real_fish)
     bool measured_energy = true;
@@ -92,6 +100,9 @@ class TrainerNode : public EpisodeBackend {
   void pair(const nav_msgs::Odometry& odom, const sensor_msgs::JointState& js, double energy);
   bool onStart(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onStop(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool onNextEpisode(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  // Real fish: holds the fish at the safe pose and waits for ~next_episode (caller holds `lock`).
+  void waitForOperator(std::unique_lock<std::mutex>& lock);
 
   void startWorker();
   void work();
@@ -115,9 +126,9 @@ class TrainerNode : public EpisodeBackend {
   std::unique_ptr<AscTrainer> inproc_;
   std::unique_ptr<GraphTrainer> graph_;
 
-  ros::Publisher status_pub_, target_pub_;
+  ros::Publisher status_pub_, target_pub_, estop_pub_;
   ros::Subscriber odom_sub_, joints_sub_, energy_sub_;
-  ros::ServiceServer start_srv_, stop_srv_;
+  ros::ServiceServer start_srv_, stop_srv_, next_srv_;
 
   std::thread worker_;
   std::atomic<bool> running_{false}, stop_{false}, failed_{false}, done_{false};
@@ -131,6 +142,7 @@ class TrainerNode : public EpisodeBackend {
   std::condition_variable state_cv_;
   bool collecting_ = false;
   bool operator_ready_ = false;
+  bool waiting_for_operator_ = false;  // real fish: in waitForOperator()
   std::deque<Received> received_;
   // Ticks waiting for a message of a topic that has not sent a later stamp yet. Only a topic that
   // stopped fills it: a connection that lags (a loaded machine) must not lose ticks, so it is wide.
@@ -144,6 +156,8 @@ class TrainerNode : public EpisodeBackend {
   };
   std::map<ros::Time, Pending> pending_;  // by stamp
   ros::Time last_odom_, last_joints_, last_energy_;  // the newest stamp each topic has sent
+  nav_msgs::Odometry::ConstPtr tracker_;  // real fish: the newest odometry
+  long refused_starts_ = 0;               // real fish: episodes not scored for their start pose
 };
 
 }  // namespace asc_fish
