@@ -5,7 +5,7 @@
 namespace asc_fish {
 namespace {
 
-const char* kLaunch = R"(<launch>
+const char* kLaunch = R"xml(<launch>
   <!-- <arg name="commented_out" default="1"/> -->
   <arg name="driver" default="sim" doc="sim | maestro"/>
   <arg
@@ -17,7 +17,7 @@ const char* kLaunch = R"(<launch>
   </include>
   <include file="$(find asc_fish)/launch/empty.launch"/>
   <arg name="after_includes" default="1"/>
-</launch>)";
+</launch>)xml";
 
 TEST(LaunchArgs, DeclaredArgsSkipCommentsAndParams) {
   EXPECT_EQ(declaredLaunchArgs(kLaunch),

@@ -28,6 +28,7 @@ from nav_msgs.msg import Odometry
 
 from asc_fish.msg import JointCommand
 from asc_fish.srv import FilePath
+from trainer_proc import find_node  # the executables of this package (devel/lib/asc_fish)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
@@ -42,14 +43,6 @@ def node_pid(name):
     master = rosgraph.Master("/controller_crash_test")
     api = master.lookupNode(name)
     return xmlrpc.client.ServerProxy(api).getPid("/controller_crash_test")[2]
-
-
-def find_node(name):
-    for d in os.environ.get("CMAKE_PREFIX_PATH", "").split(":"):
-        cand = os.path.join(d, "lib", "asc_fish", name)
-        if os.path.exists(cand):
-            return cand
-    raise RuntimeError("cannot find node executable " + name)
 
 
 class Recorder:
