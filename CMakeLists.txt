@@ -33,6 +33,8 @@ find_package(Eigen3 REQUIRED)
 find_package(mujoco REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+# System identification's optimiser (Debian: libnlopt-dev).
+find_package(NLopt REQUIRED)
 
 # ---------------------------------------------------------------- ROS-free core
 # One concept per file under src/core; the library is everything there.
@@ -41,7 +43,7 @@ add_library(asc_fish_core ${ASC_FISH_CORE_SOURCES})
 target_include_directories(asc_fish_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(asc_fish_core PUBLIC Eigen3::Eigen mujoco::mujoco yaml-cpp Threads::Threads)
+target_link_libraries(asc_fish_core PUBLIC Eigen3::Eigen mujoco::mujoco yaml-cpp Threads::Threads NLopt::nlopt)
 target_compile_definitions(asc_fish_core PUBLIC
   ASC_FISH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 

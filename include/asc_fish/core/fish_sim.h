@@ -66,6 +66,9 @@ class FishSim {
   std::array<Pose2D, kNumJoints + 1> linkPoses() const;
 
   const mjModel* model() const { return model_.get(); }
+  // For changing physical parameters between episodes (applyWorldParams in world_params.h); the
+  // structure (bodies, joints, actuators) must stay what lookUpIndices resolved.
+  mjModel* mutableModel() { return model_.get(); }
   const mjData* data() const { return data_.get(); }
 
  private:

@@ -1,0 +1,131 @@
+// The proof of system identification without a real fish: records the hidden fish
+// (core/synthetic_fish.h) on two gaits, fits the start model to them, and checks the fit on a third,
+// unseen gait. Prints the report, the recovered parameters against the truth, and writes the fitted
+// model when --out is given.
+// usage: sysid_synthetic [--model PATH] [--seconds T] [--free K1,K2,..] [--delay-true N]
+//                        [--delays 0,1,2] [--max-evals N] [--global-evals N] [--threads N] [--out FITTED.xml]
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "asc_fish/core/fish_sim.h"
+#include "asc_fish/core/replay.h"
+#include "asc_fish/core/sim_recording.h"
+#include "asc_fish/core/synthetic_fish.h"
+#include "asc_fish/core/system_identification.h"
+
+using namespace asc_fish;
+
+namespace {
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+constexpr const char* kUsage =
+    "usage: sysid_synthetic [--model PATH] [--seconds T] [--free K1,K2,..] [--delay-true N] [--delays 0,1,2]\n"
+    "                       [--max-evals N] [--global-evals N] [--threads N] [--out FITTED.xml]\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string model = defaultModelPath();
+  std::string out_path;
+  double seconds = 20.0;
+  int delay_true = 0;
+  std::vector<std::string> free_specs;
+  FitOptions options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "sysid_synthetic: " << a << " needs a value\n" << kUsage;
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    try {
+      if (a == "--model") model = next();
+      else if (a == "--seconds") seconds = std::stod(next());
+      else if (a == "--free") free_specs = splitList(next());
+      else if (a == "--delay-true") delay_true = std::stoi(next());
+      else if (a == "--delays") {
+        options.delays.clear();
+        for (const auto& d : splitList(next())) options.delays.push_back(std::stoi(d));
+      } else if (a == "--max-evals") options.max_evaluations = std::stoi(next());
+      else if (a == "--global-evals") options.global_evaluations = std::stoi(next());
+      else if (a == "--threads") options.threads = std::stoi(next());
+      else if (a == "--out") out_path = next();
+      else {
+        std::cerr << kUsage;
+        return 2;
+      }
+    } catch (const std::logic_error&) {
+      std::cerr << "sysid_synthetic: bad value for " << a << "\n";
+      return 2;
+    }
+  }
+  try {
+    FishSim start_sim(model);
+    const WorldParams start = worldParamsOf(*start_sim.model());
+    WorldParams truth = hiddenFish(start);
+    truth.command_delay_ticks = delay_true;
+    FishSim hidden(start_sim);
+    applyWorldParams(truth, *start_sim.model(), hidden.mutableModel());
+
+    std::vector<Recording> recordings;
+    for (const NamedGait& g : fitGaits()) {
+      recordings.push_back(cleanRecording(simulateRecording(&hidden, g.gait, seconds, g.name, delay_true), {}, nullptr));
+    }
+    options.free = free_specs.empty() ? defaultFreeParameters(start) : parseFreeParameters(free_specs, start);
+    SystemIdentifier identifier(start_sim, recordings, options.threads);
+    const FitResult result = identifier.fit(start, options);
+    std::cout << formatFitReport(result);
+
+    std::printf("\nRecovered vs truth\nparameter | truth | fitted | error\n");
+    for (const ParameterEstimate& p : result.parameters) {
+      const double t = worldParam(truth, p.key);
+      std::printf("%s | %.5g | %.5g | %+.2f %%\n", p.key.c_str(), t, p.fitted, 100.0 * (p.fitted / t - 1.0));
+    }
+    std::printf("command delay | %d | %d |\n", truth.command_delay_ticks, result.fitted.command_delay_ticks);
+    std::printf("\nIdentifiable combinations, fitted vs truth\n");
+    for (const ParameterCombination& c : result.combinations) {
+      if (!c.identifiable) continue;
+      std::printf("sensitivity %.5f: error %+.2f %%\n", c.sensitivity, 100.0 * combinationRelativeError(c, result.fitted, truth));
+    }
+
+    // The unseen gait: recorded on the hidden fish, replayed on the start and the fitted model.
+    const NamedGait unseen = unseenGait();
+    const Recording validation = cleanRecording(simulateRecording(&hidden, unseen.gait, seconds, unseen.name, delay_true), {}, nullptr);
+    SystemIdentifier check(start_sim, {validation}, 1);
+    std::vector<TrajectoryErrorSummary> before, after;
+    check.residuals(start, options.scales, &before);
+    check.residuals(result.fitted, options.scales, &after);
+    std::printf("\nUnseen gait '%s' (%.0f s, tracked speed %.4f m/s)\n", unseen.name.c_str(), seconds,
+                after[0].mean_tracked_speed);
+    std::printf("mean velocity error: start model %.4f m/s, fitted model %.4f m/s\n", before[0].mean_velocity_error,
+                after[0].mean_velocity_error);
+    std::printf("mean speed error:    start model %.4f m/s, fitted model %.4f m/s\n", before[0].mean_speed_error,
+                after[0].mean_speed_error);
+    std::printf("rms position error:  start model %.4f m, fitted model %.4f m\n", before[0].rms_position,
+                after[0].rms_position);
+    if (!out_path.empty()) {
+      writeModelXml(model, result.fitted, out_path,
+                    "Fitted by sysid_synthetic to the hidden fish (core/synthetic_fish.h); command delay " +
+                        std::to_string(result.fitted.command_delay_ticks) + " ticks.");
+      std::printf("wrote %s\n", out_path.c_str());
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "sysid_synthetic: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
