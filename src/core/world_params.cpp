@@ -201,13 +201,20 @@ void writeModelXml(const std::string& source_path, const WorldParams& p, const s
     const char* name = mj_id2name(model.get(), mjOBJ_GEOM, g);
     if (!name) throw ModelError("cannot write model '" + out_path + "': a fluid geom has no name");
     const std::string value = joined(cls == GeomClass::kFin ? p.fin_fluid : p.body_fluid);
-    const std::regex with_attr("(<geom name=\"" + std::string(name) + "\"[^>]*fluidcoef=\")[^\"]*(\")");
-    const std::regex without_attr("(<geom name=\"" + std::string(name) + "\"[^>]*?)(/?>)");
-    if (std::regex_search(text, with_attr)) {
-      text = std::regex_replace(text, with_attr, "$1" + value + "$2");
-    } else if (std::regex_search(text, without_attr)) {
-      text = std::regex_replace(text, without_attr, "$1 fluidcoef=\"" + value + "\"$2",
-                                std::regex_constants::format_first_only);
+    // Spliced by hand: a replacement string "$1" + "0.3 ..." would read as group 10.
+    const std::regex element("<geom name=\"" + std::string(name) + "\"[^>]*>");
+    std::smatch m;
+    if (std::regex_search(text, m, element)) {
+      std::string geom = m.str(0);
+      const std::size_t attr = geom.find(" fluidcoef=\"");
+      if (attr != std::string::npos) {
+        const std::size_t begin = attr + std::string(" fluidcoef=\"").size();
+        geom.replace(begin, geom.find('"', begin) - begin, value);
+      } else {
+        const std::size_t close = geom.rfind(geom.size() >= 2 && geom[geom.size() - 2] == '/' ? "/>" : ">");
+        geom.insert(close, " fluidcoef=\"" + value + "\"");
+      }
+      text.replace(static_cast<std::size_t>(m.position(0)), static_cast<std::size_t>(m.length(0)), geom);
     } else {
       throw ModelError("cannot write model '" + out_path + "': geom '" + name + "' not found in MuJoCo's saved XML");
     }
