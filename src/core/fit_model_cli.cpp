@@ -27,8 +27,10 @@ the fitted model XML and a report.
                          and fin classes, and kp; bounds default to start/3 .. start*3)
   --delays D,...         candidate command delays in control ticks (default 0)
   --validate BAG         a held-out recording, evaluated before and after, not fitted (repeatable)
-  --max-evals N          evaluations of the local optimiser per delay (default 600)
+  --max-evals N          evaluations of the local optimiser per delay (default 1000)
   --global-evals N       a global stage (CRS2) of N evaluations first (default 0: none)
+  --horizons S1,S2,...   fit the first S1 s of each recording, then S2 s, ..., then all
+                         (for recordings longer than about 10 s; default: all at once)
   --threads N            recordings replayed in parallel (default 2)
   --max-gap S            longest gap allowed between messages of a topic (default 1.0 s)
   --outlier-distance M   tracker jump treated as an outlier (default 0.1 m)
@@ -63,7 +65,7 @@ int fitModelMain(int argc, const char* const* argv, const RecordingReader& reade
   std::vector<std::string> free_specs;
   std::vector<std::string> bags, validation_bags;
   FitOptions options;
-  options.max_evaluations = 600;
+  options.max_evaluations = 1000;
   options.threads = 2;
   CleaningOptions cleaning;
   for (int i = 1; i < argc; ++i) {
@@ -95,6 +97,9 @@ int fitModelMain(int argc, const char* const* argv, const RecordingReader& reade
       } else if (a == "--validate") validation_bags.push_back(v);
       else if (a == "--max-evals") options.max_evaluations = std::stoi(v);
       else if (a == "--global-evals") options.global_evaluations = std::stoi(v);
+      else if (a == "--horizons") {
+        for (const auto& h : splitList(v)) options.horizons.push_back(std::stod(h));
+      }
       else if (a == "--threads") options.threads = std::stoi(v);
       else if (a == "--max-gap") cleaning.max_gap = std::stod(v);
       else if (a == "--outlier-distance") cleaning.outlier_distance = std::stod(v);

@@ -95,7 +95,29 @@ void FitOptions::validate() const {
   if (!(relative_tolerance > 0.0)) throw std::invalid_argument("fit option relative_tolerance must be > 0");
   if (global_evaluations < 0) throw std::invalid_argument("fit option global_evaluations must be >= 0");
   if (threads < 1) throw std::invalid_argument("fit option threads must be >= 1");
+  for (std::size_t i = 0; i < horizons.size(); ++i) {
+    if (!(horizons[i] > 0.0) || !std::isfinite(horizons[i]) || (i > 0 && horizons[i] <= horizons[i - 1])) {
+      throw std::invalid_argument("fit option horizons must be positive and increasing, got " + fmt(horizons[i]));
+    }
+  }
 }
+
+namespace {
+
+// The first `seconds` of a recording, from the start of its replay.
+Recording truncated(const Recording& r, double seconds) {
+  Recording out = r;
+  const double end = std::max(r.commands.front().t, r.poses.front().t) + seconds;
+  auto cut = [end](auto& v) {
+    while (v.size() > 1 && v.back().t > end) v.pop_back();
+  };
+  cut(out.commands);
+  cut(out.poses);
+  cut(out.joints);
+  return out;
+}
+
+}  // namespace
 
 SystemIdentifier::SystemIdentifier(const FishSim& prototype, std::vector<Recording> recordings, int threads)
     : recordings_(std::move(recordings)),
@@ -220,8 +242,23 @@ FitResult SystemIdentifier::fit(const WorldParams& start, const FitOptions& opti
   for (int delay : options.delays) {
     std::vector<double> x(n, 0.0);
     auto f = [&](const double* xx) { return cost(paramsAt(xx, delay), options.scales, options.huber); };
-    if (options.global_evaluations > 0) {
-      minimise(NLOPT_GN_CRS2_LM, f, lower, upper, options.global_evaluations, options.relative_tolerance, &x);
+    const std::vector<Recording> full = recordings_;
+    for (std::size_t stage = 0; stage <= options.horizons.size(); ++stage) {
+      recordings_ = full;
+      if (stage < options.horizons.size()) {
+        for (auto& r : recordings_) r = truncated(r, options.horizons[stage]);
+      }
+      try {
+        if (stage == 0 && options.global_evaluations > 0) {
+          minimise(NLOPT_GN_CRS2_LM, f, lower, upper, options.global_evaluations, options.relative_tolerance, &x);
+        }
+        if (stage < options.horizons.size()) {
+          minimise(NLOPT_LN_BOBYQA, f, lower, upper, options.max_evaluations, options.relative_tolerance, &x);
+        }
+      } catch (...) {
+        recordings_ = full;
+        throw;
+      }
     }
     const double value =
         minimise(NLOPT_LN_BOBYQA, f, lower, upper, options.max_evaluations, options.relative_tolerance, &x);
@@ -235,6 +272,11 @@ FitResult SystemIdentifier::fit(const WorldParams& start, const FitOptions& opti
   result.fitted = paramsAt(best_x.data(), best_delay);
   result.cost_fitted = best_cost;
   result.optimiser = options.global_evaluations > 0 ? "NLopt GN_CRS2_LM then LN_BOBYQA" : "NLopt LN_BOBYQA";
+  if (!options.horizons.empty()) {
+    result.optimiser += " with horizon continuation (";
+    for (double h : options.horizons) result.optimiser += fmt(h) + " s, ";
+    result.optimiser += "all)";
+  }
 
   residuals(start, options.scales, &result.per_recording_start);
   residuals(result.fitted, options.scales, &result.per_recording_fitted);

@@ -1,6 +1,7 @@
 #include "asc_fish/core/world_params.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <mutex>
 #include <regex>

@@ -3,7 +3,8 @@
 // unseen gait. Prints the report, the recovered parameters against the truth, and writes the fitted
 // model when --out is given.
 // usage: sysid_synthetic [--model PATH] [--seconds T] [--free K1,K2,..] [--delay-true N]
-//                        [--delays 0,1,2] [--max-evals N] [--global-evals N] [--threads N] [--out FITTED.xml]
+//                        [--delays 0,1,2] [--max-evals N] [--global-evals N] [--horizons S1,S2]
+//                        [--threads N] [--out FITTED.xml]
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -32,17 +33,20 @@ std::vector<std::string> splitList(const std::string& s) {
 
 constexpr const char* kUsage =
     "usage: sysid_synthetic [--model PATH] [--seconds T] [--free K1,K2,..] [--delay-true N] [--delays 0,1,2]\n"
-    "                       [--max-evals N] [--global-evals N] [--threads N] [--out FITTED.xml]\n";
+    "                       [--max-evals N] [--global-evals N] [--horizons S1,S2] [--threads N] [--out FITTED.xml]\n";
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string model = defaultModelPath();
   std::string out_path;
-  double seconds = 20.0;
+  // 10 s per recording: over 20 s the position error piles up and the cost gets rough enough that
+  // BOBYQA stalls (docs/system_identification.md, "Recording length").
+  double seconds = 10.0;
   int delay_true = 0;
   std::vector<std::string> free_specs;
   FitOptions options;
+  options.max_evaluations = 1000;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -62,6 +66,9 @@ int main(int argc, char** argv) {
         for (const auto& d : splitList(next())) options.delays.push_back(std::stoi(d));
       } else if (a == "--max-evals") options.max_evaluations = std::stoi(next());
       else if (a == "--global-evals") options.global_evaluations = std::stoi(next());
+      else if (a == "--horizons") {
+        for (const auto& h : splitList(next())) options.horizons.push_back(std::stod(h));
+      }
       else if (a == "--threads") options.threads = std::stoi(next());
       else if (a == "--out") out_path = next();
       else {
@@ -85,7 +92,13 @@ int main(int argc, char** argv) {
     for (const NamedGait& g : fitGaits()) {
       recordings.push_back(cleanRecording(simulateRecording(&hidden, g.gait, seconds, g.name, delay_true), {}, nullptr));
     }
-    options.free = free_specs.empty() ? defaultFreeParameters(start) : parseFreeParameters(free_specs, start);
+    // The same default as fit_model: the non-zero fluid coefficients of both classes, and K_p.
+    if (free_specs.empty()) {
+      options.free = defaultFreeParameters(start);
+      options.free.push_back({"kp", start.kp / 3.0, start.kp * 3.0});
+    } else {
+      options.free = parseFreeParameters(free_specs, start);
+    }
     SystemIdentifier identifier(start_sim, recordings, options.threads);
     const FitResult result = identifier.fit(start, options);
     std::cout << formatFitReport(result);

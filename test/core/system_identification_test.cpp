@@ -135,4 +135,15 @@ TEST(SystemIdentification, RefusesBadFreeParametersNamingThem) {
   EXPECT_NE(message({"kp:x:8"}).find("not numbers"), std::string::npos);
   EXPECT_EQ(message({"kp:2:8", "fin.blunt_drag"}), "");
   EXPECT_THROW(SystemIdentifier(FishSim(defaultModelPath()), {}), std::invalid_argument);
+  FitOptions o;
+  o.horizons = {5.0, 3.0};
+  try {
+    o.validate();
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("horizons"), std::string::npos) << e.what();
+  }
+  o = FitOptions{};
+  o.delays = {-1};
+  EXPECT_THROW(o.validate(), std::invalid_argument);
 }

@@ -41,6 +41,11 @@ struct FitOptions {
   int max_evaluations = 400;         // of the local stage, per candidate delay
   double relative_tolerance = 1e-4;  // on the parameters (relative)
   int global_evaluations = 0;        // > 0: a CRS2 global stage of this many evaluations first
+  // Horizon continuation: seconds of each recording the earlier local stages fit (increasing), the
+  // last stage fitting all of it. A wrong model's position error piles up over a long recording and
+  // roughens the cost; the first seconds bring the parameters close enough for the whole. Empty:
+  // one stage.
+  std::vector<double> horizons;
   int threads = 1;                   // recordings replayed in parallel
   void validate() const;             // throws std::invalid_argument naming the field
 };
