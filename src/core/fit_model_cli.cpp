@@ -1,5 +1,6 @@
 #include "asc_fish/core/fit_model_cli.h"
 
+#include <algorithm>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -30,7 +31,8 @@ the fitted model XML and a report.
   --max-evals N          evaluations of the local optimiser per delay (default 1000)
   --global-evals N       a global stage (CRS2) of N evaluations first (default 0: none)
   --horizons S1,S2,...   fit the first S1 s of each recording, then S2 s, ..., then all
-                         (for recordings longer than about 10 s; default: all at once)
+                         (default: 5, 10, 20, ... s below the longest recording when it is
+                         longer than 12 s; "none": all at once)
   --threads N            recordings replayed in parallel (default 2)
   --max-gap S            longest gap allowed between messages of a topic (default 1.0 s)
   --outlier-distance M   tracker jump treated as an outlier (default 0.1 m)
@@ -68,6 +70,7 @@ int fitModelMain(int argc, const char* const* argv, const RecordingReader& reade
   options.max_evaluations = 1000;
   options.threads = 2;
   CleaningOptions cleaning;
+  bool horizons_given = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -98,7 +101,10 @@ int fitModelMain(int argc, const char* const* argv, const RecordingReader& reade
       else if (a == "--max-evals") options.max_evaluations = std::stoi(v);
       else if (a == "--global-evals") options.global_evaluations = std::stoi(v);
       else if (a == "--horizons") {
-        for (const auto& h : splitList(v)) options.horizons.push_back(std::stod(h));
+        horizons_given = true;
+        for (const auto& h : splitList(v)) {
+          if (h != "none") options.horizons.push_back(std::stod(h));
+        }
       }
       else if (a == "--threads") options.threads = std::stoi(v);
       else if (a == "--max-gap") cleaning.max_gap = std::stod(v);
@@ -148,6 +154,20 @@ int fitModelMain(int argc, const char* const* argv, const RecordingReader& reade
     std::vector<Recording> recordings, held_out;
     for (const auto& b : bags) recordings.push_back(load(b));
     for (const auto& b : validation_bags) held_out.push_back(load(b));
+    if (!horizons_given) {
+      // Measured: 10 s recordings fit in one stage; 20 s ones stalled until fitted 5 s, 10 s, all.
+      double longest = 0.0;
+      for (const auto& r : recordings) {
+        longest = std::max(longest, std::min(r.commands.back().t, r.poses.back().t) -
+                                        std::max(r.commands.front().t, r.poses.front().t));
+      }
+      for (double h = 5.0; longest > 12.0 && h < longest - 2.0; h *= 2.0) options.horizons.push_back(h);
+      if (!options.horizons.empty()) {
+        report << "recordings up to " << longest << " s long: horizon continuation over";
+        for (double h : options.horizons) report << " " << h << " s,";
+        report << " all\n";
+      }
+    }
     // What was loaded is shown before the fit, which takes minutes.
     const std::size_t shown = report.str().size();
     out << report.str() << std::flush;
