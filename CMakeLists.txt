@@ -43,7 +43,9 @@ add_library(asc_fish_core ${ASC_FISH_CORE_SOURCES})
 target_include_directories(asc_fish_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(asc_fish_core PUBLIC Eigen3::Eigen mujoco::mujoco yaml-cpp Threads::Threads NLopt::nlopt)
+target_link_libraries(asc_fish_core PUBLIC Eigen3::Eigen mujoco::mujoco yaml-cpp Threads::Threads)
+# No core header includes nlopt.h: users of the core link it, they need not compile against it.
+target_link_libraries(asc_fish_core PRIVATE NLopt::nlopt)
 target_compile_definitions(asc_fish_core PUBLIC
   ASC_FISH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
