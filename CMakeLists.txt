@@ -39,6 +39,8 @@ find_package(Eigen3 REQUIRED)
 find_package(mujoco REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+# System identification's optimiser (Debian: libnlopt-dev).
+find_package(NLopt REQUIRED)
 
 # ---------------------------------------------------------------- ROS-free core
 # One concept per file under src/core; the library is everything there.
@@ -48,6 +50,8 @@ target_include_directories(asc_fish_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(asc_fish_core PUBLIC Eigen3::Eigen mujoco::mujoco yaml-cpp Threads::Threads)
+# No core header includes nlopt.h: users of the core link it, they need not compile against it.
+target_link_libraries(asc_fish_core PRIVATE NLopt::nlopt)
 target_compile_definitions(asc_fish_core PUBLIC
   ASC_FISH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
