@@ -27,6 +27,7 @@
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>boost</depend>
+  <depend>nlopt</depend>
   <!-- MuJoCo 2.2 comes from Debian's libmujoco-dev (no rosdep key). -->
 
   <build_depend>message_generation</build_depend>

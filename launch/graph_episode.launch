@@ -16,11 +16,13 @@
   <arg name="driver" default="sim" doc="sim: the lockstep simulator; maestro: the real fish through servo_driver"/>
   <arg name="port" default="/dev/ttyACM0" doc="maestro only"/>
   <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>
+  <arg name="model" default="$(find asc_fish)/models/fish.xml" doc="driver:=sim: the MuJoCo model"/>
   <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
   <param name="/use_sim_time" value="$(eval driver == 'sim')"/>
 
   <include if="$(eval driver == 'sim')" file="$(find asc_fish)/launch/sim.launch">
     <arg name="mode" value="lockstep"/>
+    <arg name="model" value="$(arg model)"/>
   </include>
   <!-- The real fish: the servo driver instead of the simulator, wall time, the pose from a tracker. -->
   <include if="$(eval driver == 'maestro')" file="$(find asc_fish)/launch/servo_driver.launch">

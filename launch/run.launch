@@ -26,6 +26,7 @@
   <arg name="mux_params" default="$(find asc_fish)/config/servo_mux.yaml"/>
   <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>
   <arg name="sim_time" default="$(eval arg('driver') == 'sim')" doc="the simulator is the clock (/clock); false to run several simulated fish in one roscore"/>
+  <arg name="model" default="$(find asc_fish)/models/fish.xml" doc="driver:=sim: the MuJoCo model (e.g. one fit_model wrote)"/>
   <arg name="frame_prefix" default="fish/" doc="tf frames of the simulated fish: PREFIXhead, PREFIXlink1..4"/>
   <arg name="respawn_delay" default="1.0" doc="s before a crashed controller is started again"/>
   <!-- The controller: "trained" loads cpg_params.yaml and policy.bin from a training run's results
@@ -64,6 +65,7 @@
       <arg name="mode" value="paced"/>
       <arg name="use_sim_time" value="$(arg sim_time)"/>
       <arg name="frame_prefix" value="$(arg frame_prefix)"/>
+      <arg name="model" value="$(arg model)"/>
     </include>
   </group>
   <group if="$(eval driver == 'maestro')">

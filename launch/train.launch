@@ -14,6 +14,7 @@
   <arg name="threads" default="2"/>
   <arg name="demo" default="true" doc="inproc: a demonstration episode through the graph after each phase"/>
   <arg name="bag_dir" default="$(arg results_dir)"/>
+  <arg name="model" default="$(find asc_fish)/models/fish.xml" doc="the MuJoCo model trained on (e.g. one fit_model wrote): the in-process rollouts and the simulator"/>
   <arg name="driver" default="sim" doc="sim | maestro: train the real fish (backend:=graph; pose from a tracker on fish/odom)"/>
   <arg name="port" default="/dev/ttyACM0" doc="maestro only: the board's command port"/>
   <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>
@@ -40,6 +41,7 @@
     <arg name="driver" value="$(arg driver)"/>
     <arg name="port" value="$(arg port)"/>
     <arg name="maestro_params" value="$(arg maestro_params)"/>
+    <arg name="model" value="$(arg model)"/>
   </include>
 
   <node pkg="asc_fish" type="trainer" name="trainer" output="screen" required="true">
@@ -54,6 +56,7 @@
     <param name="real_fish" value="$(eval driver == 'maestro')"/>
     <param name="energy_source" value="$(arg energy_source)"/>
     <param name="start_tolerance" value="$(arg start_tolerance)"/>
+    <param name="model_path" value="$(arg model)"/>
   </node>
 
   <include if="$(arg record)" file="$(find asc_fish)/launch/record.launch">

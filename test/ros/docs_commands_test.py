@@ -28,7 +28,8 @@ NODES = ["mujoco_fish_sim", "cpg_global", "sac_compensator", "servo_mux", "servo
          "fish_markers", "fish_goal", "launch_check"]
 NODE_CONFIG = {"mujoco_fish_sim": "sim.yaml", "cpg_global": "cpg_global.yaml", "sac_compensator": "sac.yaml",
                "servo_mux": "servo_mux.yaml", "servo_driver": "maestro.yaml"}
-TOOLS = ["train_asc", "swim_gait", "evaluate_gait", "render_episode", "optimize_cpg"]
+TOOLS = ["train_asc", "swim_gait", "evaluate_gait", "render_episode", "optimize_cpg", "fit_model", "sysid_synthetic",
+         "simulate_fish_bag"]
 SCRIPTS = {"scripts/analyze": "analyze", "scripts/summarize_experiments": "summarize_experiments"}
 
 
@@ -71,7 +72,8 @@ def tool_flags(tool):
             return None
         cmd = [exe, "--help"]
     out = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=30).stdout
-    return set(re.findall(r"(--[a-z][a-z0-9-]*)", out))
+    flags = set(re.findall(r"(--[a-z][a-z0-9-]*)", out))
+    return flags | {"--help"} if "usage" in out.lower() else flags
 
 
 def code_spans(line):
