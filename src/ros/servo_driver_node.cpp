@@ -5,6 +5,7 @@
 
 #include "asc_fish/core/maestro_protocol.h"
 #include "asc_fish/ros/servo_param_reader.h"
+#include <stdexcept>
 
 namespace asc_fish {
 
@@ -70,12 +71,13 @@ bool readServoDriverParams(const ros::NodeHandle& pnh, ServoDriverParams* params
   return true;
 }
 
-bool ServoDriverNode::init() {
+ServoDriverNode::ServoDriverNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {
+  init();
+}
+
+void ServoDriverNode::init() {
   std::string error;
-  if (!readServoDriverParams(pnh_, &params_, &error)) {
-    ROS_FATAL("servo_driver: %s", error.c_str());
-    return false;
-  }
+  if (!readServoDriverParams(pnh_, &params_, &error)) throw std::invalid_argument(error);
   guard_ = std::make_unique<ServoMux>(params_.guard);
   calibration_ = std::make_unique<ServoCalibration>(params_.calibration);
   state_.name.assign(jointNames().begin(), jointNames().end());
@@ -94,7 +96,6 @@ bool ServoDriverNode::init() {
   ROS_INFO("servo_driver: Maestro on %s at %d baud, %.0f Hz, command timeout %.2f s -> %s",
            params_.port.c_str(), params_.baud, params_.rate, params_.guard.cpg_timeout,
            params_.guard.cpg_timeout_action == ServoMuxConfig::TimeoutAction::kHold ? "hold" : "safe pose");
-  return true;
 }
 
 ServoDriverNode::~ServoDriverNode() {

@@ -2,6 +2,7 @@
 
 #include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/servo_param_reader.h"
+#include <stdexcept>
 
 namespace asc_fish {
 
@@ -39,12 +40,11 @@ bool readServoMuxNodeParams(const ros::NodeHandle& pnh, ServoMuxNodeParams* para
   return true;
 }
 
-bool ServoMuxNode::init() {
+ServoMuxNode::ServoMuxNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) { init(); }
+
+void ServoMuxNode::init() {
   std::string error;
-  if (!readServoMuxNodeParams(pnh_, &params_, &error)) {
-    ROS_FATAL("servo_mux: %s", error.c_str());
-    return false;
-  }
+  if (!readServoMuxNodeParams(pnh_, &params_, &error)) throw std::invalid_argument(error);
   mux_ = std::make_unique<ServoMux>(params_.mux);
   out_.name.assign(jointNames().begin(), jointNames().end());
   out_.position.assign(kNumJoints, 0.0);
@@ -71,7 +71,6 @@ bool ServoMuxNode::init() {
            params_.trigger == ServoMuxNodeParams::Trigger::kTimer ? "timer" : "cpg",
            params_.mux.compensation_limit, params_.mux.cpg_timeout, params_.mux.compensation_timeout,
            params_.wait_for_compensation ? ", waiting for the same-tick compensation" : "");
-  return true;
 }
 
 void ServoMuxNode::warnReject(const char* topic, RejectReason reason) {

@@ -46,6 +46,7 @@ class CpgGlobalNode {
   static Config readParameters(const ros::NodeHandle& pnh);
 
   CpgGlobalNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  void run() { ros::spin(); }
 
  private:
   void onJointState(const sensor_msgs::JointState::ConstPtr& msg);

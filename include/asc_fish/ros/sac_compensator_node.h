@@ -53,6 +53,7 @@ class SacCompensatorNode {
 
   // Reads the parameters and loads policy_file (throws on either) before it subscribes.
   SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  void run() { ros::spin(); }
 
  private:
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg);

@@ -40,12 +40,15 @@ bool readServoDriverParams(const ros::NodeHandle& pnh, ServoDriverParams* params
 
 class ServoDriverNode {
  public:
-  ServoDriverNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {}
+  // Reads parameters (throws std::invalid_argument naming a bad one, before anything is
+  // subscribed), then subscribes, advertises and starts the I/O timer.
+  ServoDriverNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh);
   // Parks the servos (park()) when the node shuts down with the board connected.
   ~ServoDriverNode();
-  bool init();
+  void run() { ros::spin(); }
 
  private:
+  void init();
   void onCommand(const JointCommand::ConstPtr& msg);
   void onEstop(const std_msgs::Bool::ConstPtr& msg);
   void onTick(const ros::SteadyTimerEvent&);

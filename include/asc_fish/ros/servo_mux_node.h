@@ -33,12 +33,13 @@ bool readServoMuxNodeParams(const ros::NodeHandle& pnh, ServoMuxNodeParams* para
 
 class ServoMuxNode {
  public:
-  ServoMuxNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {}
-  // Reads parameters (logs a fatal message and returns false on a bad one, before anything is
+  // Reads parameters (throws std::invalid_argument naming a bad one, before anything is
   // subscribed), then subscribes, advertises and starts the timers.
-  bool init();
+  ServoMuxNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh);
+  void run() { ros::spin(); }
 
  private:
+  void init();
   void onCpg(const JointCommand::ConstPtr& msg);
   void onCompensation(const JointCommand::ConstPtr& msg);
   void onEstop(const std_msgs::Bool::ConstPtr& msg);
