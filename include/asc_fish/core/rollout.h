@@ -14,11 +14,13 @@
 // Each thread needs its own Rollout (it owns a FishSim copy).
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "asc_fish/core/cpg_params.h"
 #include "asc_fish/core/episode_metrics.h"
+#include "asc_fish/core/episode_world.h"
 #include "asc_fish/core/fish_sim.h"
 #include "asc_fish/core/hopf_cpg.h"
 #include "asc_fish/core/servo_mux.h"
@@ -36,7 +38,9 @@ struct RolloutTick {
   const FishState* before = nullptr;  // state at t_k
   JointVector cpg_command = JointVector::Zero();
   JointVector compensation = JointVector::Zero();
-  JointVector applied = JointVector::Zero();  // the mux's output, actually sent to the servos
+  // What the servos act on in this tick: the mux's output, or, in a world with a command delay of d
+  // ticks, the mux's output of tick k - d (the safe pose of tick 0 before that).
+  JointVector applied = JointVector::Zero();
   MuxMode mux_mode = MuxMode::kSafePose;
   const FishState* after = nullptr;           // state at t_{k+1}
   TaskStep task;
@@ -61,6 +65,13 @@ class Rollout {
     CompensatorFn compensator;   // none: u_l = 0
     TickFn on_tick;              // called after every tick
     bool record_trajectory = false;
+    // Run the episode in this world (not owned; must outlive run()): its WorldParams are written
+    // into the sim's model for this episode and the nominal model's values restored afterwards (also
+    // on an exception), the start pose is the task's plus the world's offset, the compensator sees
+    // the state with the world's observation noise (a stream seeded by world->noise_seed; the task
+    // and metrics see the truth), and the servos act on commands delayed by
+    // world->params.command_delay_ticks. Null: the nominal world, bit-identical to before.
+    const EpisodeWorld* world = nullptr;
   };
 
   // `mux` defaults to ServoMuxConfig{}, whose values are those of config/servo_mux.yaml (a test
@@ -75,10 +86,17 @@ class Rollout {
 
   const Task& task() const { return task_; }
   FishSim& sim() { return sim_; }
+  // The model as given to the constructor, which a world's parameters are relative to and which is
+  // restored after a run in a world.
+  const mjModel& nominalModel() const { return *nominal_model_; }
   const ServoMux& mux() const { return mux_; }
 
  private:
+  RolloutResult runEpisode(const CpgParams& params, const Options& options);
+
   FishSim sim_;
+  // Shared (read only) so a Rollout stays copyable; each copy still owns its own FishSim.
+  std::shared_ptr<const mjModel> nominal_model_;
   Task task_;
   HopfCpg cpg_;
   ServoMux mux_;
