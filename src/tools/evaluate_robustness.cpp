@@ -1,0 +1,350 @@
+// evaluate_robustness: how a trained controller fares in worlds it was not trained in. Runs a results
+// folder's controller (cpg_params.yaml + policy.bin, the compensator acting with its mean as
+// AscTrainer::evaluate does; without policy.bin the CPG alone), optionally the same CPG without its
+// compensator and a second results folder (e.g. ES alone), over the documented grid of one-at-a-time
+// perturbations (robustness_grid.h) or a seeded sample of config/randomisation.yaml's worlds, and
+// prints per controller and perturbation family: success rate, final deviation median and max,
+// energy per metre (median). --csv / --json write one row per (controller, world) for plotting.
+// Every episode is independent and results go to slots by index, so any --threads gives the same
+// numbers.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "asc_fish/core/atomic_file.h"
+#include "asc_fish/core/compensator.h"
+#include "asc_fish/core/compensator_observation.h"
+#include "asc_fish/core/cpg_params.h"
+#include "asc_fish/core/fish_sim.h"
+#include "asc_fish/core/robustness_grid.h"
+#include "asc_fish/core/rollout.h"
+#include "asc_fish/core/task.h"
+#include "asc_fish/core/thread_pool.h"
+#include "asc_fish/core/world_randomiser.h"
+
+using namespace asc_fish;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kUsage =
+    "usage: evaluate_robustness --task TASK.yaml --results DIR (--grid | --sample N [--seed S])\n"
+    "                           [--cpg-only] [--compare DIR2] [--label NAME] [--compare-label NAME]\n"
+    "                           [--randomisation FILE] [--model MODEL.xml] [--threads T]\n"
+    "                           [--csv FILE] [--json FILE]\n"
+    "  --task           the task the controllers are evaluated on (config/task1.yaml, ...)\n"
+    "  --results        a train_asc results folder: cpg_params.yaml and, if present, policy.bin\n"
+    "  --grid           the one-at-a-time grid of docs/robustness.md (fluid +-20 %, K_p +-25 %,\n"
+    "                   masses +-10 %, currents 1.5 and 3 cm/s towards 8 directions, start heading\n"
+    "                   +-5/10 deg, delay 1-2 ticks, observation noise)\n"
+    "  --sample N       N worlds drawn by WorldRandomiser from --randomisation, episodes 0..N-1 of\n"
+    "  --seed S         seed S (default 1)\n"
+    "  --cpg-only       also run the results' CPG without its compensator\n"
+    "  --compare DIR2   also run another results folder (e.g. --baseline es), same worlds\n"
+    "  --label, --compare-label   names of the two folders in the table (default: their names)\n"
+    "  --randomisation  ranges for --sample and the grid's noise (default config/randomisation.yaml)\n"
+    "  --model          the nominal fish model (default models/fish.xml)\n"
+    "  --threads T      worker threads (default 1); the numbers do not depend on it\n"
+    "  --csv FILE       one row per (controller, world)\n"
+    "  --json FILE      {\"summary\": [..per controller and family..], \"worlds\": [..rows..]}\n"
+    "Exit status: 0 done, 1 an error (named), 2 a usage error.\n";
+
+[[noreturn]] void usageError(const std::string& why) {
+  std::cerr << "evaluate_robustness: " << why << "\n" << kUsage;
+  std::exit(2);
+}
+
+struct Controller {
+  std::string label;
+  CpgParams params;
+  std::string policy_path;  // empty: the CPG alone
+};
+
+Controller loadController(const std::string& dir, const std::string& label, bool with_policy) {
+  Controller c;
+  c.label = label;
+  const std::string params = (fs::path(dir) / "cpg_params.yaml").string();
+  if (!fs::exists(params)) throw std::runtime_error("results folder '" + dir + "' has no cpg_params.yaml");
+  c.params = loadCpgParams(params);
+  const std::string policy = (fs::path(dir) / "policy.bin").string();
+  if (with_policy && fs::exists(policy)) c.policy_path = policy;
+  return c;
+}
+
+std::unique_ptr<Compensator> loadPolicy(const std::string& path, double* action_scale) {
+  // The file names its own algorithm, sizes and scale; load() checks them again (as evaluate_gait).
+  const PolicyFileContents c = readPolicyFile(path);
+  CompensatorConfig cc;
+  cc.algorithm = c.algorithm;
+  cc.obs_dim = kCompensatorObsDim;
+  cc.act_dim = kNumJoints;
+  cc.hidden_sizes = c.hidden_sizes;
+  cc.action_scale = c.action_scale;
+  std::unique_ptr<Compensator> p = makeCompensator(cc);
+  p->load(path);
+  *action_scale = cc.action_scale;
+  return p;
+}
+
+std::string num(double v, int precision = 6) {
+  if (!std::isfinite(v)) return v > 0 ? "inf" : "nan";
+  std::ostringstream o;
+  o << std::setprecision(precision) << v;
+  return o.str();
+}
+std::string jsonNum(double v) { return std::isfinite(v) ? num(v, 10) : "null"; }
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);  // inf + finite stays inf: honest
+}
+
+struct Row {
+  EpisodeMetrics m;
+  std::string sim_message;
+};
+
+struct Summary {
+  std::string controller, family;
+  int worlds = 0, successes = 0;
+  double deviation_median = 0, deviation_max = 0, energy_per_m_median = 0;
+};
+
+Summary summarise(const std::string& controller, const std::string& family, const std::vector<const Row*>& rows) {
+  Summary s;
+  s.controller = controller;
+  s.family = family;
+  std::vector<double> dev, epm;
+  for (const Row* r : rows) {
+    ++s.worlds;
+    s.successes += r->m.success ? 1 : 0;
+    dev.push_back(r->m.deviation_pct);
+    epm.push_back(r->m.energy_per_m);
+  }
+  s.deviation_median = median(dev);
+  s.deviation_max = dev.empty() ? NAN : *std::max_element(dev.begin(), dev.end());
+  s.energy_per_m_median = median(epm);
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string task_path, results, compare, label, compare_label, csv_path, json_path;
+  std::string randomisation = defaultRandomisationConfigPath(), model = defaultModelPath();
+  bool grid = false, cpg_only = false;
+  long sample = 0;
+  unsigned long long seed = 1;
+  int threads = 1;
+  auto integer = [](const std::string& flag, const std::string& v, long lo) {
+    try {
+      size_t used = 0;
+      const long n = std::stol(v, &used);
+      if (used != v.size() || n < lo) throw std::invalid_argument("");
+      return n;
+    } catch (const std::exception&) {
+      usageError(flag + " needs a whole number >= " + std::to_string(lo) + ", got '" + v + "'");
+    }
+  };
+  for (int i = 1; i < argc; ++i) {
+    const std::string f = argv[i];
+    if (f == "--help" || f == "-h") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (f == "--grid") {
+      grid = true;
+      continue;
+    }
+    if (f == "--cpg-only") {
+      cpg_only = true;
+      continue;
+    }
+    if (i + 1 >= argc) usageError(f + " needs a value");
+    const std::string v = argv[++i];
+    if (f == "--task") task_path = v;
+    else if (f == "--results") results = v;
+    else if (f == "--compare") compare = v;
+    else if (f == "--label") label = v;
+    else if (f == "--compare-label") compare_label = v;
+    else if (f == "--sample") sample = integer(f, v, 1);
+    else if (f == "--seed") seed = static_cast<unsigned long long>(integer(f, v, 0));
+    else if (f == "--threads") threads = static_cast<int>(integer(f, v, 1));
+    else if (f == "--randomisation") randomisation = v;
+    else if (f == "--model") model = v;
+    else if (f == "--csv") csv_path = v;
+    else if (f == "--json") json_path = v;
+    else usageError("unknown flag '" + f + "'");
+  }
+  if (task_path.empty()) usageError("--task is required");
+  if (results.empty()) usageError("--results is required");
+  if (grid == (sample > 0)) usageError("give exactly one of --grid and --sample N");
+  try {
+    const TaskSpec task = loadTaskSpec(task_path);
+    const FishSim sim(model);
+    const WorldParams nominal = worldParamsOf(*sim.model());
+    const RandomisationConfig rc = loadRandomisationConfig(randomisation);
+
+    std::vector<NamedWorld> worlds;
+    if (grid) {
+      worlds = robustnessGrid(nominal, rc.observation_noise);
+    } else {
+      const WorldRandomiser r(rc, nominal);
+      for (long k = 0; k < sample; ++k) worlds.push_back({"sample", "sample_" + std::to_string(k), r.draw(seed, k)});
+    }
+
+    std::vector<Controller> controllers;
+    const std::string name = label.empty() ? fs::path(results).lexically_normal().filename().string() : label;
+    controllers.push_back(loadController(results, name.empty() ? "results" : name, true));
+    if (cpg_only) controllers.push_back(loadController(results, controllers[0].label + "_cpg_only", false));
+    if (!compare.empty()) {
+      const std::string n2 = compare_label.empty() ? fs::path(compare).lexically_normal().filename().string() : compare_label;
+      controllers.push_back(loadController(compare, n2.empty() ? "compare" : n2, true));
+    }
+
+    // One Rollout and one policy per (worker, controller): Rollout and Compensator::act are not
+    // shared between threads.
+    ThreadPool pool(threads);
+    const int nc = static_cast<int>(controllers.size());
+    std::vector<std::vector<std::unique_ptr<Compensator>>> policies(pool.size());
+    std::vector<std::vector<std::unique_ptr<Rollout>>> rollouts(pool.size());
+    for (int w = 0; w < pool.size(); ++w) {
+      for (const Controller& c : controllers) {
+        ServoMuxConfig mux;
+        double scale = 0.0;
+        policies[w].push_back(c.policy_path.empty() ? nullptr : loadPolicy(c.policy_path, &scale));
+        // The trainer's mux: the compensation clamp widened to the policy's action scale.
+        mux.compensation_limit = std::max(mux.compensation_limit, scale);
+        rollouts[w].push_back(std::make_unique<Rollout>(sim, task, HopfCpg::Options{}, mux));
+      }
+    }
+    const int nw = static_cast<int>(worlds.size());
+    std::vector<Row> rows(static_cast<size_t>(nc) * nw);
+    pool.parallelFor(nc * nw, [&](int index, int worker) {
+      const int c = index / nw, w = index % nw;
+      Rollout::Options o;
+      o.world = &worlds[w].world;
+      if (Compensator* p = policies[worker][c].get()) {
+        o.compensator = [p](const FishState& s, const Eigen::Vector2d& target, const JointVector& u_g) {
+          return JointVector(p->act(compensatorObservation(s, target, u_g), true));
+        };
+      }
+      const RolloutResult r = rollouts[worker][c]->run(controllers[c].params, o);
+      rows[index] = Row{r.metrics, r.sim_message};
+    });
+
+    // Summaries: per controller, all worlds, then per family in grid order.
+    std::vector<std::string> families;
+    for (const NamedWorld& w : worlds) {
+      if (std::find(families.begin(), families.end(), w.family) == families.end()) families.push_back(w.family);
+    }
+    std::vector<Summary> summaries;
+    for (int c = 0; c < nc; ++c) {
+      std::vector<const Row*> all;
+      for (int w = 0; w < nw; ++w) all.push_back(&rows[c * nw + w]);
+      summaries.push_back(summarise(controllers[c].label, "all", all));
+      if (families.size() > 1) {
+        for (const std::string& f : families) {
+          std::vector<const Row*> some;
+          for (int w = 0; w < nw; ++w) {
+            if (worlds[w].family == f) some.push_back(&rows[c * nw + w]);
+          }
+          summaries.push_back(summarise(controllers[c].label, f, some));
+        }
+      }
+    }
+
+    std::cout << "task " << task.name << ", " << (grid ? "grid" : "sample of " + std::to_string(sample) + " (seed " + std::to_string(seed) + ")")
+              << ", " << nw << " worlds\n";
+    std::cout << "| controller | worlds | success (%) | deviation median (%) | deviation max (%) | energy/m median (J/m) |\n"
+                 "|---|---|---|---|---|---|\n";
+    for (const Summary& s : summaries) {
+      std::cout << "| " << s.controller << (s.family == "all" ? "" : " / " + s.family) << " | " << s.worlds << " | "
+                << num(100.0 * s.successes / std::max(1, s.worlds), 3) << " | " << num(s.deviation_median, 3) << " | "
+                << num(s.deviation_max, 3) << " | " << num(s.energy_per_m_median, 3) << " |\n";
+    }
+    // Per world: deviation (%), '*' marking success, one column per controller.
+    std::cout << "\n| world |";
+    for (const Controller& c : controllers) std::cout << " " << c.label << " deviation (%) |";
+    std::cout << "\n|---|";
+    for (int c = 0; c < nc; ++c) std::cout << "---|";
+    std::cout << "\n";
+    for (int w = 0; w < nw; ++w) {
+      std::cout << "| " << worlds[w].name << " |";
+      for (int c = 0; c < nc; ++c) {
+        const EpisodeMetrics& m = rows[c * nw + w].m;
+        std::cout << " " << num(m.deviation_pct, 3) << (m.success ? " *" : "") << " |";
+      }
+      std::cout << "\n";
+    }
+    std::cout << "(* reached the goal)\n";
+
+    auto worldColumns = [](const EpisodeWorld& e, const WorldParams& nom) {
+      std::ostringstream o;
+      o << num(e.params.body_fluid[0] / nom.body_fluid[0], 10) << "," << num(e.params.fin_fluid[0] / nom.fin_fluid[0], 10)
+        << "," << num(e.params.kp, 10) << "," << num(e.params.mass_scale, 10) << "," << num(e.params.inertia_scale, 10)
+        << "," << num(e.params.wind[0], 10) << "," << num(e.params.wind[1], 10) << "," << num(e.start_offset.x, 10) << ","
+        << num(e.start_offset.y, 10) << "," << num(e.start_offset.yaw, 10) << "," << e.params.command_delay_ticks;
+      return o.str();
+    };
+    if (!csv_path.empty()) {
+      std::ostringstream csv;
+      csv << "controller,family,world,success,deviation_pct,energy_per_m,energy_j,speed_mps,duration_s,reason,"
+             "body_fluid_scale,fin_fluid_scale,kp,mass_scale,inertia_scale,wind_x,wind_y,start_dx,start_dy,start_dyaw,"
+             "delay_ticks\n";
+      for (int c = 0; c < nc; ++c) {
+        for (int w = 0; w < nw; ++w) {
+          const EpisodeMetrics& m = rows[c * nw + w].m;
+          csv << controllers[c].label << "," << worlds[w].family << "," << worlds[w].name << "," << (m.success ? 1 : 0)
+              << "," << num(m.deviation_pct, 10) << "," << num(m.energy_per_m, 10) << "," << num(m.energy_j, 10) << ","
+              << num(m.speed_mps, 10) << "," << num(m.duration_s, 10) << "," << toString(m.reason) << ","
+              << worldColumns(worlds[w].world, nominal) << "\n";
+        }
+      }
+      writeFileAtomically(csv_path, csv.str());
+    }
+    if (!json_path.empty()) {
+      std::ostringstream j;
+      j << "{\"task\": \"" << task.name << "\", \"mode\": \"" << (grid ? "grid" : "sample") << "\", \"seed\": " << seed
+        << ",\n \"summary\": [";
+      for (size_t i = 0; i < summaries.size(); ++i) {
+        const Summary& s = summaries[i];
+        j << (i ? ",\n  " : "\n  ") << "{\"controller\": \"" << s.controller << "\", \"family\": \"" << s.family
+          << "\", \"worlds\": " << s.worlds << ", \"success_rate\": " << jsonNum(double(s.successes) / std::max(1, s.worlds))
+          << ", \"deviation_median_pct\": " << jsonNum(s.deviation_median) << ", \"deviation_max_pct\": "
+          << jsonNum(s.deviation_max) << ", \"energy_per_m_median\": " << jsonNum(s.energy_per_m_median) << "}";
+      }
+      j << "],\n \"worlds\": [";
+      for (int c = 0; c < nc; ++c) {
+        for (int w = 0; w < nw; ++w) {
+          const EpisodeMetrics& m = rows[c * nw + w].m;
+          j << ((c || w) ? ",\n  " : "\n  ") << "{\"controller\": \"" << controllers[c].label << "\", \"family\": \""
+            << worlds[w].family << "\", \"world\": \"" << worlds[w].name << "\", \"success\": " << (m.success ? "true" : "false")
+            << ", \"deviation_pct\": " << jsonNum(m.deviation_pct) << ", \"energy_per_m\": " << jsonNum(m.energy_per_m)
+            << ", \"energy_j\": " << jsonNum(m.energy_j) << ", \"reason\": \"" << toString(m.reason) << "\", \"describe\": \""
+            << describe(worlds[w].world) << "\"}";
+        }
+      }
+      j << "]}\n";
+      writeFileAtomically(json_path, j.str());
+    }
+    for (const Row& r : rows) {
+      if (r.m.reason == DoneReason::kDiverged) std::cerr << "evaluate_robustness: a simulation diverged: " << r.sim_message << "\n";
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "evaluate_robustness: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
