@@ -40,7 +40,7 @@ const char* kUsage =
     "usage: evaluate_robustness --task TASK.yaml --results DIR (--grid | --sample N [--seed S])\n"
     "                           [--cpg-only] [--compare DIR2] [--label NAME] [--compare-label NAME]\n"
     "                           [--randomisation FILE] [--model MODEL.xml] [--threads T]\n"
-    "                           [--csv FILE] [--json FILE]\n"
+    "                           [--csv FILE] [--json FILE] [--trajectories DIR]\n"
     "  --task           the task the controllers are evaluated on (config/task1.yaml, ...)\n"
     "  --results        a train_asc results folder: cpg_params.yaml and, if present, policy.bin\n"
     "  --grid           the one-at-a-time grid of docs/robustness.md (fluid +-20 %, K_p +-25 %,\n"
@@ -56,6 +56,7 @@ const char* kUsage =
     "  --threads T      worker threads (default 1); the numbers do not depend on it\n"
     "  --csv FILE       one row per (controller, world)\n"
     "  --json FILE      {\"summary\": [..per controller and family..], \"worlds\": [..rows..]}\n"
+    "  --trajectories DIR  write DIR/<controller>__<world>.csv (docs/formats.md trajectory.csv)\n"
     "Exit status: 0 done, 1 an error (named), 2 a usage error.\n";
 
 [[noreturn]] void usageError(const std::string& why) {
@@ -141,7 +142,7 @@ Summary summarise(const std::string& controller, const std::string& family, cons
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string task_path, results, compare, label, compare_label, csv_path, json_path;
+  std::string task_path, results, compare, label, compare_label, csv_path, json_path, trajectory_dir;
   std::string randomisation = defaultRandomisationConfigPath(), model = defaultModelPath();
   bool grid = false, cpg_only = false;
   long sample = 0;
@@ -185,6 +186,7 @@ int main(int argc, char** argv) {
     else if (f == "--model") model = v;
     else if (f == "--csv") csv_path = v;
     else if (f == "--json") json_path = v;
+    else if (f == "--trajectories") trajectory_dir = v;
     else usageError("unknown flag '" + f + "'");
   }
   if (task_path.empty()) usageError("--task is required");
@@ -229,12 +231,14 @@ int main(int argc, char** argv) {
         rollouts[w].push_back(std::make_unique<Rollout>(sim, task, HopfCpg::Options{}, mux));
       }
     }
+    if (!trajectory_dir.empty()) fs::create_directories(trajectory_dir);
     const int nw = static_cast<int>(worlds.size());
     std::vector<Row> rows(static_cast<size_t>(nc) * nw);
     pool.parallelFor(nc * nw, [&](int index, int worker) {
       const int c = index / nw, w = index % nw;
       Rollout::Options o;
       o.world = &worlds[w].world;
+      o.record_trajectory = !trajectory_dir.empty();
       if (Compensator* p = policies[worker][c].get()) {
         o.compensator = [p](const FishState& s, const Eigen::Vector2d& target, const JointVector& u_g) {
           return JointVector(p->act(compensatorObservation(s, target, u_g), true));
@@ -242,6 +246,10 @@ int main(int argc, char** argv) {
       }
       const RolloutResult r = rollouts[worker][c]->run(controllers[c].params, o);
       rows[index] = Row{r.metrics, r.sim_message};
+      if (!trajectory_dir.empty()) {
+        writeTrajectoryCsv((fs::path(trajectory_dir) / (controllers[c].label + "__" + worlds[w].name + ".csv")).string(),
+                           r.trajectory);
+      }
     });
 
     // Summaries: per controller, all worlds, then per family in grid order.
