@@ -41,6 +41,9 @@ void TrainConfig::validate() const {
   if (mode != "asc" && mode != "compensator_only") fail("mode", mode, "must be 'asc' or 'compensator_only'");
   if (rounds < 0 || rounds > 50) fail("rounds", rounds, "must be in [0, 50]");
   if (es0_generations < 1 || es0_generations > 10000) fail("es0_generations", es0_generations, "must be in [1, 10000]");
+  if (es0_search != "es" && es0_search != "scan") fail("es0_search", "'" + es0_search + "'", "must be 'es' or 'scan'");
+  if (mode == "asc" && es0_search == "scan" && es0_generations <= 3)
+    fail("es0_generations", es0_generations, "must be > 3 with es0_search 'scan' (its 3 scan generations come first)");
   if (rounds > 0 && (es_generations < 1 || es_generations > 10000))
     fail("es_generations", es_generations, "must be in [1, 10000]");
   if ((rounds > 0 || mode == "compensator_only") && (compensator_episodes < 1 || compensator_episodes > 100000))
@@ -59,13 +62,14 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   c.compensator.obs_dim = kCompensatorObsDim;
   c.compensator.act_dim = kNumJoints;
   if (!node || !node.IsMap()) throw std::invalid_argument(origin + ": a training config must be a YAML map");
-  refuseUnknown(node, {"mode", "rounds", "es0_generations", "es_generations", "compensator_episodes", "updates_per_tick",
+  refuseUnknown(node, {"mode", "rounds", "es0_generations", "es0_search", "es_generations", "compensator_episodes", "updates_per_tick",
                        "seed", "threads", "es", "compensator"},
                 origin);
   read(node, "mode", &c.mode, origin);
   read(node, "rounds", &c.rounds, origin);
   read(node, "es0_generations", &c.es0_generations, origin);
   read(node, "es_generations", &c.es_generations, origin);
+  read(node, "es0_search", &c.es0_search, origin);
   read(node, "compensator_episodes", &c.compensator_episodes, origin);
   read(node, "updates_per_tick", &c.updates_per_tick, origin);
   read(node, "seed", &c.seed, origin);
@@ -149,6 +153,10 @@ long plannedEpisodes(const std::vector<Phase>& phases) {
   long n = 0;
   for (const Phase& p : phases) n += p.episodes;
   return n;
+}
+
+int esScanStages(const TrainConfig& config, const Phase& phase) {
+  return phase.module == Module::kCpg && phase.round == 0 && config.es0_search == "scan" ? 3 : 0;
 }
 
 }  // namespace asc_fish

@@ -15,13 +15,16 @@
 #include <stdexcept>
 
 #include "asc_fish/core/compensator_observation.h"
+#include "asc_fish/core/cpg_search.h"
+#include "asc_fish/core/thread_pool.h"
 
 namespace asc_fish {
 namespace fs = std::filesystem;
 namespace {
 
 // 2: the checkpoint holds the whole compensator learner (learner_N.bin), not only its policy.
-constexpr int kCheckpointFormat = 2;
+// 3: it also holds the best verified controller (best_*, checkpoint/best_policy_<phase>.bin).
+constexpr int kCheckpointFormat = 3;
 
 JointVector toJoints(const Eigen::VectorXd& v) {
   JointVector j;
@@ -190,7 +193,7 @@ std::string AscTrainer::configFingerprint() const {
   std::ostringstream s;
   s << task_.name << "|" << task_.targets.size() << "|" << config_.rounds << "|" << config_.es0_generations << "|"
     << config_.es_generations << "|" << config_.compensator_episodes << "|" << config_.es.population << "|"
-    << config_.es.sigma << "|" << config_.compensator.algorithm << "|" << config_.compensator.action_scale << "|"
+    << config_.es.sigma << "|" << config_.es0_search << "|" << config_.compensator.algorithm << "|" << config_.compensator.action_scale << "|"
     << config_.seed << "|" << config_.mode << "|" << cpgParamsToYaml(initial_);
   return s.str();
 }
@@ -208,10 +211,13 @@ void AscTrainer::cloneCompensatorForWorkers() {
 }
 
 RolloutResult AscTrainer::evaluate(const CpgParams& params, bool use_compensator, bool record_trajectory) {
+  return evaluateWith(params, use_compensator ? compensator_.get() : nullptr, record_trajectory);
+}
+
+RolloutResult AscTrainer::evaluateWith(const CpgParams& params, Compensator* comp, bool record_trajectory) {
   Rollout::Options o;
   o.record_trajectory = record_trajectory;
-  Compensator* comp = compensator_.get();
-  if (use_compensator) {
+  if (comp) {
     o.compensator = [comp](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
       return toJoints(comp->act(compensatorObservation(s, target, cpg), true));
     };
@@ -251,6 +257,7 @@ bool AscTrainer::run(const TrainerProgressFn& progress, const std::atomic<bool>*
       after_es0_.present = true;
       after_es0_.metrics = evaluate(params_, false, false).metrics;
     }
+    verifyPhase(phase);
     ++completed_;
     ++ran;
     writeCheckpoint();
@@ -262,59 +269,67 @@ bool AscTrainer::run(const TrainerProgressFn& progress, const std::atomic<bool>*
   return true;
 }
 
+void AscTrainer::verifyPhase(const Phase& phase) {
+  // The task's own score of the deterministic episode (compensator on its mean action), the same
+  // number ES maximises: a compensator round that lowers it does not reach `final`.
+  const EpisodeMetrics m = evaluate(params_, compensator_trained_, false).metrics;
+  if (best_phase_.empty() || m.score > best_score_) {
+    best_score_ = m.score;
+    best_params_ = params_;
+    best_phase_ = phase.name;
+    best_uses_compensator_ = compensator_trained_;
+    best_metrics_ = m;
+    // One file per phase: a run killed before state.yaml names the new best still finds the old.
+    if (compensator_trained_) compensator_->save(path("checkpoint/best_policy_" + phase.name + ".bin"));
+  }
+}
+
 void AscTrainer::runEsPhase(const Phase& phase, int phase_index, const TrainerProgressFn& progress,
                             const std::atomic<bool>* stop) {
   EvolutionStrategy::Options o = config_.es;
   o.seed = config_.seed * 1000003ULL + static_cast<std::uint64_t>(phase_index);
-  o.threads = config_.threads;
-  const Eigen::VectorXd lower = CpgParams::lowerBounds(), upper = CpgParams::upperBounds();
-  EvolutionStrategy es(params_.toVector(), lower, upper, o);
-  std::mutex mutex;
-  std::map<std::uint64_t, EpisodeRow> pending;
+  o.threads = 1;  // the search only proposes; the pool below evaluates
+  CpgSearch search(params_.toVector(), o, esScanStages(config_, phase));
+  ThreadPool pool(config_.threads);
   const bool with_comp = compensator_trained_;
-  const long start_episodes = episodes_;
-  auto fitness = [&](const Eigen::VectorXd& x, std::uint64_t index, int worker) {
-    Rollout::Options ro;
-    if (with_comp) {
-      Compensator* comp = worker_compensators_[worker].get();
-      ro.compensator = [comp](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
-        return toJoints(comp->act(compensatorObservation(s, target, cpg), true));
-      };
-    }
-    const RolloutResult r = rollouts_[worker]->run(CpgParams::fromVector(x), ro);
-    EpisodeRow row;
-    row.phase = phase.name;
-    row.round = phase.round;
-    row.module = Module::kCpg;
-    row.metrics = r.metrics;
-    row.fitness = esFitness(r.metrics);
-    std::lock_guard<std::mutex> lock(mutex);
-    pending[index] = row;
-    return row.fitness;
-  };
-  auto on_generation = [&](const EvolutionStrategy::GenerationStats& g) {
-    std::lock_guard<std::mutex> lock(mutex);
-    // The generation's best by index: a pointer into rows_ would dangle when push_back reallocates.
-    long best_index = -1;
-    for (auto& kv : pending) {
-      kv.second.episode = ++episodes_;
-      rows_.push_back(kv.second);
-      const long index = static_cast<long>(rows_.size()) - 1;
-      if (best_index < 0 || kv.second.fitness > rows_[best_index].fitness) best_index = index;
-    }
-    pending.clear();
-    if (progress && best_index >= 0) {
-      progress(trainerProgress(phase, phase_index, phases_, episodes_, g.best_fitness, rows_[best_index].metrics,
-                               elapsed()));
-    }
-  };
   int generations = 0;
   while (generations < phase.units && !(stop && *stop)) {
-    es.optimize(fitness, 1, on_generation);
+    const std::vector<Eigen::VectorXd> batch = search.ask();
+    std::vector<RolloutResult> results(batch.size());
+    pool.parallelFor(static_cast<int>(batch.size()), [&](int i, int worker) {
+      Rollout::Options ro;
+      if (with_comp) {
+        Compensator* comp = worker_compensators_[worker].get();
+        ro.compensator = [comp](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
+          return toJoints(comp->act(compensatorObservation(s, target, cpg), true));
+        };
+      }
+      results[i] = rollouts_[worker]->run(CpgParams::fromVector(batch[i]), ro);
+    });
+    std::vector<double> fitness(batch.size());
+    long best_index = -1;
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      EpisodeRow row;
+      row.episode = ++episodes_;
+      row.phase = phase.name;
+      row.round = phase.round;
+      row.module = Module::kCpg;
+      row.metrics = results[i].metrics;
+      row.fitness = fitness[i] = esFitness(results[i].metrics);
+      rows_.push_back(row);
+      if (i < static_cast<std::size_t>(o.population) || search.scanning()) {
+        const long index = static_cast<long>(rows_.size()) - 1;
+        if (best_index < 0 || row.fitness > rows_[best_index].fitness) best_index = index;
+      }
+    }
+    search.tell(fitness);
     ++generations;
+    if (progress && best_index >= 0) {
+      progress(trainerProgress(phase, phase_index, phases_, episodes_, rows_[best_index].fitness,
+                               rows_[best_index].metrics, elapsed()));
+    }
   }
-  (void)start_episodes;
-  params_ = CpgParams::fromVector(es.best());
+  params_ = CpgParams::fromVector(search.best());
 }
 
 void AscTrainer::runCompensatorPhase(const Phase& phase, int phase_index, const TrainerProgressFn& progress,
@@ -373,6 +388,11 @@ void AscTrainer::writeCheckpoint() {
   state["compensator_trained"] = compensator_trained_;
   state["cpg_params"] = paramsYaml(params_);
   if (after_es0_.present) state["after_es0"] = metricsYaml(after_es0_.metrics);
+  state["best_phase"] = best_phase_;
+  state["best_score"] = best_score_;
+  state["best_uses_compensator"] = best_uses_compensator_;
+  state["best_params"] = paramsYaml(best_params_);
+  state["best_metrics"] = metricsYaml(best_metrics_);
   Compensator* c = compensator_.get();
   SaveFileFn save_learner, save_policy;
   if (compensator_trained_) {
@@ -448,6 +468,11 @@ bool AscTrainer::loadCheckpoint() {
   params_ = paramsFromYaml(state["cpg_params"]);
   after_es0_.present = static_cast<bool>(state["after_es0"]);
   if (after_es0_.present) after_es0_.metrics = metricsFromYaml(state["after_es0"]);
+  best_phase_ = state["best_phase"].as<std::string>();
+  best_score_ = state["best_score"].as<double>();
+  best_uses_compensator_ = state["best_uses_compensator"].as<bool>();
+  best_params_ = paramsFromYaml(state["best_params"]);
+  best_metrics_ = metricsFromYaml(state["best_metrics"]);
   if (compensator_trained_) {
     compensator_->loadLearner(path("checkpoint/" + state["learner"].as<std::string>()));
     cloneCompensatorForWorkers();
@@ -461,16 +486,31 @@ void AscTrainer::writeResults() {
   fs::create_directories(path("final"));
   const RolloutResult initial = evaluate(initial_, false, true);
   writeTrajectoryCsv(path("initial/trajectory.csv"), initial.trajectory);
-  const RolloutResult final_cpg = evaluate(params_, false, true);
+  // `final` is the best verified controller (verifyPhase), not necessarily the last phase's.
+  std::unique_ptr<Compensator> best_comp;
+  if (best_uses_compensator_) {
+    best_comp = makeCompensator(config_.compensator);
+    best_comp->load(path("checkpoint/best_policy_" + best_phase_ + ".bin"));
+  }
+  const RolloutResult final_cpg = evaluateWith(best_params_, nullptr, true);
   writeTrajectoryCsv(path("final/trajectory_cpg_only.csv"), final_cpg.trajectory);
-  const RolloutResult final_asc = compensator_trained_ ? evaluate(params_, true, true) : final_cpg;
+  const RolloutResult final_asc = best_comp ? evaluateWith(best_params_, best_comp.get(), true) : final_cpg;
   writeTrajectoryCsv(path("final/trajectory.csv"), final_asc.trajectory);
+  const RolloutResult last = evaluate(params_, compensator_trained_, false);
+  saveCpgParams(path("cpg_params.yaml"), best_params_,
+                "the best verified controller's CPG (phase " + best_phase_ + ")");
+  // policy.bin is the best controller's policy; when that controller is CPG alone (es0 was best)
+  // the last trained policy stays in policy.bin and summary.json says final_uses_compensator false.
+  if (best_comp) best_comp->save(path("policy.bin"));
   std::ofstream(path("task.yaml")) << taskSpecToYaml(task_);
   std::ostringstream s;
   s << "{\n  \"task\": \"" << task_.name << "\",\n  \"initial\": " << metricsJson(initial.metrics)
     << ",\n  \"after_es\": " << (after_es0_.present ? metricsJson(after_es0_.metrics) : "null")
     << ",\n  \"final\": " << metricsJson(final_asc.metrics)
-    << ",\n  \"final_cpg_only\": " << metricsJson(final_cpg.metrics) << ",\n  \"episodes\": " << episodes_
+    << ",\n  \"final_cpg_only\": " << metricsJson(final_cpg.metrics)
+    << ",\n  \"final_phase\": \"" << best_phase_ << "\",\n  \"final_uses_compensator\": "
+    << (best_uses_compensator_ ? "true" : "false") << ",\n  \"last_phase\": " << metricsJson(last.metrics)
+    << ",\n  \"es0_search\": \"" << config_.es0_search << "\",\n  \"episodes\": " << episodes_
     << ",\n  \"planned_episodes\": " << plannedEpisodes(phases_) << ",\n  \"wall_clock_s\": " << num(wall_before_)
     << ",\n  \"phases\": [";
   for (size_t i = 0; i < phases_.size(); ++i) s << (i ? ", " : "") << "\"" << phases_[i].name << "\"";

@@ -8,7 +8,9 @@
 #include <stdexcept>
 
 #include "asc_fish/core/compensator_observation.h"
+#include "asc_fish/core/cpg_search.h"
 #include "asc_fish/core/evolution_strategy.h"
+#include <limits>
 
 namespace asc_fish {
 namespace fs = std::filesystem;
@@ -39,7 +41,7 @@ std::string GraphTrainer::fingerprint() const {
   std::ostringstream s;
   s << "graph|" << task_.name << "|" << task_.targets.size() << "|" << config_.rounds << "|"
     << config_.es0_generations << "|" << config_.es_generations << "|" << config_.compensator_episodes << "|"
-    << config_.es.population << "|" << config_.es.sigma << "|" << config_.seed << "|" << cpgParamsToYaml(initial_);
+    << config_.es.population << "|" << config_.es.sigma << "|" << config_.es0_search << "|" << config_.seed << "|" << cpgParamsToYaml(initial_);
   return s.str();
 }
 
@@ -110,38 +112,30 @@ void GraphTrainer::runEsPhase(const Phase& phase, int index, const TrainerProgre
   EvolutionStrategy::Options o = config_.es;
   o.seed = config_.seed * 1000003ULL + static_cast<std::uint64_t>(index);  // as AscTrainer
   o.threads = 1;
-  EvolutionStrategy es(params_.toVector(), CpgParams::lowerBounds(), CpgParams::upperBounds(), o);
+  CpgSearch search(params_.toVector(), o, esScanStages(config_, phase));  // as AscTrainer
   backend_.setLearning(false);
   backend_.setCompensating(compensator_trained_);
-  Eigen::VectorXd best = params_.toVector();
-  double best_fitness = -std::numeric_limits<double>::infinity();
   for (int g = 0; g < phase.units; ++g) {
-    const std::vector<Eigen::VectorXd> candidates = es.ask();
-    std::vector<Eigen::VectorXd> evaluated = candidates;
-    if (o.evaluate_mean) evaluated.push_back(es.mean());
+    const std::vector<Eigen::VectorXd> batch = search.ask();
+    const std::size_t reported = search.scanning() ? batch.size() : static_cast<std::size_t>(o.population);
     std::vector<double> fitness;
     double gen_best = -std::numeric_limits<double>::infinity();
     EpisodeMetrics gen_best_metrics;
-    for (const Eigen::VectorXd& x : evaluated) {
+    for (const Eigen::VectorXd& x : batch) {
       if (stop && *stop) return;  // the generation is incomplete: the phase is dropped
       const EpisodeMetrics m = backend_.runEpisode(CpgParams::fromVector(x));
       const double f = esFitness(m);
       addRow(phase, m, f);
       fitness.push_back(f);
-      if (f > best_fitness) {
-        best_fitness = f;
-        best = x;
-      }
-      if (fitness.size() <= candidates.size() && f > gen_best) {
+      if (fitness.size() <= reported && f > gen_best) {
         gen_best = f;
         gen_best_metrics = m;
       }
     }
-    fitness.resize(candidates.size());
-    es.tell(fitness);
+    search.tell(fitness);
     report(progress, phase, index, gen_best, gen_best_metrics);
   }
-  params_ = CpgParams::fromVector(best);
+  params_ = CpgParams::fromVector(search.best());
 }
 
 void GraphTrainer::runCompensatorPhase(const Phase& phase, int index, const TrainerProgressFn& progress,

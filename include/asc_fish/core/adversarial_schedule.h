@@ -24,6 +24,10 @@ struct TrainConfig {
   int rounds = 3;                  // >= 0 adversarial rounds after phase 0
   int es0_generations = 30;        // phase 0
   int es_generations = 6;          // each later ES phase
+  // Phase es0's optimiser: "es" the paper's mirrored-sampling ES alone; "scan": CpgSearch's
+  // structured scan (frequency x lag, amplitude x offset, refinement; 3 generations of es0's
+  // budget) and then the same ES from the best point found. Later ES phases are always "es".
+  std::string es0_search = "es";
   int compensator_episodes = 20;   // each compensator phase
   int updates_per_tick = 1;        // compensator gradient steps per control tick while it learns
   EvolutionStrategy::Options es;   // population, sigma, learning rate, ... (seed and threads below)
@@ -34,7 +38,7 @@ struct TrainConfig {
   void validate() const;
 };
 
-// YAML keys: rounds, es0_generations, es_generations, compensator_episodes, updates_per_tick, seed,
+// YAML keys: rounds, es0_generations, es0_search, es_generations, compensator_episodes, updates_per_tick, seed,
 // threads, es: {population, sigma, learning_rate, weight_decay, sigma_decay, mirrored, rank_shaping},
 // compensator: {algorithm, k_l, hidden, lr, batch_size, gamma, tau, update_after, random_steps,
 // initial_alpha, exploration_noise}. Unknown keys are refused, naming them.
@@ -56,5 +60,7 @@ struct Phase {
 long episodesPerGeneration(const EvolutionStrategy::Options& es);
 std::vector<Phase> buildSchedule(const TrainConfig& config);
 long plannedEpisodes(const std::vector<Phase>& phases);
+// CpgSearch scan stages of an ES phase: 3 for es0 with es0_search "scan", else 0 (ES alone).
+int esScanStages(const TrainConfig& config, const Phase& phase);
 
 }  // namespace asc_fish

@@ -90,6 +90,13 @@ class AscTrainer {
   // compensator acting on its mean when use_compensator.
   RolloutResult evaluate(const CpgParams& params, bool use_compensator, bool record_trajectory);
 
+  // The best controller verified so far: after each phase, the phase's controller (its CPG, plus
+  // the compensator once it has learnt) runs one evaluation episode, and is kept when its score
+  // beats the best so far. summary.json's `final` is this one, so it is never worse than `after_es`.
+  const CpgParams& bestParams() const { return best_params_; }
+  double bestScore() const { return best_score_; }
+  const std::string& bestPhase() const { return best_phase_; }
+
  private:
   void runEsPhase(const Phase& phase, int phase_index, const TrainerProgressFn& progress, const std::atomic<bool>* stop);
   void runCompensatorPhase(const Phase& phase, int phase_index, const TrainerProgressFn& progress,
@@ -98,6 +105,8 @@ class AscTrainer {
   bool loadCheckpoint();
   void writeResults();
   void cloneCompensatorForWorkers();
+  void verifyPhase(const Phase& phase);
+  RolloutResult evaluateWith(const CpgParams& params, Compensator* comp, bool record_trajectory);
   double elapsed() const;
   std::string path(const std::string& name) const;
   std::string configFingerprint() const;
@@ -120,6 +129,11 @@ class AscTrainer {
   bool resumed_ = false;
   std::vector<EpisodeRow> rows_;
   EvaluationSet after_es0_;
+  CpgParams best_params_;
+  double best_score_ = -1e300;
+  std::string best_phase_;        // "" before the first phase
+  bool best_uses_compensator_ = false;
+  EpisodeMetrics best_metrics_;
 };
 
 // A monotonic clock in seconds, for the trainers' wall_clock_s (both backends).
