@@ -2,6 +2,9 @@
 # Phase es0: ES on the CPG, compensator off; then `rounds` x (compensator phase, ES phase).
 rounds: 3
 es0_generations: 30        # 30 x 17 = 510 episodes
+es0_search: scan           # es0's optimiser: scan = 3 generations of structured scan (frequency x lag,
+                           # amplitude x offset, refinement), then the mirrored ES from the best point;
+                           # es = the paper's mirrored ES alone (docs/cpg_es.md: why scan is the default)
 es_generations: 6          # 6 x 17 = 102 episodes per round
 compensator_episodes: 20   # per round
 updates_per_tick: 1

@@ -52,9 +52,11 @@ std::vector<Eigen::VectorXd> CpgSearch::scanPoints(int stage, const Eigen::Vecto
   }
   std::vector<Eigen::VectorXd> pts;
   const Eigen::VectorXd& b = incumbent;
-  // The amplitude scale of the initial gait, kept within what swims at all: random gaits with a
-  // mean amplitude of 0.05 rad give no thrust, and 0.5 rad on every joint wastes energy.
-  const double m = std::clamp(meanAmplitude(initial), 0.15, 0.4);
+  // The amplitude scale of the initial gait, kept within what swims forwards at all: measured on
+  // task 1 at 1 Hz and a 0.93 rad lag, amplitudes 0.075-0.225 rad (mean 0.15) swim *backwards*
+  // at -0.08 m/s, 0.1-0.3 rad (mean 0.19) forwards at 0.07 m/s, 0.2-0.5 rad at 0.16 m/s; and
+  // 0.5 rad on every joint wastes energy (config/cpg_poor_gait.yaml).
+  const double m = std::clamp(meanAmplitude(initial), 0.3, 0.4);
   if (stage == 0) {
     // The initial point first (nothing is known about it yet), then a frequency x lag grid of
     // travelling waves with a tail-growing amplitude profile of the initial's scale and no offsets

@@ -58,4 +58,9 @@ TEST(AdversarialSchedule, BadConfigsAreRefusedNamingTheField) {
   refused("{threads: 0}", "threads");
   refused("{mode: ppo_only}", "mode");
   refused("{rounds: three}", "rounds");
+  refused("{es0_search: cma}", "es0_search = 'cma'");
+  refused("{es: {optimizer: cma}}", "unknown key 'optimizer'");
+  refused("{es0_search: scan, es0_generations: 3}", "es0_generations");
+  EXPECT_EQ(trainConfigFromYaml(YAML::Load("{es0_search: es}"), "cfg.yaml").es0_search, "es");
+  EXPECT_EQ(trainConfigFromYaml(YAML::Load("{}"), "cfg.yaml").es0_search, "es");
 }

@@ -161,3 +161,53 @@ TEST(AscTrainer, ACheckpointOfAnotherConfigIsRefused) {
     EXPECT_NE(std::string(e.what()).find("format version"), std::string::npos) << e.what();
   }
 }
+
+namespace {
+TrainConfig scanConfig(int threads) {
+  TrainConfig c = tinyConfig();
+  c.es0_search = "scan";
+  c.es0_generations = 4;  // 3 scan generations, then one ES generation
+  c.threads = c.es.threads = threads;
+  return c;
+}
+}  // namespace
+
+TEST(AscTrainer, TheScanGivesTheSameRunForAnyThreadCount) {
+  FishSim sim(defaultModelPath());
+  const CpgParams start = loadCpgParams(std::string(ASC_FISH_SOURCE_DIR) + "/config/cpg_poor_gait.yaml");
+  const std::string a = freshDir("scan1"), b = freshDir("scan3");
+  AscTrainer one(sim, shortTask(), scanConfig(1), start, a), three(sim, shortTask(), scanConfig(3), start, b);
+  ASSERT_TRUE(one.run());
+  ASSERT_TRUE(three.run());
+  EXPECT_EQ(one.episodes(), 4 * 5 + 1 + 5);
+  EXPECT_EQ(slurp(a + "/episodes.csv"), slurp(b + "/episodes.csv"));
+  EXPECT_EQ(one.params(), three.params());
+}
+
+// `final` is the best controller verified on the task's score after each phase: never below
+// after_es, and the results' cpg_params.yaml is that controller's.
+TEST(AscTrainer, FinalIsTheBestVerifiedControllerNeverWorseThanAfterEs) {
+  FishSim sim(defaultModelPath());
+  TrainConfig config = tinyConfig();
+  config.rounds = 2;
+  const std::string d = freshDir("best");
+  AscTrainer trainer(sim, shortTask(), config, handGaitParams(), d);
+  ASSERT_TRUE(trainer.run());
+  const YAML::Node s = YAML::LoadFile(d + "/summary.json");
+  EXPECT_GE(s["final"]["score"].as<double>(), s["after_es"]["score"].as<double>());
+  EXPECT_NEAR(s["final"]["score"].as<double>(), trainer.bestScore(), 1e-9);  // 10 digits in the JSON
+  EXPECT_EQ(s["final_phase"].as<std::string>(), trainer.bestPhase());
+  EXPECT_EQ(loadCpgParams(d + "/cpg_params.yaml"), trainer.bestParams());
+  // Resumed after a compensator phase, the same best controller comes out.
+  const std::string r = freshDir("best_resumed");
+  {
+    AscTrainer first(sim, shortTask(), config, handGaitParams(), r);
+    ASSERT_FALSE(first.run(nullptr, nullptr, 2));
+  }
+  AscTrainer resumed(sim, shortTask(), config, handGaitParams(), r);
+  ASSERT_TRUE(resumed.run());
+  EXPECT_EQ(resumed.bestPhase(), trainer.bestPhase());
+  EXPECT_EQ(slurp(d + "/cpg_params.yaml"), slurp(r + "/cpg_params.yaml"));
+  EXPECT_TRUE(slurp(d + "/policy.bin") == slurp(r + "/policy.bin"));
+}
+
