@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "asc_fish/core/asc_trainer.h"
 #include "asc_fish/core/graph_trainer.h"
 #include "asc_fish/core/rollout.h"
 
@@ -152,4 +153,28 @@ TEST(GraphTrainer, RefusesAnotherRunsCheckpoint) {
   TrainConfig other = tinyConfig();
   other.seed = 7;
   EXPECT_THROW(GraphTrainer(backend, shortTask(), other, handGait(), dir), std::runtime_error);
+}
+
+// The graph backend drives the same CpgSearch as the in-process trainer: with es0's scan, phase
+// es0 through a backend of core Rollouts gives the in-process trainer's rows, one for one.
+TEST(GraphTrainer, Es0WithTheScanEqualsTheInProcessEs0) {
+  TrainConfig config = tinyConfig();
+  config.rounds = 0;
+  config.es0_search = "scan";
+  config.es0_generations = 4;
+  const CpgParams start = loadCpgParams(std::string(ASC_FISH_SOURCE_DIR) + "/config/cpg_poor_gait.yaml");
+  RolloutBackend backend;
+  GraphTrainer graph(backend, shortTask(), config, start, freshDir("scan_graph"));
+  ASSERT_TRUE(graph.run());
+  FishSim sim(defaultModelPath());
+  config.threads = 2;
+  AscTrainer inproc(sim, shortTask(), config, start, freshDir("scan_inproc"));
+  ASSERT_TRUE(inproc.run());
+  ASSERT_EQ(graph.rows().size(), inproc.rows().size());
+  ASSERT_EQ(graph.rows().size(), 4u * 5u);
+  for (std::size_t i = 0; i < graph.rows().size(); ++i) {
+    EXPECT_EQ(graph.rows()[i].metrics.score, inproc.rows()[i].metrics.score) << "row " << i;
+    EXPECT_EQ(graph.rows()[i].metrics.energy_j, inproc.rows()[i].metrics.energy_j) << "row " << i;
+  }
+  EXPECT_EQ(graph.params(), inproc.params());
 }
