@@ -270,10 +270,14 @@ bool AscTrainer::run(const TrainerProgressFn& progress, const std::atomic<bool>*
 }
 
 void AscTrainer::verifyPhase(const Phase& phase) {
-  // The task's own score of the deterministic episode (compensator on its mean action), the same
-  // number ES maximises: a compensator round that lowers it does not reach `final`.
+  // The task's own verdict on the deterministic episode (compensator on its mean action): reached
+  // the target, then the score ES maximises; a compensator round that lowers them does not reach
+  // `final`.
+  // Reaching the target comes first: task 2's 2.5 cm target can be missed by a controller whose
+  // score is a hair higher (measured: es0 reached it, a later round scored more and missed it).
   const EpisodeMetrics m = evaluate(params_, compensator_trained_, false).metrics;
-  if (best_phase_.empty() || m.score > best_score_) {
+  const bool better = m.success != best_metrics_.success ? m.success : m.score > best_score_;
+  if (best_phase_.empty() || better) {
     best_score_ = m.score;
     best_params_ = params_;
     best_phase_ = phase.name;

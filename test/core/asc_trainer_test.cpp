@@ -184,8 +184,8 @@ TEST(AscTrainer, TheScanGivesTheSameRunForAnyThreadCount) {
   EXPECT_EQ(one.params(), three.params());
 }
 
-// `final` is the best controller verified on the task's score after each phase: never below
-// after_es, and the results' cpg_params.yaml is that controller's.
+// `final` is the best controller verified after each phase (reached the target, then score): never
+// below after_es, and the results' cpg_params.yaml is that controller's.
 TEST(AscTrainer, FinalIsTheBestVerifiedControllerNeverWorseThanAfterEs) {
   FishSim sim(defaultModelPath());
   TrainConfig config = tinyConfig();
@@ -194,7 +194,10 @@ TEST(AscTrainer, FinalIsTheBestVerifiedControllerNeverWorseThanAfterEs) {
   AscTrainer trainer(sim, shortTask(), config, handGaitParams(), d);
   ASSERT_TRUE(trainer.run());
   const YAML::Node s = YAML::LoadFile(d + "/summary.json");
-  EXPECT_GE(s["final"]["score"].as<double>(), s["after_es"]["score"].as<double>());
+  // Reaching the target first, then the score: never worse than after es0 in that order.
+  const bool final_ok = s["final"]["success"].as<bool>(), es_ok = s["after_es"]["success"].as<bool>();
+  EXPECT_TRUE(final_ok || !es_ok);
+  if (final_ok == es_ok) EXPECT_GE(s["final"]["score"].as<double>(), s["after_es"]["score"].as<double>());
   EXPECT_NEAR(s["final"]["score"].as<double>(), trainer.bestScore(), 1e-9);  // 10 digits in the JSON
   EXPECT_EQ(s["final_phase"].as<std::string>(), trainer.bestPhase());
   EXPECT_EQ(loadCpgParams(d + "/cpg_params.yaml"), trainer.bestParams());
