@@ -197,7 +197,9 @@ TEST(AscTrainer, FinalIsTheBestVerifiedControllerNeverWorseThanAfterEs) {
   // Reaching the target first, then the score: never worse than after es0 in that order.
   const bool final_ok = s["final"]["success"].as<bool>(), es_ok = s["after_es"]["success"].as<bool>();
   EXPECT_TRUE(final_ok || !es_ok);
-  if (final_ok == es_ok) EXPECT_GE(s["final"]["score"].as<double>(), s["after_es"]["score"].as<double>());
+  if (final_ok == es_ok) {
+    EXPECT_GE(s["final"]["score"].as<double>(), s["after_es"]["score"].as<double>());
+  }
   EXPECT_NEAR(s["final"]["score"].as<double>(), trainer.bestScore(), 1e-9);  // 10 digits in the JSON
   EXPECT_EQ(s["final_phase"].as<std::string>(), trainer.bestPhase());
   EXPECT_EQ(loadCpgParams(d + "/cpg_params.yaml"), trainer.bestParams());
