@@ -35,7 +35,7 @@
   <arg name="controller" default="trained" doc="trained | hand"/>
   <arg name="results_dir" default="$(env HOME)/.ros/asc_fish_results/$(arg task)_seed1"/>
   <arg name="params_file" default="$(eval results_dir + '/cpg_params.yaml' if controller == 'trained' else find('asc_fish') + '/config/cpg_hand_gait.yaml')"/>
-  <arg name="policy" default="$(eval results_dir + '/policy.bin' if controller == 'trained' else '')"/>
+  <arg name="policy" default="$(eval results_dir + '/policy.bin' if controller == 'trained' else '')" doc="the compensator's policy file; none: the CPG alone"/>
 
   <!-- Refuse a misspelt driver or controller instead of silently starting neither. -->
   <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
@@ -55,7 +55,7 @@
        the user reads. -->
   <node pkg="asc_fish" type="fish_goal" name="fish_goal" output="screen" required="true">
     <param name="task" value="$(find asc_fish)/config/$(arg task).yaml"/>
-    <rosparam param="required_files" subst_value="true" if="$(eval controller == 'trained')">['$(arg params_file)', '$(arg policy)']</rosparam>
+    <rosparam param="required_files" subst_value="true" if="$(eval controller == 'trained')">$(eval str([params_file] + ([policy] if policy not in ('', 'none') else [])))</rosparam>
     <param name="missing_hint" value="no trained controller in $(arg results_dir). Train one with `roslaunch asc_fish train.launch task:=$(arg task) results_dir:=$(arg results_dir)`, or swim the hand gait with `roslaunch asc_fish run.launch controller:=hand`"/>
   </node>
 
@@ -84,10 +84,12 @@
   <node pkg="asc_fish" type="sac_compensator" name="sac_compensator" output="screen"
         respawn="true" respawn_delay="$(arg respawn_delay)">
     <rosparam command="load" file="$(arg sac_params)"/>
-    <param name="policy_file" value="$(arg policy)" if="$(eval policy != '')"/>
+    <param name="policy_file" value="$(arg policy)" if="$(eval policy not in ('', 'none'))"/>
     <param name="file_wait" value="2.0"/>
-    <!-- The hand gait runs open loop: the compensator outputs zero. -->
-    <param name="active" value="$(eval controller != 'hand')"/>
+    <!-- The hand gait runs open loop, and so does a trained CPG given with policy:=none: the
+         compensator outputs zero (summary.json's final_uses_compensator false: the best verified
+         controller was the CPG alone). -->
+    <param name="active" value="$(eval controller != 'hand' and policy not in ('', 'none'))"/>
   </node>
   <include file="$(find asc_fish)/launch/servo_mux.launch">
     <arg name="config" value="$(arg mux_params)"/>
