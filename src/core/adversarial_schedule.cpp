@@ -62,7 +62,7 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   c.compensator.obs_dim = kCompensatorObsDim;
   c.compensator.act_dim = kNumJoints;
   if (!node || !node.IsMap()) throw std::invalid_argument(origin + ": a training config must be a YAML map");
-  refuseUnknown(node, {"mode", "rounds", "es0_generations", "es0_search", "es_generations", "compensator_episodes", "updates_per_tick",
+  refuseUnknown(node, {"mode", "rounds", "es0_generations", "es0_search", "es_generations", "compensator_episodes", "updates_per_tick", "randomisation",
                        "seed", "threads", "es", "compensator"},
                 origin);
   read(node, "mode", &c.mode, origin);
@@ -70,6 +70,11 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   read(node, "es0_generations", &c.es0_generations, origin);
   read(node, "es_generations", &c.es_generations, origin);
   read(node, "es0_search", &c.es0_search, origin);
+  read(node, "randomisation", &c.randomisation, origin);
+  if (!c.randomisation.empty() && c.randomisation.front() != '/') {
+    const std::string::size_type slash = origin.find_last_of('/');
+    if (slash != std::string::npos) c.randomisation = origin.substr(0, slash + 1) + c.randomisation;
+  }
   read(node, "compensator_episodes", &c.compensator_episodes, origin);
   read(node, "updates_per_tick", &c.updates_per_tick, origin);
   read(node, "seed", &c.seed, origin);

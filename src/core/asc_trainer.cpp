@@ -179,6 +179,15 @@ AscTrainer::AscTrainer(const FishSim& sim, const TaskSpec& task, const TrainConf
   for (int w = 0; w < config_.threads; ++w) {
     rollouts_.push_back(std::make_unique<Rollout>(sim_, task_, HopfCpg::Options{}, mux));
   }
+  if (!config_.randomisation.empty()) {
+    std::ifstream f(config_.randomisation);
+    if (!f) throw std::invalid_argument("randomisation file '" + config_.randomisation + "' cannot be read");
+    std::ostringstream text;
+    text << f.rdbuf();
+    randomisation_text_ = text.str();
+    randomiser_ = std::make_unique<WorldRandomiser>(loadRandomisationConfig(config_.randomisation),
+                                                    worldParamsOf(*sim_.model()));
+  }
   fs::create_directories(path("checkpoint"));
   resumed_ = loadCheckpoint();
 }
@@ -195,7 +204,13 @@ std::string AscTrainer::configFingerprint() const {
     << config_.es_generations << "|" << config_.compensator_episodes << "|" << config_.es.population << "|"
     << config_.es.sigma << "|" << config_.es0_search << "|" << config_.compensator.algorithm << "|" << config_.compensator.action_scale << "|"
     << config_.seed << "|" << config_.mode << "|" << cpgParamsToYaml(initial_);
+  if (randomiser_) s << "|randomisation:" << randomisation_text_;
   return s.str();
+}
+
+std::unique_ptr<EpisodeWorld> AscTrainer::trainingWorld(long episodes) const {
+  if (!randomiser_) return nullptr;
+  return std::make_unique<EpisodeWorld>(randomiser_->draw(config_.seed, static_cast<std::uint64_t>(episodes)));
 }
 
 void AscTrainer::cloneCompensatorForWorkers() {
@@ -300,8 +315,10 @@ void AscTrainer::runEsPhase(const Phase& phase, int phase_index, const TrainerPr
   while (generations < phase.units && !(stop && *stop)) {
     const std::vector<Eigen::VectorXd> batch = search.ask();
     std::vector<RolloutResult> results(batch.size());
+    const std::unique_ptr<EpisodeWorld> world = trainingWorld(episodes_);
     pool.parallelFor(static_cast<int>(batch.size()), [&](int i, int worker) {
       Rollout::Options ro;
+      ro.world = world.get();
       if (with_comp) {
         Compensator* comp = worker_compensators_[worker].get();
         ro.compensator = [comp](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
@@ -344,7 +361,9 @@ void AscTrainer::runCompensatorPhase(const Phase& phase, int phase_index, const 
     Eigen::VectorXd p_obs, p_act;
     bool pending = false;
     double episode_return = 0.0;
+    const std::unique_ptr<EpisodeWorld> world = trainingWorld(episodes_);
     Rollout::Options ro;
+    ro.world = world.get();
     ro.compensator = [&](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
       p_obs = compensatorObservation(s, target, cpg);
       p_act = comp.act(p_obs, false);

@@ -22,12 +22,14 @@ const char* kUsage =
     "usage: train_asc --results DIR [--task config/task1.yaml] [--config config/train.yaml]\n"
     "                 [--init hand|random|random:N|PARAMS.yaml] [--seed N] [--threads N]\n"
     "                 [--algorithm sac|ddpg] [--rounds N] [--baseline es|sac] [--search es|scan]\n"
-    "                 [--model models/fish.xml] [--quiet]\n"
+    "                 [--model models/fish.xml] [--randomisation config/randomisation.yaml] [--quiet]\n"
     "  --init random: a random gait drawn with the training seed; random:N: drawn with seed N\n"
     "  --baseline es: ES alone with the episode budget of the ASC schedule;\n"
     "  --baseline sac: the compensator alone (no CPG, scale = the joint limit), same budget\n"
     "  --search: phase es0's optimiser (overrides the config's es0_search): es = the paper's mirrored ES,\n"
-    "            scan = a structured frequency/lag/amplitude/offset scan, then that ES\n";
+    "            scan = a structured frequency/lag/amplitude/offset scan, then that ES\n"
+    "  --randomisation: train in randomised worlds drawn from this file (overrides the config's\n"
+    "            randomisation; docs/robustness.md); verification and the results stay nominal\n";
 
 std::string fmtTime(double s) {
   char buf[32];
@@ -40,7 +42,7 @@ std::string fmtTime(double s) {
 int main(int argc, char** argv) {
   const std::string src = ASC_FISH_SOURCE_DIR;
   std::string task_path = src + "/config/task1.yaml", config_path = src + "/config/train.yaml";
-  std::string init = "hand", results, model = defaultModelPath(), algorithm, baseline, search;
+  std::string init = "hand", results, model = defaultModelPath(), algorithm, baseline, search, randomisation;
   long seed = -1, threads = -1, rounds = -1;
   bool quiet = false;
   for (int i = 1; i < argc; ++i) {
@@ -61,6 +63,7 @@ int main(int argc, char** argv) {
       else if (a == "--algorithm") algorithm = next();
       else if (a == "--baseline") baseline = next();
       else if (a == "--search") search = next();
+      else if (a == "--randomisation") randomisation = next();
       else if (a == "--seed") seed = std::stol(next());
       else if (a == "--threads") threads = std::stol(next());
       else if (a == "--rounds") rounds = std::stol(next());
@@ -86,6 +89,7 @@ int main(int argc, char** argv) {
     if (rounds >= 0) config.rounds = static_cast<int>(rounds);
     if (!algorithm.empty()) config.compensator.algorithm = algorithm;
     if (!search.empty()) config.es0_search = search;
+    if (!randomisation.empty()) config.randomisation = randomisation;
     config.validate();
     CpgParams initial;
     if (init == "hand") initial = loadCpgParams(src + "/config/cpg_hand_gait.yaml");

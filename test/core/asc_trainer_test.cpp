@@ -216,3 +216,41 @@ TEST(AscTrainer, FinalIsTheBestVerifiedControllerNeverWorseThanAfterEs) {
   EXPECT_TRUE(slurp(d + "/policy.bin") == slurp(r + "/policy.bin"));
 }
 
+
+namespace {
+
+TrainConfig randomisedConfig(int threads) {
+  TrainConfig c = tinyConfig();
+  c.randomisation = std::string(ASC_FISH_SOURCE_DIR) + "/config/randomisation.yaml";
+  c.threads = threads;
+  return c;
+}
+
+}  // namespace
+
+TEST(AscTrainer, RandomisedTrainingIsThreadCountInvariantAndNotTheNominalOne) {
+  FishSim sim(defaultModelPath());
+  const std::string one = freshDir("rand1"), two = freshDir("rand2"), nominal = freshDir("rand_nominal");
+  // The whole tiny schedule: ES phases (one world per generation) and a compensator phase.
+  EXPECT_TRUE(AscTrainer(sim, shortTask(), randomisedConfig(1), handGaitParams(), one).run());
+  EXPECT_TRUE(AscTrainer(sim, shortTask(), randomisedConfig(2), handGaitParams(), two).run());
+  EXPECT_TRUE(AscTrainer(sim, shortTask(), tinyConfig(), handGaitParams(), nominal).run());
+  const std::string rows = slurp(one + "/episodes.csv");
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows, slurp(two + "/episodes.csv")) << "the worlds depend on the thread count";
+  EXPECT_NE(rows, slurp(nominal + "/episodes.csv")) << "the randomised episodes ran in the nominal world";
+  // A nominal checkpoint is another run for a randomised config: refused, not silently resumed.
+  EXPECT_THROW(AscTrainer(sim, shortTask(), randomisedConfig(2), handGaitParams(), nominal), std::runtime_error);
+}
+
+TEST(AscTrainer, AMissingRandomisationFileIsNamed) {
+  FishSim sim(defaultModelPath());
+  TrainConfig c = tinyConfig();
+  c.randomisation = "/nonexistent/randomisation.yaml";
+  try {
+    AscTrainer trainer(sim, shortTask(), c, handGaitParams(), freshDir("rand_missing"));
+    ADD_FAILURE() << "a missing randomisation file was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/randomisation.yaml"), std::string::npos) << e.what();
+  }
+}

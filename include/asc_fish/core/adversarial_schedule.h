@@ -34,12 +34,18 @@ struct TrainConfig {
   CompensatorConfig compensator;   // algorithm, K_l, sizes, lr ... (obs/act sizes are the fish's)
   std::uint64_t seed = 1;
   int threads = 2;                 // ES evaluation threads
+  // A randomisation file (config/randomisation.yaml layout; relative to the train config's folder)
+  // or empty: every training episode in the nominal world. In process only: each ES generation runs
+  // in one world drawn from (seed, episode count), shared by its whole population so the ranking
+  // compares parameters, not worlds; each compensator episode in its own. Verification and the
+  // results' episodes stay nominal.
+  std::string randomisation;
   // Throws std::invalid_argument naming the field and value.
   void validate() const;
 };
 
 // YAML keys: rounds, es0_generations, es0_search, es_generations, compensator_episodes, updates_per_tick, seed,
-// threads, es: {population, sigma, learning_rate, weight_decay, sigma_decay, mirrored, rank_shaping},
+// threads, randomisation, es: {population, sigma, learning_rate, weight_decay, sigma_decay, mirrored, rank_shaping},
 // compensator: {algorithm, k_l, hidden, lr, batch_size, gamma, tau, update_after, random_steps,
 // initial_alpha, exploration_noise}. Unknown keys are refused, naming them.
 TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origin);

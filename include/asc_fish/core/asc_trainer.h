@@ -21,6 +21,7 @@
 #include "asc_fish/core/fish_sim.h"
 #include "asc_fish/core/rollout.h"
 #include "asc_fish/core/task.h"
+#include "asc_fish/core/world_randomiser.h"
 
 namespace YAML {
 class Node;
@@ -121,6 +122,11 @@ class AscTrainer {
   std::unique_ptr<Compensator> compensator_;
   std::vector<std::unique_ptr<Compensator>> worker_compensators_;
   std::vector<std::unique_ptr<Rollout>> rollouts_;
+  // config.randomisation's worlds (null: nominal training) and that file's text, for the fingerprint.
+  std::unique_ptr<WorldRandomiser> randomiser_;
+  std::string randomisation_text_;
+  // The world of the training episode (or ES generation) that starts after `episodes` episodes.
+  std::unique_ptr<EpisodeWorld> trainingWorld(long episodes) const;
   bool compensator_trained_ = false;
   int completed_ = 0;
   long episodes_ = 0;
