@@ -44,7 +44,7 @@
   <!-- Refuses an argument this file does not declare (roslaunch would ignore it): launch_check. -->
   <node pkg="asc_fish" type="launch_check" name="launch_check_run" required="true">
     <param name="launch_file" value="$(dirname)/run.launch"/>
-    <rosparam param="require_one_of" if="$(eval driver == 'maestro')">[controller, results_dir, params_file]</rosparam>
+    <rosparam param="require_one_of" subst_value="true">$(eval "['controller', 'results_dir', 'params_file']" if driver == 'maestro' else '[]')</rosparam>
     <param name="require_one_of_reason" value="driver:=maestro drives a real fish with the controller you name"/>
   </node>
 
@@ -55,7 +55,9 @@
        the user reads. -->
   <node pkg="asc_fish" type="fish_goal" name="fish_goal" output="screen" required="true">
     <param name="task" value="$(find asc_fish)/config/$(arg task).yaml"/>
-    <rosparam param="required_files" subst_value="true" if="$(eval controller == 'trained')">$(eval str([params_file] + ([policy] if policy not in ('', 'none') else [])))</rosparam>
+    <!-- Always set (an empty list for the hand gait): a private parameter of an earlier run stays on
+         the parameter server. -->
+    <rosparam param="required_files" subst_value="true">$(eval str([params_file] + ([policy] if policy not in ('', 'none') else [])) if controller == 'trained' else '[]')</rosparam>
     <param name="missing_hint" value="no trained controller in $(arg results_dir). Train one with `roslaunch asc_fish train.launch task:=$(arg task) results_dir:=$(arg results_dir)`, or swim the hand gait with `roslaunch asc_fish run.launch controller:=hand`"/>
   </node>
 

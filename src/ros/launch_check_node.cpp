@@ -46,15 +46,22 @@ LaunchCheckNode::LaunchCheckNode(ros::NodeHandle, ros::NodeHandle pnh) {
   }
   const std::vector<std::string> declared = declaredLaunchArgs(text.str());
   const std::vector<std::string> unknown = unknownLaunchArgs(call, declared);
+  std::string refusal;
   if (!unknown.empty()) {
-    throw std::invalid_argument(name + " has no argument '" + unknown.front() + "' (roslaunch would ignore it); its arguments: " +
-                                joined(declared));
+    refusal = name + " has no argument '" + unknown.front() + "' (roslaunch would ignore it); its arguments: " +
+              joined(declared);
+  } else if (!one_of.empty() && std::none_of(one_of.begin(), one_of.end(), [&](const std::string& a) {
+               return std::find(call.names.begin(), call.names.end(), a) != call.names.end();
+             })) {
+    refusal = name + ": " + (why.empty() ? "give one of" : why + ": give one of") + " " + joined(one_of) +
+              " explicitly";
   }
-  if (!one_of.empty() && std::none_of(one_of.begin(), one_of.end(), [&](const std::string& a) {
-        return std::find(call.names.begin(), call.names.end(), a) != call.names.end();
-      })) {
-    throw std::invalid_argument(name + ": " + (why.empty() ? "give one of" : why + ": give one of") + " " +
-                                joined(one_of) + " explicitly");
+  if (!refusal.empty()) {
+    // roslaunch starts the file's other nodes after this one; a required node that dies while it
+    // is still starting them makes roslaunch's own shutdown hang (RLException "cannot add process
+    // after process monitor has been shut down"). So the refusal waits until they are started.
+    ros::WallDuration(r.inRange("refuse_after", 2.0, 0.0, 30.0)).sleep();
+    throw std::invalid_argument(refusal);
   }
   ROS_DEBUG("launch_check: %s: %zu arguments, all declared", name.c_str(), call.names.size());
 }

@@ -7,6 +7,8 @@
 - run.launch driver:=maestro without a named controller.
 """
 import os
+import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -14,17 +16,25 @@ import unittest
 
 import rostest
 
+ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", ".."))
 
-def refused(*args):
-    """Runs roslaunch (it must stop by itself) and returns its first FATAL line and the output.
 
-    roslaunch starts every node of the file before the refusing one has died, and a node that starts
-    while the launch shuts down may complain too: the refusal must be the first FATAL line."""
-    p = subprocess.run(["roslaunch", "asc_fish"] + list(args), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                       text=True, timeout=60)
-    fatal = [l for l in p.stdout.splitlines() if "[FATAL]" in l]
-    assert fatal, "roslaunch %s was not refused:\n%s" % (args, p.stdout)
-    return fatal[0], p.stdout
+def refused(*args, env=None):
+    """Runs roslaunch (it must stop by itself) and returns its FATAL lines and the output.
+
+    Two refusals may both apply (run.launch driver:=maestro without a results folder: fish_goal's
+    missing file and launch_check's missing controller choice); each test looks for its own line."""
+    p = subprocess.Popen(["roslaunch", "asc_fish"] + list(args), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                         text=True, env=env)
+    try:
+        out, _ = p.communicate(timeout=90)
+    except subprocess.TimeoutExpired:
+        p.send_signal(signal.SIGINT)
+        out, _ = p.communicate(timeout=30)
+        raise AssertionError("roslaunch %s did not stop by itself within 90 s:\n%s" % (args, out))
+    fatal = [l for l in out.splitlines() if "[FATAL]" in l]
+    assert fatal, "roslaunch %s was not refused:\n%s" % (args, out)
+    return "\n".join(fatal), out
 
 
 class LaunchRefusals(unittest.TestCase):
@@ -37,7 +47,13 @@ class LaunchRefusals(unittest.TestCase):
         self.assertIn("sim.launch has no argument 'mdoe'", line)
 
     def test_a_real_fish_needs_a_named_controller(self):
-        line, _ = refused("run.launch", "driver:=maestro", "port:=/nonexistent/ttyACM0")
+        # The default results folder exists (an old run's), so only the missing choice can refuse.
+        home = tempfile.mkdtemp(prefix="asc_fish_home_")
+        old_run = os.path.join(home, ".ros", "asc_fish_results", "task1_seed1")
+        os.makedirs(old_run)
+        shutil.copy(os.path.join(ROOT, "config", "cpg_hand_gait.yaml"), os.path.join(old_run, "cpg_params.yaml"))
+        open(os.path.join(old_run, "policy.bin"), "wb").close()
+        line, _ = refused("run.launch", "driver:=maestro", "port:=/nonexistent/ttyACM0", env=dict(os.environ, HOME=home))
         self.assertIn("driver:=maestro", line)
         for a in ("controller", "results_dir", "params_file"):
             self.assertIn(a, line)
