@@ -43,8 +43,8 @@ find_package(Threads REQUIRED)
 find_package(NLopt REQUIRED)
 
 # ---------------------------------------------------------------- ROS-free core
-# One concept per file under src/core; the library is everything there.
-file(GLOB ASC_FISH_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp)
+# One concept per file under src/core/<concept>/ (docs/architecture.md); the library is everything there.
+file(GLOB_RECURSE ASC_FISH_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp)
 add_library(asc_fish_core ${ASC_FISH_CORE_SOURCES})
 target_include_directories(asc_fish_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -55,8 +55,14 @@ target_link_libraries(asc_fish_core PRIVATE NLopt::nlopt)
 target_compile_definitions(asc_fish_core PUBLIC
   ASC_FISH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
-# Core tests: one GoogleTest binary per test/core/<name>_test.cpp, no roscore needed.
-file(GLOB ASC_FISH_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/core/*_test.cpp)
+# Core tests: one GoogleTest binary per test/core/<concept>/<name>_test.cpp, no roscore needed.
+file(GLOB_RECURSE ASC_FISH_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/core/*_test.cpp)
+# Test support (the pendulum SAC and DDPG must solve before they touch the fish): for tests and
+# benchmarks only, never part of the library.
+file(GLOB ASC_FISH_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/support/*.cpp)
+add_library(asc_fish_test_support STATIC ${ASC_FISH_TEST_SUPPORT})
+target_include_directories(asc_fish_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/test)
+target_link_libraries(asc_fish_test_support PUBLIC asc_fish_core)
 # Core benchmarks: one Google Benchmark binary per bench/<name>_bench.cpp.
 file(GLOB ASC_FISH_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cpp)
 find_package(benchmark QUIET)
@@ -86,14 +92,14 @@ if(ASC_FISH_CORE_ONLY)
   foreach(test_src ${ASC_FISH_CORE_TESTS})
     get_filename_component(test_name ${test_src} NAME_WE)
     add_executable(${test_name} ${test_src})
-    target_link_libraries(${test_name} asc_fish_core GTest::gtest GTest::gtest_main GTest::gmock)
+    target_link_libraries(${test_name} asc_fish_core asc_fish_test_support GTest::gtest GTest::gtest_main GTest::gmock)
     add_test(NAME ${test_name} COMMAND ${test_name})
   endforeach()
   if(benchmark_FOUND)
     foreach(bench_src ${ASC_FISH_BENCHES})
       get_filename_component(bench_name ${bench_src} NAME_WE)
       add_executable(${bench_name} ${bench_src})
-      target_link_libraries(${bench_name} asc_fish_core benchmark::benchmark)
+      target_link_libraries(${bench_name} asc_fish_core asc_fish_test_support benchmark::benchmark)
     endforeach()
   endif()
   return()
@@ -144,7 +150,7 @@ if(benchmark_FOUND)
   foreach(bench_src ${ASC_FISH_BENCHES})
     get_filename_component(bench_name ${bench_src} NAME_WE)
     add_executable(${bench_name} ${bench_src})
-    target_link_libraries(${bench_name} asc_fish_ros benchmark::benchmark)
+    target_link_libraries(${bench_name} asc_fish_ros asc_fish_test_support benchmark::benchmark)
   endforeach()
 endif()
 
@@ -156,7 +162,7 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(${test_name} ${test_src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     # catkin_add_gtest links gtest without a main; the core tests use gmock's main, as in the
     # core-only build.
-    target_link_libraries(${test_name} asc_fish_core gmock_main gmock gtest)
+    target_link_libraries(${test_name} asc_fish_core asc_fish_test_support gmock_main gmock gtest)
   endforeach()
   # A rostest is test/ros/<name>.test; when test/ros/<name>.cpp exists it is the gtest it runs.
   file(GLOB ASC_FISH_ROSTESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/*.test)

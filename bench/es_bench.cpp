@@ -8,8 +8,8 @@
 #include <memory>
 #include <vector>
 
-#include "asc_fish/core/evolution_strategy.h"
-#include "asc_fish/core/rollout.h"
+#include "asc_fish/core/cpg/evolution_strategy.h"
+#include "asc_fish/core/episode/rollout.h"
 
 namespace asc_fish {
 namespace {

@@ -2,8 +2,8 @@
 // on the hand gait, through FishSim::step and through mj_step on the same model.
 #include <benchmark/benchmark.h>
 
-#include "asc_fish/core/fish_sim.h"
-#include "asc_fish/core/travelling_wave.h"
+#include "asc_fish/core/sim/fish_sim.h"
+#include "asc_fish/core/cpg/travelling_wave.h"
 
 using namespace asc_fish;
 

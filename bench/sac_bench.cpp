@@ -15,8 +15,8 @@
 
 #include <Eigen/Core>
 
-#include "asc_fish/core/compensator_observation.h"
-#include "asc_fish/core/sac.h"
+#include "asc_fish/core/learning/compensator_observation.h"
+#include "asc_fish/core/learning/sac.h"
 
 namespace {
 

@@ -4,7 +4,7 @@
 
 #include <iostream>
 
-#include "asc_fish/core/fit_model_cli.h"
+#include "asc_fish/core/sysid/fit_model_cli.h"
 #include "asc_fish/ros/bag_recording.h"
 
 int main(int argc, char** argv) {

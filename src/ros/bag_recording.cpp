@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "asc_fish/JointCommand.h"
-#include "asc_fish/core/joint_command_parser.h"
+#include "asc_fish/core/servo/joint_command_parser.h"
 
 namespace asc_fish {
 namespace {

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "asc_fish/core/evolution_strategy.h"
+#include "asc_fish/core/cpg/evolution_strategy.h"
 #include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/file_wait.h"
 #include "asc_fish/ros/param_reader.h"

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "asc_fish/core/task.h"
+#include "asc_fish/core/episode/task.h"
 #include "asc_fish/ros/param_reader.h"
 
 namespace asc_fish {

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "asc_fish/core/launch_args.h"
+#include "asc_fish/core/util/launch_args.h"
 #include "asc_fish/ros/param_reader.h"
 
 namespace asc_fish {

@@ -10,7 +10,7 @@
 
 #include <cmath>
 
-#include "asc_fish/core/joint_command_parser.h"
+#include "asc_fish/core/servo/joint_command_parser.h"
 #include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/param_reader.h"
 

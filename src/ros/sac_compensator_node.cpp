@@ -4,8 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "asc_fish/core/compensator_observation.h"
-#include "asc_fish/core/reward.h"
+#include "asc_fish/core/learning/compensator_observation.h"
+#include "asc_fish/core/episode/reward.h"
 #include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/file_wait.h"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "asc_fish/core/maestro_protocol.h"
+#include "asc_fish/core/servo/maestro_protocol.h"
 #include "asc_fish/ros/servo_param_reader.h"
 #include <stdexcept>
 

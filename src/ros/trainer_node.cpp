@@ -15,8 +15,8 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "asc_fish/core/fish_sim.h"
-#include "asc_fish/core/random_gait.h"
+#include "asc_fish/core/sim/fish_sim.h"
+#include "asc_fish/core/cpg/random_gait.h"
 #include "asc_fish/ros/param_reader.h"
 
 namespace asc_fish {

@@ -10,12 +10,12 @@
 #include <memory>
 #include <string>
 
-#include "asc_fish/core/compensator.h"
-#include "asc_fish/core/compensator_observation.h"
-#include "asc_fish/core/cpg_params.h"
-#include "asc_fish/core/fish_sim.h"
-#include "asc_fish/core/rollout.h"
-#include "asc_fish/core/task.h"
+#include "asc_fish/core/learning/compensator.h"
+#include "asc_fish/core/learning/compensator_observation.h"
+#include "asc_fish/core/cpg/cpg_params.h"
+#include "asc_fish/core/sim/fish_sim.h"
+#include "asc_fish/core/episode/rollout.h"
+#include "asc_fish/core/episode/task.h"
 
 using namespace asc_fish;
 

@@ -20,16 +20,16 @@
 #include <string>
 #include <vector>
 
-#include "asc_fish/core/atomic_file.h"
-#include "asc_fish/core/compensator.h"
-#include "asc_fish/core/compensator_observation.h"
-#include "asc_fish/core/cpg_params.h"
-#include "asc_fish/core/fish_sim.h"
-#include "asc_fish/core/robustness_grid.h"
-#include "asc_fish/core/rollout.h"
-#include "asc_fish/core/task.h"
-#include "asc_fish/core/thread_pool.h"
-#include "asc_fish/core/world_randomiser.h"
+#include "asc_fish/core/util/atomic_file.h"
+#include "asc_fish/core/learning/compensator.h"
+#include "asc_fish/core/learning/compensator_observation.h"
+#include "asc_fish/core/cpg/cpg_params.h"
+#include "asc_fish/core/sim/fish_sim.h"
+#include "asc_fish/core/episode/robustness_grid.h"
+#include "asc_fish/core/episode/rollout.h"
+#include "asc_fish/core/episode/task.h"
+#include "asc_fish/core/util/thread_pool.h"
+#include "asc_fish/core/sim/world_randomiser.h"
 
 using namespace asc_fish;
 namespace fs = std::filesystem;

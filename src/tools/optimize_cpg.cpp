@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "asc_fish/core/cpg_params.h"
-#include "asc_fish/core/evolution_strategy.h"
-#include "asc_fish/core/fish_sim.h"
-#include "asc_fish/core/rollout.h"
-#include "asc_fish/core/task.h"
+#include "asc_fish/core/cpg/cpg_params.h"
+#include "asc_fish/core/cpg/evolution_strategy.h"
+#include "asc_fish/core/sim/fish_sim.h"
+#include "asc_fish/core/episode/rollout.h"
+#include "asc_fish/core/episode/task.h"
 
 using namespace asc_fish;
 

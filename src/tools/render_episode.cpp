@@ -25,9 +25,9 @@
 #include <string>
 #include <vector>
 
-#include "asc_fish/core/fish_sim.h"
-#include "asc_fish/core/fish_types.h"
-#include "asc_fish/core/trajectory_io.h"
+#include "asc_fish/core/sim/fish_sim.h"
+#include "asc_fish/core/sim/fish_types.h"
+#include "asc_fish/core/sim/trajectory_io.h"
 
 namespace {
 

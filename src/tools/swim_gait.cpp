@@ -7,8 +7,8 @@
 #include <sstream>
 #include <string>
 
-#include "asc_fish/core/fish_sim.h"
-#include "asc_fish/core/travelling_wave.h"
+#include "asc_fish/core/sim/fish_sim.h"
+#include "asc_fish/core/cpg/travelling_wave.h"
 
 using namespace asc_fish;
 

@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "asc_fish/core/fish_sim.h"
-#include "asc_fish/core/replay.h"
-#include "asc_fish/core/sim_recording.h"
-#include "asc_fish/core/synthetic_fish.h"
-#include "asc_fish/core/system_identification.h"
+#include "asc_fish/core/sim/fish_sim.h"
+#include "asc_fish/core/sysid/replay.h"
+#include "asc_fish/core/sim/sim_recording.h"
+#include "asc_fish/core/sysid/synthetic_fish.h"
+#include "asc_fish/core/sysid/system_identification.h"
 
 using namespace asc_fish;
 

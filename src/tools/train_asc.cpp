@@ -8,8 +8,8 @@
 #include <iostream>
 #include <string>
 
-#include "asc_fish/core/asc_trainer.h"
-#include "asc_fish/core/random_gait.h"
+#include "asc_fish/core/training/asc_trainer.h"
+#include "asc_fish/core/cpg/random_gait.h"
 
 using namespace asc_fish;
 

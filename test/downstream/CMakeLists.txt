@@ -6,5 +6,7 @@ project(asc_fish_downstream CXX)
 set(CMAKE_CXX_STANDARD 17)
 find_package(catkin REQUIRED COMPONENTS asc_fish)
 include_directories(${catkin_INCLUDE_DIRS})
-add_executable(downstream_pendulum downstream_pendulum.cpp)
+# The pendulum is test support of asc_fish, not part of its library: the program compiles it itself.
+add_executable(downstream_pendulum downstream_pendulum.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/pendulum.cpp)
+target_include_directories(downstream_pendulum PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(downstream_pendulum ${catkin_LIBRARIES})

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "asc_fish/core/hopf_cpg.h"
-#include "asc_fish/core/pendulum.h"
-#include "asc_fish/core/sac.h"
-#include "asc_fish/core/servo_mux.h"
+#include "asc_fish/core/cpg/hopf_cpg.h"
+#include "support/pendulum.h"
+#include "asc_fish/core/learning/sac.h"
+#include "asc_fish/core/servo/servo_mux.h"
 
 int main() {
   asc_fish::CompensatorConfig c;

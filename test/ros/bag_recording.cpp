@@ -12,9 +12,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "asc_fish/core/fish_sim.h"
-#include "asc_fish/core/sim_recording.h"
-#include "asc_fish/core/synthetic_fish.h"
+#include "asc_fish/core/sim/fish_sim.h"
+#include "asc_fish/core/sim/sim_recording.h"
+#include "asc_fish/core/sysid/synthetic_fish.h"
 #include "asc_fish/ros/bag_recording.h"
 
 namespace asc_fish {

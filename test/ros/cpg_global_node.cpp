@@ -13,7 +13,7 @@
 #include <mutex>
 #include <vector>
 
-#include "asc_fish/core/hopf_cpg.h"
+#include "asc_fish/core/cpg/hopf_cpg.h"
 
 namespace asc_fish {
 namespace {

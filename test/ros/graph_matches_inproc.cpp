@@ -20,10 +20,10 @@
 #include <map>
 #include <mutex>
 
-#include "asc_fish/core/compensator.h"
-#include "asc_fish/core/compensator_observation.h"
-#include "asc_fish/core/rollout.h"
-#include "asc_fish/core/servo_mux_config.h"
+#include "asc_fish/core/learning/compensator.h"
+#include "asc_fish/core/learning/compensator_observation.h"
+#include "asc_fish/core/episode/rollout.h"
+#include "asc_fish/core/servo/servo_mux_config.h"
 
 namespace asc_fish {
 namespace {

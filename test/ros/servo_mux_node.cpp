@@ -11,7 +11,7 @@
 #include <map>
 
 #include "asc_fish/JointCommand.h"
-#include "asc_fish/core/fish_types.h"
+#include "asc_fish/core/sim/fish_types.h"
 #include "node_runner.h"
 
 namespace asc_fish {

@@ -14,8 +14,8 @@
 #include <map>
 #include <mutex>
 
-#include "asc_fish/core/fish_sim.h"
-#include "asc_fish/core/travelling_wave.h"
+#include "asc_fish/core/sim/fish_sim.h"
+#include "asc_fish/core/cpg/travelling_wave.h"
 
 namespace {
 

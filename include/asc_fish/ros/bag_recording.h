@@ -6,7 +6,7 @@
 // Times are the messages' header stamps (the bag's receive time when a stamp is zero).
 #include <string>
 
-#include "asc_fish/core/recording.h"
+#include "asc_fish/core/sysid/recording.h"
 
 namespace asc_fish {
 

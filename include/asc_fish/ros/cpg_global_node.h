@@ -26,7 +26,7 @@
 
 #include "asc_fish/GetCpgParams.h"
 #include "asc_fish/SetCpgParams.h"
-#include "asc_fish/core/hopf_cpg.h"
+#include "asc_fish/core/cpg/hopf_cpg.h"
 
 namespace asc_fish {
 

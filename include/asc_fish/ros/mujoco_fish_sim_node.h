@@ -18,7 +18,7 @@
 #include <std_srvs/SetBool.h>
 #include <std_srvs/Trigger.h>
 
-#include "asc_fish/core/fish_sim.h"
+#include "asc_fish/core/sim/fish_sim.h"
 
 namespace asc_fish {
 

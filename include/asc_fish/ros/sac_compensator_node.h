@@ -26,8 +26,8 @@
 #include "asc_fish/FilePath.h"
 #include "asc_fish/FishEnergy.h"
 #include "asc_fish/JointCommand.h"
-#include "asc_fish/core/compensator.h"
-#include "asc_fish/core/fish_types.h"
+#include "asc_fish/core/learning/compensator.h"
+#include "asc_fish/core/sim/fish_types.h"
 
 namespace asc_fish {
 

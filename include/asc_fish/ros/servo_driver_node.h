@@ -15,8 +15,8 @@
 #include <string>
 
 #include "asc_fish/JointCommand.h"
-#include "asc_fish/core/servo_calibration.h"
-#include "asc_fish/core/servo_mux.h"
+#include "asc_fish/core/servo/servo_calibration.h"
+#include "asc_fish/core/servo/servo_mux.h"
 #include "asc_fish/ros/serial_port.h"
 
 namespace asc_fish {

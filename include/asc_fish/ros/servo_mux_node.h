@@ -12,7 +12,7 @@
 #include <optional>
 
 #include "asc_fish/JointCommand.h"
-#include "asc_fish/core/servo_mux.h"
+#include "asc_fish/core/servo/servo_mux.h"
 
 namespace asc_fish {
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "asc_fish/core/fish_types.h"
-#include "asc_fish/core/rate_limiter.h"
+#include "asc_fish/core/sim/fish_types.h"
+#include "asc_fish/core/servo/rate_limiter.h"
 
 namespace asc_fish {
 

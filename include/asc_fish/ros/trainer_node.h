@@ -25,12 +25,12 @@
 #include <string>
 #include <thread>
 
-#include "asc_fish/core/adversarial_schedule.h"
-#include "asc_fish/core/asc_trainer.h"
-#include "asc_fish/core/cpg_params.h"
-#include "asc_fish/core/graph_episode.h"
-#include "asc_fish/core/graph_trainer.h"
-#include "asc_fish/core/task.h"
+#include "asc_fish/core/training/adversarial_schedule.h"
+#include "asc_fish/core/training/asc_trainer.h"
+#include "asc_fish/core/cpg/cpg_params.h"
+#include "asc_fish/core/episode/graph_episode.h"
+#include "asc_fish/core/training/graph_trainer.h"
+#include "asc_fish/core/episode/task.h"
 
 namespace asc_fish {
 

@@ -1,0 +1,149 @@
+#pragma once
+// Compensator: the local module of Adversarial Structured Control, a learned policy whose output is
+// bounded by actionScale() (K_l) per joint and added to the CPG's command. Sac and Ddpg implement
+// it; the trainer and the sac_compensator node pick one by name through makeCompensator(), so the
+// same object is trained in-process and runs in the node.
+//
+// Actions cross this interface in applied units (within +-actionScale()). Inside, the learners
+// work with the normalised action a / K_l in [-1, 1]: the critics see that, so their input is
+// equally well conditioned whatever K_l is.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "asc_fish/core/util/binary_io.h"
+
+namespace asc_fish {
+
+struct CompensatorConfig {
+  std::string algorithm = "sac";   // "sac" or "ddpg"
+  int obs_dim = 1;
+  int act_dim = 1;
+  std::vector<int> hidden_sizes{32, 32};  // the paper's 2 x 32, for actor and critics
+  double action_scale = 0.02;      // K_l: every action entry lies within +-action_scale
+  double lr = 3e-4;                // Adam, actor and critics (and SAC's temperature)
+  int batch_size = 256;
+  double gamma = 0.99;
+  double tau = 0.005;              // Polyak rate of the target critics (and DDPG's target actor)
+  long buffer_capacity = 200000;  // 1.1 h of 50 Hz ticks; 34 MB for the fish in float
+  long update_after = 1000;        // no gradient step before the buffer holds this many
+  long random_steps = 0;           // the first stochastic actions are uniform (exploration warm-up)
+  // SAC
+  double initial_alpha = 1.0;
+  bool auto_alpha = true;
+  double target_entropy = 0.0;     // of the tanh-space policy; 0 means -act_dim (see sac.h)
+  // DDPG
+  double exploration_noise = 0.1;  // Gaussian std, in units of action_scale
+  std::uint64_t seed = 1;
+
+  // Throws std::invalid_argument naming the first bad field and its value.
+  void validate() const;
+};
+
+// What one update() did.
+struct UpdateStats {
+  bool updated = false;  // false while the buffer holds fewer than max(update_after, batch_size)
+  double critic_loss = 0.0;
+  double actor_loss = 0.0;
+  double alpha = 0.0;    // SAC's temperature after the step (0 for DDPG)
+  double entropy = 0.0;  // SAC: minus the mean tanh-space log-probability of the batch
+};
+
+class Compensator {
+ public:
+  virtual ~Compensator() = default;
+
+  virtual std::string algorithm() const = 0;
+  virtual const CompensatorConfig& config() const = 0;
+  int obsDim() const { return config().obs_dim; }
+  int actDim() const { return config().act_dim; }
+  double actionScale() const { return config().action_scale; }
+
+  // The action for obs, each entry within +-actionScale(). deterministic: the policy's mean (what
+  // is deployed); otherwise an exploring sample. Throws std::invalid_argument on a wrong size or
+  // non-finite obs.
+  virtual Eigen::VectorXd act(const Eigen::VectorXd& obs, bool deterministic) = 0;
+  // Stores a transition; action as returned by act(). Throws std::invalid_argument on wrong sizes,
+  // non-finite values or an action outside +-actionScale().
+  virtual void observe(const Eigen::VectorXd& obs, const Eigen::VectorXd& action, double reward,
+                       const Eigen::VectorXd& next_obs, bool done) = 0;
+  // One gradient step on a sampled batch (if the buffer is full enough).
+  virtual UpdateStats update() = 0;
+  virtual long bufferSize() const = 0;
+  virtual long updates() const = 0;
+
+  // Versioned policy file (see writePolicyFile). load() refuses, with std::runtime_error, a file
+  // of another format version, algorithm, sizes or action scale, a truncated or corrupted file;
+  // the compensator is unchanged when it refuses.
+  virtual void save(const std::string& path) const = 0;
+  virtual void load(const std::string& path) = 0;
+  // The whole learner, for a checkpoint: the networks, the optimisers' moments, the temperature,
+  // the replay buffer, the random stream and the counters, so a learner loaded from it goes on
+  // exactly as the one saved would have. Written atomically; loadLearner() refuses, as load() does,
+  // a file of another version, algorithm or sizes, a truncated or corrupted one, unchanged.
+  virtual void saveLearner(const std::string& path) const = 0;
+  virtual void loadLearner(const std::string& path) = 0;
+};
+
+// action / scale, what the learners store; throws std::invalid_argument (naming `who`) for an
+// action outside +-scale (sizes are checked by the replay buffer).
+Eigen::VectorXd normalisedAction(const Eigen::VectorXd& action, double scale, const char* who);
+
+// config, validated, for the learner `who` of `algorithm`; throws std::invalid_argument otherwise.
+CompensatorConfig checkedCompensatorConfig(const CompensatorConfig& config, const std::string& algorithm,
+                                           const char* who);
+
+// Builds the compensator config.algorithm names; throws std::invalid_argument for a bad config.
+std::unique_ptr<Compensator> makeCompensator(const CompensatorConfig& config);
+
+// ---------------------------------------------------------------- policy file
+// Little-endian binary: "ASCFPOL\0", uint32 version, uint32 length + algorithm name, uint32
+// obs_dim, act_dim, number of hidden layers, each hidden size, float64 action_scale, uint64 count
+// of float64 values, the values, uint64 FNV-1a hash of everything before it.
+constexpr std::uint32_t kPolicyFileVersion = 1;
+
+struct PolicyFileContents {
+  std::string algorithm;
+  int obs_dim = 0;
+  int act_dim = 0;
+  std::vector<int> hidden_sizes;
+  double action_scale = 0.0;
+  std::vector<double> values;  // the networks' parameters, in the algorithm's own order
+};
+
+// The file's bytes, and the bytes parsed back (errors name `path`).
+std::string policyFileBytes(const PolicyFileContents& contents);
+PolicyFileContents parsePolicyFile(const std::string& bytes, const std::string& path);
+// Throws std::runtime_error naming the path when it cannot be written.
+void writePolicyFile(const std::string& path, const PolicyFileContents& contents);
+// Throws std::runtime_error naming the path and what is wrong.
+PolicyFileContents readPolicyFile(const std::string& path);
+// Throws std::runtime_error when the file's algorithm, sizes or action scale differ from config.
+void checkPolicyMatches(const PolicyFileContents& contents, const CompensatorConfig& config,
+                        std::size_t expected_values, const std::string& path);
+// The contents for a policy of `algorithm` with config's sizes and scale.
+PolicyFileContents policyContents(const std::string& algorithm, const CompensatorConfig& config,
+                                  std::vector<double> values);
+// What Sac and Ddpg share: writes a policy file of `algorithm` with config's sizes and scale, and
+// reads one back checked against config (readPolicyFile + checkPolicyMatches + finite values).
+void savePolicyValues(const std::string& path, const std::string& algorithm, const CompensatorConfig& config,
+                      std::vector<double> values);
+std::vector<double> loadPolicyValues(const std::string& path, const CompensatorConfig& config,
+                                     std::size_t expected_values);
+
+// ---------------------------------------------------------------- learner checkpoint
+// "ASCFLRN\0", uint32 version, the policy file's bytes (uint64 length + bytes), then the
+// algorithm's learning state in its own order, uint64 FNV-1a hash of everything before it.
+constexpr std::uint32_t kLearnerFileVersion = 1;
+
+// What Sac and Ddpg share: a writer holding the header and the policy, to which the algorithm
+// appends its learning state; and a reader past the policy (checked against config, values out).
+BinaryWriter beginLearnerFile(const std::string& algorithm, const CompensatorConfig& config,
+                              std::vector<double> values);
+void writeLearnerFile(const std::string& path, const BinaryWriter& w);
+BinaryReader openLearnerFile(const std::string& path, const CompensatorConfig& config, std::size_t expected_values,
+                             std::vector<double>& values);
+
+}  // namespace asc_fish

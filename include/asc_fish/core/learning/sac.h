@@ -1,0 +1,122 @@
+#pragma once
+// Soft Actor-Critic (Haarnoja et al. 2018, with the automatic temperature of the second paper):
+// a squashed Gaussian actor a = K_l * tanh(mu + sigma * eps) per joint, twin Q critics with
+// Polyak-averaged targets, the clipped double-Q target, and a learned temperature alpha.
+//
+// The temperature trap. With K_l = 0.02 the log-density of the applied action a = K_l * y is
+// log p(y) - act_dim * log K_l, i.e. about +15.6 nats higher for four joints. Measured there, the
+// entropy can never reach the usual target -act_dim (the policy would need an applied spread wider
+// than +-K_l, which tanh forbids), so the temperature loss pushes alpha up without bound and the
+// entropy bonus swamps the reward. We avoid it by taking the log-probability in the unscaled tanh
+// space: log p(y), the constant -act_dim * log K_l Jacobian of the fixed scale dropped. The
+// target entropy -act_dim then means what it means for a unit action box, whatever K_l is (it is
+// the same as a scaled-space target of -act_dim + act_dim * log K_l). The critics also see the
+// normalised action y, so the whole learner is independent of K_l except for the output scale.
+//
+// Scalar type: float for speed (Sac); double (SacD) for the finite-difference gradient tests.
+#include <Eigen/Core>
+#include <string>
+
+#include "asc_fish/core/learning/adam.h"
+#include "asc_fish/core/learning/compensator.h"
+#include "asc_fish/core/learning/learner_file.h"
+#include "asc_fish/core/learning/mlp.h"
+#include "asc_fish/core/util/random.h"
+#include "asc_fish/core/learning/replay_buffer.h"
+
+namespace asc_fish {
+
+template <typename S>
+class SacT : public Compensator {
+ public:
+  using Matrix = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vector = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+  using RowVector = Eigen::Matrix<S, 1, Eigen::Dynamic>;
+  using Batch = typename ReplayBuffer<S>::Batch;
+
+  // log sigma is clamped to this range (CleanRL/SB3 use the same), outside it its gradient is 0.
+  static constexpr double kLogStdMin = -5.0;
+  static constexpr double kLogStdMax = 2.0;
+
+  // Throws std::invalid_argument for a bad config (or one whose algorithm is not "sac").
+  explicit SacT(const CompensatorConfig& config);
+
+  std::string algorithm() const override { return "sac"; }
+  const CompensatorConfig& config() const override { return config_; }
+  Eigen::VectorXd act(const Eigen::VectorXd& obs, bool deterministic) override;
+  void observe(const Eigen::VectorXd& obs, const Eigen::VectorXd& action, double reward,
+               const Eigen::VectorXd& next_obs, bool done) override;
+  UpdateStats update() override;
+  long bufferSize() const override { return static_cast<long>(buffer_.size()); }
+  long updates() const override { return updates_; }
+  void save(const std::string& path) const override;
+  void load(const std::string& path) override;
+  void saveLearner(const std::string& path) const override;
+  void loadLearner(const std::string& path) override;
+
+  double alpha() const;
+  double targetEntropy() const { return target_entropy_; }
+
+  // ---- the losses, exposed so tests can check their gradients against finite differences.
+  // Critic loss mean((Q1 - y)^2) + mean((Q2 - y)^2) with y = r + gamma (1 - done)
+  // (min(Q1', Q2')(s', a') - alpha log pi(a'|s')), a' drawn with the noise eps_next
+  // (act_dim x n). Writes d loss / d params of Q1 and Q2 when the pointers are not null.
+  double criticLoss(const Batch& batch, const Matrix& eps_next, Vector* grad_q1, Vector* grad_q2);
+  // Actor loss mean(alpha log pi(a|s) - min(Q1, Q2)(s, a)), a = tanh(mu + sigma eps)
+  // reparameterised with the noise eps. Writes the actor's parameter gradient and the batch's
+  // tanh-space log-probabilities (for the temperature) when the pointers are not null.
+  double actorLoss(const Matrix& obs, const Matrix& eps, Vector* grad_actor, RowVector* log_prob);
+  // Temperature loss -mean(log_alpha * (log_prob + target_entropy)); d / d log_alpha to *grad.
+  double alphaLoss(const RowVector& log_prob, double* grad) const;
+
+  // The networks (their params() are mutable for tests), and the temperature.
+  Mlp<S>& actorNet() { return actor_; }
+  Mlp<S>& q1Net() { return q1_; }
+  Mlp<S>& q2Net() { return q2_; }
+  Mlp<S>& q1Target() { return q1_target_; }
+  Mlp<S>& q2Target() { return q2_target_; }
+  double logAlpha() const { return log_alpha_[0]; }
+  void setLogAlpha(double v) { log_alpha_[0] = static_cast<S>(v); }
+
+  // The tanh-space sample and its log-probability for given noise: y = tanh(mu + sigma eps),
+  // log pi(y|s), computed stably as log N(eps) - log sigma - 2 (log 2 - u - softplus(-2u)).
+  void samplePolicy(const Matrix& obs, const Matrix& eps, Matrix* y, RowVector* log_prob);
+
+ private:
+  struct PolicyWork {
+    typename Mlp<S>::Cache cache;
+    Matrix log_std, std, u, y;
+    RowVector log_prob;
+  };
+  // Forward of the actor on obs with noise eps into w (y, log_prob, and what backward needs).
+  void policyForward(const Matrix& obs, const Matrix& eps, PolicyWork& w);
+  std::vector<double> packValues() const;
+  void unpackValues(const std::vector<double>& values);
+
+  CompensatorConfig config_;
+  int obs_dim_ = 0, act_dim_ = 0;
+  double target_entropy_ = 0.0;
+  Mlp<S> actor_, q1_, q2_, q1_target_, q2_target_;
+  Adam<S> actor_opt_, q1_opt_, q2_opt_, alpha_opt_;
+  Vector log_alpha_;
+  ReplayBuffer<S> buffer_;
+  Rng rng_;
+  long steps_seen_ = 0;
+  long updates_ = 0;
+
+  // Workspaces, reused every update so the hot loop does not allocate.
+  Batch batch_;
+  Matrix eps_, eps_next_, sa_, d_q_, d_in1_, d_in2_, d_actor_;
+  Vector grad_q1_, grad_q2_, grad_actor_, grad_alpha_;
+  RowVector target_, log_prob_;
+  PolicyWork work_next_, work_pi_, work_act_;
+  typename Mlp<S>::Cache c_q1_, c_q2_, c_q1t_, c_q2t_;
+  Matrix obs_one_, eps_one_;
+};
+
+extern template class SacT<float>;
+extern template class SacT<double>;
+using Sac = SacT<float>;
+using SacD = SacT<double>;
+
+}  // namespace asc_fish

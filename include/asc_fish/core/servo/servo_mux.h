@@ -1,0 +1,121 @@
+#pragma once
+// ServoMux: what reaches the servos. It sums the global (CPG) command and the local compensation,
+// a_t = u_g + u_l, and guards the result: compensation clamped to +-K_l whatever sent it, joints
+// clamped to their limits and moved no faster than the servos' rated speed, watchdogs on both inputs,
+// an e-stop, and malformed inputs refused and counted. Pure logic: time is always an argument.
+//
+// Watchdogs, evaluated at every update(now):
+//  - a compensation is used only while |now - stamp| <= compensation_timeout, otherwise it counts as
+//    zero (the CPG alone drives the fish);
+//  - a CPG command is used only while |now - stamp| <= cpg_timeout; otherwise the output goes to the
+//    safe pose at the rated speed (or holds where it is, if cpg_timeout_action is kHold);
+//  - the window is symmetric so that a command stamped far in the future cannot stay fresh forever.
+// The e-stop overrides everything: the output goes to the safe pose and stays there until released.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "asc_fish/core/sim/fish_types.h"
+#include "asc_fish/core/servo/joint_command_parser.h"
+#include "asc_fish/core/servo/rate_limiter.h"
+
+namespace asc_fish {
+
+struct ServoMuxConfig {
+  enum class TimeoutAction { kSafePose, kHold };
+
+  JointLimits limits;
+  double compensation_limit = 0.03;  // K_l, rad (the paper's 0.01..0.03); 0 disables compensation
+  double cpg_timeout = 0.1;          // s
+  double compensation_timeout = 0.1; // s
+  JointVector safe_pose = JointVector::Zero();  // rad, inside the limits
+  TimeoutAction cpg_timeout_action = TimeoutAction::kSafePose;
+  // When time goes backwards (a simulation reset), start over as if just constructed: inputs
+  // dropped, output at the safe pose, no rate limit on that jump. Off: keep the output and treat the
+  // tick as dt = 0 (what a real fish wants if its clock is ever stepped back).
+  bool restart_on_clock_jump = false;
+
+  // Empty when usable, else what is wrong (names the field and the value).
+  std::string validate() const;
+};
+
+enum class InputSource { kCpg = 0, kCompensation = 1 };
+
+enum class MuxMode {
+  kNormal,    // CPG + compensation
+  kCpgOnly,   // no fresh compensation
+  kSafePose,  // no fresh CPG command: going to / holding the safe pose
+  kHold,      // no fresh CPG command, cpg_timeout_action = kHold
+  kEstop,     // e-stop engaged: safe pose until released
+};
+const char* muxModeName(MuxMode mode);
+
+struct MuxCounters {
+  // rejects[source][reason]
+  std::array<std::array<std::uint64_t, kNumRejectReasons>, 2> rejects{};
+  std::array<std::uint64_t, 2> accepted{};
+  std::uint64_t cpg_timeouts = 0;           // fresh -> stale transitions of the CPG input
+  std::uint64_t compensation_timeouts = 0;  // fresh -> stale transitions of the compensation
+  std::uint64_t ticks = 0;
+  std::uint64_t bad_ticks = 0;    // update() with a non-finite time: output held
+  std::uint64_t clock_jumps = 0;  // update() earlier than the previous one
+
+  std::uint64_t totalRejects(InputSource source) const;
+};
+
+struct MuxOutput {
+  JointVector position = JointVector::Zero();  // rad, always finite and inside the limits
+  MuxMode mode = MuxMode::kSafePose;
+};
+
+class ServoMux {
+ public:
+  // Throws std::invalid_argument when config.validate() is not empty.
+  explicit ServoMux(const ServoMuxConfig& config);
+
+  // Each returns nullopt when the input is accepted (it replaces the previous one of its source),
+  // else the reason it was refused (counted; the previous input stays).
+  std::optional<RejectReason> submitCpg(const std::vector<std::string>& names,
+                                        const std::vector<double>& positions, double stamp);
+  std::optional<RejectReason> submitCompensation(const std::vector<std::string>& names,
+                                                 const std::vector<double>& positions, double stamp);
+  std::optional<RejectReason> submit(InputSource source, const std::vector<std::string>& names,
+                                     const std::vector<double>& positions, double stamp);
+  void setEstop(bool engaged) { estop_ = engaged; }
+  bool estop() const { return estop_; }
+
+  // One control tick at time `now` (s): the command to send.
+  MuxOutput update(double now);
+
+  // True when the compensation held is stamped exactly `stamp` (the tick it was computed for).
+  bool hasCompensationFor(double stamp) const;
+  // Drops the inputs and the tick history; output continues from `position` (clamped into limits).
+  void reset(const JointVector& position);
+
+  const MuxCounters& counters() const { return counters_; }
+  const ServoMuxConfig& config() const { return config_; }
+  const JointVector& position() const { return limiter_.position(); }
+  MuxMode mode() const { return mode_; }
+
+ private:
+  struct Input {
+    bool valid = false;
+    JointVector value = JointVector::Zero();
+    double stamp = 0.0;
+    bool was_fresh = false;
+  };
+  bool fresh(Input& input, double now, double timeout, std::uint64_t* timeouts);
+
+  ServoMuxConfig config_;
+  RateLimiter limiter_;
+  std::array<Input, 2> inputs_;
+  bool estop_ = false;
+  bool has_last_tick_ = false;
+  double last_tick_ = 0.0;
+  MuxMode mode_ = MuxMode::kSafePose;
+  MuxCounters counters_;
+};
+
+}  // namespace asc_fish

@@ -1,0 +1,95 @@
+#pragma once
+// FishSim: one MuJoCo model and data of the 5-link fish, stepped one control period at a time.
+// It owns mjModel/mjData (RAII), knows the fish's joints and actuators by name, and accounts the
+// servo energy. It never asks for a wall clock: time is the simulation's own.
+#include <memory>
+#include <string>
+
+#include <mujoco/mujoco.h>
+
+#include "asc_fish/core/sim/fish_types.h"
+
+namespace asc_fish {
+
+// Thrown when a model cannot be loaded or does not have the fish's structure.
+class ModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct MjModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct MjDataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
+using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
+
+// The outcome of one control period.
+struct StepStatus {
+  bool ok = true;       // false: the simulation diverged (NaN state or a MuJoCo warning)
+  std::string message;  // why, when !ok
+};
+
+struct FishSimOptions {
+  double control_period = 0.02;  // s; a whole multiple of the model's timestep
+};
+
+class FishSim {
+ public:
+  using Options = FishSimOptions;
+
+  // Loads an MJCF file. Throws ModelError naming the path and MuJoCo's message.
+  explicit FishSim(const std::string& model_path, const Options& options);
+  explicit FishSim(const std::string& model_path) : FishSim(model_path, Options{}) {}
+  // Loads MJCF from a string (tests, small variants).
+  static FishSim fromXmlString(const std::string& xml, const Options& options = Options{});
+
+  FishSim(FishSim&&) noexcept = default;
+  FishSim& operator=(FishSim&&) noexcept = default;
+  // A copy has its own mjModel and mjData in the same state (worker threads each own one).
+  FishSim(const FishSim& other);
+  FishSim& operator=(const FishSim&) = delete;
+
+  // Back to the start pose at rest: joints at zero, time and energy at zero.
+  void reset(const Pose2D& start = Pose2D{});
+  // Applies the servo targets (radians, clamped to the joint limits) for one control period.
+  StepStatus step(const JointVector& command);
+  FishState observe() const;
+
+  double time() const { return data_->time; }
+  double energy() const { return energy_; }
+  double controlPeriod() const { return control_period_; }
+  int substeps() const { return substeps_; }
+  // Body positions of head and links 1..4 (world x, y, yaw), for tf and drawing.
+  std::array<Pose2D, kNumJoints + 1> linkPoses() const;
+
+  const mjModel* model() const { return model_.get(); }
+  // For changing physical parameters between episodes (applyWorldParams in world_params.h); the
+  // structure (bodies, joints, actuators) must stay what lookUpIndices resolved.
+  mjModel* mutableModel() { return model_.get(); }
+  const mjData* data() const { return data_.get(); }
+
+ private:
+  FishSim(MjModelPtr model, const Options& options, const std::string& origin);
+  void lookUpIndices(const std::string& origin);
+
+  MjModelPtr model_;
+  MjDataPtr data_;
+  double control_period_ = 0.02;
+  int substeps_ = 1;
+  double energy_ = 0.0;
+  // Indices into qpos/qvel/ctrl/actuator_force, resolved once by name.
+  int qpos_x_ = 0, qpos_y_ = 0, qpos_yaw_ = 0;
+  int qvel_x_ = 0, qvel_y_ = 0, qvel_yaw_ = 0;
+  std::array<int, kNumJoints> joint_qpos_{};
+  std::array<int, kNumJoints> joint_qvel_{};
+  std::array<int, kNumJoints> actuator_{};
+  std::array<int, kNumJoints + 1> body_{};
+};
+
+// The default model shipped with the package (models/fish.xml in the source tree).
+std::string defaultModelPath();
+
+}  // namespace asc_fish

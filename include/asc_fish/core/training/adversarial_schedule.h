@@ -1,0 +1,72 @@
+#pragma once
+// AdversarialSchedule: the phases of Adversarial Structured Control training (paper III-B, Fig. 2).
+// Phase 0 optimises the CPG with ES, compensator off. Each later round k = 1..rounds first freezes the
+// CPG and trains the compensator (phase "sac<k>" or "ddpg<k>"), then freezes the compensator, which
+// acts on its mean, and runs ES on the CPG again (phase "es<k>"). Every training episode is counted.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "asc_fish/core/learning/compensator.h"
+#include "asc_fish/core/cpg/evolution_strategy.h"
+
+namespace YAML {
+class Node;
+}
+
+namespace asc_fish {
+
+struct TrainConfig {
+  // "asc": the schedule above. "compensator_only": the baseline of one compensator phase of
+  // compensator_episodes episodes and no ES (the caller gives a CPG at rest, e.g. zero amplitude,
+  // and a compensator scale as wide as the joints: SAC alone, no CPG).
+  std::string mode = "asc";
+  int rounds = 3;                  // >= 0 adversarial rounds after phase 0
+  int es0_generations = 30;        // phase 0
+  int es_generations = 6;          // each later ES phase
+  // Phase es0's optimiser: "es" the paper's mirrored-sampling ES alone; "scan": CpgSearch's
+  // structured scan (frequency x lag, amplitude x offset, refinement; 3 generations of es0's
+  // budget) and then the same ES from the best point found. Later ES phases are always "es".
+  std::string es0_search = "es";
+  int compensator_episodes = 20;   // each compensator phase
+  int updates_per_tick = 1;        // compensator gradient steps per control tick while it learns
+  EvolutionStrategy::Options es;   // population, sigma, learning rate, ... (seed and threads below)
+  CompensatorConfig compensator;   // algorithm, K_l, sizes, lr ... (obs/act sizes are the fish's)
+  std::uint64_t seed = 1;
+  int threads = 2;                 // ES evaluation threads
+  // A randomisation file (config/randomisation.yaml layout; relative to the train config's folder)
+  // or empty: every training episode in the nominal world. In process only: each ES generation runs
+  // in one world drawn from (seed, episode count), shared by its whole population so the ranking
+  // compares parameters, not worlds; each compensator episode in its own. Verification and the
+  // results' episodes stay nominal.
+  std::string randomisation;
+  // Throws std::invalid_argument naming the field and value.
+  void validate() const;
+};
+
+// YAML keys: rounds, es0_generations, es0_search, es_generations, compensator_episodes, updates_per_tick, seed,
+// threads, randomisation, es: {population, sigma, learning_rate, weight_decay, sigma_decay, mirrored, rank_shaping},
+// compensator: {algorithm, k_l, hidden, lr, batch_size, gamma, tau, update_after, random_steps,
+// initial_alpha, exploration_noise}. Unknown keys are refused, naming them.
+TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origin);
+TrainConfig loadTrainConfig(const std::string& path);
+
+enum class Module { kCpg, kCompensator };
+const char* toString(Module module);
+
+struct Phase {
+  std::string name;       // es0, sac1, es1, sac2, ...
+  Module module = Module::kCpg;
+  int round = 0;
+  int units = 0;          // ES generations, or compensator episodes
+  long episodes = 0;      // training episodes this phase uses
+};
+
+// Evaluations per ES generation: the population plus the mean when it is evaluated.
+long episodesPerGeneration(const EvolutionStrategy::Options& es);
+std::vector<Phase> buildSchedule(const TrainConfig& config);
+long plannedEpisodes(const std::vector<Phase>& phases);
+// CpgSearch scan stages of an ES phase: 3 for es0 with es0_search "scan", else 0 (ES alone).
+int esScanStages(const TrainConfig& config, const Phase& phase);
+
+}  // namespace asc_fish

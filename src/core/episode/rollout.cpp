@@ -1,0 +1,168 @@
+#include "asc_fish/core/episode/rollout.h"
+
+#include "asc_fish/core/util/atomic_file.h"
+#include "asc_fish/core/sim/trajectory_io.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace asc_fish {
+
+namespace {
+const std::vector<std::string>& jointNameList() {
+  static const std::vector<std::string> names(jointNames().begin(), jointNames().end());
+  return names;
+}
+std::vector<double> toStd(const JointVector& v) { return std::vector<double>(v.data(), v.data() + kNumJoints); }
+
+// Copies back every model field applyWorldParams writes, from the nominal model, so the next episode
+// starts from exactly the nominal values (not from a re-derived -K_p or mass * 1.0).
+void restorePhysicalParams(const mjModel& base, mjModel* m) {
+  std::copy(base.geom_fluid, base.geom_fluid + mjNFLUID * base.ngeom, m->geom_fluid);
+  std::copy(base.actuator_gainprm, base.actuator_gainprm + mjNGAIN * base.nu, m->actuator_gainprm);
+  std::copy(base.actuator_biasprm, base.actuator_biasprm + mjNBIAS * base.nu, m->actuator_biasprm);
+  std::copy(base.body_mass, base.body_mass + base.nbody, m->body_mass);
+  std::copy(base.body_inertia, base.body_inertia + 3 * base.nbody, m->body_inertia);
+  std::copy(base.opt.wind, base.opt.wind + 3, m->opt.wind);
+}
+
+// Restores the nominal model when a run in a world ends, however it ends.
+class NominalModelGuard {
+ public:
+  NominalModelGuard(const mjModel& base, mjModel* m) : base_(base), m_(m) {}
+  ~NominalModelGuard() { restorePhysicalParams(base_, m_); }
+  NominalModelGuard(const NominalModelGuard&) = delete;
+  NominalModelGuard& operator=(const NominalModelGuard&) = delete;
+
+ private:
+  const mjModel& base_;
+  mjModel* m_;
+};
+}  // namespace
+
+Rollout::Rollout(const FishSim& sim, const TaskSpec& task, const HopfCpg::Options& cpg,
+                 const ServoMuxConfig& mux)
+    : sim_(sim), nominal_model_(mj_copyModel(nullptr, sim.model()), MjModelDeleter{}), task_(task), cpg_(CpgParams(), cpg), mux_(mux) {
+  if (!nominal_model_) throw ModelError("Rollout: cannot copy the fish model");
+}
+
+RolloutResult Rollout::run(const CpgParams& params, const Options& options) {
+  if (!options.world) return runEpisode(params, options);
+  options.world->validate();
+  NominalModelGuard guard(*nominal_model_, sim_.mutableModel());
+  applyWorldParams(options.world->params, *nominal_model_, sim_.mutableModel());
+  return runEpisode(params, options);
+}
+
+RolloutResult Rollout::runEpisode(const CpgParams& params, const Options& options) {
+  const EpisodeWorld* world = options.world;
+  cpg_.setParams(params);
+  cpg_.reset();
+  task_.reset();
+  Pose2D start = task_.spec().start;
+  if (world) {
+    start.x += world->start_offset.x;
+    start.y += world->start_offset.y;
+    start.yaw += world->start_offset.yaw;
+  }
+  sim_.reset(start);
+  const bool noisy = world && !world->noise.isZero();
+  Rng noise_rng(world ? world->noise_seed : 0);
+  const int delay = world ? world->params.command_delay_ticks : 0;
+  std::deque<JointVector> in_flight;  // the mux outputs not yet acted on, oldest first
+  // A new episode restarts the mux as the servo_mux node does when the simulator is reset.
+  mux_.reset(mux_.config().safe_pose);
+  const double dt = sim_.controlPeriod();
+  EpisodeMetricsRecorder recorder(task_);
+  FishState state = sim_.observe();
+  recorder.reset(state);
+
+  RolloutResult result;
+  // A generous bound on ticks: the time limit ends the episode long before.
+  const int max_steps = static_cast<int>(std::ceil(task_.spec().time_limit / dt)) + 1;
+  for (int k = 0; k < max_steps; ++k) {
+    if (k > 0) cpg_.step(dt);
+    RolloutTick tick;
+    tick.step = k;
+    tick.before = &state;
+    tick.cpg_command = cpg_.output();
+    if (options.compensator) {
+      tick.compensation = noisy ? options.compensator(noisyObservation(state, world->noise, &noise_rng),
+                                                      task_.currentTarget(), tick.cpg_command)
+                                : options.compensator(state, task_.currentTarget(), tick.cpg_command);
+      for (int j = 0; j < kNumJoints; ++j) {
+        if (!std::isfinite(tick.compensation(j))) {
+          throw std::runtime_error("Rollout: compensation for " + jointNames()[j] + " is not finite");
+        }
+      }
+    }
+    // The graph stamps tick k with the state's time; the mux only uses differences, so t_k = k * dt.
+    const double t = k * dt;
+    if (mux_.submitCpg(jointNameList(), toStd(tick.cpg_command), t)) {
+      throw std::logic_error("Rollout: the mux refused the CPG command");  // finite by construction
+    }
+    if (options.compensator && mux_.submitCompensation(jointNameList(), toStd(tick.compensation), t)) {
+      throw std::logic_error("Rollout: the mux refused the compensation");  // checked finite above
+    }
+    const MuxOutput out = mux_.update(t);
+    if (delay == 0) {
+      tick.applied = out.position;
+    } else {
+      // Before the first command arrives the servos hold what tick 0 sent (the mux's safe pose).
+      if (k == 0) in_flight.assign(delay, out.position);
+      in_flight.push_back(out.position);
+      tick.applied = in_flight.front();
+      in_flight.pop_front();
+    }
+    tick.mux_mode = out.mode;
+    if (options.record_trajectory) result.trajectory.push_back({state, tick.applied});
+
+    const StepStatus status = sim_.step(tick.applied);
+    const FishState next = sim_.observe();
+    if (status.ok) {
+      tick.task = task_.update(next, dt);
+    } else {
+      tick.task = task_.diverge();
+      result.sim_message = status.message;
+    }
+    recorder.add(next, tick.task);
+    tick.after = &next;
+    if (options.on_tick) options.on_tick(tick);
+    state = next;
+    if (tick.task.done) break;
+  }
+  if (options.record_trajectory && !result.trajectory.empty()) {
+    result.trajectory.push_back({state, result.trajectory.back().command});
+  }
+  result.metrics = recorder.metrics();
+  return result;
+}
+
+void writeTrajectoryCsv(std::ostream& out, const std::vector<TrajectoryRow>& rows) {
+  out << trajectoryColumns() << "\n" << std::setprecision(9);
+  for (const TrajectoryRow& r : rows) {
+    const FishState& s = r.state;
+    out << s.time << "," << s.pose.x << "," << s.pose.y << "," << s.pose.yaw;
+    for (int j = 0; j < kNumJoints; ++j) out << "," << s.q(j);
+    for (int j = 0; j < kNumJoints; ++j) out << "," << s.dq(j);
+    for (int j = 0; j < kNumJoints; ++j) out << "," << s.tau(j);
+    out << "," << s.energy;
+    for (int j = 0; j < kNumJoints; ++j) out << "," << r.command(j);
+    out << "\n";
+  }
+}
+
+void writeTrajectoryCsv(const std::string& path, const std::vector<TrajectoryRow>& rows) {
+  std::ostringstream csv;
+  writeTrajectoryCsv(csv, rows);
+  writeFileAtomically(path, csv.str());
+}
+
+}  // namespace asc_fish

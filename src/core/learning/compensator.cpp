@@ -1,0 +1,229 @@
+#include "asc_fish/core/learning/compensator.h"
+
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+
+#include "asc_fish/core/util/atomic_file.h"
+#include "asc_fish/core/util/binary_io.h"
+#include "asc_fish/core/learning/ddpg.h"
+#include "asc_fish/core/learning/sac.h"
+
+namespace asc_fish {
+
+namespace {
+
+template <typename T>
+std::string str(const T& v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
+void require(bool ok, const std::string& field, const std::string& value, const std::string& rule) {
+  if (!ok) {
+    throw std::invalid_argument("compensator config: " + field + " = " + value + " is invalid (" +
+                                rule + ")");
+  }
+}
+
+constexpr char kMagic[8] = {'A', 'S', 'C', 'F', 'P', 'O', 'L', '\0'};
+constexpr char kLearnerMagic[8] = {'A', 'S', 'C', 'F', 'L', 'R', 'N', '\0'};
+
+}  // namespace
+
+void CompensatorConfig::validate() const {
+  require(algorithm == "sac" || algorithm == "ddpg", "algorithm", "'" + algorithm + "'",
+          "one of sac, ddpg");
+  require(obs_dim >= 1, "obs_dim", str(obs_dim), ">= 1");
+  require(act_dim >= 1, "act_dim", str(act_dim), ">= 1");
+  require(!hidden_sizes.empty() && hidden_sizes.size() <= 8, "hidden_sizes",
+          str(hidden_sizes.size()) + " layers", "1 to 8 layers");
+  for (int h : hidden_sizes) require(h >= 1 && h <= 1024, "hidden_sizes", str(h), "1 to 1024 units");
+  require(std::isfinite(action_scale) && action_scale > 0.0, "action_scale", str(action_scale),
+          "finite and > 0");
+  require(std::isfinite(lr) && lr > 0.0 && lr < 1.0, "lr", str(lr), "in (0, 1)");
+  require(batch_size >= 1 && batch_size <= 65536, "batch_size", str(batch_size), "1 to 65536");
+  require(gamma >= 0.0 && gamma < 1.0, "gamma", str(gamma), "in [0, 1)");
+  require(tau > 0.0 && tau <= 1.0, "tau", str(tau), "in (0, 1]");
+  require(buffer_capacity >= 1, "buffer_capacity", str(buffer_capacity), ">= 1");
+  require(update_after >= 0, "update_after", str(update_after), ">= 0");
+  require(random_steps >= 0, "random_steps", str(random_steps), ">= 0");
+  require(std::isfinite(initial_alpha) && initial_alpha > 0.0, "initial_alpha",
+          str(initial_alpha), "finite and > 0");
+  require(std::isfinite(target_entropy), "target_entropy", str(target_entropy), "finite");
+  require(std::isfinite(exploration_noise) && exploration_noise >= 0.0, "exploration_noise",
+          str(exploration_noise), "finite and >= 0");
+}
+
+CompensatorConfig checkedCompensatorConfig(const CompensatorConfig& config, const std::string& algorithm,
+                                           const char* who) {
+  config.validate();
+  if (config.algorithm != algorithm) {
+    throw std::invalid_argument(std::string(who) + ": config.algorithm is '" + config.algorithm + "', not '" +
+                                algorithm + "'");
+  }
+  return config;
+}
+
+Eigen::VectorXd normalisedAction(const Eigen::VectorXd& action, double scale, const char* who) {
+  if (!(action.array().abs() <= scale * (1.0 + 1e-9)).all()) {
+    throw std::invalid_argument(std::string(who) + ": action outside +-" + std::to_string(scale));
+  }
+  return action / scale;
+}
+
+std::unique_ptr<Compensator> makeCompensator(const CompensatorConfig& config) {
+  config.validate();
+  if (config.algorithm == "sac") return std::make_unique<Sac>(config);
+  return std::make_unique<Ddpg>(config);
+}
+
+std::string policyFileBytes(const PolicyFileContents& c) {
+  BinaryWriter w;
+  w.putBytes(std::string(kMagic, sizeof(kMagic)));
+  w.put(kPolicyFileVersion);
+  w.put(static_cast<std::uint32_t>(c.algorithm.size()));
+  w.putBytes(c.algorithm);
+  w.put(static_cast<std::uint32_t>(c.obs_dim));
+  w.put(static_cast<std::uint32_t>(c.act_dim));
+  w.put(static_cast<std::uint32_t>(c.hidden_sizes.size()));
+  for (int h : c.hidden_sizes) w.put(static_cast<std::uint32_t>(h));
+  w.put(c.action_scale);
+  w.putArray(c.values.data(), c.values.size());
+  return w.finish();
+}
+
+void writePolicyFile(const std::string& path, const PolicyFileContents& c) {
+  // Written beside the target and renamed, so a crash never leaves half a policy under its name.
+  try {
+    writeFileAtomically(path, policyFileBytes(c));
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot write policy file " + path + " (" + e.what() + ")");
+  }
+}
+
+PolicyFileContents parsePolicyFile(const std::string& bytes, const std::string& path) {
+  BinaryReader r(bytes, "policy file " + path);
+  if (r.bytes(sizeof(kMagic), "the magic") != std::string(kMagic, sizeof(kMagic))) {
+    r.fail("is not an asc_fish policy (bad magic)");
+  }
+  const auto version = r.get<std::uint32_t>("the version");
+  if (version != kPolicyFileVersion) {
+    r.fail("has format version " + str(version) + "; this build reads version " + str(kPolicyFileVersion));
+  }
+  PolicyFileContents c;
+  const auto name_len = r.get<std::uint32_t>("the algorithm name");
+  if (name_len > 64) r.fail("is corrupted (algorithm name)");
+  c.algorithm = r.bytes(name_len, "the algorithm name");
+  c.obs_dim = static_cast<int>(r.get<std::uint32_t>("obs_dim"));
+  c.act_dim = static_cast<int>(r.get<std::uint32_t>("act_dim"));
+  const auto layers = r.get<std::uint32_t>("the layer count");
+  if (layers > 64) r.fail("is corrupted (layer count)");
+  for (std::uint32_t i = 0; i < layers; ++i) {
+    c.hidden_sizes.push_back(static_cast<int>(r.get<std::uint32_t>("the hidden sizes")));
+  }
+  c.action_scale = r.get<double>("action_scale");
+  c.values = r.getArray<double>("the values");
+  r.verifyChecksum();
+  return c;
+}
+
+PolicyFileContents readPolicyFile(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot open policy file " + path);
+  return parsePolicyFile(std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>()), path);
+}
+
+void checkPolicyMatches(const PolicyFileContents& c, const CompensatorConfig& config,
+                        std::size_t expected_values, const std::string& path) {
+  const auto sizes = [](int obs, int act, const std::vector<int>& hidden) {
+    std::string s = "obs_dim " + str(obs) + ", act_dim " + str(act) + ", hidden [";
+    for (std::size_t i = 0; i < hidden.size(); ++i) s += (i ? "," : "") + str(hidden[i]);
+    return s + "]";
+  };
+  if (c.algorithm != config.algorithm) {
+    throw std::runtime_error("policy file " + path + " holds a " + c.algorithm +
+                             " policy; this compensator is " + config.algorithm);
+  }
+  if (c.obs_dim != config.obs_dim || c.act_dim != config.act_dim ||
+      c.hidden_sizes != config.hidden_sizes) {
+    throw std::runtime_error("policy file " + path + " has " +
+                             sizes(c.obs_dim, c.act_dim, c.hidden_sizes) +
+                             "; this compensator has " +
+                             sizes(config.obs_dim, config.act_dim, config.hidden_sizes));
+  }
+  if (std::abs(c.action_scale - config.action_scale) > 1e-12 * config.action_scale) {
+    throw std::runtime_error("policy file " + path + " was trained with action scale " +
+                             str(c.action_scale) + "; this compensator uses " +
+                             str(config.action_scale));
+  }
+  if (c.values.size() != expected_values) {
+    throw std::runtime_error("policy file " + path + " holds " + str(c.values.size()) +
+                             " parameters; expected " + str(expected_values));
+  }
+}
+
+PolicyFileContents policyContents(const std::string& algorithm, const CompensatorConfig& config,
+                                  std::vector<double> values) {
+  PolicyFileContents c;
+  c.algorithm = algorithm;
+  c.obs_dim = config.obs_dim;
+  c.act_dim = config.act_dim;
+  c.hidden_sizes = config.hidden_sizes;
+  c.action_scale = config.action_scale;
+  c.values = std::move(values);
+  return c;
+}
+
+void savePolicyValues(const std::string& path, const std::string& algorithm, const CompensatorConfig& config,
+                      std::vector<double> values) {
+  writePolicyFile(path, policyContents(algorithm, config, std::move(values)));
+}
+
+std::vector<double> loadPolicyValues(const std::string& path, const CompensatorConfig& config,
+                                     std::size_t expected_values) {
+  PolicyFileContents c = readPolicyFile(path);
+  checkPolicyMatches(c, config, expected_values, path);
+  for (double v : c.values) {
+    if (!std::isfinite(v)) throw std::runtime_error("policy file " + path + " holds non-finite parameters");
+  }
+  return std::move(c.values);
+}
+
+BinaryWriter beginLearnerFile(const std::string& algorithm, const CompensatorConfig& config,
+                              std::vector<double> values) {
+  BinaryWriter w;
+  w.putBytes(std::string(kLearnerMagic, sizeof(kLearnerMagic)));
+  w.put(kLearnerFileVersion);
+  w.putString(policyFileBytes(policyContents(algorithm, config, std::move(values))));
+  return w;
+}
+
+void writeLearnerFile(const std::string& path, const BinaryWriter& w) {
+  try {
+    writeFileAtomically(path, w.finish());
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot write learner file " + path + " (" + e.what() + ")");
+  }
+}
+
+BinaryReader openLearnerFile(const std::string& path, const CompensatorConfig& config, std::size_t expected_values,
+                             std::vector<double>& values) {
+  BinaryReader r = BinaryReader::fromFile(path, "learner file " + path);
+  if (r.bytes(sizeof(kLearnerMagic), "the magic") != std::string(kLearnerMagic, sizeof(kLearnerMagic))) {
+    r.fail("is not an asc_fish learner checkpoint (bad magic)");
+  }
+  const auto version = r.get<std::uint32_t>("the version");
+  if (version != kLearnerFileVersion) {
+    r.fail("has format version " + str(version) + "; this build reads version " + str(kLearnerFileVersion));
+  }
+  PolicyFileContents c = parsePolicyFile(r.getString("the policy"), path);
+  checkPolicyMatches(c, config, expected_values, path);
+  values = std::move(c.values);
+  return r;
+}
+
+}  // namespace asc_fish

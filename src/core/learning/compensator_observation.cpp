@@ -1,0 +1,90 @@
+#include "asc_fish/core/learning/compensator_observation.h"
+
+#include "asc_fish/core/episode/reward.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace asc_fish {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+double wrapAngle(double a) {
+  a = std::remainder(a, 2.0 * kPi);  // in [-pi, pi]
+  return a <= -kPi ? a + 2.0 * kPi : a;
+}
+}  // namespace
+
+double headingError(const Pose2D& pose, const Eigen::Vector2d& target) {
+  const double dx = target.x() - pose.x;
+  const double dy = target.y() - pose.y;
+  if (dx == 0.0 && dy == 0.0) return 0.0;
+  return wrapAngle(std::atan2(dy, dx) - pose.yaw);
+}
+
+std::string firstNonFiniteInput(const FishState& s, const Eigen::Vector2d& target,
+                                const JointVector& cpg_command) {
+  const auto bad = [](double v) { return !std::isfinite(v); };
+  if (bad(s.pose.x)) return "state.pose.x";
+  if (bad(s.pose.y)) return "state.pose.y";
+  if (bad(s.pose.yaw)) return "state.pose.yaw";
+  if (bad(s.v_forward)) return "state.v_forward";
+  if (bad(s.v_lateral)) return "state.v_lateral";
+  if (bad(s.yaw_rate)) return "state.yaw_rate";
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (bad(s.q[j])) return "state.q[" + std::to_string(j) + "]";
+    if (bad(s.dq[j])) return "state.dq[" + std::to_string(j) + "]";
+    if (bad(cpg_command[j])) return "cpg_command[" + std::to_string(j) + "]";
+  }
+  if (bad(target.x())) return "target.x";
+  if (bad(target.y())) return "target.y";
+  return "";
+}
+
+Eigen::VectorXd compensatorObservation(const FishState& s, const Eigen::Vector2d& target,
+                                       const JointVector& cpg_command) {
+  const std::string bad = firstNonFiniteInput(s, target, cpg_command);
+  if (!bad.empty()) {
+    throw std::invalid_argument("compensatorObservation: " + bad + " is not finite");
+  }
+  Eigen::VectorXd o(kCompensatorObsDim);
+  const double distance = std::hypot(target.x() - s.pose.x, target.y() - s.pose.y);
+  const double theta_e = headingError(s.pose, target);
+  o[0] = distance / kObsDistanceScale;
+  o[1] = std::cos(theta_e);
+  o[2] = std::sin(theta_e);
+  o[3] = s.v_forward / kObsSpeedScale;
+  o[4] = s.v_lateral / kObsSpeedScale;
+  o[5] = s.yaw_rate / kObsYawRateScale;
+  o.segment<kNumJoints>(6) = s.q / kJointLimit;
+  o.segment<kNumJoints>(10) = s.dq / kObsJointVelocityScale;
+  o.segment<kNumJoints>(14) = cpg_command / kJointLimit;
+  return o;
+}
+
+double compensatorReward(const FishState& s, const Eigen::Vector2d& target, double v_cap,
+                         double beta) {
+  return compensatorReward(s, target, v_cap, beta, servoPower(s));
+}
+
+double compensatorReward(const FishState& s, const Eigen::Vector2d& target, double v_cap, double beta,
+                         double power) {
+  if (!std::isfinite(v_cap) || v_cap < 0.0) {
+    throw std::invalid_argument("compensatorReward: v_cap " + std::to_string(v_cap) + " must be >= 0");
+  }
+  if (!std::isfinite(beta) || beta < 0.0) {
+    throw std::invalid_argument("compensatorReward: beta " + std::to_string(beta) + " must be >= 0");
+  }
+  const std::string bad = firstNonFiniteInput(s, target, JointVector::Zero());
+  if (!bad.empty() || !std::isfinite(s.vx_world) || !std::isfinite(s.vy_world) ||
+      !s.tau.allFinite() || !std::isfinite(power)) {
+    throw std::invalid_argument("compensatorReward: non-finite input " +
+                                (bad.empty() ? std::string("state.vx_world/vy_world/tau or power") : bad));
+  }
+  // The same eq. 7 as the in-process trainer's Task (core Reward).
+  return Reward(RewardParams{v_cap, beta})(s, target, power).reward;
+}
+
+}  // namespace asc_fish

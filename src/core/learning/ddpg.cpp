@@ -1,0 +1,160 @@
+#include "asc_fish/core/learning/ddpg.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace asc_fish {
+
+template <typename S>
+DdpgT<S>::DdpgT(const CompensatorConfig& config)
+    : config_(checkedCompensatorConfig(config, "ddpg", "Ddpg")),
+      obs_dim_(config.obs_dim),
+      act_dim_(config.act_dim),
+      actor_(config.obs_dim, config.hidden_sizes, config.act_dim),
+      q_(config.obs_dim + config.act_dim, config.hidden_sizes, 1),
+      buffer_(config.obs_dim, config.act_dim, config.buffer_capacity),
+      rng_(config.seed) {
+  actor_.initialise(rng_);
+  q_.initialise(rng_);
+  actor_target_ = actor_;
+  q_target_ = q_;
+  AdamOptions adam;
+  adam.lr = config.lr;
+  actor_opt_ = Adam<S>(actor_.numParams(), adam);
+  q_opt_ = Adam<S>(q_.numParams(), adam);
+}
+
+template <typename S>
+Eigen::VectorXd DdpgT<S>::act(const Eigen::VectorXd& obs, bool deterministic) {
+  if (obs.size() != obs_dim_ || !obs.allFinite()) {
+    throw std::invalid_argument("Ddpg::act: observation of size " + std::to_string(obs.size()) +
+                                (obs.allFinite() ? "" : " with non-finite entries") +
+                                "; expected " + std::to_string(obs_dim_) + " finite values");
+  }
+  Eigen::VectorXd y(act_dim_);
+  if (!deterministic && steps_seen_ < config_.random_steps) {
+    for (int i = 0; i < act_dim_; ++i) y[i] = rng_.uniform(-1.0, 1.0);
+  } else {
+    obs_one_ = obs.cast<S>();
+    y = actor_.forward(obs_one_, c_act_).col(0).template cast<double>().array().tanh().matrix();
+    if (!deterministic) {
+      for (int i = 0; i < act_dim_; ++i) {
+        y[i] = std::clamp(y[i] + config_.exploration_noise * rng_.normal(), -1.0, 1.0);
+      }
+    }
+  }
+  if (!y.allFinite()) throw std::runtime_error("Ddpg::act: the policy produced a non-finite action");
+  return config_.action_scale * y;
+}
+
+template <typename S>
+void DdpgT<S>::observe(const Eigen::VectorXd& obs, const Eigen::VectorXd& action, double reward,
+                       const Eigen::VectorXd& next_obs, bool done) {
+  buffer_.add(obs, normalisedAction(action, config_.action_scale, "Ddpg::observe"), reward, next_obs, done);
+  ++steps_seen_;
+}
+
+template <typename S>
+double DdpgT<S>::criticLoss(const Batch& batch, Vector* grad_q) {
+  const Eigen::Index n = batch.obs.cols();
+  sa_.resize(obs_dim_ + act_dim_, n);
+  sa_.topRows(obs_dim_) = batch.next_obs;
+  sa_.bottomRows(act_dim_) = actor_target_.forward(batch.next_obs, c_actor_t_).array().tanh();
+  const Matrix& qt = q_target_.forward(sa_, c_q_t_);
+  target_ = batch.reward.array() + S(config_.gamma) * (S(1) - batch.done.array()) * qt.array();
+  sa_.topRows(obs_dim_) = batch.obs;
+  sa_.bottomRows(act_dim_) = batch.action;
+  const Matrix& q = q_.forward(sa_, c_q_);
+  const S inv_n = S(1) / static_cast<S>(n);
+  const double loss = static_cast<double>((q - target_).squaredNorm() * inv_n);
+  if (grad_q != nullptr) {
+    grad_q->setZero(q_.numParams());
+    d_q_ = S(2) * inv_n * (q - target_);
+    q_.backward(c_q_, d_q_, grad_q, nullptr);
+  }
+  return loss;
+}
+
+template <typename S>
+double DdpgT<S>::actorLoss(const Matrix& obs, Vector* grad_actor) {
+  const Eigen::Index n = obs.cols();
+  const S inv_n = S(1) / static_cast<S>(n);
+  y_ = actor_.forward(obs, c_actor_).array().tanh();
+  sa_.resize(obs_dim_ + act_dim_, n);
+  sa_.topRows(obs_dim_) = obs;
+  sa_.bottomRows(act_dim_) = y_;
+  const Matrix& q = q_.forward(sa_, c_q_);
+  const double loss = -static_cast<double>(q.sum() * inv_n);
+  if (grad_actor == nullptr) return loss;
+  d_q_ = Matrix::Constant(1, n, -inv_n);
+  q_.backward(c_q_, d_q_, nullptr, &d_in_);
+  d_actor_ = d_in_.bottomRows(act_dim_).array() * (S(1) - y_.array().square());
+  grad_actor->setZero(actor_.numParams());
+  actor_.backward(c_actor_, d_actor_, grad_actor, nullptr);
+  return loss;
+}
+
+template <typename S>
+UpdateStats DdpgT<S>::update() {
+  UpdateStats stats;
+  const Eigen::Index need = std::max<Eigen::Index>(config_.update_after, config_.batch_size);
+  if (buffer_.size() < need || buffer_.size() == 0) return stats;
+  buffer_.sample(config_.batch_size, rng_, batch_);
+  stats.critic_loss = criticLoss(batch_, &grad_q_);
+  q_opt_.step(q_.params(), grad_q_);
+  stats.actor_loss = actorLoss(batch_.obs, &grad_actor_);
+  actor_opt_.step(actor_.params(), grad_actor_);
+  const S tau = static_cast<S>(config_.tau);
+  q_target_.params() = (S(1) - tau) * q_target_.params() + tau * q_.params();
+  actor_target_.params() = (S(1) - tau) * actor_target_.params() + tau * actor_.params();
+  ++updates_;
+  stats.updated = true;
+  return stats;
+}
+
+template <typename S>
+std::vector<double> DdpgT<S>::packValues() const {
+  std::vector<double> v;
+  for (const Mlp<S>* net : {&actor_, &q_, &actor_target_, &q_target_}) {
+    for (Eigen::Index i = 0; i < net->numParams(); ++i) v.push_back(net->params()[i]);
+  }
+  return v;
+}
+
+template <typename S>
+void DdpgT<S>::save(const std::string& path) const {
+  savePolicyValues(path, "ddpg", config_, packValues());
+}
+
+template <typename S>
+void DdpgT<S>::unpackValues(const std::vector<double>& values) {
+  std::size_t k = 0;
+  for (Mlp<S>* net : {&actor_, &q_, &actor_target_, &q_target_}) {
+    for (Eigen::Index i = 0; i < net->numParams(); ++i) net->params()[i] = static_cast<S>(values[k++]);
+  }
+}
+
+template <typename S>
+void DdpgT<S>::load(const std::string& path) {
+  unpackValues(loadPolicyValues(path, config_, packValues().size()));
+  // The optimiser moments belong to the parameters they were accumulated for.
+  actor_opt_.reset();
+  q_opt_.reset();
+}
+
+template <typename S>
+void DdpgT<S>::saveLearner(const std::string& path) const {
+  saveLearnerFile<S>(path, "ddpg", config_, packValues(), {&actor_opt_, &q_opt_}, buffer_, rng_, steps_seen_, updates_);
+}
+
+template <typename S>
+void DdpgT<S>::loadLearner(const std::string& path) {
+  const LearnerRefs<S> refs{{&actor_opt_, &q_opt_}, &buffer_, &rng_, &steps_seen_, &updates_};
+  unpackValues(loadLearnerFile(path, config_, packValues().size(), refs));
+}
+
+template class DdpgT<float>;
+template class DdpgT<double>;
+
+}  // namespace asc_fish

@@ -1,0 +1,122 @@
+#include "asc_fish/core/learning/mlp.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace asc_fish {
+
+template <typename S>
+Mlp<S>::Mlp(int input_size, const std::vector<int>& hidden_sizes, int output_size) {
+  sizes_.push_back(input_size);
+  sizes_.insert(sizes_.end(), hidden_sizes.begin(), hidden_sizes.end());
+  sizes_.push_back(output_size);
+  for (std::size_t i = 0; i < sizes_.size(); ++i) {
+    if (sizes_[i] < 1) {
+      throw std::invalid_argument("Mlp: layer " + std::to_string(i) + " has size " +
+                                  std::to_string(sizes_[i]) + "; every size must be >= 1");
+    }
+  }
+  Eigen::Index n = 0;
+  for (int l = 0; l < numLayers(); ++l) {
+    offsets_.push_back(n);
+    n += static_cast<Eigen::Index>(sizes_[l + 1]) * (sizes_[l] + 1);
+  }
+  params_ = Vector::Zero(n);
+}
+
+template <typename S>
+void Mlp<S>::initialise(Rng& rng) {
+  for (int l = 0; l < numLayers(); ++l) {
+    const double bound = 1.0 / std::sqrt(static_cast<double>(sizes_[l]));
+    const Eigen::Index count = static_cast<Eigen::Index>(sizes_[l + 1]) * (sizes_[l] + 1);
+    for (Eigen::Index i = 0; i < count; ++i) {
+      params_[offsets_[l] + i] = static_cast<S>(rng.uniform(-bound, bound));
+    }
+  }
+}
+
+template <typename S>
+typename Mlp<S>::MatrixMap Mlp<S>::weights(int l, Vector& flat) const {
+  return MatrixMap(flat.data() + offsets_[l], sizes_[l + 1], sizes_[l]);
+}
+
+template <typename S>
+typename Mlp<S>::ConstMatrixMap Mlp<S>::weights(int l, const Vector& flat) const {
+  return ConstMatrixMap(flat.data() + offsets_[l], sizes_[l + 1], sizes_[l]);
+}
+
+template <typename S>
+const typename Mlp<S>::Matrix& Mlp<S>::forward(const Eigen::Ref<const Matrix>& x,
+                                               Cache& cache) const {
+  if (x.rows() != inputSize()) {
+    throw std::invalid_argument("Mlp::forward: input has " + std::to_string(x.rows()) +
+                                " rows, the network takes " + std::to_string(inputSize()));
+  }
+  const int layers = numLayers();
+  cache.a.resize(layers + 1);
+  cache.a[0] = x;
+  for (int l = 0; l < layers; ++l) {
+    const auto w = weights(l, params_);
+    const Eigen::Map<const Vector> b(params_.data() + offsets_[l] + w.size(), sizes_[l + 1]);
+    Matrix& out = cache.a[l + 1];
+    out.resize(sizes_[l + 1], x.cols());
+    out.noalias() = w * cache.a[l];
+    out.colwise() += b;
+    if (l + 1 < layers) out = out.array().tanh();
+  }
+  return cache.a.back();
+}
+
+template <typename S>
+void Mlp<S>::backward(Cache& cache, const Eigen::Ref<const Matrix>& d_out, Vector* grad,
+                      Matrix* d_input) const {
+  const int layers = numLayers();
+  if (static_cast<int>(cache.a.size()) != layers + 1 || d_out.rows() != outputSize() ||
+      d_out.cols() != cache.a[0].cols()) {
+    throw std::invalid_argument("Mlp::backward: d_out does not match the cached forward");
+  }
+  cache.delta = d_out;
+  for (int l = layers - 1; l >= 0; --l) {
+    const auto w = weights(l, params_);
+    if (grad != nullptr) {
+      auto gw = weights(l, *grad);
+      gw.noalias() += cache.delta * cache.a[l].transpose();
+      Eigen::Map<Vector> gb(grad->data() + offsets_[l] + w.size(), sizes_[l + 1]);
+      gb += cache.delta.rowwise().sum();
+    }
+    if (l > 0) {
+      cache.delta_next.resize(sizes_[l], cache.delta.cols());
+      cache.delta_next.noalias() = w.transpose() * cache.delta;
+      // tanh' = 1 - tanh^2, from the activation kept by forward.
+      cache.delta_next.array() *= (S(1) - cache.a[l].array().square());
+      cache.delta.swap(cache.delta_next);
+    } else if (d_input != nullptr) {
+      d_input->resize(sizes_[0], cache.delta.cols());
+      d_input->noalias() = w.transpose() * cache.delta;
+    }
+  }
+}
+
+template <typename S>
+double Mlp<S>::forwardFlops(int n) const {
+  double f = 0.0;
+  for (int l = 0; l < numLayers(); ++l) f += 2.0 * sizes_[l] * sizes_[l + 1] * n;
+  return f;
+}
+
+template <typename S>
+double Mlp<S>::backwardFlops(int n, bool with_input_gradient) const {
+  double f = 0.0;
+  for (int l = 0; l < numLayers(); ++l) {
+    const double mac = static_cast<double>(sizes_[l]) * sizes_[l + 1] * n;
+    f += 2.0 * mac;                                   // weight gradient
+    if (l > 0 || with_input_gradient) f += 2.0 * mac;  // gradient to the layer's input
+  }
+  return f;
+}
+
+template class Mlp<float>;
+template class Mlp<double>;
+
+}  // namespace asc_fish

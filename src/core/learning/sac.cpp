@@ -1,0 +1,275 @@
+#include "asc_fish/core/learning/sac.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace asc_fish {
+
+namespace {
+
+constexpr double kHalfLog2Pi = 0.91893853320467274178;
+constexpr double kLog2 = 0.69314718055994530942;
+
+}  // namespace
+
+template <typename S>
+SacT<S>::SacT(const CompensatorConfig& config)
+    : config_(checkedCompensatorConfig(config, "sac", "Sac")),
+      obs_dim_(config.obs_dim),
+      act_dim_(config.act_dim),
+      target_entropy_(config.target_entropy == 0.0 ? -static_cast<double>(config.act_dim)
+                                                   : config.target_entropy),
+      actor_(config.obs_dim, config.hidden_sizes, 2 * config.act_dim),
+      q1_(config.obs_dim + config.act_dim, config.hidden_sizes, 1),
+      q2_(config.obs_dim + config.act_dim, config.hidden_sizes, 1),
+      buffer_(config.obs_dim, config.act_dim, config.buffer_capacity),
+      rng_(config.seed) {
+  actor_.initialise(rng_);
+  q1_.initialise(rng_);
+  q2_.initialise(rng_);
+  q1_target_ = q1_;
+  q2_target_ = q2_;
+  AdamOptions adam;
+  adam.lr = config.lr;
+  actor_opt_ = Adam<S>(actor_.numParams(), adam);
+  q1_opt_ = Adam<S>(q1_.numParams(), adam);
+  q2_opt_ = Adam<S>(q2_.numParams(), adam);
+  alpha_opt_ = Adam<S>(1, adam);
+  log_alpha_ = Vector::Constant(1, static_cast<S>(std::log(config.initial_alpha)));
+  grad_alpha_ = Vector::Zero(1);
+}
+
+template <typename S>
+double SacT<S>::alpha() const {
+  return std::exp(static_cast<double>(log_alpha_[0]));
+}
+
+template <typename S>
+void SacT<S>::policyForward(const Matrix& obs, const Matrix& eps, PolicyWork& w) {
+  const Matrix& out = actor_.forward(obs, w.cache);
+  const int a = act_dim_;
+  w.log_std = out.bottomRows(a).cwiseMax(S(kLogStdMin)).cwiseMin(S(kLogStdMax));
+  w.std = w.log_std.array().exp();
+  w.u = out.topRows(a).array() + w.std.array() * eps.array();
+  w.y = w.u.array().tanh();
+  // log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)): no cancellation when |u| is large, where
+  // 1 - tanh^2 rounds to zero. softplus(x) = max(x, 0) + log(1 + exp(-|x|)); log rather than
+  // log1p, which Eigen does not vectorise: the absolute error is below one ulp of 1.
+  const auto m2u = (S(-2) * w.u.array());
+  const auto softplus = m2u.max(S(0)) + (S(1) + (-m2u.abs()).exp()).log();
+  const auto log_det = S(2) * (S(kLog2) - w.u.array() - softplus);
+  w.log_prob = (S(-0.5) * eps.array().square() - w.log_std.array() - S(kHalfLog2Pi) - log_det)
+                   .matrix()
+                   .colwise()
+                   .sum();
+}
+
+template <typename S>
+void SacT<S>::samplePolicy(const Matrix& obs, const Matrix& eps, Matrix* y, RowVector* log_prob) {
+  policyForward(obs, eps, work_act_);
+  if (y != nullptr) *y = work_act_.y;
+  if (log_prob != nullptr) *log_prob = work_act_.log_prob;
+}
+
+template <typename S>
+Eigen::VectorXd SacT<S>::act(const Eigen::VectorXd& obs, bool deterministic) {
+  if (obs.size() != obs_dim_ || !obs.allFinite()) {
+    throw std::invalid_argument("Sac::act: observation of size " + std::to_string(obs.size()) +
+                                (obs.allFinite() ? "" : " with non-finite entries") +
+                                "; expected " + std::to_string(obs_dim_) + " finite values");
+  }
+  Eigen::VectorXd y(act_dim_);
+  if (!deterministic && steps_seen_ < config_.random_steps) {
+    for (int i = 0; i < act_dim_; ++i) y[i] = rng_.uniform(-1.0, 1.0);
+  } else {
+    obs_one_ = obs.cast<S>();
+    eps_one_.resize(act_dim_, 1);
+    // The deployed action is the mean's squash, tanh(mu): the sample with eps = 0.
+    if (deterministic) {
+      eps_one_.setZero();
+    } else {
+      rng_.fillNormal(eps_one_);
+    }
+    policyForward(obs_one_, eps_one_, work_act_);
+    y = work_act_.y.col(0).template cast<double>();
+  }
+  if (!y.allFinite()) throw std::runtime_error("Sac::act: the policy produced a non-finite action");
+  return config_.action_scale * y;
+}
+
+template <typename S>
+void SacT<S>::observe(const Eigen::VectorXd& obs, const Eigen::VectorXd& action, double reward,
+                      const Eigen::VectorXd& next_obs, bool done) {
+  buffer_.add(obs, normalisedAction(action, config_.action_scale, "Sac::observe"), reward, next_obs, done);
+  ++steps_seen_;
+}
+
+template <typename S>
+double SacT<S>::criticLoss(const Batch& batch, const Matrix& eps_next, Vector* grad_q1,
+                           Vector* grad_q2) {
+  const Eigen::Index n = batch.obs.cols();
+  const S alpha_now = static_cast<S>(alpha());
+  policyForward(batch.next_obs, eps_next, work_next_);
+  sa_.resize(obs_dim_ + act_dim_, n);
+  sa_.topRows(obs_dim_) = batch.next_obs;
+  sa_.bottomRows(act_dim_) = work_next_.y;
+  const Matrix& q1t = q1_target_.forward(sa_, c_q1t_);
+  const Matrix& q2t = q2_target_.forward(sa_, c_q2t_);
+  target_ = batch.reward.array() +
+            S(config_.gamma) * (S(1) - batch.done.array()) *
+                (q1t.array().min(q2t.array()) - alpha_now * work_next_.log_prob.array());
+  sa_.topRows(obs_dim_) = batch.obs;
+  sa_.bottomRows(act_dim_) = batch.action;
+  const Matrix& q1 = q1_.forward(sa_, c_q1_);
+  const Matrix& q2 = q2_.forward(sa_, c_q2_);
+  const S inv_n = S(1) / static_cast<S>(n);
+  const double loss = static_cast<double>(((q1 - target_).squaredNorm() +
+                                           (q2 - target_).squaredNorm()) * inv_n);
+  if (grad_q1 != nullptr) {
+    grad_q1->setZero(q1_.numParams());
+    d_q_ = S(2) * inv_n * (q1 - target_);
+    q1_.backward(c_q1_, d_q_, grad_q1, nullptr);
+  }
+  if (grad_q2 != nullptr) {
+    grad_q2->setZero(q2_.numParams());
+    d_q_ = S(2) * inv_n * (q2 - target_);
+    q2_.backward(c_q2_, d_q_, grad_q2, nullptr);
+  }
+  return loss;
+}
+
+template <typename S>
+double SacT<S>::actorLoss(const Matrix& obs, const Matrix& eps, Vector* grad_actor,
+                          RowVector* log_prob) {
+  const Eigen::Index n = obs.cols();
+  const int a = act_dim_;
+  const S alpha_now = static_cast<S>(alpha());
+  const S inv_n = S(1) / static_cast<S>(n);
+  PolicyWork& w = work_pi_;
+  policyForward(obs, eps, w);
+  sa_.resize(obs_dim_ + a, n);
+  sa_.topRows(obs_dim_) = obs;
+  sa_.bottomRows(a) = w.y;
+  const Matrix& q1 = q1_.forward(sa_, c_q1_);
+  const Matrix& q2 = q2_.forward(sa_, c_q2_);
+  const double loss = static_cast<double>(
+      (alpha_now * w.log_prob.array() - q1.array().min(q2.array())).sum() * inv_n);
+  if (log_prob != nullptr) *log_prob = w.log_prob;
+  if (grad_actor == nullptr) return loss;
+
+  // min(Q1, Q2) passes its gradient to the smaller critic of each sample.
+  d_q_ = (q1.array() <= q2.array()).select(Matrix::Constant(1, n, -inv_n), S(0));
+  q1_.backward(c_q1_, d_q_, nullptr, &d_in1_);
+  d_q_ = (q1.array() <= q2.array()).select(Matrix::Zero(1, n), -inv_n);
+  q2_.backward(c_q2_, d_q_, nullptr, &d_in2_);
+
+  // u = mu + sigma eps, y = tanh(u). d log pi / du = 2 tanh(u) (from -log(1 - tanh^2 u)) and
+  // d log pi / d log sigma = -1 directly, with eps held fixed (the reparameterisation).
+  d_actor_.resize(2 * a, n);
+  auto du = d_actor_.topRows(a);
+  du = (S(2) * alpha_now * inv_n) * w.y.array() +
+       (d_in1_.bottomRows(a) + d_in2_.bottomRows(a)).array() * (S(1) - w.y.array().square());
+  const auto raw_log_std = w.cache.output().bottomRows(a).array();
+  const auto inside = (raw_log_std >= S(kLogStdMin)) && (raw_log_std <= S(kLogStdMax));
+  d_actor_.bottomRows(a) =
+      inside.select(du.array() * w.std.array() * eps.array() - alpha_now * inv_n, S(0));
+  grad_actor->setZero(actor_.numParams());
+  actor_.backward(w.cache, d_actor_, grad_actor, nullptr);
+  return loss;
+}
+
+template <typename S>
+double SacT<S>::alphaLoss(const RowVector& log_prob, double* grad) const {
+  const double m = static_cast<double>(log_prob.array().mean()) + target_entropy_;
+  if (grad != nullptr) *grad = -m;
+  return -static_cast<double>(log_alpha_[0]) * m;
+}
+
+template <typename S>
+UpdateStats SacT<S>::update() {
+  UpdateStats stats;
+  const Eigen::Index need = std::max<Eigen::Index>(config_.update_after, config_.batch_size);
+  if (buffer_.size() < need || buffer_.size() == 0) return stats;
+  const Eigen::Index n = config_.batch_size;
+  buffer_.sample(n, rng_, batch_);
+
+  eps_next_.resize(act_dim_, n);
+  rng_.fillNormal(eps_next_);
+  stats.critic_loss = criticLoss(batch_, eps_next_, &grad_q1_, &grad_q2_);
+  q1_opt_.step(q1_.params(), grad_q1_);
+  q2_opt_.step(q2_.params(), grad_q2_);
+
+  // The actor sees the critics just updated, as in the reference implementations.
+  eps_.resize(act_dim_, n);
+  rng_.fillNormal(eps_);
+  stats.actor_loss = actorLoss(batch_.obs, eps_, &grad_actor_, &log_prob_);
+  actor_opt_.step(actor_.params(), grad_actor_);
+
+  if (config_.auto_alpha) {
+    double g = 0.0;
+    alphaLoss(log_prob_, &g);
+    grad_alpha_[0] = static_cast<S>(g);
+    alpha_opt_.step(log_alpha_, grad_alpha_);
+  }
+
+  const S tau = static_cast<S>(config_.tau);
+  q1_target_.params() = (S(1) - tau) * q1_target_.params() + tau * q1_.params();
+  q2_target_.params() = (S(1) - tau) * q2_target_.params() + tau * q2_.params();
+
+  ++updates_;
+  stats.updated = true;
+  stats.alpha = alpha();
+  stats.entropy = -static_cast<double>(log_prob_.mean());
+  return stats;
+}
+
+template <typename S>
+std::vector<double> SacT<S>::packValues() const {
+  std::vector<double> v;
+  for (const Mlp<S>* net : {&actor_, &q1_, &q2_, &q1_target_, &q2_target_}) {
+    for (Eigen::Index i = 0; i < net->numParams(); ++i) v.push_back(net->params()[i]);
+  }
+  v.push_back(log_alpha_[0]);
+  return v;
+}
+
+template <typename S>
+void SacT<S>::save(const std::string& path) const {
+  savePolicyValues(path, "sac", config_, packValues());
+}
+
+template <typename S>
+void SacT<S>::unpackValues(const std::vector<double>& values) {
+  std::size_t k = 0;
+  for (Mlp<S>* net : {&actor_, &q1_, &q2_, &q1_target_, &q2_target_}) {
+    for (Eigen::Index i = 0; i < net->numParams(); ++i) net->params()[i] = static_cast<S>(values[k++]);
+  }
+  log_alpha_[0] = static_cast<S>(values[k]);
+}
+
+template <typename S>
+void SacT<S>::load(const std::string& path) {
+  unpackValues(loadPolicyValues(path, config_, packValues().size()));
+  // The optimiser moments belong to the parameters they were accumulated for.
+  actor_opt_.reset();
+  q1_opt_.reset();
+  q2_opt_.reset();
+  alpha_opt_.reset();
+}
+
+template <typename S>
+void SacT<S>::saveLearner(const std::string& path) const {
+  saveLearnerFile<S>(path, "sac", config_, packValues(), {&actor_opt_, &q1_opt_, &q2_opt_, &alpha_opt_}, buffer_, rng_, steps_seen_, updates_);
+}
+
+template <typename S>
+void SacT<S>::loadLearner(const std::string& path) {
+  const LearnerRefs<S> refs{{&actor_opt_, &q1_opt_, &q2_opt_, &alpha_opt_}, &buffer_, &rng_, &steps_seen_, &updates_};
+  unpackValues(loadLearnerFile(path, config_, packValues().size(), refs));
+}
+
+template class SacT<float>;
+template class SacT<double>;
+
+}  // namespace asc_fish

@@ -1,0 +1,167 @@
+#include "asc_fish/core/training/adversarial_schedule.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "asc_fish/core/learning/compensator_observation.h"
+
+namespace asc_fish {
+namespace {
+
+template <typename T>
+void fail(const std::string& field, const T& value, const std::string& why) {
+  std::ostringstream msg;
+  msg << "training config: " << field << " = " << value << " " << why;
+  throw std::invalid_argument(msg.str());
+}
+
+void refuseUnknown(const YAML::Node& node, const std::set<std::string>& known, const std::string& where) {
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    if (!known.count(key)) throw std::invalid_argument(where + ": unknown key '" + key + "'");
+  }
+}
+
+template <typename T>
+void read(const YAML::Node& node, const char* key, T* out, const std::string& where) {
+  if (!node[key]) return;
+  try {
+    *out = node[key].as<T>();
+  } catch (const YAML::Exception&) {
+    throw std::invalid_argument(where + ": key '" + key + "' has the wrong type");
+  }
+}
+
+}  // namespace
+
+void TrainConfig::validate() const {
+  if (mode != "asc" && mode != "compensator_only") fail("mode", mode, "must be 'asc' or 'compensator_only'");
+  if (rounds < 0 || rounds > 50) fail("rounds", rounds, "must be in [0, 50]");
+  if (es0_generations < 1 || es0_generations > 10000) fail("es0_generations", es0_generations, "must be in [1, 10000]");
+  if (es0_search != "es" && es0_search != "scan") fail("es0_search", "'" + es0_search + "'", "must be 'es' or 'scan'");
+  if (mode == "asc" && es0_search == "scan" && es0_generations <= 3)
+    fail("es0_generations", es0_generations, "must be > 3 with es0_search 'scan' (its 3 scan generations come first)");
+  if (rounds > 0 && (es_generations < 1 || es_generations > 10000))
+    fail("es_generations", es_generations, "must be in [1, 10000]");
+  if ((rounds > 0 || mode == "compensator_only") && (compensator_episodes < 1 || compensator_episodes > 100000))
+    fail("compensator_episodes", compensator_episodes, "must be in [1, 100000]");
+  if (updates_per_tick < 0 || updates_per_tick > 100) fail("updates_per_tick", updates_per_tick, "must be in [0, 100]");
+  if (threads < 1 || threads > 256) fail("threads", threads, "must be in [1, 256]");
+  if (es.population < 2 || es.population > 10000) fail("es.population", es.population, "must be in [2, 10000]");
+  if (es.mirrored && es.population % 2) fail("es.population", es.population, "must be even with mirrored sampling");
+  if (!(es.sigma > 0.0 && es.sigma <= 1.0)) fail("es.sigma", es.sigma, "must be in (0, 1]");
+  if (!(es.learning_rate > 0.0 && es.learning_rate <= 1.0)) fail("es.learning_rate", es.learning_rate, "must be in (0, 1]");
+  compensator.validate();
+}
+
+TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origin) {
+  TrainConfig c;
+  c.compensator.obs_dim = kCompensatorObsDim;
+  c.compensator.act_dim = kNumJoints;
+  if (!node || !node.IsMap()) throw std::invalid_argument(origin + ": a training config must be a YAML map");
+  refuseUnknown(node, {"mode", "rounds", "es0_generations", "es0_search", "es_generations", "compensator_episodes", "updates_per_tick", "randomisation",
+                       "seed", "threads", "es", "compensator"},
+                origin);
+  read(node, "mode", &c.mode, origin);
+  read(node, "rounds", &c.rounds, origin);
+  read(node, "es0_generations", &c.es0_generations, origin);
+  read(node, "es_generations", &c.es_generations, origin);
+  read(node, "es0_search", &c.es0_search, origin);
+  read(node, "randomisation", &c.randomisation, origin);
+  if (!c.randomisation.empty() && c.randomisation.front() != '/') {
+    const std::string::size_type slash = origin.find_last_of('/');
+    if (slash != std::string::npos) c.randomisation = origin.substr(0, slash + 1) + c.randomisation;
+  }
+  read(node, "compensator_episodes", &c.compensator_episodes, origin);
+  read(node, "updates_per_tick", &c.updates_per_tick, origin);
+  read(node, "seed", &c.seed, origin);
+  read(node, "threads", &c.threads, origin);
+  if (const YAML::Node es = node["es"]) {
+    const std::string where = origin + ": es";
+    refuseUnknown(es, {"population", "sigma", "learning_rate", "weight_decay", "sigma_decay", "sigma_min",
+                       "mirrored", "rank_shaping", "evaluate_mean"},
+                  where);
+    read(es, "population", &c.es.population, where);
+    read(es, "sigma", &c.es.sigma, where);
+    read(es, "learning_rate", &c.es.learning_rate, where);
+    read(es, "weight_decay", &c.es.weight_decay, where);
+    read(es, "sigma_decay", &c.es.sigma_decay, where);
+    read(es, "sigma_min", &c.es.sigma_min, where);
+    read(es, "mirrored", &c.es.mirrored, where);
+    read(es, "rank_shaping", &c.es.rank_shaping, where);
+    read(es, "evaluate_mean", &c.es.evaluate_mean, where);
+  }
+  if (const YAML::Node k = node["compensator"]) {
+    const std::string where = origin + ": compensator";
+    refuseUnknown(k, {"algorithm", "k_l", "hidden", "lr", "batch_size", "gamma", "tau", "update_after",
+                      "random_steps", "initial_alpha", "auto_alpha", "exploration_noise", "buffer_capacity"},
+                  where);
+    read(k, "algorithm", &c.compensator.algorithm, where);
+    read(k, "k_l", &c.compensator.action_scale, where);
+    read(k, "hidden", &c.compensator.hidden_sizes, where);
+    read(k, "lr", &c.compensator.lr, where);
+    read(k, "batch_size", &c.compensator.batch_size, where);
+    read(k, "gamma", &c.compensator.gamma, where);
+    read(k, "tau", &c.compensator.tau, where);
+    read(k, "update_after", &c.compensator.update_after, where);
+    read(k, "random_steps", &c.compensator.random_steps, where);
+    read(k, "initial_alpha", &c.compensator.initial_alpha, where);
+    read(k, "auto_alpha", &c.compensator.auto_alpha, where);
+    read(k, "exploration_noise", &c.compensator.exploration_noise, where);
+    read(k, "buffer_capacity", &c.compensator.buffer_capacity, where);
+  }
+  c.es.seed = c.seed;
+  c.es.threads = c.threads;
+  c.compensator.seed = c.seed;
+  c.validate();
+  return c;
+}
+
+TrainConfig loadTrainConfig(const std::string& path) {
+  YAML::Node node;
+  try {
+    node = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument("cannot read training config '" + path + "': " + e.what());
+  }
+  return trainConfigFromYaml(node, path);
+}
+
+const char* toString(Module module) { return module == Module::kCpg ? "cpg" : "compensator"; }
+
+long episodesPerGeneration(const EvolutionStrategy::Options& es) {
+  return es.population + (es.evaluate_mean ? 1 : 0);
+}
+
+std::vector<Phase> buildSchedule(const TrainConfig& config) {
+  std::vector<Phase> phases;
+  if (config.mode == "compensator_only") {
+    phases.push_back({config.compensator.algorithm + "0", Module::kCompensator, 0, config.compensator_episodes,
+                      config.compensator_episodes});
+    return phases;
+  }
+  const long per_gen = episodesPerGeneration(config.es);
+  phases.push_back({"es0", Module::kCpg, 0, config.es0_generations, config.es0_generations * per_gen});
+  for (int r = 1; r <= config.rounds; ++r) {
+    phases.push_back({config.compensator.algorithm + std::to_string(r), Module::kCompensator, r,
+                      config.compensator_episodes, config.compensator_episodes});
+    phases.push_back({"es" + std::to_string(r), Module::kCpg, r, config.es_generations,
+                      config.es_generations * per_gen});
+  }
+  return phases;
+}
+
+long plannedEpisodes(const std::vector<Phase>& phases) {
+  long n = 0;
+  for (const Phase& p : phases) n += p.episodes;
+  return n;
+}
+
+int esScanStages(const TrainConfig& config, const Phase& phase) {
+  return phase.module == Module::kCpg && phase.round == 0 && config.es0_search == "scan" ? 3 : 0;
+}
+
+}  // namespace asc_fish

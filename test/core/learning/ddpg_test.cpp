@@ -1,0 +1,122 @@
+#include "asc_fish/core/learning/ddpg.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "support/pendulum.h"
+
+namespace asc_fish {
+namespace {
+
+CompensatorConfig smallConfig() {
+  CompensatorConfig c;
+  c.algorithm = "ddpg";
+  c.obs_dim = 3;
+  c.act_dim = 2;
+  c.hidden_sizes = {6, 5};
+  c.action_scale = 0.02;
+  c.batch_size = 7;
+  c.update_after = 0;
+  c.seed = 4;
+  return c;
+}
+
+DdpgD::Batch randomBatch(int n, Rng& rng) {
+  DdpgD::Batch b;
+  b.obs.resize(3, n);
+  b.next_obs.resize(3, n);
+  b.action.resize(2, n);
+  b.reward.resize(n);
+  b.done.resize(n);
+  rng.fillNormal(b.obs);
+  rng.fillNormal(b.next_obs);
+  for (int j = 0; j < n; ++j) {
+    b.action(0, j) = rng.uniform(-1, 1);
+    b.action(1, j) = rng.uniform(-1, 1);
+    b.reward[j] = rng.normal();
+    b.done[j] = j % 2 == 0 ? 1.0 : 0.0;
+  }
+  return b;
+}
+
+template <typename F>
+void expectGradientMatches(Eigen::VectorXd& params, const Eigen::VectorXd& grad, F loss,
+                           const char* what) {
+  ASSERT_EQ(params.size(), grad.size());
+  const double h = 1e-6;
+  for (Eigen::Index i = 0; i < params.size(); ++i) {
+    const double keep = params[i];
+    params[i] = keep + h;
+    const double up = loss();
+    params[i] = keep - h;
+    const double down = loss();
+    params[i] = keep;
+    const double fd = (up - down) / (2 * h);
+    EXPECT_NEAR(grad[i], fd, 1e-6 * std::max(1.0, std::abs(fd))) << what << " parameter " << i;
+  }
+}
+
+TEST(Ddpg, CriticAndActorGradientsMatchFiniteDifferences) {
+  DdpgD ddpg(smallConfig());
+  Rng rng(5);
+  const auto batch = randomBatch(7, rng);
+  rng.fillNormal(ddpg.qTarget().params());
+  ddpg.qNet().params() *= 3.0;
+  Eigen::VectorXd gq, ga;
+  ddpg.criticLoss(batch, &gq);
+  ddpg.actorLoss(batch.obs, &ga);
+  EXPECT_GT(gq.norm(), 1e-3);
+  EXPECT_GT(ga.norm(), 1e-3);
+  expectGradientMatches(ddpg.qNet().params(), gq, [&] { return ddpg.criticLoss(batch, nullptr); },
+                        "critic");
+  expectGradientMatches(ddpg.actorNet().params(), ga,
+                        [&] { return ddpg.actorLoss(batch.obs, nullptr); }, "actor");
+}
+
+TEST(Ddpg, ActionsAreBoundedAndExplorationIsNoisy) {
+  Ddpg ddpg(smallConfig());
+  Rng rng(3);
+  for (int i = 0; i < 500; ++i) {
+    Eigen::VectorXd o(3);
+    for (int k = 0; k < 3; ++k) o[k] = 50.0 * rng.normal();
+    EXPECT_LE(ddpg.act(o, false).cwiseAbs().maxCoeff(), 0.02);
+    EXPECT_LE(ddpg.act(o, true).cwiseAbs().maxCoeff(), 0.02);
+  }
+  const Eigen::Vector3d o(0.1, -0.2, 0.3);
+  EXPECT_EQ(ddpg.act(o, true), ddpg.act(o, true));
+  EXPECT_NE(ddpg.act(o, false), ddpg.act(o, false));
+  EXPECT_THROW(ddpg.act(Eigen::Vector3d(INFINITY, 0, 0), true), std::invalid_argument);
+  CompensatorConfig c = smallConfig();
+  c.algorithm = "sac";
+  EXPECT_THROW(Ddpg{c}, std::invalid_argument);
+  c.algorithm = "ddpg";
+  c.exploration_noise = -0.1;
+  EXPECT_THROW(Ddpg{c}, std::invalid_argument);
+}
+
+TEST(Ddpg, SolvesPendulumSwingUp) {
+  // Random torques score about -1200 per episode; a swing-up that holds the top scores > -400.
+  CompensatorConfig c;
+  c.algorithm = "ddpg";
+  c.obs_dim = Pendulum::kObsDim;
+  c.act_dim = 1;
+  c.action_scale = Pendulum::kMaxTorque;
+  c.update_after = 1000;
+  c.random_steps = 1000;
+  // DDPG needs the larger step and more exploration here (tried: lr 3e-4, noise 0.1 failed seeds).
+  c.lr = 1e-3;
+  c.exploration_noise = 0.2;
+  c.seed = 1;
+  Ddpg ddpg(c);
+  const double before = evaluateOnPendulum(ddpg, 10, 99);
+  trainOnPendulum(ddpg, 12000, 1);
+  const double after = evaluateOnPendulum(ddpg, 10, 99);
+  std::printf("DDPG pendulum: mean return over 10 episodes %.1f before, %.1f after 12000 steps\n",
+              before, after);
+  EXPECT_LT(before, -700.0);
+  EXPECT_GT(after, -400.0);
+}
+
+}  // namespace
+}  // namespace asc_fish

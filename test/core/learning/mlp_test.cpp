@@ -1,0 +1,128 @@
+#include "asc_fish/core/learning/mlp.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace asc_fish {
+namespace {
+
+using MlpD = Mlp<double>;
+
+// A scalar loss of the output, L = sum(R .* out): d L / d out = R.
+double loss(const MlpD& net, const Eigen::MatrixXd& x, const Eigen::MatrixXd& r) {
+  MlpD::Cache c;
+  return (net.forward(x, c).array() * r.array()).sum();
+}
+
+TEST(Mlp, ForwardMatchesHandComputation) {
+  MlpD net(2, {3}, 1);
+  Rng rng(3);
+  net.initialise(rng);
+  const auto w0 = net.weights(0, net.params());
+  const auto w1 = net.weights(1, net.params());
+  const Eigen::Map<const Eigen::VectorXd> b0(net.params().data() + 6, 3);
+  const double b1 = net.params()[6 + 3 + 3];
+  Eigen::MatrixXd x(2, 2);
+  x << 0.3, -1.0, 0.7, 2.0;
+  MlpD::Cache c;
+  const Eigen::MatrixXd out = net.forward(x, c);
+  ASSERT_EQ(out.rows(), 1);
+  ASSERT_EQ(out.cols(), 2);
+  for (int j = 0; j < 2; ++j) {
+    double expected = b1;
+    for (int h = 0; h < 3; ++h) {
+      expected += w1(0, h) * std::tanh(w0(h, 0) * x(0, j) + w0(h, 1) * x(1, j) + b0[h]);
+    }
+    EXPECT_NEAR(out(0, j), expected, 1e-14);
+  }
+  EXPECT_EQ(net.numParams(), 2 * 3 + 3 + 3 * 1 + 1);
+}
+
+TEST(Mlp, DefaultInitialisationIsBoundedByFanIn) {
+  MlpD net(16, {32, 32}, 4);
+  Rng rng(1);
+  net.initialise(rng);
+  EXPECT_LE(net.weights(0, net.params()).cwiseAbs().maxCoeff(), 1.0 / std::sqrt(16.0));
+  EXPECT_LE(net.weights(1, net.params()).cwiseAbs().maxCoeff(), 1.0 / std::sqrt(32.0));
+  EXPECT_GT(net.params().cwiseAbs().maxCoeff(), 0.1);  // not all zero
+}
+
+TEST(Mlp, ParameterAndInputGradientsMatchFiniteDifferences) {
+  MlpD net(5, {7, 6}, 3);
+  Rng rng(11);
+  net.initialise(rng);
+  Eigen::MatrixXd x = Eigen::MatrixXd::Random(5, 9);
+  const Eigen::MatrixXd r = Eigen::MatrixXd::Random(3, 9);
+  MlpD::Cache c;
+  net.forward(x, c);
+  Eigen::VectorXd grad = Eigen::VectorXd::Zero(net.numParams());
+  Eigen::MatrixXd d_input;
+  net.backward(c, r, &grad, &d_input);
+
+  const double h = 1e-6;
+  for (Eigen::Index i = 0; i < net.numParams(); ++i) {
+    const double keep = net.params()[i];
+    net.params()[i] = keep + h;
+    const double up = loss(net, x, r);
+    net.params()[i] = keep - h;
+    const double down = loss(net, x, r);
+    net.params()[i] = keep;
+    EXPECT_NEAR(grad[i], (up - down) / (2 * h), 1e-7) << "parameter " << i;
+  }
+  for (Eigen::Index k = 0; k < x.size(); ++k) {
+    const double keep = x(k);
+    x(k) = keep + h;
+    const double up = loss(net, x, r);
+    x(k) = keep - h;
+    const double down = loss(net, x, r);
+    x(k) = keep;
+    EXPECT_NEAR(d_input(k), (up - down) / (2 * h), 1e-7) << "input " << k;
+  }
+}
+
+TEST(Mlp, BackwardAccumulatesIntoTheGradient) {
+  MlpD net(3, {4}, 2);
+  Rng rng(2);
+  net.initialise(rng);
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(3, 5);
+  const Eigen::MatrixXd r = Eigen::MatrixXd::Random(2, 5);
+  MlpD::Cache c;
+  Eigen::VectorXd once = Eigen::VectorXd::Zero(net.numParams());
+  net.forward(x, c);
+  net.backward(c, r, &once, nullptr);
+  Eigen::VectorXd twice = Eigen::VectorXd::Zero(net.numParams());
+  net.forward(x, c);
+  net.backward(c, r, &twice, nullptr);
+  net.forward(x, c);
+  net.backward(c, r, &twice, nullptr);
+  EXPECT_TRUE(twice.isApprox(2.0 * once, 1e-14));
+}
+
+TEST(Mlp, FloatAgreesWithDouble) {
+  MlpD d(6, {32, 32}, 4);
+  Rng rng(5);
+  d.initialise(rng);
+  Mlp<float> f(6, {32, 32}, 4);
+  f.params() = d.params().cast<float>();
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(6, 10);
+  MlpD::Cache cd;
+  Mlp<float>::Cache cf;
+  const Eigen::MatrixXd od = d.forward(x, cd);
+  const Eigen::MatrixXf of = f.forward(x.cast<float>(), cf);
+  EXPECT_LT((od - of.cast<double>()).cwiseAbs().maxCoeff(), 1e-5);
+}
+
+TEST(Mlp, RefusesBadSizes) {
+  EXPECT_THROW(MlpD(0, {32}, 1), std::invalid_argument);
+  EXPECT_THROW(MlpD(3, {32, 0}, 1), std::invalid_argument);
+  EXPECT_THROW(MlpD(3, {32}, 0), std::invalid_argument);
+  MlpD net(3, {4}, 1);
+  MlpD::Cache c;
+  EXPECT_THROW(net.forward(Eigen::MatrixXd::Zero(4, 2), c), std::invalid_argument);
+  net.forward(Eigen::MatrixXd::Zero(3, 2), c);
+  EXPECT_THROW(net.backward(c, Eigen::MatrixXd::Zero(1, 3), nullptr, nullptr), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace asc_fish

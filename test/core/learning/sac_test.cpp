@@ -1,0 +1,276 @@
+#include "asc_fish/core/learning/sac.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "support/pendulum.h"
+
+namespace asc_fish {
+namespace {
+
+CompensatorConfig smallConfig() {
+  CompensatorConfig c;
+  c.algorithm = "sac";
+  c.obs_dim = 3;
+  c.act_dim = 2;
+  c.hidden_sizes = {6, 5};
+  c.action_scale = 0.02;
+  c.batch_size = 7;
+  c.update_after = 0;
+  c.seed = 4;
+  return c;
+}
+
+SacD::Batch randomBatch(int obs_dim, int act_dim, int n, Rng& rng) {
+  SacD::Batch b;
+  b.obs.resize(obs_dim, n);
+  b.next_obs.resize(obs_dim, n);
+  b.action.resize(act_dim, n);
+  b.reward.resize(n);
+  b.done.resize(n);
+  rng.fillNormal(b.obs);
+  rng.fillNormal(b.next_obs);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < act_dim; ++i) b.action(i, j) = rng.uniform(-1, 1);
+    b.reward[j] = rng.normal();
+    b.done[j] = j % 3 == 0 ? 1.0 : 0.0;
+  }
+  return b;
+}
+
+template <typename F>
+void expectGradientMatches(Eigen::VectorXd& params, const Eigen::VectorXd& grad, F loss,
+                           const char* what) {
+  ASSERT_EQ(params.size(), grad.size());
+  const double h = 1e-6;
+  for (Eigen::Index i = 0; i < params.size(); ++i) {
+    const double keep = params[i];
+    params[i] = keep + h;
+    const double up = loss();
+    params[i] = keep - h;
+    const double down = loss();
+    params[i] = keep;
+    const double fd = (up - down) / (2 * h);
+    EXPECT_NEAR(grad[i], fd, 1e-6 * std::max(1.0, std::abs(fd))) << what << " parameter " << i;
+  }
+}
+
+TEST(Sac, CriticLossGradientMatchesFiniteDifferences) {
+  SacD sac(smallConfig());
+  sac.setLogAlpha(std::log(0.3));
+  Rng rng(7);
+  const auto batch = randomBatch(3, 2, 7, rng);
+  Eigen::MatrixXd eps(2, 7);
+  rng.fillNormal(eps);
+  // Targets different from the critics, so the bootstrap term is not a copy of Q.
+  rng.fillNormal(sac.q1Target().params());
+  sac.q2Target().params() *= 0.5;
+  Eigen::VectorXd g1, g2;
+  sac.criticLoss(batch, eps, &g1, &g2);
+  EXPECT_GT(g1.norm(), 1e-3);
+  const auto loss = [&] { return sac.criticLoss(batch, eps, nullptr, nullptr); };
+  expectGradientMatches(sac.q1Net().params(), g1, loss, "Q1");
+  expectGradientMatches(sac.q2Net().params(), g2, loss, "Q2");
+}
+
+TEST(Sac, ActorLossGradientThroughQAndLogProbMatchesFiniteDifferences) {
+  SacD sac(smallConfig());
+  sac.setLogAlpha(std::log(0.3));
+  Rng rng(8);
+  const auto batch = randomBatch(3, 2, 7, rng);
+  Eigen::MatrixXd eps(2, 7);
+  rng.fillNormal(eps);
+  // Critics that care about the action, so the gradient through Q is not negligible.
+  sac.q1Net().params() *= 3.0;
+  sac.q2Net().params() *= 2.0;
+  Eigen::VectorXd g;
+  SacD::RowVector log_prob;
+  sac.actorLoss(batch.obs, eps, &g, &log_prob);
+  const Eigen::MatrixXd raw = [&] {
+    Mlp<double>::Cache c;
+    return Eigen::MatrixXd(sac.actorNet().forward(batch.obs, c));
+  }();
+  ASSERT_GT(raw.bottomRows(2).minCoeff(), SacD::kLogStdMin);  // inside the clamp: no kink
+  ASSERT_LT(raw.bottomRows(2).maxCoeff(), SacD::kLogStdMax);
+  EXPECT_GT(g.norm(), 1e-3);
+  expectGradientMatches(sac.actorNet().params(), g,
+                        [&] { return sac.actorLoss(batch.obs, eps, nullptr, nullptr); }, "actor");
+
+  // Both parts matter: with alpha ~ 0 only the Q part is left, and the gradient changes.
+  sac.setLogAlpha(-30.0);
+  Eigen::VectorXd g_q_only;
+  sac.actorLoss(batch.obs, eps, &g_q_only, nullptr);
+  EXPECT_GT((g - g_q_only).norm(), 1e-3);
+}
+
+TEST(Sac, TemperatureLossGradientMatchesFiniteDifferences) {
+  SacD sac(smallConfig());
+  SacD::RowVector log_prob(5);
+  log_prob << -1.0, 0.5, -3.0, 2.0, -0.2;
+  sac.setLogAlpha(0.4);
+  double g = 0.0;
+  sac.alphaLoss(log_prob, &g);
+  const double h = 1e-6;
+  sac.setLogAlpha(0.4 + h);
+  const double up = sac.alphaLoss(log_prob, nullptr);
+  sac.setLogAlpha(0.4 - h);
+  const double down = sac.alphaLoss(log_prob, nullptr);
+  EXPECT_NEAR(g, (up - down) / (2 * h), 1e-8);
+  EXPECT_NEAR(g, -(log_prob.mean() + sac.targetEntropy()), 1e-12);
+  EXPECT_EQ(sac.targetEntropy(), -2.0);  // -act_dim by default
+}
+
+TEST(Sac, LogProbabilityIsTheSquashedGaussianAndStableWhenSaturated) {
+  SacD sac(smallConfig());
+  Rng rng(9);
+  Eigen::MatrixXd obs(3, 4), eps(2, 4);
+  rng.fillNormal(obs);
+  rng.fillNormal(eps);
+  Eigen::MatrixXd y;
+  SacD::RowVector lp;
+  sac.samplePolicy(obs, eps, &y, &lp);
+  Mlp<double>::Cache c;
+  const Eigen::MatrixXd out = sac.actorNet().forward(obs, c);
+  for (int j = 0; j < 4; ++j) {
+    double naive = 0.0;
+    for (int i = 0; i < 2; ++i) {
+      const double sigma = std::exp(out(2 + i, j));
+      const double u = out(i, j) + sigma * eps(i, j);
+      EXPECT_NEAR(y(i, j), std::tanh(u), 1e-12);
+      naive += -0.5 * eps(i, j) * eps(i, j) - std::log(sigma) - 0.5 * std::log(2 * M_PI) -
+               std::log(1 - std::tanh(u) * std::tanh(u));
+    }
+    EXPECT_NEAR(lp[j], naive, 1e-9);
+  }
+  // Push the mean far into saturation, where 1 - tanh^2 rounds to 0 and the naive form is inf.
+  const int mu_bias = static_cast<int>(sac.actorNet().numParams()) - 4;  // last layer's b[0]
+  sac.actorNet().params()[mu_bias] = 40.0;
+  sac.samplePolicy(obs, eps, &y, &lp);
+  EXPECT_TRUE(lp.allFinite());
+  EXPECT_GT(lp.minCoeff(), 40.0);  // log(1 - tanh^2 u) ~ log 4 - 2|u| -> a large finite density
+}
+
+TEST(Sac, TemperatureFallsInsteadOfDivergingWithASmallActionScale) {
+  // The trap (see sac.h): measured in the K_l = 0.02 space the entropy cannot reach -act_dim and
+  // alpha would grow without bound. With the tanh-space log-probability it must fall here, where
+  // the initial policy (sigma ~ 1) is far more random than the target.
+  CompensatorConfig c = smallConfig();
+  c.obs_dim = 5;
+  c.act_dim = 4;
+  c.hidden_sizes = {32, 32};
+  c.batch_size = 64;
+  c.lr = 3e-3;
+  Sac sac(c);
+  Rng rng(1);
+  for (int i = 0; i < 500; ++i) {
+    Eigen::VectorXd o(5), o2(5);
+    for (int k = 0; k < 5; ++k) {
+      o[k] = rng.normal();
+      o2[k] = rng.normal();
+    }
+    sac.observe(o, sac.act(o, false), 0.0, o2, false);
+  }
+  UpdateStats s;
+  for (int i = 0; i < 1000; ++i) s = sac.update();
+  ASSERT_TRUE(s.updated);
+  EXPECT_LT(s.alpha, 0.5);
+  EXPECT_TRUE(std::isfinite(s.critic_loss));
+}
+
+TEST(Sac, ActionsAreBoundedByTheScaleAndTheMeanIsRepeatable) {
+  CompensatorConfig c = smallConfig();
+  c.action_scale = 0.02;
+  Sac sac(c);
+  Rng rng(3);
+  for (int i = 0; i < 500; ++i) {
+    Eigen::VectorXd o(3);
+    for (int k = 0; k < 3; ++k) o[k] = 50.0 * rng.normal();  // far outside the normal range
+    const Eigen::VectorXd a = sac.act(o, false);
+    ASSERT_EQ(a.size(), 2);
+    EXPECT_LE(a.cwiseAbs().maxCoeff(), 0.02);
+    EXPECT_LE(sac.act(o, true).cwiseAbs().maxCoeff(), 0.02);
+  }
+  const Eigen::Vector3d o(0.1, -0.2, 0.3);
+  EXPECT_EQ(sac.act(o, true), sac.act(o, true));
+  EXPECT_NE(sac.act(o, false), sac.act(o, false));
+}
+
+TEST(Sac, RefusesBadInputsAndConfigs) {
+  Sac sac(smallConfig());
+  EXPECT_THROW(sac.act(Eigen::VectorXd::Zero(2), true), std::invalid_argument);
+  EXPECT_THROW(sac.act(Eigen::Vector3d(0, NAN, 0), true), std::invalid_argument);
+  EXPECT_THROW(sac.observe(Eigen::Vector3d::Zero(), Eigen::Vector2d(0.03, 0), 0.0,
+                           Eigen::Vector3d::Zero(), false),
+               std::invalid_argument);
+  EXPECT_EQ(sac.bufferSize(), 0);
+  CompensatorConfig c = smallConfig();
+  c.action_scale = -1.0;
+  try {
+    Sac bad(c);
+    FAIL() << "a negative action scale was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("action_scale = -1"));
+  }
+  c = smallConfig();
+  c.algorithm = "ppo";
+  try {
+    makeCompensator(c);
+    FAIL() << "an unknown algorithm was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("algorithm = 'ppo'"));
+  }
+  c.algorithm = "ddpg";
+  EXPECT_THROW(Sac{c}, std::invalid_argument);
+  EXPECT_EQ(makeCompensator(c)->algorithm(), "ddpg");
+  c.algorithm = "sac";
+  EXPECT_EQ(makeCompensator(c)->algorithm(), "sac");
+}
+
+TEST(Sac, SameSeedSameRunOtherSeedOtherRun) {
+  const auto run = [](std::uint64_t seed) {
+    CompensatorConfig c = smallConfig();
+    c.seed = seed;
+    Sac sac(c);
+    Rng data(42);
+    Eigen::VectorXd o(3), o2(3);
+    for (int i = 0; i < 100; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        o[k] = data.normal();
+        o2[k] = data.normal();
+      }
+      sac.observe(o, sac.act(o, false), data.normal(), o2, false);
+      sac.update();
+    }
+    return sac.act(Eigen::Vector3d(0.3, 0.2, 0.1), true);
+  };
+  EXPECT_EQ(run(5), run(5));
+  EXPECT_NE(run(5), run(6));
+}
+
+TEST(Sac, SolvesPendulumSwingUp) {
+  // Random torques score about -1200 per episode; a swing-up that holds the top scores > -400.
+  CompensatorConfig c;
+  c.algorithm = "sac";
+  c.obs_dim = Pendulum::kObsDim;
+  c.act_dim = 1;
+  c.action_scale = Pendulum::kMaxTorque;  // the scale is a parameter: 2 N m here, K_l on the fish
+  c.update_after = 1000;
+  c.random_steps = 1000;
+  // lr 1e-3 rather than the default 3e-4: measured over seeds 1-3 at this budget, -122..-124
+  // against -238..-403 (3e-4 needs about 16000 steps).
+  c.lr = 1e-3;
+  c.seed = 1;
+  Sac sac(c);
+  const double before = evaluateOnPendulum(sac, 10, 99);
+  trainOnPendulum(sac, 12000, 1);
+  const double after = evaluateOnPendulum(sac, 10, 99);
+  std::printf("SAC pendulum: mean return over 10 episodes %.1f before, %.1f after 12000 steps\n",
+              before, after);
+  EXPECT_LT(before, -700.0);
+  EXPECT_GT(after, -400.0);
+}
+
+}  // namespace
+}  // namespace asc_fish

@@ -1,0 +1,66 @@
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include "asc_fish/core/training/adversarial_schedule.h"
+#include "asc_fish/core/sim/fish_sim.h"
+
+using namespace asc_fish;
+
+TEST(AdversarialSchedule, PhasesAlternateAfterAnOfflineEsPhase) {
+  TrainConfig c = trainConfigFromYaml(YAML::Load("{rounds: 3, es0_generations: 10, es_generations: 2, "
+                                                 "compensator_episodes: 5, es: {population: 8}}"),
+                                      "test");
+  const auto phases = buildSchedule(c);
+  ASSERT_EQ(phases.size(), 7u);
+  const char* names[] = {"es0", "sac1", "es1", "sac2", "es2", "sac3", "es3"};
+  for (size_t i = 0; i < phases.size(); ++i) {
+    EXPECT_EQ(phases[i].name, names[i]);
+    EXPECT_EQ(phases[i].module, i % 2 == 0 ? Module::kCpg : Module::kCompensator);
+    EXPECT_EQ(phases[i].round, static_cast<int>((i + 1) / 2));
+  }
+  // Each ES generation evaluates the population and the mean: 9 episodes.
+  EXPECT_EQ(phases[0].episodes, 90);
+  EXPECT_EQ(phases[1].episodes, 5);
+  EXPECT_EQ(phases[2].episodes, 18);
+  EXPECT_EQ(plannedEpisodes(phases), 90 + 3 * (5 + 18));
+}
+
+TEST(AdversarialSchedule, CompensatorOnlyBaselineIsOneCompensatorPhase) {
+  const TrainConfig c = trainConfigFromYaml(YAML::Load("{mode: compensator_only, compensator_episodes: 40}"), "test");
+  const auto phases = buildSchedule(c);
+  ASSERT_EQ(phases.size(), 1u);
+  EXPECT_EQ(phases[0].module, Module::kCompensator);
+  EXPECT_EQ(plannedEpisodes(phases), 40);
+}
+
+TEST(AdversarialSchedule, ShippedConfigStaysWithinThePapersBudget) {
+  const TrainConfig c = loadTrainConfig(std::string(ASC_FISH_SOURCE_DIR) + "/config/train.yaml");
+  const auto phases = buildSchedule(c);
+  EXPECT_GE(c.rounds, 3) << "the paper trains for at least three rounds";
+  EXPECT_LE(plannedEpisodes(phases), 1000);
+}
+
+TEST(AdversarialSchedule, BadConfigsAreRefusedNamingTheField) {
+  auto refused = [](const std::string& yaml, const std::string& field) {
+    try {
+      trainConfigFromYaml(YAML::Load(yaml), "cfg.yaml");
+      ADD_FAILURE() << yaml << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  refused("{rounds: -1}", "rounds");
+  refused("{es: {population: 7}}", "population");
+  refused("{es: {sigma: 0}}", "sigma");
+  refused("{compensator: {k_l: -0.02}}", "action_scale");
+  refused("{compensator: {algorithm: ppo}}", "algorithm");
+  refused("{roundz: 3}", "roundz");
+  refused("{threads: 0}", "threads");
+  refused("{mode: ppo_only}", "mode");
+  refused("{rounds: three}", "rounds");
+  refused("{es0_search: cma}", "es0_search = 'cma'");
+  refused("{es: {optimizer: cma}}", "unknown key 'optimizer'");
+  refused("{es0_search: scan, es0_generations: 3}", "es0_generations");
+  EXPECT_EQ(trainConfigFromYaml(YAML::Load("{es0_search: es}"), "cfg.yaml").es0_search, "es");
+  EXPECT_EQ(trainConfigFromYaml(YAML::Load("{}"), "cfg.yaml").es0_search, "es");
+}

@@ -1,0 +1,256 @@
+// AscTrainer: a short schedule end to end, and a run stopped after a phase resumes from its
+// checkpoint to exactly the result of an uninterrupted run.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "asc_fish/core/training/asc_trainer.h"
+
+using namespace asc_fish;
+namespace fs = std::filesystem;
+
+namespace {
+
+TrainConfig tinyConfig() {
+  return trainConfigFromYaml(YAML::Load("{rounds: 1, es0_generations: 2, es_generations: 1, compensator_episodes: 1,"
+                                        " threads: 2, es: {population: 4},"
+                                        " compensator: {update_after: 64, batch_size: 32}}"),
+                             "tiny");
+}
+
+TaskSpec shortTask() {
+  TaskSpec t = loadTaskSpec(std::string(ASC_FISH_SOURCE_DIR) + "/config/task1.yaml");
+  t.targets = {Eigen::Vector2d(0.6, 0.0)};
+  t.time_limit = 6.0;
+  return t;
+}
+
+std::string freshDir(const std::string& name) {
+  const std::string d = ::testing::TempDir() + "asc_trainer_" + name;
+  fs::remove_all(d);
+  return d;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+CpgParams handGaitParams() { return loadCpgParams(std::string(ASC_FISH_SOURCE_DIR) + "/config/cpg_hand_gait.yaml"); }
+
+}  // namespace
+
+TEST(AscTrainer, RunsTheScheduleAndWritesTheResultsFolder) {
+  const std::string dir = freshDir("full");
+  FishSim sim(defaultModelPath());
+  AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), dir);
+  long last_episode = 0;
+  int reports = 0;
+  ASSERT_TRUE(trainer.run([&](const TrainerProgress& p) {
+    EXPECT_GT(p.episode, last_episode);
+    EXPECT_LE(p.episode, p.total_episodes);
+    last_episode = p.episode;
+    ++reports;
+  }));
+  const long planned = plannedEpisodes(trainer.phases());
+  EXPECT_EQ(planned, 2 * 5 + 1 + 5);
+  EXPECT_EQ(trainer.episodes(), planned);
+  EXPECT_EQ(static_cast<long>(trainer.rows().size()), planned);
+  EXPECT_GE(reports, 4);
+  EXPECT_TRUE(trainer.compensatorActive());
+  for (const char* f : {"summary.json", "episodes.csv", "cpg_params.yaml", "policy.bin", "initial/trajectory.csv",
+                        "final/trajectory.csv", "checkpoint/state.yaml"}) {
+    EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+  }
+  const std::string summary = slurp(dir + "/summary.json");
+  for (const char* key : {"\"initial\"", "\"final\"", "\"speed_mps\"", "\"energy_j\"", "\"energy_per_m\"",
+                          "\"deviation_pct\"", "\"success\"", "\"episodes\": 16", "\"wall_clock_s\""}) {
+    EXPECT_NE(summary.find(key), std::string::npos) << key << " in " << summary;
+  }
+  // ES keeps the best it evaluated, and the starting gait is among them: never worse than it started.
+  const EpisodeMetrics start = trainer.evaluate(handGaitParams(), false, false).metrics;
+  const EpisodeMetrics after = trainer.evaluate(trainer.params(), false, false).metrics;
+  EXPECT_GE(after.score, start.score - 1e-12);
+}
+
+TEST(AscTrainer, AStoppedRunResumesFromItsCheckpointWithNothingLost) {
+  FishSim sim(defaultModelPath());
+  const std::string a = freshDir("uninterrupted"), b = freshDir("interrupted");
+  {
+    AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), a);
+    ASSERT_TRUE(trainer.run());
+  }
+  {
+    AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), b);
+    EXPECT_FALSE(trainer.resumed());
+    EXPECT_FALSE(trainer.run(nullptr, nullptr, /*max_phases=*/1));  // "killed" after phase es0
+    EXPECT_EQ(trainer.completedPhases(), 1);
+  }
+  AscTrainer resumed(sim, shortTask(), tinyConfig(), handGaitParams(), b);
+  EXPECT_TRUE(resumed.resumed());
+  EXPECT_EQ(resumed.completedPhases(), 1);
+  EXPECT_EQ(resumed.episodes(), 10);
+  ASSERT_TRUE(resumed.run());
+  EXPECT_EQ(slurp(a + "/episodes.csv"), slurp(b + "/episodes.csv"));
+  EXPECT_EQ(slurp(a + "/cpg_params.yaml"), slurp(b + "/cpg_params.yaml"));
+}
+
+// Killed after a compensator phase, the run goes on with the learner as it was: its networks, the
+// optimisers' moments, the temperature, the replay buffer and the random stream, so the next
+// compensator phase learns exactly as in the uninterrupted run.
+TEST(AscTrainer, ARunKilledAfterACompensatorPhaseResumesWithTheWholeLearner) {
+  FishSim sim(defaultModelPath());
+  TrainConfig config = tinyConfig();
+  config.rounds = 2;  // es0, sac1, es1, sac2, es2
+  const std::string a = freshDir("uninterrupted2"), b = freshDir("interrupted2");
+  {
+    AscTrainer trainer(sim, shortTask(), config, handGaitParams(), a);
+    ASSERT_TRUE(trainer.run());
+  }
+  {
+    AscTrainer trainer(sim, shortTask(), config, handGaitParams(), b);
+    EXPECT_FALSE(trainer.run(nullptr, nullptr, /*max_phases=*/2));  // "killed" after sac1
+  }
+  AscTrainer resumed(sim, shortTask(), config, handGaitParams(), b);
+  EXPECT_EQ(resumed.completedPhases(), 2);
+  ASSERT_TRUE(resumed.run());
+  EXPECT_EQ(slurp(a + "/episodes.csv"), slurp(b + "/episodes.csv"));
+  EXPECT_EQ(slurp(a + "/cpg_params.yaml"), slurp(b + "/cpg_params.yaml"));
+  EXPECT_TRUE(slurp(a + "/policy.bin") == slurp(b + "/policy.bin")) << "the final policies differ";
+}
+
+TEST(AscTrainer, AStopRequestMidPhaseDropsOnlyThatPhase) {
+  FishSim sim(defaultModelPath());
+  const std::string d = freshDir("stop");
+  std::atomic<bool> stop{false};
+  {
+    AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), d);
+    ASSERT_FALSE(trainer.run(nullptr, nullptr, 1));
+  }
+  AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), d);
+  EXPECT_FALSE(trainer.run([&](const TrainerProgress&) { stop = true; }, &stop));
+  EXPECT_EQ(trainer.completedPhases(), 1);
+  EXPECT_EQ(trainer.episodes(), 10) << "the unfinished phase's episodes are not counted";
+}
+
+TEST(AscTrainer, ACheckpointOfAnotherConfigIsRefused) {
+  FishSim sim(defaultModelPath());
+  const std::string d = freshDir("other");
+  {
+    AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), d);
+    trainer.run(nullptr, nullptr, 1);
+  }
+  TrainConfig other = tinyConfig();
+  other.seed = 7;
+  EXPECT_THROW(AscTrainer(sim, shortTask(), other, handGaitParams(), d), std::runtime_error);
+
+  // This run's own checkpoint, but written in an older format: refused, saying so.
+  const std::string state_path = d + "/checkpoint/state.yaml";
+  YAML::Node state = YAML::LoadFile(state_path);
+  state["format"] = 1;
+  std::ofstream(state_path) << state;
+  try {
+    AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), d);
+    ADD_FAILURE() << "an old-format checkpoint was resumed";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("format version"), std::string::npos) << e.what();
+  }
+}
+
+namespace {
+TrainConfig scanConfig(int threads) {
+  TrainConfig c = tinyConfig();
+  c.es0_search = "scan";
+  c.es0_generations = 4;  // 3 scan generations, then one ES generation
+  c.threads = c.es.threads = threads;
+  return c;
+}
+}  // namespace
+
+TEST(AscTrainer, TheScanGivesTheSameRunForAnyThreadCount) {
+  FishSim sim(defaultModelPath());
+  const CpgParams start = loadCpgParams(std::string(ASC_FISH_SOURCE_DIR) + "/config/cpg_poor_gait.yaml");
+  const std::string a = freshDir("scan1"), b = freshDir("scan3");
+  AscTrainer one(sim, shortTask(), scanConfig(1), start, a), three(sim, shortTask(), scanConfig(3), start, b);
+  ASSERT_TRUE(one.run());
+  ASSERT_TRUE(three.run());
+  EXPECT_EQ(one.episodes(), 4 * 5 + 1 + 5);
+  EXPECT_EQ(slurp(a + "/episodes.csv"), slurp(b + "/episodes.csv"));
+  EXPECT_EQ(one.params(), three.params());
+}
+
+// `final` is the best controller verified after each phase (reached the target, then score): never
+// below after_es, and the results' cpg_params.yaml is that controller's.
+TEST(AscTrainer, FinalIsTheBestVerifiedControllerNeverWorseThanAfterEs) {
+  FishSim sim(defaultModelPath());
+  TrainConfig config = tinyConfig();
+  config.rounds = 2;
+  const std::string d = freshDir("best");
+  AscTrainer trainer(sim, shortTask(), config, handGaitParams(), d);
+  ASSERT_TRUE(trainer.run());
+  const YAML::Node s = YAML::LoadFile(d + "/summary.json");
+  // Reaching the target first, then the score: never worse than after es0 in that order.
+  const bool final_ok = s["final"]["success"].as<bool>(), es_ok = s["after_es"]["success"].as<bool>();
+  EXPECT_TRUE(final_ok || !es_ok);
+  if (final_ok == es_ok) {
+    EXPECT_GE(s["final"]["score"].as<double>(), s["after_es"]["score"].as<double>());
+  }
+  EXPECT_NEAR(s["final"]["score"].as<double>(), trainer.bestScore(), 1e-9);  // 10 digits in the JSON
+  EXPECT_EQ(s["final_phase"].as<std::string>(), trainer.bestPhase());
+  EXPECT_EQ(loadCpgParams(d + "/cpg_params.yaml"), trainer.bestParams());
+  // Resumed after a compensator phase, the same best controller comes out.
+  const std::string r = freshDir("best_resumed");
+  {
+    AscTrainer first(sim, shortTask(), config, handGaitParams(), r);
+    ASSERT_FALSE(first.run(nullptr, nullptr, 2));
+  }
+  AscTrainer resumed(sim, shortTask(), config, handGaitParams(), r);
+  ASSERT_TRUE(resumed.run());
+  EXPECT_EQ(resumed.bestPhase(), trainer.bestPhase());
+  EXPECT_EQ(slurp(d + "/cpg_params.yaml"), slurp(r + "/cpg_params.yaml"));
+  EXPECT_TRUE(slurp(d + "/policy.bin") == slurp(r + "/policy.bin"));
+}
+
+
+namespace {
+
+TrainConfig randomisedConfig(int threads) {
+  TrainConfig c = tinyConfig();
+  c.randomisation = std::string(ASC_FISH_SOURCE_DIR) + "/config/randomisation.yaml";
+  c.threads = threads;
+  return c;
+}
+
+}  // namespace
+
+TEST(AscTrainer, RandomisedTrainingIsThreadCountInvariantAndNotTheNominalOne) {
+  FishSim sim(defaultModelPath());
+  const std::string one = freshDir("rand1"), two = freshDir("rand2"), nominal = freshDir("rand_nominal");
+  // The whole tiny schedule: ES phases (one world per generation) and a compensator phase.
+  EXPECT_TRUE(AscTrainer(sim, shortTask(), randomisedConfig(1), handGaitParams(), one).run());
+  EXPECT_TRUE(AscTrainer(sim, shortTask(), randomisedConfig(2), handGaitParams(), two).run());
+  EXPECT_TRUE(AscTrainer(sim, shortTask(), tinyConfig(), handGaitParams(), nominal).run());
+  const std::string rows = slurp(one + "/episodes.csv");
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows, slurp(two + "/episodes.csv")) << "the worlds depend on the thread count";
+  EXPECT_NE(rows, slurp(nominal + "/episodes.csv")) << "the randomised episodes ran in the nominal world";
+  // A nominal checkpoint is another run for a randomised config: refused, not silently resumed.
+  EXPECT_THROW(AscTrainer(sim, shortTask(), randomisedConfig(2), handGaitParams(), nominal), std::runtime_error);
+}
+
+TEST(AscTrainer, AMissingRandomisationFileIsNamed) {
+  FishSim sim(defaultModelPath());
+  TrainConfig c = tinyConfig();
+  c.randomisation = "/nonexistent/randomisation.yaml";
+  try {
+    AscTrainer trainer(sim, shortTask(), c, handGaitParams(), freshDir("rand_missing"));
+    ADD_FAILURE() << "a missing randomisation file was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/randomisation.yaml"), std::string::npos) << e.what();
+  }
+}
