@@ -73,6 +73,19 @@ void HopfCpg::reset() {
   }
 }
 
+void HopfCpg::setState(const State& s) {
+  if (!std::isfinite(s.time) || !std::isfinite(s.psi) || !s.r.allFinite() || !s.theta.allFinite() ||
+      !s.o.allFinite()) {
+    throw std::invalid_argument("HopfCpg::setState: the state is not finite");
+  }
+  if ((s.r.array() <= 0.0).any()) throw std::invalid_argument("HopfCpg::setState: a radius is <= 0");
+  time_ = s.time;
+  r_ = s.r;
+  theta_ = s.theta;
+  o_ = s.o;
+  psi_ = s.psi;
+}
+
 void HopfCpg::resetOnCycle() {
   time_ = 0.0;
   setStartPhases();

@@ -63,22 +63,40 @@ RolloutResult Rollout::run(const CpgParams& params, const Options& options) {
 
 RolloutResult Rollout::runEpisode(const CpgParams& params, const Options& options) {
   const EpisodeWorld* world = options.world;
+  const RolloutStart* from = options.start;
   cpg_.setParams(params);
-  cpg_.reset();
   task_.reset();
-  Pose2D start = task_.spec().start;
-  if (world) {
-    start.x += world->start_offset.x;
-    start.y += world->start_offset.y;
-    start.yaw += world->start_offset.yaw;
+  if (from) {
+    const Pose2D& p = from->pose;
+    const Pose2D& s = task_.spec().start;
+    if (!from->sim || !from->mux) throw std::invalid_argument("Rollout: the start state is incomplete");
+    if (std::abs(p.x - s.x) > 1e-9 || std::abs(p.y - s.y) > 1e-9 || std::abs(p.yaw - s.yaw) > 1e-9) {
+      throw std::invalid_argument("Rollout: the start state's pose is not the task's start");
+    }
+    cpg_.setState(from->cpg);
+    sim_.restore(*from->sim);
+  } else {
+    cpg_.reset();
+    Pose2D start = task_.spec().start;
+    if (world) {
+      start.x += world->start_offset.x;
+      start.y += world->start_offset.y;
+      start.yaw += world->start_offset.yaw;
+    }
+    sim_.reset(start);
   }
-  sim_.reset(start);
   const bool noisy = world && !world->noise.isZero();
   Rng noise_rng(world ? world->noise_seed : 0);
   const int delay = world ? world->params.command_delay_ticks : 0;
   std::deque<JointVector> in_flight;  // the mux outputs not yet acted on, oldest first
-  // A new episode restarts the mux as the servo_mux node does when the simulator is reset.
-  mux_.reset(mux_.config().safe_pose);
+  // A new episode restarts the mux as the servo_mux node does when the simulator is reset; an
+  // episode that goes on keeps it running.
+  if (from) {
+    mux_ = *from->mux;
+  } else {
+    mux_.reset(mux_.config().safe_pose);
+  }
+  const double t0 = from ? from->mux_time : 0.0;
   const double dt = sim_.controlPeriod();
   EpisodeMetricsRecorder recorder(task_);
   FishState state = sim_.observe();
@@ -88,7 +106,7 @@ RolloutResult Rollout::runEpisode(const CpgParams& params, const Options& option
   // A generous bound on ticks: the time limit ends the episode long before.
   const int max_steps = static_cast<int>(std::ceil(task_.spec().time_limit / dt)) + 1;
   for (int k = 0; k < max_steps; ++k) {
-    if (k > 0) cpg_.step(dt);
+    if (k > 0 || from) cpg_.step(dt);
     RolloutTick tick;
     tick.step = k;
     tick.before = &state;
@@ -104,7 +122,7 @@ RolloutResult Rollout::runEpisode(const CpgParams& params, const Options& option
       }
     }
     // The graph stamps tick k with the state's time; the mux only uses differences, so t_k = k * dt.
-    const double t = k * dt;
+    const double t = t0 + k * dt;
     if (mux_.submitCpg(jointNameList(), toStd(tick.cpg_command), t)) {
       throw std::logic_error("Rollout: the mux refused the CPG command");  // finite by construction
     }
@@ -136,7 +154,18 @@ RolloutResult Rollout::runEpisode(const CpgParams& params, const Options& option
     tick.after = &next;
     if (options.on_tick) options.on_tick(tick);
     state = next;
-    if (tick.task.done) break;
+    if (tick.task.done) {
+      if (options.capture_end) {
+        auto end = std::make_shared<RolloutStart>();
+        end->sim = sim_.snapshot();
+        end->pose = next.pose;
+        end->cpg = cpg_.state();
+        end->mux = std::make_shared<const ServoMux>(mux_);
+        end->mux_time = t + dt;
+        result.end = end;
+      }
+      break;
+    }
   }
   if (options.record_trajectory && !result.trajectory.empty()) {
     result.trajectory.push_back({state, result.trajectory.back().command});

@@ -1,5 +1,7 @@
 #include "asc_fish/core/episode/task.h"
 
+#include "asc_fish/core/episode/path.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -207,12 +209,9 @@ TaskStep Task::update(const FishState& state, double dt) {
 
   const Eigen::Vector2d nose(state.pose.x, state.pose.y);
   const bool last = index_ + 1 == static_cast<int>(spec_.targets.size());
-  if ((currentTarget() - nose).norm() <= spec_.reach_radius) {
-    r.waypoint_reached = true;
-  } else {
-    const Eigen::Vector2d leg = currentTarget() - legStart(index_);
-    r.waypoint_missed = (nose - currentTarget()).dot(leg) > 0.0;  // beyond the finish line
-  }
+  const WaypointEvent event = waypointEvent(nose, currentTarget(), legStart(index_), spec_.reach_radius);
+  r.waypoint_reached = event == WaypointEvent::kReached;
+  r.waypoint_missed = event == WaypointEvent::kMissed;
   if (r.waypoint_reached || r.waypoint_missed) {
     if (last) {
       reason_ = r.waypoint_reached ? DoneReason::kReachedTarget : DoneReason::kPassedTarget;

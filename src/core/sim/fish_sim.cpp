@@ -138,6 +138,22 @@ void FishSim::reset(const Pose2D& start) {
   mj_forward(model_.get(), data_.get());
 }
 
+std::shared_ptr<const mjData> FishSim::snapshot() const {
+  mjData* copy = mj_copyData(nullptr, model_.get(), data_.get());
+  if (!copy) throw ModelError("FishSim::snapshot: cannot copy the simulator state");
+  return std::shared_ptr<const mjData>(copy, [](const mjData* d) { mj_deleteData(const_cast<mjData*>(d)); });
+}
+
+void FishSim::restore(const mjData& snapshot) {
+  const mjModel* m = model_.get();
+  if (snapshot.nbuffer != data_->nbuffer || snapshot.nstack != data_->nstack) {
+    throw ModelError("FishSim::restore: the snapshot is of another model");
+  }
+  mj_copyData(data_.get(), m, &snapshot);
+  data_->time = 0.0;
+  energy_ = 0.0;
+}
+
 StepStatus FishSim::step(const JointVector& command) {
   const mjModel* m = model_.get();
   mjData* d = data_.get();

@@ -231,6 +231,7 @@ RolloutResult AscTrainer::evaluate(const CpgParams& params, bool use_compensator
 
 RolloutResult AscTrainer::evaluateWith(const CpgParams& params, Compensator* comp, bool record_trajectory) {
   Rollout::Options o;
+  o.start = config_.start.get();
   o.record_trajectory = record_trajectory;
   if (comp) {
     o.compensator = [comp](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
@@ -319,6 +320,7 @@ void AscTrainer::runEsPhase(const Phase& phase, int phase_index, const TrainerPr
     pool.parallelFor(static_cast<int>(batch.size()), [&](int i, int worker) {
       Rollout::Options ro;
       ro.world = world.get();
+      ro.start = config_.start.get();
       if (with_comp) {
         Compensator* comp = worker_compensators_[worker].get();
         ro.compensator = [comp](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
@@ -364,6 +366,7 @@ void AscTrainer::runCompensatorPhase(const Phase& phase, int phase_index, const 
     const std::unique_ptr<EpisodeWorld> world = trainingWorld(episodes_);
     Rollout::Options ro;
     ro.world = world.get();
+    ro.start = config_.start.get();
     ro.compensator = [&](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
       p_obs = compensatorObservation(s, target, cpg);
       p_act = comp.act(p_obs, false);

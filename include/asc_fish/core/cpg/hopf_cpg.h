@@ -49,6 +49,19 @@ class HopfCpg {
   // Directly on the limit cycle (radius A, offsets at their targets), phases as in reset().
   void resetOnCycle();
 
+  // The oscillators' whole state, so an episode can go on from where another one stopped (a path's
+  // next segment starts in the phase, radius and offset the previous one reached).
+  struct State {
+    double time = 0.0;
+    JointVector r = JointVector::Zero();
+    JointVector theta = JointVector::Zero();
+    JointVector o = JointVector::Zero();
+    double psi = 0.0;
+  };
+  State state() const { return State{time_, r_, theta_, o_, psi_}; }
+  // Throws std::invalid_argument for a non-finite entry or a radius <= 0.
+  void setState(const State& state);
+
   // Advances by dt (s, finite, > 0; else std::invalid_argument) and returns the output.
   JointVector step(double dt);
   // The commanded joint angles now (rad), within +-kJointLimit.

@@ -53,8 +53,24 @@ struct TrajectoryRow {
   JointVector command = JointVector::Zero();
 };
 
+// Where an episode goes on from: the state in which another episode ended (a path's next segment
+// starts where the previous one reached its waypoint). It carries everything that runs on between
+// ticks in the graph: the simulator's whole state, the CPG's oscillators (phase, radius, offset;
+// the new segment's parameters only change their targets, so the command stays continuous) and the
+// mux (its last output, so the rate limit sees the same history). An episode's time and energy
+// restart at zero; the task's start must be `pose`.
+struct RolloutStart {
+  std::shared_ptr<const mjData> sim;
+  Pose2D pose;
+  HopfCpg::State cpg;
+  std::shared_ptr<const ServoMux> mux;
+  double mux_time = 0.0;  // the mux clock of the episode's first tick
+};
+
 struct RolloutResult {
   EpisodeMetrics metrics;
+  // The state when the episode ended, to go on from (filled when Options::capture_end).
+  std::shared_ptr<const RolloutStart> end;
   std::string sim_message;  // why the simulator failed, when metrics.reason == kDiverged
   std::vector<TrajectoryRow> trajectory;  // filled when asked for
 };
@@ -72,6 +88,11 @@ class Rollout {
     // and metrics see the truth), and the servos act on commands delayed by
     // world->params.command_delay_ticks. Null: the nominal world, bit-identical to before.
     const EpisodeWorld* world = nullptr;
+    // Go on from this state instead of the task's start at rest (not owned; must outlive run()).
+    // The CPG steps at tick 0 too (it is running), the mux keeps its history; a world's start
+    // offset is not applied. Null: start at rest, bit-identical to before.
+    const RolloutStart* start = nullptr;
+    bool capture_end = false;  // fill RolloutResult::end
   };
 
   // `mux` defaults to ServoMuxConfig{}, whose values are those of config/servo_mux.yaml (a test

@@ -54,6 +54,12 @@ class FishSim {
 
   // Back to the start pose at rest: joints at zero, time and energy at zero.
   void reset(const Pose2D& start = Pose2D{});
+  // The whole simulator state (a copy of mjData: positions, velocities, actuator and solver state),
+  // so an episode can go on exactly where another stopped. restore() needs a FishSim of the same
+  // model structure; it restarts time and energy at zero (an episode's time and energy are its own).
+  std::shared_ptr<const mjData> snapshot() const;
+  // Throws ModelError when the snapshot is of another model structure.
+  void restore(const mjData& snapshot);
   // Applies the servo targets (radians, clamped to the joint limits) for one control period.
   StepStatus step(const JointVector& command);
   FishState observe() const;

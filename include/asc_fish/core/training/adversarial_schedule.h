@@ -4,6 +4,7 @@
 // CPG and trains the compensator (phase "sac<k>" or "ddpg<k>"), then freezes the compensator, which
 // acts on its mean, and runs ES on the CPG again (phase "es<k>"). Every training episode is counted.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,8 @@ class Node;
 }
 
 namespace asc_fish {
+
+struct RolloutStart;
 
 struct TrainConfig {
   // "asc": the schedule above. "compensator_only": the baseline of one compensator phase of
@@ -40,6 +43,9 @@ struct TrainConfig {
   // compares parameters, not worlds; each compensator episode in its own. Verification and the
   // results' episodes stay nominal.
   std::string randomisation;
+  // Every episode goes on from this state (a path's segment: where the previous segment reached its
+  // waypoint; PathTrainer) instead of the task's start at rest. Not in a config file; null: at rest.
+  std::shared_ptr<const RolloutStart> start;
   // Throws std::invalid_argument naming the field and value.
   void validate() const;
 };

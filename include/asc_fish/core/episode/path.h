@@ -1,0 +1,59 @@
+#pragma once
+// Path: a route of waypoints reached in turn, split into sub-goals as the paper does ("subtasks of
+// finite target points tracking ... the overall control law should be a combination"): segment i
+// is the task of reaching waypoint i from wherever the fish reached waypoint i - 1. The rule that
+// decides when a waypoint is reached or missed is the Task's (task.h), shared here with the
+// WaypointFollower the graph runs (fish_goal), so training and running switch on the same tick.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "asc_fish/core/episode/task.h"
+
+namespace asc_fish {
+
+enum class WaypointEvent { kNone, kReached, kMissed };
+
+// kReached when the nose is within reach_radius of the target; kMissed when it has crossed the
+// target's finish line (the line through it perpendicular to the leg from leg_start) outside it.
+WaypointEvent waypointEvent(const Eigen::Vector2d& nose, const Eigen::Vector2d& target,
+                            const Eigen::Vector2d& leg_start, double reach_radius);
+
+// Refuses (TaskError, the message starting with `who` and naming the waypoint) a path without a
+// waypoint, a non-finite one, a first waypoint within reach_radius of the start, and a duplicate:
+// any two waypoints within reach_radius of each other (reaching one would reach both).
+void validateWaypoints(const Eigen::Vector2d& start, const std::vector<Eigen::Vector2d>& waypoints,
+                       double reach_radius, const std::string& who);
+// A task file as a path: TaskSpec::validate and validateWaypoints.
+void validatePath(const TaskSpec& path);
+
+// Segment i of the path: start `start` (where waypoint i - 1 was reached; the path's start for
+// i = 0), the one target waypoint i, the path's reach radius, time limit and reward; named
+// "<path>_segment<i>". Throws TaskError naming the segment (e.g. a waypoint within reach of where
+// the previous one was reached).
+TaskSpec segmentTask(const TaskSpec& path, int i, const Pose2D& start);
+
+// The waypoint in force, advanced on the nose's positions as Task::update advances its targets.
+class WaypointFollower {
+ public:
+  // Validates (validateWaypoints).
+  WaypointFollower(const Eigen::Vector2d& start, const std::vector<Eigen::Vector2d>& waypoints, double reach_radius);
+  // One position of the nose; returns what happened to the waypoint in force. After the last
+  // waypoint is reached or missed, done() and the index stays on the last one.
+  WaypointEvent update(const Eigen::Vector2d& nose);
+  int index() const { return index_; }
+  const Eigen::Vector2d& current() const { return waypoints_[index_]; }
+  const std::vector<Eigen::Vector2d>& waypoints() const { return waypoints_; }
+  bool done() const { return done_; }
+  int reached() const { return reached_; }
+
+ private:
+  Eigen::Vector2d start_;
+  std::vector<Eigen::Vector2d> waypoints_;
+  double reach_radius_;
+  int index_ = 0;
+  int reached_ = 0;
+  bool done_ = false;
+};
+
+}  // namespace asc_fish

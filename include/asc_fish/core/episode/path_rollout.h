@@ -1,0 +1,41 @@
+#pragma once
+// runPath: a path controller run in process as the graph runs it: one segment controller per
+// waypoint, each segment a Rollout that goes on from the state the previous one ended in (the
+// simulator, the CPG's oscillators and the mux carry on; the CPG only gets new parameters, the
+// compensator a new policy). A missed waypoint (finish line crossed outside the reach radius) hands
+// over too, as the graph's WaypointFollower does; a time limit or a divergence ends the path.
+#include <vector>
+
+#include "asc_fish/core/episode/rollout.h"
+#include "asc_fish/core/learning/compensator.h"
+
+namespace asc_fish {
+
+struct SegmentPolicy {
+  CpgParams params;
+  Compensator* compensator = nullptr;  // not owned; null: the CPG alone
+};
+
+struct PathRunResult {
+  std::vector<EpisodeMetrics> segments;  // one per segment run (fewer than the waypoints if it ended early)
+  int reached = 0;                       // waypoints reached within the reach radius
+  bool success = false;                  // every waypoint reached
+  double max_deviation_pct = 0.0;        // the worst segment's final deviation (its own leg)
+  double energy_j = 0.0;
+  double progress_m = 0.0;               // summed over segments
+  double energy_per_m = 0.0;             // energy_j / progress_m (+inf when no progress)
+  double duration_s = 0.0;
+  // Ticks (after the path's first) in which the mux's rate limit changed the command: the sum
+  // u_g + clamp(u_l) within the joint limits differed from what it sent. A switch of segment that
+  // jumped the command would show here.
+  long rate_limited_ticks = 0;
+  std::vector<TrajectoryRow> trajectory;  // the whole path, time and energy running on
+};
+
+// `path` is the path task (start, waypoints, reach radius, time limit per segment, reward); one
+// policy per waypoint. Throws TaskError for a bad path, std::invalid_argument for a policy count
+// that is not the waypoints'.
+PathRunResult runPath(const FishSim& sim, const TaskSpec& path, const std::vector<SegmentPolicy>& policies,
+                      bool record_trajectory, const ServoMuxConfig& mux = ServoMuxConfig{});
+
+}  // namespace asc_fish

@@ -1,0 +1,112 @@
+// A path by sub-goals (the paper's path tracking): one ASC controller per waypoint, each segment
+// trained from the state in which the previous segment's controller reached its waypoint, then the
+// whole path run as the graph runs it. Ctrl-C stops at the next generation or episode; running the
+// same command again resumes (finished segments are kept).
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "asc_fish/core/cpg/random_gait.h"
+#include "asc_fish/core/training/path_trainer.h"
+
+using namespace asc_fish;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop = true; }
+
+const char* kUsage =
+    "usage: train_path --results DIR [--task config/task_waypoints.yaml] [--config config/train.yaml]\n"
+    "                  [--init hand|random|random:N|PARAMS.yaml] [--seed N] [--threads N]\n"
+    "                  [--model models/fish.xml] [--quiet]\n"
+    "  --task: a task whose targets are the path's waypoints, reached in turn; each segment gets the\n"
+    "          task's reach radius, time limit and reward\n"
+    "  --init: segment 0's initial CPG; segment i > 0 starts from segment i - 1's trained CPG\n"
+    "Exit status: 0 every waypoint reached, 1 an error (named), 2 a usage error, 3 stopped (resumable),\n"
+    "4 trained but the path run misses a waypoint.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string src = ASC_FISH_SOURCE_DIR;
+  std::string task_path = src + "/config/task_waypoints.yaml", config_path = src + "/config/train.yaml";
+  std::string init = "hand", results, model = defaultModelPath();
+  long seed = -1, threads = -1;
+  bool quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "train_path: " << a << " needs a value\n" << kUsage;
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    try {
+      if (a == "--task") task_path = next();
+      else if (a == "--config") config_path = next();
+      else if (a == "--init") init = next();
+      else if (a == "--results") results = next();
+      else if (a == "--model") model = next();
+      else if (a == "--seed") seed = std::stol(next());
+      else if (a == "--threads") threads = std::stol(next());
+      else if (a == "--quiet") quiet = true;
+      else {
+        std::cerr << "train_path: unknown argument '" << a << "'\n" << kUsage;
+        return 2;
+      }
+    } catch (const std::exception&) {
+      std::cerr << "train_path: " << a << " needs a number\n" << kUsage;
+      return 2;
+    }
+  }
+  if (results.empty()) {
+    std::cerr << "train_path: --results DIR is required\n" << kUsage;
+    return 2;
+  }
+  try {
+    const TaskSpec path = loadTaskSpec(task_path);
+    TrainConfig config = loadTrainConfig(config_path);
+    if (seed >= 0) config.seed = config.es.seed = config.compensator.seed = static_cast<std::uint64_t>(seed);
+    if (threads > 0) config.threads = config.es.threads = static_cast<int>(threads);
+    config.validate();
+    CpgParams initial;
+    if (init == "hand") initial = loadCpgParams(src + "/config/cpg_hand_gait.yaml");
+    else if (init == "random") initial = randomCpgParams(config.seed);
+    else if (init.rfind("random:", 0) == 0) initial = randomCpgParams(std::stoul(init.substr(7)));
+    else initial = loadCpgParams(init);
+    FishSim sim(model);
+    PathTrainer trainer(sim, path, config, initial, results);
+    std::printf("train_path: path %s, %zu waypoints (one segment each), %ld training episodes per segment, "
+                "%d threads, seed %lu -> %s\n",
+                path.name.c_str(), path.targets.size(), plannedEpisodes(buildSchedule(config)), config.threads,
+                static_cast<unsigned long>(config.seed), results.c_str());
+    std::fflush(stdout);
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    auto progress = [&](int segment, int segments, const TrainerProgress& p) {
+      if (quiet) return;
+      std::printf("[segment %d/%d] [%s] phase %d/%d %-6s episode %4ld/%ld  score %+.4f  speed %.3f m/s  energy %6.2f J\n",
+                  segment + 1, segments, toString(p.phase->module), p.phase_index + 1, p.num_phases,
+                  p.phase->name.c_str(), p.episode, p.total_episodes, p.score, p.speed_mps, p.energy_j);
+      std::fflush(stdout);
+    };
+    const PathTrainResult r = trainer.run(progress, &g_stop);
+    if (!r.complete) {
+      std::printf("train_path: stopped; run the same command again to resume\n");
+      return 3;
+    }
+    std::printf("train_path: done: %ld episodes; results in %s (summary.json, segments.yaml, segment_<i>/)\n",
+                r.episodes, results.c_str());
+    std::ifstream summary(results + "/summary.json");
+    std::cout << summary.rdbuf();
+    return r.run.success ? 0 : 4;
+  } catch (const std::exception& e) {
+    std::cerr << "train_path: " << e.what() << "\n";
+    return 1;
+  }
+}
