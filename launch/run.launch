@@ -36,6 +36,10 @@
   <arg name="results_dir" default="$(env HOME)/.ros/asc_fish_results/$(arg task)_seed1"/>
   <arg name="params_file" default="$(eval results_dir + '/cpg_params.yaml' if controller == 'trained' else find('asc_fish') + '/config/cpg_hand_gait.yaml')"/>
   <arg name="policy" default="$(eval results_dir + '/policy.bin' if controller == 'trained' else '')" doc="the compensator's policy file; none: the CPG alone"/>
+  <!-- A path trained by sub-goals (train_path): the goal follows the path's waypoints in turn and
+       cpg_global and sac_compensator switch to the segment of the waypoint in force. -->
+  <arg name="path_dir" default="" doc="a path results folder (train_path --results DIR): one controller per waypoint; replaces task, results_dir, params_file and policy"/>
+  <arg name="on_path" value="$(eval path_dir != '')"/>
 
   <!-- Refuse a misspelt driver or controller instead of silently starting neither. -->
   <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
@@ -44,7 +48,7 @@
   <!-- Refuses an argument this file does not declare (roslaunch would ignore it): launch_check. -->
   <node pkg="asc_fish" type="launch_check" name="launch_check_run" required="true">
     <param name="launch_file" value="$(dirname)/run.launch"/>
-    <rosparam param="require_one_of" subst_value="true">$(eval "['controller', 'results_dir', 'params_file']" if driver == 'maestro' else '[]')</rosparam>
+    <rosparam param="require_one_of" subst_value="true">$(eval "['controller', 'results_dir', 'params_file', 'path_dir']" if driver == 'maestro' else '[]')</rosparam>
     <param name="require_one_of_reason" value="driver:=maestro drives a real fish with the controller you name"/>
   </node>
 
@@ -53,12 +57,17 @@
 
   <!-- The goal, latched, in the world frame; first, so that a missing controller is the one line
        the user reads. -->
-  <node pkg="asc_fish" type="fish_goal" name="fish_goal" output="screen" required="true">
+  <node pkg="asc_fish" type="fish_goal" name="fish_goal" output="screen" required="true" unless="$(arg on_path)">
     <param name="task" value="$(find asc_fish)/config/$(arg task).yaml"/>
     <!-- Always set (an empty list for the hand gait): a private parameter of an earlier run stays on
          the parameter server. -->
     <rosparam param="required_files" subst_value="true">$(eval str([params_file] + ([policy] if policy not in ('', 'none') else [])) if controller == 'trained' else '[]')</rosparam>
     <param name="missing_hint" value="no trained controller in $(arg results_dir). Train one with `roslaunch asc_fish train.launch task:=$(arg task) results_dir:=$(arg results_dir)`, or swim the hand gait with `roslaunch asc_fish run.launch controller:=hand`"/>
+  </node>
+  <node pkg="asc_fish" type="fish_goal" name="fish_goal" output="screen" required="true" if="$(arg on_path)">
+    <param name="path_dir" value="$(arg path_dir)"/>
+    <rosparam param="required_files" subst_value="true">$(eval str([path_dir + '/segments.yaml']))</rosparam>
+    <param name="missing_hint" value="no path controller in $(arg path_dir). Train one with `train_path --task config/task_waypoints.yaml --results $(arg path_dir)`"/>
   </node>
 
   <group if="$(eval driver == 'sim')">
@@ -80,18 +89,20 @@
   <node pkg="asc_fish" type="cpg_global" name="cpg_global" output="screen"
         respawn="true" respawn_delay="$(arg respawn_delay)">
     <rosparam command="load" file="$(arg cpg_params)"/>
-    <param name="params_file" value="$(arg params_file)"/>
+    <param name="params_file" value="$(arg params_file)" unless="$(arg on_path)"/>
+    <param name="path_dir" value="$(arg path_dir)" if="$(arg on_path)"/>
     <param name="file_wait" value="2.0"/>
   </node>
   <node pkg="asc_fish" type="sac_compensator" name="sac_compensator" output="screen"
         respawn="true" respawn_delay="$(arg respawn_delay)">
     <rosparam command="load" file="$(arg sac_params)"/>
-    <param name="policy_file" value="$(arg policy)" if="$(eval policy not in ('', 'none'))"/>
+    <param name="policy_file" value="$(arg policy)" if="$(eval policy not in ('', 'none') and not on_path)"/>
+    <param name="path_dir" value="$(arg path_dir)" if="$(arg on_path)"/>
     <param name="file_wait" value="2.0"/>
     <!-- The hand gait runs open loop, and so does a trained CPG given with policy:=none: the
          compensator outputs zero (summary.json's final_uses_compensator false: the best verified
          controller was the CPG alone). -->
-    <param name="active" value="$(eval controller != 'hand' and policy not in ('', 'none'))"/>
+    <param name="active" value="$(eval on_path or (controller != 'hand' and policy not in ('', 'none')))"/>
   </node>
   <include file="$(find asc_fish)/launch/servo_mux.launch">
     <arg name="config" value="$(arg mux_params)"/>

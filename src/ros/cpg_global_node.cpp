@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "asc_fish/core/cpg/evolution_strategy.h"
+#include "asc_fish/core/episode/path.h"
+#include "asc_fish/core/training/path_controller.h"
 #include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/file_wait.h"
 #include "asc_fish/ros/param_reader.h"
@@ -48,10 +50,25 @@ CpgGlobalNode::Config CpgGlobalNode::readParameters(const ros::NodeHandle& pnh) 
   const ParamReader r(pnh);
   Config c;
   const std::string file = r.get<std::string>("params_file", "");
+  const std::string path_dir = r.get<std::string>("path_dir", "");
   const double file_wait = r.inRange("file_wait", 0.0, 0.0, 60.0);
+  if (!file.empty() && !path_dir.empty()) r.fail("path_dir", "and ~params_file are both set: give one");
   if (!file.empty()) waitForFile(file, file_wait);
+  if (!path_dir.empty()) waitForFile(path_dir + "/segments.yaml", file_wait);
   try {
-    if (!file.empty()) {
+    if (!path_dir.empty()) {
+      try {
+        const PathController pc = loadPathController(path_dir);
+        for (const SegmentController& sc : pc.segments) {
+          c.segment_params.push_back(sc.params);
+          c.segment_waypoints.push_back(sc.waypoint);
+        }
+      } catch (const std::runtime_error& e) {
+        r.fail("path_dir", "= '" + path_dir + "': " + e.what());
+      }
+      c.params = c.segment_params.front();
+      c.params_source = path_dir + " (" + std::to_string(c.segment_params.size()) + " segments)";
+    } else if (!file.empty()) {
       c.params = loadCpgParams(file);
       c.params_source = file;
     } else {
@@ -154,6 +171,21 @@ void CpgGlobalNode::onTarget(const geometry_msgs::PointStamped::ConstPtr& msg) {
   }
   target_ = msg->point;
   have_target_ = true;
+  const std::vector<Eigen::Vector2d>& w = config_.segment_waypoints;
+  if (w.empty()) return;
+  const Eigen::Vector2d t(msg->point.x, msg->point.y);
+  double distance = 0.0;
+  const int best = nearestWaypoint(w, t, &distance);
+  if (distance > 1e-3) {
+    ROS_WARN_THROTTLE(5.0, "cpg_global: /fish/target (%.3f, %.3f) is no waypoint of the path; segment %d's CPG",
+                      t.x(), t.y(), best);
+  }
+  if (best == segment_) return;
+  // No reset: the oscillators keep their state and converge to the new segment's gait.
+  segment_ = best;
+  base_ = config_.segment_params[best];
+  applyActive();
+  ROS_INFO("cpg_global: segment %d's CPG parameters (waypoint %d in force)", best, best);
 }
 
 void CpgGlobalNode::applyActive() {

@@ -6,6 +6,8 @@
 
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/episode/reward.h"
+#include "asc_fish/core/episode/path.h"
+#include "asc_fish/core/training/path_controller.h"
 #include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/file_wait.h"
 
@@ -94,6 +96,9 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
   c.seed = static_cast<std::uint64_t>(seed);
 
   get(pnh, "policy_file", p.policy_file);
+  get(pnh, "path_dir", p.path_dir);
+  check(p.path_dir.empty() || p.policy_file.empty(), "path_dir", p.path_dir,
+        "give ~path_dir (a path's segment policies) or ~policy_file, not both");
   get(pnh, "file_wait", p.file_wait);
   check(finite(p.file_wait) && p.file_wait >= 0.0 && p.file_wait <= 60.0, "file_wait", p.file_wait,
         "must be in [0, 60] s");
@@ -102,6 +107,7 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
         "input_timeout", p.input_timeout, "must be in (0, 10] s");
   get(pnh, "deterministic", p.deterministic);
   get(pnh, "learning", p.learning);
+  check(!(p.learning && !p.path_dir.empty()), "learning", p.learning, "a path's segment policies (~path_dir) do not learn");
   get(pnh, "active", p.active);
   get(pnh, "wait_for_state", p.wait_for_state);
   get(pnh, "updates_per_tick", p.updates_per_tick);
@@ -126,6 +132,19 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
                                   " cannot be loaded: " + e.what());
     }
     ROS_INFO("sac_compensator: loaded policy %s", params_.policy_file.c_str());
+  }
+  if (!params_.path_dir.empty()) {
+    waitForFile(params_.path_dir + "/segments.yaml", params_.file_wait);
+    try {
+      const PathController c = loadPathController(params_.path_dir);
+      for (const SegmentController& sc : c.segments) {
+        segment_policies_.push_back(sc.policy_file.empty() ? nullptr : loadPolicyCompensator(sc.policy_file));
+        segment_waypoints_.push_back(sc.waypoint);
+      }
+    } catch (const std::exception& e) {
+      throw std::invalid_argument("parameter ~path_dir = " + params_.path_dir + ": " + e.what());
+    }
+    ROS_INFO("sac_compensator: path %s, %zu segment policies", params_.path_dir.c_str(), segment_policies_.size());
   }
   learning_ = params_.learning;
   active_ = params_.active;
@@ -227,6 +246,19 @@ void SacCompensatorNode::onTarget(const geometry_msgs::PointStamped::ConstPtr& m
   target_ = Eigen::Vector2d(msg->point.x, msg->point.y);
   have_target_ = true;
   have_previous_ = false;  // a new goal starts a new episode: no transition across it
+  if (segment_waypoints_.empty()) return;
+  double distance = 0.0;
+  const int best = nearestWaypoint(segment_waypoints_, target_, &distance);
+  if (distance > 1e-3) {
+    ROS_WARN_THROTTLE(5.0, "sac_compensator: /fish/target (%.3f, %.3f) is no waypoint of the path; segment %d's policy",
+                      target_.x(), target_.y(), best);
+  }
+  if (best != segment_) ROS_INFO("sac_compensator: segment %d's policy (waypoint %d in force)", best, best);
+  segment_ = best;
+}
+
+Compensator* SacCompensatorNode::acting() {
+  return segment_policies_.empty() ? compensator_.get() : segment_policies_[segment_].get();
 }
 
 bool SacCompensatorNode::fresh(const ros::Time& tick, const ros::Time& stamp) const {
@@ -283,8 +315,9 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
     publish(msg->header, zero);
     return;
   }
-  if (!active_) {
-    // Switched off (the trainer's open-loop episodes): zero, and nothing learnt from them.
+  if (!active_ || !acting()) {
+    // Switched off (the trainer's open-loop episodes), or a path segment trained as the CPG alone:
+    // zero, and nothing learnt from them.
     have_previous_ = false;
     publish(msg->header, zero);
     return;
@@ -303,7 +336,7 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
   state_.time = tick.toSec();
   try {
     const Eigen::VectorXd obs = compensatorObservation(state_, target_, cmd);
-    const Eigen::VectorXd action = compensator_->act(obs, learning_ ? false : params_.deterministic);
+    const Eigen::VectorXd action = acting()->act(obs, learning_ ? false : params_.deterministic);
     if (learning_) {
       if (have_previous_) {
         // The tick's mean power from the simulator's energy integral, as in process; without

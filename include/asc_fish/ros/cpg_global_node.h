@@ -14,6 +14,9 @@
 //                    to nanoseconds, and Rollout integrates the nominal period.
 //   timer            a ros::Timer at ~control_rate on ROS time (sim time with /use_sim_time); the
 //                    CPG advances by the time between timer events.
+// With ~path_dir (a path results folder, train_path) it runs the CPG parameters of the waypoint in
+// force: when /fish/target becomes segment i's waypoint (the nearest), segment i's parameters are
+// set without a restart, so the oscillators converge smoothly to the new gait (no jump for the mux).
 // Parameters are read and validated in readParameters() before anything is advertised; a bad one
 // stops the node with a message naming it.
 #include <ros/ros.h>
@@ -23,6 +26,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "asc_fish/GetCpgParams.h"
 #include "asc_fish/SetCpgParams.h"
@@ -40,6 +44,8 @@ class CpgGlobalNode {
     double exploration_sigma = 0.05;  // normalised units (fraction of each half range), [0, 1]
     std::uint64_t exploration_seed = 1;
     std::string params_source;        // for the log: the file or "parameter server"
+    std::vector<CpgParams> segment_params;          // ~path_dir: one per waypoint (params = segment 0's)
+    std::vector<Eigen::Vector2d> segment_waypoints;
   };
 
   // Throws std::invalid_argument naming the bad parameter and value.
@@ -63,6 +69,7 @@ class CpgGlobalNode {
   Config config_;
   HopfCpg cpg_;
   CpgParams base_;
+  int segment_ = 0;
   bool exploring_ = false;
   std::uint64_t explorations_ = 0;
   ros::Time last_stamp_;

@@ -1,20 +1,36 @@
 #pragma once
-// fish_goal: publishes the goal of a run, latched, on fish/target (geometry_msgs/PointStamped), from
-// a task file (its last target) or from ~x/~y. It is C++ so that no node of run.launch or
-// train.launch depends on which python3 comes first on PATH (a conda or pyenv shell).
+// fish_goal: publishes the goal of a run, latched, on fish/target (geometry_msgs/PointStamped). It is
+// C++ so that no node of run.launch or train.launch depends on which python3 comes first on PATH (a
+// conda or pyenv shell).
+// The goal is a route of waypoints reached in turn, followed on fish/odom with the Task's rule (core
+// WaypointFollower: reached within the reach radius, or missed past the waypoint's finish line): the
+// waypoint in force is fish/target, and its index is fish/waypoint_index (std_msgs/Int32, latched).
+// The route comes from ~task (its targets, start and reach radius), ~path_dir (a path results folder's
+// path.yaml), ~path (a list of [x, y] with ~reach_radius, from ~start_x/~start_y), or a
+// nav_msgs/Path on fish/path (from the fish's current position; a bad one is refused naming the
+// waypoint, and the route in force stays). ~x/~y publish one fixed goal. Time going back (a
+// simulator reset) restarts the route at its first waypoint.
 // Before anything is published it checks ~required_files (the trained controller run.launch was asked
 // to run): when one is missing it stops with one line naming it and ~missing_hint (the command that
 // makes it), and, being required in run.launch, takes the graph down before the fish moves.
 #include <geometry_msgs/PointStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
 #include <ros/ros.h>
 
+#include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "asc_fish/core/episode/path.h"
 
 namespace asc_fish {
 
 struct FishGoalConfig {
-  double x = 0.0, y = 0.0;  // m, world frame
+  double x = 0.0, y = 0.0;  // m, world frame: the goal of ~x/~y, or the route's start
+  std::vector<Eigen::Vector2d> waypoints;  // empty: the one goal (x, y)
+  double reach_radius = 0.2;               // m
   std::string frame_id = "world";
   std::vector<std::string> required_files;
   std::string missing_hint;
@@ -29,8 +45,20 @@ class FishGoalNode {
   static FishGoalConfig readConfig(const ros::NodeHandle& pnh);
 
  private:
+  void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
+  void onPath(const nav_msgs::Path::ConstPtr& msg);
+  void follow(const Eigen::Vector2d& start, const std::vector<Eigen::Vector2d>& waypoints);
+  void publishGoal(double x, double y, int index);
+
   FishGoalConfig config_;
-  ros::Publisher pub_;
+  ros::Publisher pub_, index_pub_;
+  ros::Subscriber odom_sub_, path_sub_;
+  std::unique_ptr<WaypointFollower> follower_;
+  Eigen::Vector2d route_start_ = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> route_;
+  bool have_nose_ = false;
+  Eigen::Vector2d nose_ = Eigen::Vector2d::Zero();
+  ros::Time last_odom_;
 };
 
 }  // namespace asc_fish

@@ -11,6 +11,9 @@
 // whatever order the three messages arrive in; a command still waiting when the next one arrives is
 // answered then with what there is. The compensation copies the CPG command's frame_id, so the
 // episode-start marker (episode_marker.h) reaches the mux; that marker also ends the transition chain.
+// With ~path_dir (a path results folder, train_path) it holds one policy per segment and acts with
+// the one of the waypoint in force: the segment whose waypoint is /fish/target (the nearest one); a
+// segment trained as the CPG alone compensates with zero.
 #include <functional>
 #include <memory>
 #include <string>
@@ -36,6 +39,7 @@ class SacCompensatorNode {
   struct Params {
     CompensatorConfig compensator;  // algorithm, k_l (action_scale), sizes, learner settings, seed
     std::string policy_file;        // loaded at start when not empty
+    std::string path_dir;           // a path results folder: one policy per segment (not with policy_file)
     double file_wait = 0.0;         // s to wait for policy_file to appear (file_wait.h)
     double input_timeout = 0.1;     // s
     bool deterministic = true;      // with learning off: the mean action (else a sample)
@@ -77,8 +81,14 @@ class SacCompensatorNode {
   void publish(const std_msgs::Header& header, const JointVector& action);
   bool fresh(const ros::Time& tick, const ros::Time& stamp) const;
 
+  // The policy that acts now: the segment's with ~path_dir (null: the CPG alone), else compensator_.
+  Compensator* acting();
+
   Params params_;
   std::unique_ptr<Compensator> compensator_;
+  std::vector<std::unique_ptr<Compensator>> segment_policies_;  // ~path_dir: per segment, null = CPG alone
+  std::vector<Eigen::Vector2d> segment_waypoints_;
+  int segment_ = 0;
   bool learning_ = false;
   bool active_ = true;
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "asc_fish/core/util/random.h"
+
 namespace asc_fish {
 namespace {
 std::string point(const Eigen::Vector2d& p) {
@@ -44,6 +46,20 @@ void validateWaypoints(const Eigen::Vector2d& start, const std::vector<Eigen::Ve
   }
 }
 
+int nearestWaypoint(const std::vector<Eigen::Vector2d>& waypoints, const Eigen::Vector2d& target, double* distance) {
+  int best = 0;
+  double d = waypoints.empty() ? 0.0 : (waypoints[0] - target).norm();
+  for (std::size_t i = 1; i < waypoints.size(); ++i) {
+    const double di = (waypoints[i] - target).norm();
+    if (di < d) {
+      d = di;
+      best = static_cast<int>(i);
+    }
+  }
+  if (distance) *distance = d;
+  return best;
+}
+
 void validatePath(const TaskSpec& path) {
   path.validate();
   validateWaypoints(Eigen::Vector2d(path.start.x, path.start.y), path.targets, path.reach_radius,
@@ -60,6 +76,37 @@ TaskSpec segmentTask(const TaskSpec& path, int i, const Pose2D& start) {
   t.targets = {path.targets[i]};
   t.validate();
   return t;
+}
+
+TaskSpec randomPath(const RandomPathOptions& o, std::uint64_t seed, int k) {
+  if (o.waypoints_min < 1 || o.waypoints_max < o.waypoints_min) {
+    throw std::invalid_argument("randomPath: waypoints must be 1 <= min <= max");
+  }
+  if (!(o.leg_min > o.reach_radius) || o.leg_max < o.leg_min) {
+    throw std::invalid_argument("randomPath: legs must be reach_radius < min <= max");
+  }
+  Rng rng(seed * 1000003ULL + static_cast<std::uint64_t>(k) + 17);
+  for (;;) {
+    TaskSpec t;
+    t.name = "random" + std::to_string(seed) + "_" + std::to_string(k);
+    t.reach_radius = o.reach_radius;
+    t.time_limit = o.time_limit;
+    t.reward = o.reward;
+    const int n = o.waypoints_min + static_cast<int>(rng.uniformInt(static_cast<std::uint64_t>(o.waypoints_max - o.waypoints_min + 1)));
+    double bearing = rng.uniform(-o.first_bearing, o.first_bearing);
+    Eigen::Vector2d p(0, 0);
+    for (int i = 0; i < n; ++i) {
+      if (i > 0) bearing += rng.uniform(-o.max_turn, o.max_turn);
+      p += rng.uniform(o.leg_min, o.leg_max) * Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
+      t.targets.push_back(p);
+    }
+    try {
+      validatePath(t);
+      return t;
+    } catch (const TaskError&) {
+      // a path that comes back within reach of an earlier waypoint: draw again
+    }
+  }
 }
 
 WaypointFollower::WaypointFollower(const Eigen::Vector2d& start, const std::vector<Eigen::Vector2d>& waypoints,

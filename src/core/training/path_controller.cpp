@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <limits>
 #include <sstream>
 
 #include "asc_fish/core/episode/path.h"
@@ -98,17 +97,9 @@ void writePathController(const std::string& dir, const TaskSpec& path, const std
 }
 
 int nearestSegment(const PathController& c, const Eigen::Vector2d& target, double* distance) {
-  int best = 0;
-  double d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < c.segments.size(); ++i) {
-    const double di = (c.segments[i].waypoint - target).norm();
-    if (di < d) {
-      d = di;
-      best = static_cast<int>(i);
-    }
-  }
-  if (distance) *distance = d;
-  return best;
+  std::vector<Eigen::Vector2d> w;
+  for (const SegmentController& s : c.segments) w.push_back(s.waypoint);
+  return nearestWaypoint(w, target, distance);
 }
 
 std::unique_ptr<Compensator> loadPolicyCompensator(const std::string& path) {

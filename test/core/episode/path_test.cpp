@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "asc_fish/core/episode/path_rollout.h"
 #include "asc_fish/core/episode/rollout.h"
 
@@ -77,6 +79,33 @@ TEST(WaypointFollower, AdvancesAsTheTaskDoes) {
   EXPECT_TRUE(task.done());
   EXPECT_TRUE(f.done());
   EXPECT_EQ(f.reached(), 3);  // waypoint 2 missed
+}
+
+TEST(RandomPath, SeededValidAndWithinTheRanges) {
+  RandomPathOptions o;
+  o.first_bearing = M_PI;
+  int turns_left = 0, turns_right = 0;
+  for (int k = 0; k < 50; ++k) {
+    const TaskSpec t = randomPath(o, 7, k);
+    EXPECT_NO_THROW(validatePath(t));
+    EXPECT_GE(t.targets.size(), 3u);
+    EXPECT_LE(t.targets.size(), 5u);
+    Eigen::Vector2d prev(0, 0), prev_dir(0, 0);
+    for (const Eigen::Vector2d& w : t.targets) {
+      const double leg = (w - prev).norm();
+      EXPECT_GE(leg, o.leg_min - 1e-12);
+      EXPECT_LE(leg, o.leg_max + 1e-12);
+      const Eigen::Vector2d dir = (w - prev) / leg;
+      if (prev_dir.norm() > 0) (prev_dir.x() * dir.y() - prev_dir.y() * dir.x() > 0 ? turns_left : turns_right)++;
+      prev_dir = dir;
+      prev = w;
+    }
+    // The same (seed, k), the same path; another seed, another one.
+    EXPECT_EQ(randomPath(o, 7, k).targets, t.targets);
+    EXPECT_NE(randomPath(o, 8, k).targets, t.targets);
+  }
+  EXPECT_GT(turns_left, 20);
+  EXPECT_GT(turns_right, 20);
 }
 
 class PathRolloutTest : public ::testing::Test {

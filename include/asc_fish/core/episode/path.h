@@ -5,6 +5,7 @@
 // decides when a waypoint is reached or missed is the Task's (task.h), shared here with the
 // WaypointFollower the graph runs (fish_goal), so training and running switch on the same tick.
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,11 @@ WaypointEvent waypointEvent(const Eigen::Vector2d& nose, const Eigen::Vector2d& 
 // any two waypoints within reach_radius of each other (reaching one would reach both).
 void validateWaypoints(const Eigen::Vector2d& start, const std::vector<Eigen::Vector2d>& waypoints,
                        double reach_radius, const std::string& who);
+// The index of the waypoint nearest to `target` (0 for an empty list) and that distance (m): the
+// nodes map the waypoint in force on fish/target to its segment with it.
+int nearestWaypoint(const std::vector<Eigen::Vector2d>& waypoints, const Eigen::Vector2d& target,
+                    double* distance = nullptr);
+
 // A task file as a path: TaskSpec::validate and validateWaypoints.
 void validatePath(const TaskSpec& path);
 
@@ -32,6 +38,21 @@ void validatePath(const TaskSpec& path);
 // "<path>_segment<i>". Throws TaskError naming the segment (e.g. a waypoint within reach of where
 // the previous one was reached).
 TaskSpec segmentTask(const TaskSpec& path, int i, const Pose2D& start);
+
+// A seeded random path (the evaluation's): start at the origin heading +x; waypoints_min..max
+// waypoints (inclusive), each leg leg_min..leg_max m long; the first leg's bearing uniform in
+// +-first_bearing (rad), each later leg turning by a uniform angle in +-max_turn from the previous
+// leg (either way). Redrawn until validatePath accepts it. Path k of a seed depends on (seed, k) only.
+struct RandomPathOptions {
+  int waypoints_min = 3, waypoints_max = 5;
+  double leg_min = 1.0, leg_max = 2.0;  // m
+  double first_bearing = 0.0;           // rad
+  double max_turn = 1.5707963267948966; // rad
+  double reach_radius = 0.2;            // m
+  double time_limit = 40.0;             // s per segment
+  RewardParams reward;
+};
+TaskSpec randomPath(const RandomPathOptions& options, std::uint64_t seed, int k);
 
 // The waypoint in force, advanced on the nose's positions as Task::update advances its targets.
 class WaypointFollower {

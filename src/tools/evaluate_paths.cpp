@@ -1,0 +1,203 @@
+// Paths by sub-goals, evaluated without ROS: a trained path folder on its own path, or N seeded
+// random paths (or single targets), each trained by sub-goals (train_path's PathTrainer) and then
+// run as the graph runs it (runPath). Prints per path: waypoints reached, success, the worst
+// segment's final deviation, energy per metre, mux ticks rate-limited, training wall-clock; then the
+// success rate and median [min, max] over the paths.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "asc_fish/core/cpg/random_gait.h"
+#include "asc_fish/core/episode/path.h"
+#include "asc_fish/core/training/path_trainer.h"
+
+using namespace asc_fish;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kUsage =
+    "usage: evaluate_paths --results DIR                      a path results folder (train_path) on its path\n"
+    "       evaluate_paths --random N --work DIR [--seed S] [--waypoints MIN,MAX] [--legs MIN,MAX]\n"
+    "                      [--bearing DEG] [--turn DEG] [--reach M] [--config config/train.yaml]\n"
+    "                      [--threads N] [--init hand|PARAMS.yaml] [--csv FILE] [--quiet]\n"
+    "  --random N: N seeded random paths (path k of seed S depends on (S, k) only), each trained by\n"
+    "      sub-goals in DIR/path_<k>/ (resumed when run again) and then run; --waypoints 1,1 gives\n"
+    "      single targets (e.g. --waypoints 1,1 --legs 1.5,4 --bearing 180: the issue's random targets)\n"
+    "  defaults: --seed 1 --waypoints 3,5 --legs 1.0,2.0 --bearing 0 --turn 90 --reach 0.2\n"
+    "Exit status: 0 done, 1 an error (named), 2 a usage error.\n";
+
+[[noreturn]] void usageError(const std::string& why) {
+  std::cerr << "evaluate_paths: " << why << "\n" << kUsage;
+  std::exit(2);
+}
+
+std::pair<double, double> pairOf(const std::string& flag, const std::string& v) {
+  const std::size_t c = v.find(',');
+  if (c == std::string::npos) usageError(flag + " needs MIN,MAX");
+  try {
+    return {std::stod(v.substr(0, c)), std::stod(v.substr(c + 1))};
+  } catch (const std::exception&) {
+    usageError(flag + " needs two numbers MIN,MAX");
+  }
+}
+
+struct Row {
+  std::string name;
+  int waypoints = 0;
+  PathRunResult run;
+  double train_s = 0.0;
+  std::string note;
+};
+
+std::string stats(std::vector<double> v) {
+  if (v.empty()) return "-";
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  const double median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  char buf[96];
+  std::snprintf(buf, sizeof(buf), "%.3g [%.3g, %.3g]", median, v.front(), v.back());
+  return buf;
+}
+
+std::vector<SegmentPolicy> policiesOf(const PathController& c, std::vector<std::unique_ptr<Compensator>>* keep) {
+  std::vector<SegmentPolicy> p;
+  for (const SegmentController& s : c.segments) {
+    keep->push_back(s.policy_file.empty() ? nullptr : loadPolicyCompensator(s.policy_file));
+    p.push_back({s.params, keep->back().get()});
+  }
+  return p;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string src = ASC_FISH_SOURCE_DIR;
+  std::string results, work, config_path = src + "/config/train.yaml", csv, init = "hand";
+  long random_n = -1, seed = 1, threads = -1;
+  bool quiet = false;
+  RandomPathOptions ro;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) usageError(a + " needs a value");
+      return argv[++i];
+    };
+    try {
+      if (a == "--results") results = next();
+      else if (a == "--work") work = next();
+      else if (a == "--config") config_path = next();
+      else if (a == "--csv") csv = next();
+      else if (a == "--init") init = next();
+      else if (a == "--random") random_n = std::stol(next());
+      else if (a == "--seed") seed = std::stol(next());
+      else if (a == "--threads") threads = std::stol(next());
+      else if (a == "--waypoints") {
+        const auto p = pairOf(a, next());
+        ro.waypoints_min = static_cast<int>(p.first);
+        ro.waypoints_max = static_cast<int>(p.second);
+      } else if (a == "--legs") {
+        const auto p = pairOf(a, next());
+        ro.leg_min = p.first;
+        ro.leg_max = p.second;
+      } else if (a == "--bearing") ro.first_bearing = std::stod(next()) * M_PI / 180.0;
+      else if (a == "--turn") ro.max_turn = std::stod(next()) * M_PI / 180.0;
+      else if (a == "--reach") ro.reach_radius = std::stod(next());
+      else if (a == "--quiet") quiet = true;
+      else usageError("unknown argument '" + a + "'");
+    } catch (const std::invalid_argument&) {
+      usageError(a + " needs a number");
+    }
+  }
+  if (results.empty() == (random_n < 0)) usageError("give --results DIR or --random N");
+  if (random_n >= 0 && (random_n < 1 || work.empty())) usageError("--random needs N >= 1 and --work DIR");
+  if (seed < 0) usageError("--seed must be >= 0");
+  try {
+    FishSim sim(defaultModelPath());
+    std::vector<Row> rows;
+    if (!results.empty()) {
+      const PathController c = loadPathController(results);
+      std::vector<std::unique_ptr<Compensator>> keep;
+      Row r;
+      r.name = c.path.name;
+      r.waypoints = static_cast<int>(c.path.targets.size());
+      r.run = runPath(sim, c.path, policiesOf(c, &keep), false);
+      std::ifstream f(results + "/summary.json");
+      std::ostringstream s;
+      s << f.rdbuf();
+      const std::size_t at = s.str().find("\"wall_clock_s\": ");
+      if (at != std::string::npos) r.train_s = std::stod(s.str().substr(at + 16));
+      rows.push_back(r);
+    } else {
+      TrainConfig config = loadTrainConfig(config_path);
+      if (threads > 0) config.threads = config.es.threads = static_cast<int>(threads);
+      config.validate();
+      const CpgParams initial = init == "hand" ? loadCpgParams(src + "/config/cpg_hand_gait.yaml") : loadCpgParams(init);
+      for (long k = 0; k < random_n; ++k) {
+        const TaskSpec path = randomPath(ro, static_cast<std::uint64_t>(seed), static_cast<int>(k));
+        const std::string dir = (fs::path(work) / ("path_" + std::to_string(k))).string();
+        Row r;
+        r.name = path.name;
+        r.waypoints = static_cast<int>(path.targets.size());
+        if (!quiet) {
+          std::printf("evaluate_paths: path %ld/%ld %s:", k + 1, random_n, path.name.c_str());
+          for (const auto& w : path.targets) std::printf(" (%.2f, %.2f)", w.x(), w.y());
+          std::printf(" -> %s\n", dir.c_str());
+          std::fflush(stdout);
+        }
+        PathTrainer trainer(sim, path, config, initial, dir);
+        try {
+          const PathTrainResult t = trainer.run();
+          r.run = t.run;
+          r.train_s = t.wall_clock_s;
+        } catch (const PathTrainingError& e) {
+          // The segments before the failed one were trained and hand over; the path is not reached.
+          r.note = e.what();
+          std::ifstream f(dir + "/summary.json");
+          std::ostringstream s;
+          s << f.rdbuf();
+          const std::size_t at = s.str().find("\"failed_segment\": ");
+          r.run.reached = at == std::string::npos ? 0 : std::stoi(s.str().substr(at + 18));
+          r.run.success = false;
+          r.run.energy_per_m = std::numeric_limits<double>::quiet_NaN();
+          r.run.max_deviation_pct = std::numeric_limits<double>::quiet_NaN();
+        }
+        rows.push_back(r);
+      }
+    }
+    std::printf("%-14s %9s %7s %7s %12s %12s %12s %10s\n", "path", "waypoints", "reached", "success", "max_dev_%",
+                "energy_J/m", "rate_limited", "train_s");
+    std::vector<double> dev, epm, train;
+    int successes = 0;
+    std::ostringstream out;
+    out << "path,waypoints,reached,success,max_deviation_pct,energy_j,energy_per_m,rate_limited_ticks,train_s\n";
+    for (const Row& r : rows) {
+      std::printf("%-14s %9d %7d %7s %12.2f %12.2f %12ld %10.0f%s%s\n", r.name.c_str(), r.waypoints, r.run.reached,
+                  r.run.success ? "yes" : "no", r.run.max_deviation_pct, r.run.energy_per_m, r.run.rate_limited_ticks,
+                  r.train_s, r.note.empty() ? "" : "  ", r.note.c_str());
+      out << r.name << "," << r.waypoints << "," << r.run.reached << "," << (r.run.success ? 1 : 0) << ","
+          << r.run.max_deviation_pct << "," << r.run.energy_j << "," << r.run.energy_per_m << ","
+          << r.run.rate_limited_ticks << "," << r.train_s << "\n";
+      if (r.run.success) {
+        ++successes;
+        dev.push_back(r.run.max_deviation_pct);
+        epm.push_back(r.run.energy_per_m);
+      }
+      train.push_back(r.train_s);
+    }
+    std::printf("success %d/%zu (%.0f %%); over the successes: max deviation %s %%, energy per metre %s J/m; "
+                "training wall-clock per path %s s\n",
+                successes, rows.size(), 100.0 * successes / rows.size(), stats(dev).c_str(), stats(epm).c_str(),
+                stats(train).c_str());
+    if (!csv.empty()) std::ofstream(csv) << out.str();
+  } catch (const std::exception& e) {
+    std::cerr << "evaluate_paths: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
