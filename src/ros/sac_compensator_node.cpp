@@ -253,7 +253,10 @@ void SacCompensatorNode::onTarget(const geometry_msgs::PointStamped::ConstPtr& m
     ROS_WARN_THROTTLE(5.0, "sac_compensator: /fish/target (%.3f, %.3f) is no waypoint of the path; segment %d's policy",
                       target_.x(), target_.y(), best);
   }
-  if (best != segment_) ROS_INFO("sac_compensator: segment %d's policy (waypoint %d in force)", best, best);
+  if (best != segment_) {
+    ROS_INFO("sac_compensator: segment %d's policy (waypoint %d in force)", best, best);
+    fade_pending_ = true;
+  }
   segment_ = best;
 }
 
@@ -363,10 +366,26 @@ void SacCompensatorNode::publish(const std_msgs::Header& header, const JointVect
   out.header.stamp = header.stamp;
   out.header.frame_id = header.frame_id;
   const double k = params_.compensator.action_scale;
+  // A switch of segment fades the new output in from the compensation in force (switchFade), as
+  // Rollout does from a start state; a new episode starts without one.
+  JointVector u = action;
+  if (isEpisodeStart(header)) fade_pending_ = fading_ = false;
+  if (fade_pending_) {
+    fade_offset_ = last_published_ - action;
+    fade_start_ = header.stamp;
+    fade_pending_ = false;
+    fading_ = true;
+  }
+  if (fading_) {
+    const double since = (header.stamp - fade_start_).toSec();
+    if (since >= kSwitchFadeSeconds || since < 0.0) fading_ = false;
+    else u = switchFade(action, fade_offset_, since);
+  }
   for (int j = 0; j < kNumJoints; ++j) {
     out.name.push_back(jointNames()[j]);
     // The learner already bounds its output; the clamp keeps the contract whatever it returns.
-    out.position.push_back(std::min(k, std::max(-k, action[j])));
+    last_published_[j] = std::min(k, std::max(-k, u[j]));
+    out.position.push_back(last_published_[j]);
   }
   compensation_pub_.publish(out);
 }

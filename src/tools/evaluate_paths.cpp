@@ -170,19 +170,19 @@ int main(int argc, char** argv) {
         rows.push_back(r);
       }
     }
-    std::printf("%-14s %9s %7s %7s %12s %12s %12s %10s\n", "path", "waypoints", "reached", "success", "max_dev_%",
-                "energy_J/m", "rate_limited", "train_s");
+    std::printf("%-14s %9s %7s %7s %12s %12s %12s %12s %10s\n", "path", "waypoints", "reached", "success", "max_dev_%",
+                "energy_J/m", "rate_limited", "after_switch", "train_s");
     std::vector<double> dev, epm, train;
     int successes = 0;
     std::ostringstream out;
-    out << "path,waypoints,reached,success,max_deviation_pct,energy_j,energy_per_m,rate_limited_ticks,train_s\n";
+    out << "path,waypoints,reached,success,max_deviation_pct,energy_j,energy_per_m,rate_limited_ticks,rate_limited_after_switch,train_s\n";
     for (const Row& r : rows) {
-      std::printf("%-14s %9d %7d %7s %12.2f %12.2f %12ld %10.0f%s%s\n", r.name.c_str(), r.waypoints, r.run.reached,
+      std::printf("%-14s %9d %7d %7s %12.2f %12.2f %12ld %12ld %10.0f%s%s\n", r.name.c_str(), r.waypoints, r.run.reached,
                   r.run.success ? "yes" : "no", r.run.max_deviation_pct, r.run.energy_per_m, r.run.rate_limited_ticks,
-                  r.train_s, r.note.empty() ? "" : "  ", r.note.c_str());
+                  r.run.rate_limited_after_switch, r.train_s, r.note.empty() ? "" : "  ", r.note.c_str());
       out << r.name << "," << r.waypoints << "," << r.run.reached << "," << (r.run.success ? 1 : 0) << ","
           << r.run.max_deviation_pct << "," << r.run.energy_j << "," << r.run.energy_per_m << ","
-          << r.run.rate_limited_ticks << "," << r.train_s << "\n";
+          << r.run.rate_limited_ticks << "," << r.run.rate_limited_after_switch << "," << r.train_s << "\n";
       if (r.run.success) {
         ++successes;
         dev.push_back(r.run.max_deviation_pct);

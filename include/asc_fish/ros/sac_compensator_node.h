@@ -13,7 +13,8 @@
 // episode-start marker (episode_marker.h) reaches the mux; that marker also ends the transition chain.
 // With ~path_dir (a path results folder, train_path) it holds one policy per segment and acts with
 // the one of the waypoint in force: the segment whose waypoint is /fish/target (the nearest one); a
-// segment trained as the CPG alone compensates with zero.
+// segment trained as the CPG alone compensates with zero. At a switch the new policy's output fades in
+// from the compensation in force over 0.2 s (core switchFade), as in training.
 #include <functional>
 #include <memory>
 #include <string>
@@ -89,6 +90,11 @@ class SacCompensatorNode {
   std::vector<std::unique_ptr<Compensator>> segment_policies_;  // ~path_dir: per segment, null = CPG alone
   std::vector<Eigen::Vector2d> segment_waypoints_;
   int segment_ = 0;
+  // The fade of a switch of segment (switchFade): pending until the next tick, then for 0.2 s.
+  bool fade_pending_ = false, fading_ = false;
+  JointVector fade_offset_ = JointVector::Zero();
+  JointVector last_published_ = JointVector::Zero();
+  ros::Time fade_start_;
   bool learning_ = false;
   bool active_ = true;
 

@@ -109,6 +109,11 @@ TaskSpec randomPath(const RandomPathOptions& o, std::uint64_t seed, int k) {
   }
 }
 
+JointVector switchFade(const JointVector& u_new, const JointVector& d, double since_switch) {
+  const double w = 1.0 - since_switch / kSwitchFadeSeconds;
+  return w > 0.0 ? JointVector(u_new + d * w) : u_new;
+}
+
 WaypointFollower::WaypointFollower(const Eigen::Vector2d& start, const std::vector<Eigen::Vector2d>& waypoints,
                                    double reach_radius)
     : start_(start), waypoints_(waypoints), reach_radius_(reach_radius) {

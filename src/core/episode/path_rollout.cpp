@@ -37,7 +37,10 @@ PathRunResult runPath(const FishSim& sim, const TaskSpec& path, const std::vecto
       const double k_l = mc.compensation_limit;
       const JointVector sum = tick.cpg_command + tick.compensation.cwiseMax(-k_l).cwiseMin(k_l);
       const JointVector want = sum.cwiseMax(mc.limits.lower).cwiseMin(mc.limits.upper);
-      if ((want - tick.applied).cwiseAbs().maxCoeff() > 1e-12) ++out.rate_limited_ticks;
+      if ((want - tick.applied).cwiseAbs().maxCoeff() > 1e-12) {
+        ++out.rate_limited_ticks;
+        if (i > 0 && tick.step * rollout.sim().controlPeriod() < 0.5) ++out.rate_limited_after_switch;
+      }
     };
     RolloutResult r = rollout.run(policies[i].params, o);
     const EpisodeMetrics& m = r.metrics;

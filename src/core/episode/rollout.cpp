@@ -1,5 +1,7 @@
 #include "asc_fish/core/episode/rollout.h"
 
+#include "asc_fish/core/episode/path.h"
+
 #include "asc_fish/core/util/atomic_file.h"
 #include "asc_fish/core/sim/trajectory_io.h"
 
@@ -103,6 +105,10 @@ RolloutResult Rollout::runEpisode(const CpgParams& params, const Options& option
   recorder.reset(state);
 
   RolloutResult result;
+  // Going on from a compensation that is not zero: it fades into this episode's (switchFade).
+  const bool fading = from && !from->compensation.isZero();
+  const bool compensating = options.compensator || fading;
+  JointVector fade_offset = JointVector::Zero();
   // A generous bound on ticks: the time limit ends the episode long before.
   const int max_steps = static_cast<int>(std::ceil(task_.spec().time_limit / dt)) + 1;
   for (int k = 0; k < max_steps; ++k) {
@@ -121,12 +127,16 @@ RolloutResult Rollout::runEpisode(const CpgParams& params, const Options& option
         }
       }
     }
+    if (fading) {
+      if (k == 0) fade_offset = from->compensation - tick.compensation;
+      tick.compensation = switchFade(tick.compensation, fade_offset, k * dt);
+    }
     // The graph stamps tick k with the state's time; the mux only uses differences, so t_k = k * dt.
     const double t = t0 + k * dt;
     if (mux_.submitCpg(jointNameList(), toStd(tick.cpg_command), t)) {
       throw std::logic_error("Rollout: the mux refused the CPG command");  // finite by construction
     }
-    if (options.compensator && mux_.submitCompensation(jointNameList(), toStd(tick.compensation), t)) {
+    if (compensating && mux_.submitCompensation(jointNameList(), toStd(tick.compensation), t)) {
       throw std::logic_error("Rollout: the mux refused the compensation");  // checked finite above
     }
     const MuxOutput out = mux_.update(t);
@@ -162,6 +172,7 @@ RolloutResult Rollout::runEpisode(const CpgParams& params, const Options& option
         end->cpg = cpg_.state();
         end->mux = std::make_shared<const ServoMux>(mux_);
         end->mux_time = t + dt;
+        end->compensation = tick.compensation;
         result.end = end;
       }
       break;

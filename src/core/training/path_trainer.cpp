@@ -110,6 +110,7 @@ void PathTrainer::writeSummary(const PathTrainResult& r, int failed_segment) con
     << ",\n  \"max_deviation_pct\": " << num(p.max_deviation_pct) << ",\n  \"energy_j\": " << num(p.energy_j)
     << ",\n  \"progress_m\": " << num(p.progress_m) << ",\n  \"energy_per_m\": " << num(p.energy_per_m)
     << ",\n  \"duration_s\": " << num(p.duration_s) << ",\n  \"rate_limited_ticks\": " << p.rate_limited_ticks
+    << ",\n  \"rate_limited_after_switch\": " << p.rate_limited_after_switch
     << ",\n  \"episodes\": " << r.episodes << ",\n  \"wall_clock_s\": " << num(r.wall_clock_s)
     << ",\n  \"segments\": [";
   for (std::size_t i = 0; i < p.segments.size(); ++i) s << (i ? ", " : "") << "\n    " << metricsJson(p.segments[i]);

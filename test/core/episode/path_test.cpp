@@ -214,6 +214,37 @@ TEST_F(PathRolloutTest, SwitchNeverBindsTheRateLimit) {
   EXPECT_GT(runPath(*sim_, path, {{hand_, nullptr}, {turn, nullptr}}, false, slow).rate_limited_ticks, 100);
 }
 
+// A new compensator after a switch fades in from the compensation in force: from +K_l to the new
+// policy's -K_l over 0.2 s, never a jump of 2 K_l in one tick.
+TEST_F(PathRolloutTest, CompensationFadesInAfterASwitch) {
+  const TaskSpec path = straightPath();
+  Rollout first(*sim_, segmentTask(path, 0, path.start));
+  Rollout::Options o;
+  o.capture_end = true;
+  o.compensator = [](const FishState&, const Eigen::Vector2d&, const JointVector&) {
+    return JointVector::Constant(0.03);
+  };
+  const RolloutResult a = first.run(hand_, o);
+  ASSERT_TRUE(a.end);
+  EXPECT_EQ(a.end->compensation, JointVector::Constant(0.03));
+  Rollout second(*sim_, segmentTask(path, 1, a.end->pose));
+  Rollout::Options o2;
+  o2.start = a.end.get();
+  o2.compensator = [](const FishState&, const Eigen::Vector2d&, const JointVector&) {
+    return JointVector::Constant(-0.03);
+  };
+  std::vector<JointVector> u;
+  o2.on_tick = [&](const RolloutTick& t) { u.push_back(t.compensation); };
+  second.run(hand_, o2);
+  ASSERT_GT(u.size(), 20u);
+  EXPECT_NEAR(u[0](0), 0.03, 1e-12);
+  for (std::size_t k = 1; k < u.size(); ++k) {
+    EXPECT_LE((u[k] - u[k - 1]).cwiseAbs().maxCoeff(), 0.06 * 0.02 / kSwitchFadeSeconds + 1e-12) << "tick " << k;
+  }
+  EXPECT_NEAR(u[10](0), -0.03, 1e-12);  // 0.2 s after the switch: the new policy alone
+  EXPECT_NEAR(u[5](0), 0.0, 1e-12);
+}
+
 TEST_F(PathRolloutTest, RefusesAPolicyCountThatIsNotTheWaypoints) {
   EXPECT_THROW(runPath(*sim_, straightPath(), {{hand_, nullptr}}, false), std::invalid_argument);
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "asc_fish/core/episode/task.h"
+#include "asc_fish/core/sim/fish_types.h"
 
 namespace asc_fish {
 
@@ -53,6 +54,17 @@ struct RandomPathOptions {
   RewardParams reward;
 };
 TaskSpec randomPath(const RandomPathOptions& options, std::uint64_t seed, int k);
+
+// At a switch of segment the new compensator's output fades in from the compensation in force:
+// for kSwitchFadeSeconds the compensation is u_new + d (1 - s / kSwitchFadeSeconds), s the time
+// since the switch and d = u_old - u_new at the switch's first tick, so the compensation moves at
+// most |d| / kSwitchFadeSeconds <= 2 K_l / 0.2 s (0.2 rad/s) faster than the policies themselves.
+// Without it a switch jumps u_l by up to 2 K_l in one tick, on top of the CPG's swing, and the
+// mux's rate limit binds (measured on config/task_waypoints.yaml: 6 ticks, all at switches).
+// The CPG needs none: new parameters only change the Hopf oscillators' targets. Rollout (a start
+// state) and sac_compensator (~path_dir) both apply it.
+constexpr double kSwitchFadeSeconds = 0.2;
+JointVector switchFade(const JointVector& u_new, const JointVector& d, double since_switch);
 
 // The waypoint in force, advanced on the nose's positions as Task::update advances its targets.
 class WaypointFollower {

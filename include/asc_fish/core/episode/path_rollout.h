@@ -29,6 +29,8 @@ struct PathRunResult {
   // u_g + clamp(u_l) within the joint limits differed from what it sent. A switch of segment that
   // jumped the command would show here.
   long rate_limited_ticks = 0;
+  // Of those, the ticks in the first 0.5 s after a switch of segment (what a switch would cause).
+  long rate_limited_after_switch = 0;
   std::vector<TrajectoryRow> trajectory;  // the whole path, time and energy running on
 };
 

@@ -65,6 +65,8 @@ struct RolloutStart {
   HopfCpg::State cpg;
   std::shared_ptr<const ServoMux> mux;
   double mux_time = 0.0;  // the mux clock of the episode's first tick
+  // The compensation of the last tick: the episode's compensation fades in from it (switchFade).
+  JointVector compensation = JointVector::Zero();
 };
 
 struct RolloutResult {
@@ -89,8 +91,9 @@ class Rollout {
     // world->params.command_delay_ticks. Null: the nominal world, bit-identical to before.
     const EpisodeWorld* world = nullptr;
     // Go on from this state instead of the task's start at rest (not owned; must outlive run()).
-    // The CPG steps at tick 0 too (it is running), the mux keeps its history; a world's start
-    // offset is not applied. Null: start at rest, bit-identical to before.
+    // The CPG steps at tick 0 too (it is running), the mux keeps its history, the compensation
+    // fades in from the start's (switchFade, path.h); a world's start offset is not applied.
+    // Null: start at rest, bit-identical to before.
     const RolloutStart* start = nullptr;
     bool capture_end = false;  // fill RolloutResult::end
   };
