@@ -73,6 +73,13 @@ TEST(CpgGlobalBadParams, RefusesBadOrMissingCpgParameters) {
   expectRefused("cpg_no_params", "", "~amplitude");
 }
 
+TEST(CpgGlobalBadParams, RefusesABadPathFolder) {
+  const std::string fixture = ros::package::getPath("asc_fish") + "/test/ros/path_fixture";
+  expectRefused("cpg_path_and_file", "_path_dir:=" + fixture + " _params_file:=" + handGait(),
+                "path_dir and ~params_file are both set");
+  expectRefused("cpg_path_missing", "_path_dir:=/nonexistent/path", "has no segments.yaml");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {

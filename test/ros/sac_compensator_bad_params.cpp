@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include <ros/package.h>
 #include <ros/ros.h>
 
 namespace {
@@ -50,6 +51,13 @@ void expectRefused(const std::string& args, const std::string& expected) {
 TEST(SacCompensatorBadParams, KlOutOfRange) {
   expectRefused("_k_l:=0.5", "~k_l = 0.5 is invalid");
   expectRefused("_k_l:=-1.0", "~k_l = -1 is invalid");
+}
+
+TEST(SacCompensatorBadParams, PathFolder) {
+  const std::string fixture = ros::package::getPath("asc_fish") + "/test/ros/path_fixture";
+  expectRefused("_path_dir:=" + fixture + " _policy_file:=/tmp/x.bin", "give ~path_dir");
+  expectRefused("_path_dir:=" + fixture + " _learning:=true", "do not learn");
+  expectRefused("_path_dir:=/nonexistent/path", "has no segments.yaml");
 }
 
 TEST(SacCompensatorBadParams, OtherParameters) {
