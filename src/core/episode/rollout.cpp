@@ -112,6 +112,9 @@ RolloutResult Rollout::runEpisode(const CpgParams& params, const Options& option
   // A generous bound on ticks: the time limit ends the episode long before.
   const int max_steps = static_cast<int>(std::ceil(task_.spec().time_limit / dt)) + 1;
   for (int k = 0; k < max_steps; ++k) {
+    if (options.cpg_params) {
+      if (const std::optional<CpgParams> p = options.cpg_params(state, task_.currentTarget())) cpg_.setParams(*p);
+    }
     if (k > 0 || from) cpg_.step(dt);
     RolloutTick tick;
     tick.step = k;

@@ -15,6 +15,7 @@
 #include <functional>
 #include <iosfwd>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -96,6 +97,10 @@ class Rollout {
     // Null: start at rest, bit-identical to before.
     const RolloutStart* start = nullptr;
     bool capture_end = false;  // fill RolloutResult::end
+    // Called at every tick before the CPG steps, with the state and the current target: the CPG
+    // parameters to run from this tick on (set without a restart), or none to keep them. A
+    // controller family that follows the bearing to its target (BearingFamily) runs through it.
+    std::function<std::optional<CpgParams>(const FishState&, const Eigen::Vector2d&)> cpg_params;
   };
 
   // `mux` defaults to ServoMuxConfig{}, whose values are those of config/servo_mux.yaml (a test

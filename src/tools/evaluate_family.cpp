@@ -1,0 +1,127 @@
+// One controller family for any target (issue 16 part 2, a first measurement, ROS-free): a straight
+// gait and a left-turn gait, the right turn mirrored, blended by the bearing to the target
+// (BearingFamily), no compensator, no retraining. Runs N seeded random targets from rest at the
+// origin heading +x and prints success, deviation and energy per metre.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "asc_fish/core/cpg/bearing_family.h"
+#include "asc_fish/core/episode/rollout.h"
+#include "asc_fish/core/learning/compensator_observation.h"
+#include "asc_fish/core/util/random.h"
+
+using namespace asc_fish;
+
+namespace {
+
+const char* kUsage =
+    "usage: evaluate_family --straight CPG.yaml --left CPG.yaml [--saturation DEG] [--random N] [--seed S]\n"
+    "                       [--distance MIN,MAX] [--bearing DEG] [--reach M] [--time-limit S] [--csv FILE]\n"
+    "  target k of seed S: distance uniform in MIN,MAX (default 1.5,4 m), bearing uniform in +-DEG\n"
+    "  (default 180) from the start heading; defaults --random 100 --seed 1 --reach 0.1 --time-limit 60\n"
+    "  --saturation 30 (the bearing at which the turn gait runs alone)\n"
+    "Exit status: 0 done, 1 an error (named), 2 a usage error.\n";
+
+[[noreturn]] void usageError(const std::string& why) {
+  std::cerr << "evaluate_family: " << why << "\n" << kUsage;
+  std::exit(2);
+}
+
+std::string stats(std::vector<double> v) {
+  if (v.empty()) return "-";
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  char buf[96];
+  std::snprintf(buf, sizeof(buf), "%.3g [%.3g, %.3g]", n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v.front(),
+                v.back());
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string straight, left, csv;
+  long n = 100, seed = 1;
+  double sat_deg = 30.0, dmin = 1.5, dmax = 4.0, bearing_deg = 180.0, reach = 0.1, time_limit = 60.0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) usageError(a + " needs a value");
+      return argv[++i];
+    };
+    try {
+      if (a == "--straight") straight = next();
+      else if (a == "--left") left = next();
+      else if (a == "--csv") csv = next();
+      else if (a == "--random") n = std::stol(next());
+      else if (a == "--seed") seed = std::stol(next());
+      else if (a == "--saturation") sat_deg = std::stod(next());
+      else if (a == "--bearing") bearing_deg = std::stod(next());
+      else if (a == "--reach") reach = std::stod(next());
+      else if (a == "--time-limit") time_limit = std::stod(next());
+      else if (a == "--distance") {
+        const std::string v = next();
+        const std::size_t c = v.find(',');
+        if (c == std::string::npos) usageError("--distance needs MIN,MAX");
+        dmin = std::stod(v.substr(0, c));
+        dmax = std::stod(v.substr(c + 1));
+      } else usageError("unknown argument '" + a + "'");
+    } catch (const std::invalid_argument&) {
+      usageError(a + " needs a number");
+    }
+  }
+  if (straight.empty() || left.empty()) usageError("--straight and --left are required");
+  if (n < 1 || seed < 0 || !(dmin > reach) || dmax < dmin) usageError("need N >= 1, seed >= 0, reach < MIN <= MAX");
+  try {
+    BearingFamily family;
+    family.straight = loadCpgParams(straight);
+    family.left = loadCpgParams(left);
+    family.saturation = sat_deg * M_PI / 180.0;
+    family.validate();
+    FishSim sim(defaultModelPath());
+    Rng rng(static_cast<std::uint64_t>(seed) * 7919ULL + 3);
+    std::vector<double> dev_all, epm, speed;
+    int ok = 0;
+    std::string rows = "k,x,y,distance_m,bearing_deg,success,reason,deviation_pct,energy_j,energy_per_m,duration_s\n";
+    for (long k = 0; k < n; ++k) {
+      const double d = rng.uniform(dmin, dmax), b = rng.uniform(-bearing_deg, bearing_deg) * M_PI / 180.0;
+      TaskSpec task;
+      task.name = "target" + std::to_string(k);
+      task.targets = {Eigen::Vector2d(d * std::cos(b), d * std::sin(b))};
+      task.reach_radius = reach;
+      task.time_limit = time_limit;
+      Rollout rollout(sim, task);
+      Rollout::Options o;
+      o.cpg_params = [&](const FishState& s, const Eigen::Vector2d& target) -> std::optional<CpgParams> {
+        return family.at(headingError(s.pose, target));
+      };
+      const EpisodeMetrics m = rollout.run(family.straight, o).metrics;
+      dev_all.push_back(m.deviation_pct);
+      if (m.success) {
+        ++ok;
+        epm.push_back(m.energy_per_m);
+        speed.push_back(m.speed_mps);
+      }
+      char line[256];
+      std::snprintf(line, sizeof(line), "%ld,%.4f,%.4f,%.4f,%.2f,%d,%s,%.4f,%.4f,%.4f,%.2f\n", k, task.targets[0].x(),
+                    task.targets[0].y(), d, b * 180.0 / M_PI, m.success ? 1 : 0, toString(m.reason), m.deviation_pct,
+                    m.energy_j, m.energy_per_m, m.duration_s);
+      rows += line;
+    }
+    std::printf("evaluate_family: %ld random targets (seed %ld, %.2f-%.2f m, bearing +-%.0f deg, reach %.2f m): "
+                "success %d/%ld (%.0f %%)\n  deviation (all) %s %%; over the successes: energy per metre %s J/m, "
+                "speed %s m/s\n",
+                n, seed, dmin, dmax, bearing_deg, reach, ok, n, 100.0 * ok / n, stats(dev_all).c_str(),
+                stats(epm).c_str(), stats(speed).c_str());
+    if (!csv.empty()) std::ofstream(csv) << rows;
+  } catch (const std::exception& e) {
+    std::cerr << "evaluate_family: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
