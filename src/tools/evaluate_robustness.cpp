@@ -27,6 +27,7 @@
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/episode/robustness_grid.h"
 #include "asc_fish/core/episode/rollout.h"
+#include "asc_fish/core/training/path_controller.h"
 #include "asc_fish/core/episode/task.h"
 #include "asc_fish/core/util/thread_pool.h"
 #include "asc_fish/core/sim/world_randomiser.h"
@@ -83,16 +84,8 @@ Controller loadController(const std::string& dir, const std::string& label, bool
 
 std::unique_ptr<Compensator> loadPolicy(const std::string& path, double* action_scale) {
   // The file names its own algorithm, sizes and scale; load() checks them again (as evaluate_gait).
-  const PolicyFileContents c = readPolicyFile(path);
-  CompensatorConfig cc;
-  cc.algorithm = c.algorithm;
-  cc.obs_dim = kCompensatorObsDim;
-  cc.act_dim = kNumJoints;
-  cc.hidden_sizes = c.hidden_sizes;
-  cc.action_scale = c.action_scale;
-  std::unique_ptr<Compensator> p = makeCompensator(cc);
-  p->load(path);
-  *action_scale = cc.action_scale;
+  std::unique_ptr<Compensator> p = loadPolicyCompensator(path);
+  *action_scale = p->actionScale();
   return p;
 }
 
