@@ -61,7 +61,10 @@ MujocoFishSimNode::MujocoFishSimNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh),
       pnh_(pnh),
       config_(readConfig(pnh)),
-      sim_(config_.model_path, FishSimOptions{config_.control_period}) {
+      sim_(config_.model_path, FishSimOptions{config_.control_period}),
+      nominal_model_(mj_copyModel(nullptr, sim_.model())) {
+  if (!nominal_model_) throw ModelError("mujoco_fish_sim: cannot copy the model " + config_.model_path);
+  next_world_ = worldParamsOf(*nominal_model_);
   sim_.reset(config_.start);
   if (config_.publish_clock) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
   // In lockstep the simulator waits for the controllers, not for listeners (the trainer, rosbag):
@@ -76,6 +79,7 @@ MujocoFishSimNode::MujocoFishSimNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   command_sub_ = nh_.subscribe("fish/servo_command", 10, &MujocoFishSimNode::onCommand, this,
                                ros::TransportHints().tcpNoDelay());
   reset_srv_ = pnh_.advertiseService("reset", &MujocoFishSimNode::onReset, this);
+  set_world_srv_ = pnh_.advertiseService("set_world", &MujocoFishSimNode::onSetWorld, this);
   pause_srv_ = pnh_.advertiseService("pause", &MujocoFishSimNode::onPause, this);
   step_srv_ = pnh_.advertiseService("step", &MujocoFishSimNode::onStep, this);
   ROS_INFO("mujoco_fish_sim: model %s, %s mode, control period %.4f s (%d substeps)%s",
@@ -119,6 +123,7 @@ bool MujocoFishSimNode::onReset(ResetSim::Request& req, ResetSim::Response& res)
   std::lock_guard<std::mutex> lock(mutex_);
   // Time stays monotonic over resets: the new episode starts one tick after the last.
   time_origin_ += sim_.time() + config_.control_period;
+  applyNextWorld();
   sim_.reset(Pose2D{req.x, req.y, req.yaw});
   episode_start_ = true;
   command_ = JointVector::Zero();
@@ -128,6 +133,30 @@ bool MujocoFishSimNode::onReset(ResetSim::Request& req, ResetSim::Response& res)
   res.message = "reset";
   res.stamp = state_stamp_;
   return true;
+}
+
+bool MujocoFishSimNode::onSetWorld(SetWorld::Request& req, SetWorld::Response& res) {
+  try {
+    const WorldParams w = worldParamsWith(worldParamsOf(*nominal_model_), req.keys, req.values, req.command_delay_ticks);
+    std::lock_guard<std::mutex> lock(mutex_);
+    next_world_ = w;
+  } catch (const std::invalid_argument& e) {
+    res.success = false;
+    res.message = e.what();
+    return true;
+  }
+  res.success = true;
+  res.message = req.keys.empty() && req.command_delay_ticks == 0 ? "the model's own world from the next reset"
+                                                                 : "world set for the next reset";
+  return true;
+}
+
+void MujocoFishSimNode::applyNextWorld() {
+  // From the loaded model every time, as Rollout does, so one episode's world never leaks into the next.
+  restoreWorldParams(*nominal_model_, sim_.mutableModel());
+  applyWorldParams(next_world_, *nominal_model_, sim_.mutableModel());
+  delay_ticks_ = next_world_.command_delay_ticks;
+  in_flight_.clear();
 }
 
 bool MujocoFishSimNode::onPause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
@@ -217,13 +246,22 @@ void MujocoFishSimNode::publishState() {
 }
 
 void MujocoFishSimNode::stepOnce() {
-  const StepStatus st = sim_.step(command_);
+  JointVector applied = command_;
+  if (delay_ticks_ > 0) {
+    // As Rollout: until the first command has travelled, the servos hold the episode's first one.
+    if (in_flight_.empty()) in_flight_.assign(delay_ticks_, command_);
+    in_flight_.push_back(command_);
+    applied = in_flight_.front();
+    in_flight_.pop_front();
+  }
+  const StepStatus st = sim_.step(applied);
   episode_start_ = false;
   if (!st.ok) {
     ++diverged_;
     ROS_ERROR_THROTTLE(1.0, "mujoco_fish_sim: simulation diverged (%s); reset to the start pose (%lu so far)",
                        st.message.c_str(), static_cast<unsigned long>(diverged_));
     time_origin_ += sim_.time() + config_.control_period;
+    in_flight_.clear();
     sim_.reset(config_.start);
     episode_start_ = true;
     command_ = JointVector::Zero();

@@ -141,6 +141,7 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   save_srv_ = pnh.advertiseService("save_policy", &SacCompensatorNode::onSavePolicy, this);
   load_learner_srv_ = pnh.advertiseService("load_learner", &SacCompensatorNode::onLoadLearner, this);
   save_learner_srv_ = pnh.advertiseService("save_learner", &SacCompensatorNode::onSaveLearner, this);
+  set_noise_srv_ = pnh.advertiseService("set_observation_noise", &SacCompensatorNode::onSetObservationNoise, this);
   ROS_INFO("sac_compensator: %s, k_l %.4f rad, hidden %s, learning %s, %s",
            params_.compensator.algorithm.c_str(), params_.compensator.action_scale,
            show(params_.compensator.hidden_sizes).c_str(), learning_ ? "on" : "off",
@@ -261,7 +262,11 @@ void SacCompensatorNode::onCpgCommand(const asc_fish::JointCommand::ConstPtr& ms
 
 void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
   // No transition spans two episodes.
-  if (isEpisodeStart(msg->header)) have_previous_ = false;
+  if (isEpisodeStart(msg->header)) {
+    have_previous_ = false;
+    noise_ = next_noise_;
+    noise_rng_ = Rng(next_noise_seed_);
+  }
   const JointVector zero = JointVector::Zero();
   JointVector cmd;
   std::array<bool, kNumJoints> seen{};
@@ -302,7 +307,9 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
   }
   state_.time = tick.toSec();
   try {
-    const Eigen::VectorXd obs = compensatorObservation(state_, target_, cmd);
+    // The policy sees the noisy state; the reward below is of the true one (as in process).
+    const FishState seen = noise_.isZero() ? state_ : noisyObservation(state_, noise_, &noise_rng_);
+    const Eigen::VectorXd obs = compensatorObservation(seen, target_, cmd);
     const Eigen::VectorXd action = compensator_->act(obs, learning_ ? false : params_.deterministic);
     if (learning_) {
       if (have_previous_) {
@@ -323,6 +330,29 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
     have_previous_ = false;
     publish(msg->header, zero);
   }
+}
+
+bool SacCompensatorNode::onSetObservationNoise(asc_fish::SetObservationNoise::Request& req,
+                                               asc_fish::SetObservationNoise::Response& res) {
+  ObservationNoise n;
+  n.position = req.position;
+  n.heading = req.heading;
+  n.speed = req.speed;
+  n.yaw_rate = req.yaw_rate;
+  n.joint_angle = req.joint_angle;
+  n.joint_velocity = req.joint_velocity;
+  try {
+    n.validate();
+  } catch (const std::invalid_argument& e) {
+    res.success = false;
+    res.message = e.what();
+    return true;
+  }
+  next_noise_ = n;
+  next_noise_seed_ = req.seed;
+  res.success = true;
+  res.message = n.isZero() ? "no observation noise from the next episode" : "observation noise from the next episode";
+  return true;
 }
 
 void SacCompensatorNode::publish(const std_msgs::Header& header, const JointVector& action) {

@@ -11,6 +11,8 @@
 #include <asc_fish/JointCommand.h>
 #include <asc_fish/ResetSim.h>
 #include <asc_fish/SetCpgParams.h>
+#include <asc_fish/SetObservationNoise.h>
+#include <asc_fish/SetWorld.h>
 
 #include <unistd.h>
 
@@ -24,6 +26,7 @@
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/episode/rollout.h"
 #include "asc_fish/core/servo/servo_mux_config.h"
+#include "asc_fish/core/sim/world_randomiser.h"
 
 namespace asc_fish {
 namespace {
@@ -92,8 +95,11 @@ class Recorder {
   }
 
   // Resets the sim and records kTicks ticks from the new episode's first state.
-  bool runEpisode(std::vector<GraphTick>* ticks, ros::Time* start) {
-    ResetSim srv;  // start pose (0, 0, 0): task1's
+  bool runEpisode(std::vector<GraphTick>* ticks, ros::Time* start, const Pose2D& pose = Pose2D{}) {
+    ResetSim srv;  // default start pose (0, 0, 0): task1's
+    srv.request.x = pose.x;
+    srv.request.y = pose.y;
+    srv.request.yaw = pose.yaw;
     if (!ros::service::call("mujoco_fish_sim/reset", srv) || !srv.response.success) return false;
     *start = srv.response.stamp;
     std::unique_lock<std::mutex> l(m_);
@@ -175,7 +181,7 @@ struct InProcess {
   std::vector<JointVector> compensation;
 };
 
-InProcess runInProcess(const CpgParams& params, Compensator* policy) {
+InProcess runInProcess(const CpgParams& params, Compensator* policy, const EpisodeWorld* world = nullptr) {
   TaskSpec task = loadTaskSpec(kConfig + "task1.yaml");
   task.time_limit = kTicks * kPeriod;
   const FishSim sim(defaultModelPath(), FishSimOptions{kPeriod});
@@ -183,6 +189,7 @@ InProcess runInProcess(const CpgParams& params, Compensator* policy) {
   InProcess out;
   Rollout::Options o;
   o.record_trajectory = true;
+  o.world = world;
   if (policy) {
     o.compensator = [policy](const FishState& s, const Eigen::Vector2d& target, const JointVector& u_g) {
       const Eigen::VectorXd a = policy->act(compensatorObservation(s, target, u_g), true);
@@ -202,7 +209,9 @@ struct Agreement {
   double compensation = 0.0;
 };
 
-Agreement compare(const std::vector<GraphTick>& graph, const InProcess& core) {
+// With a servo delay of d ticks the mux's output of tick k (what the graph publishes) is what the
+// servos act on at tick k + d (what the in-process trajectory records).
+Agreement compare(const std::vector<GraphTick>& graph, const InProcess& core, int delay = 0) {
   Agreement a;
   const auto& traj = core.result.trajectory;
   EXPECT_EQ(traj.size(), graph.size());
@@ -212,8 +221,10 @@ Agreement compare(const std::vector<GraphTick>& graph, const InProcess& core) {
     a.pose = std::max({a.pose, std::abs(graph[k].pose.x - s.pose.x), std::abs(graph[k].pose.y - s.pose.y)});
     a.yaw = std::max(a.yaw, std::abs(std::remainder(graph[k].pose.yaw - s.pose.yaw, 2.0 * M_PI)));
     a.q = std::max(a.q, (graph[k].q - s.q).cwiseAbs().maxCoeff());
+    if (k + delay < static_cast<std::size_t>(kTicks) && k + delay < traj.size()) {
+      a.servo = std::max(a.servo, (graph[k].servo - traj[k + delay].command).cwiseAbs().maxCoeff());
+    }
     if (k < static_cast<std::size_t>(kTicks) && k < core.compensation.size()) {
-      a.servo = std::max(a.servo, (graph[k].servo - traj[k].command).cwiseAbs().maxCoeff());
       a.compensation = std::max(a.compensation, (graph[k].compensation - core.compensation[k]).cwiseAbs().maxCoeff());
     }
   }
@@ -229,6 +240,34 @@ void expectAgreement(const Agreement& a) {
   EXPECT_LT(a.q, 1e-9);
   EXPECT_LT(a.servo, 1e-9);
   EXPECT_LT(a.compensation, 1e-9);
+}
+
+// What the graph trainer does before a randomised episode: the world to the simulator, the
+// observation noise to the compensator; the start offset goes with the reset.
+bool setWorld(const EpisodeWorld& w) {
+  SetWorld world;
+  for (const std::string& key : worldParamKeys()) {
+    world.request.keys.push_back(key);
+    world.request.values.push_back(worldParam(w.params, key));
+  }
+  world.request.command_delay_ticks = w.params.command_delay_ticks;
+  SetObservationNoise noise;
+  noise.request.position = w.noise.position;
+  noise.request.heading = w.noise.heading;
+  noise.request.speed = w.noise.speed;
+  noise.request.yaw_rate = w.noise.yaw_rate;
+  noise.request.joint_angle = w.noise.joint_angle;
+  noise.request.joint_velocity = w.noise.joint_velocity;
+  noise.request.seed = w.noise_seed;
+  if (!ros::service::call("mujoco_fish_sim/set_world", world) || !world.response.success) {
+    ADD_FAILURE() << "set_world: " << world.response.message;
+    return false;
+  }
+  if (!ros::service::call("sac_compensator/set_observation_noise", noise) || !noise.response.success) {
+    ADD_FAILURE() << "set_observation_noise: " << noise.response.message;
+    return false;
+  }
+  return true;
 }
 
 bool setCpgParams(const CpgParams& p) {
@@ -304,6 +343,57 @@ TEST(GraphMatchesInProcess, EpisodesThroughTheGraphEqualRollout) {
   EXPECT_EQ(g1[0].servo, JointVector::Zero());
   EXPECT_GT((g2.back().q - g1.back().q).cwiseAbs().maxCoeff(), 0.01);
   EXPECT_GT(std::abs(g2.back().pose.yaw - g1.back().pose.yaw), 0.01) << "the offsets turn the fish";
+
+  // Episode 4: a randomised world (config/randomisation.yaml: fluid, K_p, masses, a current, a start
+  // offset, observation noise, a servo delay) through the graph equals Rollout in the same world.
+  const FishSim model(defaultModelPath());
+  const WorldRandomiser randomiser(loadRandomisationConfig(defaultRandomisationConfigPath()),
+                                   worldParamsOf(*model.model()));
+  EpisodeWorld world = randomiser.draw(11, 3);
+  world.params.command_delay_ticks = 2;  // whatever the draw, the delay path is exercised
+  ASSERT_FALSE(world.noise.isZero());
+  ASSERT_GT(std::hypot(world.params.wind[0], world.params.wind[1]), 0.0);
+  ASSERT_TRUE(setWorld(world));
+  std::vector<GraphTick> g4, g5;
+  ros::Time s4, s5;
+  ASSERT_TRUE(rec.runEpisode(&g4, &s4, world.start_offset));  // task 1 starts at (0, 0, 0)
+  const InProcess c4 = runInProcess(hand, loaded.get(), &world);
+  expectAgreement(compare(g4, c4, world.params.command_delay_ticks));
+  EXPECT_GT(std::abs(g4.back().pose.y - g1.back().pose.y), 1e-3) << "the world changed the episode";
+
+  // Episode 5: the nominal world and no noise again give episode 1 back exactly.
+  ASSERT_TRUE(setWorld(nominalWorld(worldParamsOf(*model.model()))));
+  ASSERT_TRUE(rec.runEpisode(&g5, &s5));
+  for (int k = 0; k <= kTicks; ++k) {
+    EXPECT_EQ(g5[k].pose.x, g1[k].pose.x) << "tick " << k;
+    EXPECT_EQ(g5[k].q, g1[k].q) << "tick " << k;
+  }
+}
+
+TEST(GraphMatchesInProcess, BadWorldsAreRefusedNamingTheKey) {
+  ASSERT_TRUE(ros::service::waitForService("mujoco_fish_sim/set_world", ros::Duration(30.0)));
+  SetWorld w;
+  w.request.keys = {"kp"};
+  w.request.values = {-1.0};
+  ASSERT_TRUE(ros::service::call("mujoco_fish_sim/set_world", w));
+  EXPECT_FALSE(w.response.success);
+  EXPECT_NE(w.response.message.find("kp"), std::string::npos) << w.response.message;
+  w.request.keys = {"fin.kutta"};
+  w.request.values = {1.0};
+  ASSERT_TRUE(ros::service::call("mujoco_fish_sim/set_world", w));
+  EXPECT_FALSE(w.response.success);
+  EXPECT_NE(w.response.message.find("'fin.kutta'"), std::string::npos) << w.response.message;
+  SetObservationNoise n;
+  n.request.heading = -0.1;
+  ASSERT_TRUE(ros::service::call("sac_compensator/set_observation_noise", n));
+  EXPECT_FALSE(n.response.success);
+  EXPECT_NE(n.response.message.find("heading"), std::string::npos) << n.response.message;
+  // Refused requests leave the world in force as it was: the nominal one, set at the end of the
+  // other test or never changed.
+  w.request.keys.clear();
+  w.request.values.clear();
+  ASSERT_TRUE(ros::service::call("mujoco_fish_sim/set_world", w));
+  EXPECT_TRUE(w.response.success) << w.response.message;
 }
 
 }  // namespace

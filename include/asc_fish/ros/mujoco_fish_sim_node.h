@@ -9,16 +9,19 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <deque>
 #include <mutex>
 #include <optional>
 #include <thread>
 
 #include <asc_fish/JointCommand.h>
 #include <asc_fish/ResetSim.h>
+#include <asc_fish/SetWorld.h>
 #include <std_srvs/SetBool.h>
 #include <std_srvs/Trigger.h>
 
 #include "asc_fish/core/sim/fish_sim.h"
+#include "asc_fish/core/sim/world_params.h"
 
 namespace asc_fish {
 
@@ -46,6 +49,9 @@ class MujocoFishSimNode {
  private:
   void onCommand(const JointCommand::ConstPtr& msg);
   bool onReset(ResetSim::Request& req, ResetSim::Response& res);
+  bool onSetWorld(SetWorld::Request& req, SetWorld::Response& res);
+  // Writes the world set for the next episode into the model (caller holds mutex_).
+  void applyNextWorld();
   bool onPause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
   bool onStep(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   // Publishes the current state stamped with the current tick's time (caller holds mutex_).
@@ -57,10 +63,15 @@ class MujocoFishSimNode {
   ros::NodeHandle nh_, pnh_;
   MujocoFishSimConfig config_;
   FishSim sim_;
+  // The model as loaded: every episode's world is written over a copy of it, as in Rollout.
+  MjModelPtr nominal_model_;
+  WorldParams next_world_;   // what set_world asked for; in force from the next reset
+  int delay_ticks_ = 0;      // of the episode running
+  std::deque<JointVector> in_flight_;  // commands sent but not yet acted on (delay_ticks_ > 0)
   ros::Publisher joint_pub_, odom_pub_, clock_pub_, rejected_pub_, energy_pub_;
   double last_energy_ = 0.0, last_energy_time_ = 0.0;  // for the power of the last tick
   ros::Subscriber command_sub_;
-  ros::ServiceServer reset_srv_, pause_srv_, step_srv_;
+  ros::ServiceServer reset_srv_, pause_srv_, step_srv_, set_world_srv_;
   tf2_ros::TransformBroadcaster tf_;
 
   std::mutex mutex_;

@@ -10,7 +10,8 @@
 // and joint states stamped t (or later) are in, so the policy always sees the state of its own tick
 // whatever order the three messages arrive in; a command still waiting when the next one arrives is
 // answered then with what there is. The compensation copies the CPG command's frame_id, so the
-// episode-start marker (episode_marker.h) reaches the mux; that marker also ends the transition chain.
+// episode-start marker (episode_marker.h) reaches the mux; that marker also ends the transition chain
+// and starts the observation noise that ~set_observation_noise asked for (randomised episodes).
 #include <functional>
 #include <memory>
 #include <string>
@@ -26,8 +27,11 @@
 #include "asc_fish/FilePath.h"
 #include "asc_fish/FishEnergy.h"
 #include "asc_fish/JointCommand.h"
+#include "asc_fish/SetObservationNoise.h"
 #include "asc_fish/core/learning/compensator.h"
+#include "asc_fish/core/sim/episode_world.h"
 #include "asc_fish/core/sim/fish_types.h"
+#include "asc_fish/core/util/random.h"
 
 namespace asc_fish {
 
@@ -70,6 +74,7 @@ class SacCompensatorNode {
   // The whole learner (networks, optimisers, replay buffer, random stream): the graph trainer's checkpoint.
   bool onLoadLearner(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res);
   bool onSaveLearner(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res);
+  bool onSetObservationNoise(asc_fish::SetObservationNoise::Request& req, asc_fish::SetObservationNoise::Response& res);
   // Runs a file action for a service: success, or the reason in the reply; the node keeps running.
   bool fileService(const char* what, const std::string& path, asc_fish::FilePath::Response& res,
                    const std::function<void(const std::string&)>& action);
@@ -92,13 +97,20 @@ class SacCompensatorNode {
   asc_fish::JointCommand::ConstPtr pending_;  // a tick waiting for its state (wait_for_state)
   Eigen::Vector2d target_ = Eigen::Vector2d::Zero();
 
+  // Noise on what the policy sees (not on its reward), as Rollout adds it: set for the next episode,
+  // in force from its start marker, its stream restarted there.
+  ObservationNoise next_noise_, noise_;
+  std::uint64_t next_noise_seed_ = 0;
+  Rng noise_rng_;
+
   // The previous tick's observation and action, waiting for their reward and next state.
   bool have_previous_ = false;
   Eigen::VectorXd previous_obs_, previous_action_;
 
   ros::Publisher compensation_pub_;
   ros::Subscriber odom_sub_, joints_sub_, energy_sub_, target_sub_, cpg_sub_;
-  ros::ServiceServer set_learning_srv_, set_active_srv_, load_srv_, save_srv_, load_learner_srv_, save_learner_srv_;
+  ros::ServiceServer set_learning_srv_, set_active_srv_, load_srv_, save_srv_, load_learner_srv_, save_learner_srv_,
+      set_noise_srv_;
 };
 
 }  // namespace asc_fish

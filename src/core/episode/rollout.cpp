@@ -22,22 +22,11 @@ const std::vector<std::string>& jointNameList() {
 }
 std::vector<double> toStd(const JointVector& v) { return std::vector<double>(v.data(), v.data() + kNumJoints); }
 
-// Copies back every model field applyWorldParams writes, from the nominal model, so the next episode
-// starts from exactly the nominal values (not from a re-derived -K_p or mass * 1.0).
-void restorePhysicalParams(const mjModel& base, mjModel* m) {
-  std::copy(base.geom_fluid, base.geom_fluid + mjNFLUID * base.ngeom, m->geom_fluid);
-  std::copy(base.actuator_gainprm, base.actuator_gainprm + mjNGAIN * base.nu, m->actuator_gainprm);
-  std::copy(base.actuator_biasprm, base.actuator_biasprm + mjNBIAS * base.nu, m->actuator_biasprm);
-  std::copy(base.body_mass, base.body_mass + base.nbody, m->body_mass);
-  std::copy(base.body_inertia, base.body_inertia + 3 * base.nbody, m->body_inertia);
-  std::copy(base.opt.wind, base.opt.wind + 3, m->opt.wind);
-}
-
 // Restores the nominal model when a run in a world ends, however it ends.
 class NominalModelGuard {
  public:
   NominalModelGuard(const mjModel& base, mjModel* m) : base_(base), m_(m) {}
-  ~NominalModelGuard() { restorePhysicalParams(base_, m_); }
+  ~NominalModelGuard() { restoreWorldParams(base_, m_); }
   NominalModelGuard(const NominalModelGuard&) = delete;
   NominalModelGuard& operator=(const NominalModelGuard&) = delete;
 

@@ -1,5 +1,6 @@
 #include "asc_fish/core/sim/world_params.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -229,6 +230,36 @@ void writeModelXml(const std::string& source_path, const WorldParams& p, const s
   }
   out << text;
   if (!out) throw ModelError("cannot write model '" + out_path + "'");
+}
+
+WorldParams worldParamsWith(const WorldParams& base, const std::vector<std::string>& keys,
+                            const std::vector<double>& values, int command_delay_ticks) {
+  if (keys.size() != values.size()) {
+    throw std::invalid_argument("world: " + std::to_string(keys.size()) + " keys but " +
+                                std::to_string(values.size()) + " values");
+  }
+  WorldParams p = base;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (keys[j] == keys[i]) throw std::invalid_argument("world parameter " + keys[i] + " is given twice");
+    }
+    if (!std::isfinite(values[i])) {
+      throw std::invalid_argument("world parameter " + keys[i] + " must be finite, got " + std::to_string(values[i]));
+    }
+    setWorldParam(&p, keys[i], values[i]);  // names an unknown key
+  }
+  p.command_delay_ticks = command_delay_ticks;
+  p.validate();
+  return p;
+}
+
+void restoreWorldParams(const mjModel& base, mjModel* m) {
+  std::copy(base.geom_fluid, base.geom_fluid + mjNFLUID * base.ngeom, m->geom_fluid);
+  std::copy(base.actuator_gainprm, base.actuator_gainprm + mjNGAIN * base.nu, m->actuator_gainprm);
+  std::copy(base.actuator_biasprm, base.actuator_biasprm + mjNBIAS * base.nu, m->actuator_biasprm);
+  std::copy(base.body_mass, base.body_mass + base.nbody, m->body_mass);
+  std::copy(base.body_inertia, base.body_inertia + 3 * base.nbody, m->body_inertia);
+  std::copy(base.opt.wind, base.opt.wind + 3, m->opt.wind);
 }
 
 }  // namespace asc_fish

@@ -3,7 +3,9 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <cmath>
 #include <string>
+#include <vector>
 
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/sim/world_params.h"
@@ -58,6 +60,49 @@ TEST(WorldParams, KeysRoundTripAndUnknownKeyIsNamed) {
     EXPECT_NE(std::string(e.what()).find("'fin.kutta'"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("fin.kutta_lift"), std::string::npos) << e.what();
   }
+}
+
+TEST(WorldParams, WithKeysSetsThemAndRefusesBadRequestsNamingTheKey) {
+  const WorldParams base;
+  const WorldParams p = worldParamsWith(base, {"kp", "wind_y", "fin.kutta_lift"}, {3.5, -0.02, 1.4}, 2);
+  EXPECT_EQ(p.kp, 3.5);
+  EXPECT_EQ(p.wind[1], -0.02);
+  EXPECT_EQ(p.fin_fluid[3], 1.4);
+  EXPECT_EQ(p.command_delay_ticks, 2);
+  EXPECT_EQ(p.body_fluid, base.body_fluid) << "a key not given keeps the base's value";
+  const auto message = [&](const std::vector<std::string>& k, const std::vector<double>& v, int delay) {
+    try {
+      worldParamsWith(base, k, v, delay);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message({"kp"}, {-1.0}, 0).find("kp"), std::string::npos);
+  EXPECT_NE(message({"mass_scale"}, {std::nan("")}, 0).find("mass_scale"), std::string::npos);
+  EXPECT_NE(message({"kp", "kp"}, {3.0, 4.0}, 0).find("kp is given twice"), std::string::npos);
+  EXPECT_NE(message({"kp", "wind_x"}, {3.0}, 0).find("2 keys but 1 values"), std::string::npos);
+  EXPECT_NE(message({"wind"}, {0.0}, 0).find("'wind'"), std::string::npos);
+  EXPECT_NE(message({}, {}, -1).find("command_delay_ticks"), std::string::npos);
+  EXPECT_EQ(message({}, {}, 0), "");
+}
+
+TEST(WorldParams, RestoreGivesBackTheBaseValuesExactly) {
+  FishSim base(defaultModelPath());
+  FishSim sim(base);
+  WorldParams p = worldParamsOf(*base.model());
+  p.kp = 3.1;
+  p.mass_scale = 1.07;
+  p.wind = {0.0, 0.03, 0.0};
+  p.body_fluid[0] = 0.41;
+  applyWorldParams(p, *base.model(), sim.mutableModel());
+  restoreWorldParams(*base.model(), sim.mutableModel());
+  const mjModel& a = *base.model();
+  const mjModel& b = *sim.model();
+  for (int i = 0; i < mjNFLUID * a.ngeom; ++i) EXPECT_EQ(a.geom_fluid[i], b.geom_fluid[i]) << i;
+  for (int i = 0; i < a.nbody; ++i) EXPECT_EQ(a.body_mass[i], b.body_mass[i]) << i;
+  for (int i = 0; i < mjNBIAS * a.nu; ++i) EXPECT_EQ(a.actuator_biasprm[i], b.actuator_biasprm[i]) << i;
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(a.opt.wind[i], b.opt.wind[i]);
 }
 
 TEST(WorldParams, ReadsTheShippedModel) {

@@ -43,6 +43,13 @@ const std::vector<std::string>& worldParamKeys();
 double worldParam(const WorldParams& p, const std::string& key);
 void setWorldParam(WorldParams* p, const std::string& key, double value);
 
+// base with the values of `keys` set (the keys of worldParamKeys()) and command_delay_ticks, validated:
+// what a simulator's set_world request (srv/SetWorld.srv) means. Throws std::invalid_argument naming
+// an unknown or repeated key, a non-finite or out-of-range value, or keys and values of different
+// lengths.
+WorldParams worldParamsWith(const WorldParams& base, const std::vector<std::string>& keys,
+                            const std::vector<double>& values, int command_delay_ticks);
+
 // The parameters a model has: fluid coefficients of its geom classes, K_p of its servos, its wind;
 // scales 1, delay 0. Throws ModelError when the geoms of one class, or the servos, disagree (then
 // the model is not one WorldParams can describe).
@@ -52,6 +59,10 @@ WorldParams worldParamsOf(const mjModel& m);
 // compound); everything else is absolute. base and target must be the same model structure (target
 // usually a copy of base). Validates p first.
 void applyWorldParams(const WorldParams& p, const mjModel& base, mjModel* target);
+
+// Copies back from base every model field applyWorldParams writes, so target has exactly base's
+// values again (not a re-derived -K_p or mass * 1.0). Same structure as applyWorldParams.
+void restoreWorldParams(const mjModel& base, mjModel* target);
 
 // Loads the MJCF at source_path, applies p and saves it as MJCF to out_path, with `comment` (may be
 // empty) as an XML comment at the top. MuJoCo 2.2 does not copy fluid coefficients back when it
