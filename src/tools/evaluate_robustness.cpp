@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "asc_fish/core/util/atomic_file.h"
+#include "asc_fish/core/episode/heading_feedback.h"
 #include "asc_fish/core/learning/compensator.h"
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/cpg/cpg_params.h"
@@ -38,7 +40,8 @@ namespace {
 
 const char* kUsage =
     "usage: evaluate_robustness --task TASK.yaml --results DIR (--grid | --sample N [--seed S])\n"
-    "                           [--cpg-only] [--compare DIR2] [--label NAME] [--compare-label NAME]\n"
+    "                           [--cpg-only] [--feedback GAIN] [--compare DIR2] [--label NAME]\n"
+    "                           [--compare-label NAME]\n"
     "                           [--randomisation FILE] [--model MODEL.xml] [--threads T]\n"
     "                           [--csv FILE] [--json FILE] [--trajectories DIR]\n"
     "  --task           the task the controllers are evaluated on (config/task1.yaml, ...)\n"
@@ -49,6 +52,9 @@ const char* kUsage =
     "  --sample N       N worlds drawn by WorldRandomiser from --randomisation, episodes 0..N-1 of\n"
     "  --seed S         seed S (default 1)\n"
     "  --cpg-only       also run the results' CPG without its compensator\n"
+    "  --feedback GAIN  also run the results' CPG with the reference heading law instead of its\n"
+    "                   compensator: u = -GAIN * heading error (rad/rad) on every joint, within\n"
+    "                   +-K_l of its policy.bin (0.02 rad without one) (heading_feedback.h)\n"
     "  --compare DIR2   also run another results folder (e.g. --baseline es), same worlds\n"
     "  --label, --compare-label   names of the two folders in the table (default: their names)\n"
     "  --randomisation  ranges for --sample and the grid's noise (default config/randomisation.yaml)\n"
@@ -67,7 +73,8 @@ const char* kUsage =
 struct Controller {
   std::string label;
   CpgParams params;
-  std::string policy_path;  // empty: the CPG alone
+  std::string policy_path;     // empty: the CPG alone (or with the heading law)
+  double feedback_gain = -1.0;  // >= 0: the reference heading law instead of a policy
 };
 
 Controller loadController(const std::string& dir, const std::string& label, bool with_policy) {
@@ -145,6 +152,7 @@ int main(int argc, char** argv) {
   std::string task_path, results, compare, label, compare_label, csv_path, json_path, trajectory_dir;
   std::string randomisation = defaultRandomisationConfigPath(), model = defaultModelPath();
   bool grid = false, cpg_only = false;
+  double feedback_gain = -1.0;
   long sample = 0;
   unsigned long long seed = 1;
   int threads = 1;
@@ -179,6 +187,13 @@ int main(int argc, char** argv) {
     else if (f == "--compare") compare = v;
     else if (f == "--label") label = v;
     else if (f == "--compare-label") compare_label = v;
+    else if (f == "--feedback") {
+      char* end = nullptr;
+      feedback_gain = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !std::isfinite(feedback_gain) || feedback_gain < 0.0) {
+        usageError("--feedback needs a gain >= 0, got '" + v + "'");
+      }
+    }
     else if (f == "--sample") sample = integer(f, v, 1);
     else if (f == "--seed") seed = static_cast<unsigned long long>(integer(f, v, 0));
     else if (f == "--threads") threads = static_cast<int>(integer(f, v, 1));
@@ -210,6 +225,10 @@ int main(int argc, char** argv) {
     const std::string name = label.empty() ? fs::path(results).lexically_normal().filename().string() : label;
     controllers.push_back(loadController(results, name.empty() ? "results" : name, true));
     if (cpg_only) controllers.push_back(loadController(results, controllers[0].label + "_cpg_only", false));
+    if (feedback_gain >= 0.0) {
+      controllers.push_back(loadController(results, controllers[0].label + "_cpg_heading_law", false));
+      controllers.back().feedback_gain = feedback_gain;
+    }
     if (!compare.empty()) {
       const std::string n2 = compare_label.empty() ? fs::path(compare).lexically_normal().filename().string() : compare_label;
       controllers.push_back(loadController(compare, n2.empty() ? "compare" : n2, true));
@@ -221,10 +240,12 @@ int main(int argc, char** argv) {
     const int nc = static_cast<int>(controllers.size());
     std::vector<std::vector<std::unique_ptr<Compensator>>> policies(pool.size());
     std::vector<std::vector<std::unique_ptr<Rollout>>> rollouts(pool.size());
+    double k_l = 0.02;  // the heading law's limit: the results' policy's, as the trainer's mux
+    if (!controllers[0].policy_path.empty()) loadPolicy(controllers[0].policy_path, &k_l);
     for (int w = 0; w < pool.size(); ++w) {
       for (const Controller& c : controllers) {
         ServoMuxConfig mux;
-        double scale = 0.0;
+        double scale = c.feedback_gain >= 0.0 ? k_l : 0.0;
         policies[w].push_back(c.policy_path.empty() ? nullptr : loadPolicy(c.policy_path, &scale));
         // The trainer's mux: the compensation clamp widened to the policy's action scale.
         mux.compensation_limit = std::max(mux.compensation_limit, scale);
@@ -239,7 +260,12 @@ int main(int argc, char** argv) {
       Rollout::Options o;
       o.world = &worlds[w].world;
       o.record_trajectory = !trajectory_dir.empty();
-      if (Compensator* p = policies[worker][c].get()) {
+      if (controllers[c].feedback_gain >= 0.0) {
+        o.compensator = [gain = controllers[c].feedback_gain, k_l](const FishState& s, const Eigen::Vector2d& target,
+                                                                  const JointVector&) {
+          return headingFeedback(s, target, gain, k_l);
+        };
+      } else if (Compensator* p = policies[worker][c].get()) {
         o.compensator = [p](const FishState& s, const Eigen::Vector2d& target, const JointVector& u_g) {
           return JointVector(p->act(compensatorObservation(s, target, u_g), true));
         };

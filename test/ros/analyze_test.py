@@ -281,6 +281,32 @@ class AnalyzeResults(unittest.TestCase):
         self.assertEqual(rc, 2, out)
         self.assertIn("episodes.csv", out)
 
+    def test_robustness_figure_and_table(self):
+        rows = []
+        for c, ok in (("asc", 0.9), ("es_only", 0.25)):
+            for fam, n in (("all", 36), ("nominal", 1), ("current", 16)):
+                rows.append({"controller": c, "family": fam, "worlds": n, "success_rate": ok,
+                             "deviation_median_pct": 1.5, "deviation_max_pct": 9.0,
+                             "energy_per_m_median": 5.5})
+        grid = os.path.join(self.dir, "grid_task2.json")
+        with open(grid, "w") as f:
+            json.dump({"summary": rows, "worlds": []}, f)
+        out = os.path.join(self.dir, "rob")
+        rc, text = run("--robustness", grid, "--out", out)
+        self.assertEqual(rc, 0, text)
+        assert_png(self, os.path.join(out, "robustness.png"))
+        with open(os.path.join(out, "robustness.md")) as f:
+            md = f.read()
+        self.assertIn("## grid_task2", md)
+        self.assertIn("| asc | current | 16 | 90", md)
+        self.assertIn("| es_only | all | 36 | 25", md)
+        del rows[3]["success_rate"]
+        with open(grid, "w") as f:
+            json.dump({"summary": rows}, f)
+        rc, text = run("--robustness", grid, "--out", out)
+        self.assertEqual(rc, 2, text)
+        self.assertIn("summary row 3 lacks success_rate", text)
+
     def test_nothing_to_analyze_is_refused(self):
         rc, out = run("--out", self.dir)
         self.assertEqual(rc, 2, out)
