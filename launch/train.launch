@@ -15,6 +15,7 @@
   <arg name="demo" default="true" doc="inproc: a demonstration episode through the graph after each phase"/>
   <arg name="bag_dir" default="$(arg results_dir)"/>
   <arg name="model" default="$(find asc_fish)/models/fish.xml" doc="the MuJoCo model trained on (e.g. one fit_model wrote): the in-process rollouts and the simulator"/>
+  <arg name="randomisation" default="" doc="inproc: train in randomised worlds drawn from this file (a path such as the package config/randomisation.yaml; docs/robustness.md); empty: the train config (nominal)"/>
   <arg name="driver" default="sim" doc="sim | maestro: train the real fish (backend:=graph; pose from a tracker on fish/odom)"/>
   <arg name="port" default="/dev/ttyACM0" doc="maestro only: the board's command port"/>
   <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>
@@ -57,6 +58,7 @@
     <param name="energy_source" value="$(arg energy_source)"/>
     <param name="start_tolerance" value="$(arg start_tolerance)"/>
     <param name="model_path" value="$(arg model)"/>
+    <param name="randomisation" value="$(arg randomisation)"/>
   </node>
 
   <include if="$(arg record)" file="$(find asc_fish)/launch/record.launch">

@@ -56,6 +56,7 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
   else if (backend == "graph") p.backend = Backend::kGraph;
   else r.fail("backend", "= '" + backend + "' must be 'inproc' or 'graph'");
   p.model_path = r.get<std::string>("model_path", defaultModelPath());
+  const std::string randomisation = r.get<std::string>("randomisation", "");
   p.demo = r.get<bool>("demo", true);
   p.autostart = r.get<bool>("autostart", true);
   p.shutdown_when_done = r.get<bool>("shutdown_when_done", true);
@@ -79,6 +80,7 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
     p.config = loadTrainConfig(p.train_config_path);
     if (p.seed >= 0) p.config.seed = p.config.es.seed = p.config.compensator.seed = static_cast<std::uint64_t>(p.seed);
     p.config.threads = p.config.es.threads = p.threads;
+    if (!randomisation.empty()) p.config.randomisation = randomisation;
     p.config.validate();
   } catch (const std::exception& e) {
     r.fail("train_config", "= '" + p.train_config_path + "': " + e.what());
@@ -89,6 +91,16 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
     else p.initial = loadCpgParams(p.init);
   } catch (const std::exception& e) {
     r.fail("init", "= '" + p.init + "' (hand, random or a CPG parameter file): " + e.what());
+  }
+  if (!p.config.randomisation.empty()) {
+    if (p.backend != Backend::kInproc) {
+      r.fail("randomisation", "= '" + p.config.randomisation + "': randomised training runs with ~backend inproc only");
+    }
+    try {
+      loadRandomisationConfig(p.config.randomisation);
+    } catch (const std::exception& e) {
+      r.fail("randomisation", "= '" + p.config.randomisation + "': " + e.what());
+    }
   }
   if (p.backend == Backend::kInproc && !std::filesystem::exists(p.model_path)) {
     r.fail("model_path", "= '" + p.model_path + "': no such file");

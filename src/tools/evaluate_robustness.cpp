@@ -9,6 +9,8 @@
 // numbers.
 #include <algorithm>
 #include <cmath>
+#include <regex>
+#include <iterator>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -77,9 +79,25 @@ struct Controller {
   double feedback_gain = -1.0;  // >= 0: the reference heading law instead of a policy
 };
 
+// summary.json's "final_uses_compensator": false when the best verified controller of the training
+// was a CPG alone (its policy.bin is then the last trained policy, not part of the result).
+bool finalUsesCompensator(const std::string& dir) {
+  std::ifstream f(fs::path(dir) / "summary.json");
+  if (!f) return true;  // a folder without a summary (an older trainer): its policy is its result
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  static const std::regex key("\"final_uses_compensator\"\\s*:\\s*(true|false)");
+  std::smatch m;
+  return !std::regex_search(text, m, key) || m[1] == "true";
+}
+
 Controller loadController(const std::string& dir, const std::string& label, bool with_policy) {
   Controller c;
   c.label = label;
+  if (with_policy && !finalUsesCompensator(dir)) {
+    std::cerr << "evaluate_robustness: " << dir << ": summary.json says final_uses_compensator false: '" << label
+              << "' runs its CPG alone (as run.launch policy:=none)\n";
+    with_policy = false;
+  }
   const std::string params = (fs::path(dir) / "cpg_params.yaml").string();
   if (!fs::exists(params)) throw std::runtime_error("results folder '" + dir + "' has no cpg_params.yaml");
   c.params = loadCpgParams(params);
