@@ -44,6 +44,14 @@ class TrainerBadParams(unittest.TestCase):
     def test_bad_init(self):
         self.assert_refused(["init", "/no/such/gait.yaml"], init="/no/such/gait.yaml")
 
+    def test_randomisation_with_the_graph_backend(self):
+        self.assert_refused(["randomisation", "backend inproc only"], backend="graph",
+                            randomisation=os.path.join(HERE, "..", "..", "config", "randomisation.yaml"))
+
+    def test_bad_randomisation_file(self):
+        self.assert_refused(["randomisation", "/no/such/randomisation.yaml"],
+                            randomisation="/no/such/randomisation.yaml")
+
     def test_threads_out_of_range(self):
         self.assert_refused(["threads", "0"], threads=0)
 
