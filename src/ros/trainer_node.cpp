@@ -17,6 +17,7 @@
 
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/cpg/random_gait.h"
+#include "asc_fish/core/training/checkpoint.h"
 #include "asc_fish/ros/param_reader.h"
 
 namespace asc_fish {
@@ -100,15 +101,16 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh), pnh_(pnh), params_(readParams(pnh)) {
   // The trainer is built (and a checkpoint of another run refused) before anything is advertised.
   try {
+    EpisodeBackend* backend = this;
     if (params_.backend == Backend::kInproc) {
-      const FishSim sim(params_.model_path);
-      inproc_ = std::make_unique<AscTrainer>(sim, params_.task, params_.config, params_.initial, params_.results_dir);
-    } else {
-      graph_ = std::make_unique<GraphTrainer>(*this, params_.task, params_.config, params_.initial, params_.results_dir);
+      inproc_ = std::make_unique<InprocBackend>(FishSim(params_.model_path), params_.task, params_.config);
+      backend = inproc_.get();
     }
+    trainer_ = std::make_unique<Trainer>(*backend, params_.task, params_.config, params_.initial, params_.results_dir);
   } catch (const std::exception& e) {
     throw ParameterError("parameter " + pnh_.resolveName("results_dir") + " = '" + params_.results_dir + "': " + e.what());
   }
+  pairer_ = std::make_unique<Pairer>(params_.measured_energy, kPairWindow);
   status_pub_ = nh_.advertise<TrainerStatus>("trainer/status", 100, true);
   target_pub_ = nh_.advertise<geometry_msgs::PointStamped>("fish/target", 1, true);
   odom_sub_ = nh_.subscribe("fish/odom", 1000, &TrainerNode::onOdom, this, ros::TransportHints().tcpNoDelay());
@@ -124,20 +126,18 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   }
   publishTarget(params_.task.targets.front());
 
-  const auto& phases = inproc_ ? inproc_->phases() : graph_->phases();
-  const bool resumed = inproc_ ? inproc_->resumed() : graph_->resumed();
+  const auto& phases = trainer_->phases();
   ROS_INFO("trainer: backend %s, task %s, %zu phases, %ld training episodes planned, %d threads, seed %lu -> %s",
            params_.backend == Backend::kInproc ? "inproc" : "graph", params_.task.name.c_str(), phases.size(),
            plannedEpisodes(phases), params_.config.threads, static_cast<unsigned long>(params_.config.seed),
            params_.results_dir.c_str());
-  if (resumed) {
-    ROS_INFO("trainer: resuming after phase %d of %zu (%ld episodes done)",
-             inproc_ ? inproc_->completedPhases() : graph_->completedPhases(), phases.size(),
-             inproc_ ? inproc_->episodes() : graph_->episodes());
+  if (trainer_->resumed()) {
+    ROS_INFO("trainer: resuming after phase %d of %zu (%ld episodes done)", trainer_->completedPhases(), phases.size(),
+             trainer_->episodes());
   }
   {
     std::lock_guard<std::mutex> lock(status_mutex_);
-    last_progress_.episode = inproc_ ? inproc_->episodes() : graph_->episodes();
+    last_progress_.episode = trainer_->episodes();
     last_progress_.total_episodes = plannedEpisodes(phases);
   }
   publishStatus("stopped");
@@ -171,16 +171,21 @@ void TrainerNode::work() {
     // The graph runs only during demonstration (or graph) episodes: paused, it does not take CPU
     // from the in-process rollouts.
     pauseSim(true);
-    const bool done = params_.backend == Backend::kInproc ? trainInproc() : trainGraph();
+    // The sac_compensator node may have restarted since the last run: switch everything again.
+    forgetSwitches();
+    const bool done = trainer_->run([this](const TrainerProgress& p) { onProgress(p); }, &stop_, -1,
+                                    [this](const Phase& ph, const CpgParams& c, const std::string& pol) {
+                                      onPhaseDone(ph, c, pol);
+                                    });
     if (done) {
       done_ = true;
       publishStatus("done");
       ROS_INFO("trainer: done: %ld episodes; results in %s (summary.json, episodes.csv, cpg_params.yaml)",
-               inproc_ ? inproc_->episodes() : graph_->episodes(), params_.results_dir.c_str());
+               trainer_->episodes(), params_.results_dir.c_str());
     } else {
       publishStatus("stopped");
       ROS_INFO("trainer: stopped after phase %d; call ~start (or start the node again) to resume",
-               inproc_ ? inproc_->completedPhases() : graph_->completedPhases());
+               trainer_->completedPhases());
     }
     running_ = false;
     if (done && params_.shutdown_when_done) ros::shutdown();
@@ -193,14 +198,9 @@ void TrainerNode::work() {
   }
 }
 
-bool TrainerNode::trainInproc() {
-  return inproc_->run([this](const TrainerProgress& p) { onProgress(p); }, &stop_, -1,
-                      [this](const Phase& ph, const CpgParams& c, const std::string& pol) { onPhaseDone(ph, c, pol); });
-}
-
-bool TrainerNode::trainGraph() {
-  return graph_->run([this](const TrainerProgress& p) { onProgress(p); }, &stop_,
-                     [this](const Phase& ph, const CpgParams& c, const std::string& pol) { onPhaseDone(ph, c, pol); });
+std::string TrainerNode::modelHash() const {
+  if (params_.real_fish || !std::filesystem::exists(params_.model_path)) return "";
+  return fileHash(params_.model_path);
 }
 
 void TrainerNode::onProgress(const TrainerProgress& p) {
@@ -318,7 +318,7 @@ EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     received_.clear();
-    pending_.clear();
+    pairer_->clear();
     skipped_ticks_ = 0;
     collecting_ = true;
     operator_ready_ = false;
@@ -460,8 +460,7 @@ void TrainerNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
     tracker_ = msg;
     return;
   }
-  pending_[msg->header.stamp].odom = msg;
-  last_odom_ = std::max(last_odom_, msg->header.stamp);
+  pairer_->addOdom(static_cast<std::int64_t>(msg->header.stamp.toNSec()), msg);
   handOnTicks();
 }
 
@@ -478,48 +477,30 @@ void TrainerNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg) {
     }
     return;
   }
-  pending_[msg->header.stamp].joints = msg;
-  last_joints_ = std::max(last_joints_, msg->header.stamp);
+  pairer_->addJoints(static_cast<std::int64_t>(msg->header.stamp.toNSec()), msg);
   handOnTicks();
 }
 
 void TrainerNode::onEnergy(const FishEnergy::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(state_mutex_);
-  Pending& p = pending_[msg->header.stamp];
-  p.energy = msg->energy;
-  p.has_energy = true;
-  last_energy_ = std::max(last_energy_, msg->header.stamp);
+  pairer_->addEnergy(static_cast<std::int64_t>(msg->header.stamp.toNSec()), msg->energy);
   handOnTicks();
 }
 
 void TrainerNode::handOnTicks() {
-  // A tick's odometry, joint states (and energy) come on separate connections, so in any order,
-  // and a connection may lag the others by a tick or more: ticks are paired by stamp and handed on
-  // in stamp order (GraphEpisode skips a tick older than the last it scored). The oldest tick waits
-  // for its missing messages while they may still come; each connection delivers in order, so a
-  // message missing from a topic that has already sent a later stamp never will.
-  const bool need_energy = params_.measured_energy;
-  while (!pending_.empty()) {
-    const auto it = pending_.begin();
-    const ros::Time& stamp = it->first;
-    const Pending& p = it->second;
-    if (p.odom && p.joints && (p.has_energy || !need_energy)) {
-      pair(*p.odom, *p.joints, p.has_energy ? p.energy : 0.0);
-      pending_.erase(it);
-      continue;
-    }
-    const bool no_odom = !p.odom && last_odom_ > stamp;
-    const bool no_joints = !p.joints && last_joints_ > stamp;
-    const bool no_energy = need_energy && !p.has_energy && last_energy_ > stamp;
-    if (!no_odom && !no_joints && !no_energy && pending_.size() <= kPairWindow) break;
-    if (collecting_) {
-      ++skipped_ticks_;
-      ROS_WARN_THROTTLE(5.0, "trainer: the tick at %.3f s came without %s%s%s: skipped", stamp.toSec(),
-                        p.odom ? "" : "fish/odom ", p.joints ? "" : "fish/joint_states ",
-                        p.has_energy || !need_energy ? "" : "fish/energy (no simulator? set energy_source:=efforts)");
-    }
-    pending_.erase(it);
+  // Paired by stamp and handed on in stamp order (GraphEpisode skips a tick older than the last it
+  // scored); core StampPairer says which ticks can no longer be complete.
+  std::vector<Pairer::Tick> ready;
+  std::vector<Pairer::Skipped> skipped;
+  pairer_->take(&ready, &skipped);
+  for (const Pairer::Skipped& k : skipped) {
+    if (!collecting_) continue;
+    ++skipped_ticks_;
+    ROS_WARN_THROTTLE(5.0, "trainer: the tick at %.3f s came without %s%s%s: skipped", k.stamp * 1e-9,
+                      k.odom ? "" : "fish/odom ", k.joints ? "" : "fish/joint_states ",
+                      k.energy || !params_.measured_energy ? "" : "fish/energy (no simulator? set energy_source:=efforts)");
   }
+  for (const Pairer::Tick& t : ready) pair(*t.odom, *t.joints, t.energy);
 }
 
 void TrainerNode::pair(const nav_msgs::Odometry& odom, const sensor_msgs::JointState& js, double energy) {

@@ -57,8 +57,8 @@ class TrainerBadParams(unittest.TestCase):
         d = tempfile.mkdtemp(prefix="trainer_bad_ckpt_")
         os.makedirs(os.path.join(d, "checkpoint"))
         with open(os.path.join(d, "checkpoint", "state.yaml"), "w") as f:
-            f.write("format: 1\nfingerprint: something else\ncompleted_phases: 1\n")
-        self.assert_refused(["results_dir", "another task"], results_dir=d)
+            f.write("format: 4\nrun: {backend: inproc, task: {name: another}}\ncompleted_phases: 1\n")
+        self.assert_refused(["results_dir", "another run", "config.mode is missing there"], results_dir=d)
 
 
 if __name__ == "__main__":

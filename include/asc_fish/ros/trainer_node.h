@@ -1,7 +1,8 @@
 #pragma once
 // TrainerNode: Adversarial Structured Control training on the ROS graph (docs/trainer.md).
-// It only translates: the training itself is core AscTrainer (backend inproc) or core GraphTrainer
-// (backend graph), run in a worker thread while the main thread spins ROS. The node publishes their
+// It only translates: the training itself is the core Trainer, over a core InprocBackend (backend
+// inproc) or over this node as a SerialBackend (backend graph: every episode through the topics),
+// run in a worker thread while the main thread spins ROS. The node publishes their
 // progress on /trainer/status, the task's current target on /fish/target, and turns the live nodes'
 // services into what the core needs: cpg_global/set_params, sac_compensator/load_policy,
 // save_policy, set_learning, mujoco_fish_sim/reset and pause, and the states on /fish/odom +
@@ -19,22 +20,23 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 
-#include "asc_fish/core/training/adversarial_schedule.h"
-#include "asc_fish/core/training/asc_trainer.h"
 #include "asc_fish/core/cpg/cpg_params.h"
 #include "asc_fish/core/episode/graph_episode.h"
-#include "asc_fish/core/training/graph_trainer.h"
+#include "asc_fish/core/episode/stamp_pairer.h"
 #include "asc_fish/core/episode/task.h"
+#include "asc_fish/core/training/adversarial_schedule.h"
+#include "asc_fish/core/training/episode_backend.h"
+#include "asc_fish/core/training/inproc_backend.h"
+#include "asc_fish/core/training/trainer.h"
 
 namespace asc_fish {
 
-class TrainerNode : public EpisodeBackend {
+class TrainerNode : public SerialBackend {
  public:
   enum class Backend { kInproc, kGraph };
   struct Params {
@@ -76,7 +78,10 @@ class TrainerNode : public EpisodeBackend {
   // failed, so the process exits non-zero.
   void run();
 
-  // EpisodeBackend: one episode through the graph.
+  // SerialBackend: one episode through the graph.
+  std::string name() const override { return "graph"; }
+  // Of the simulator's model file (~model_path, which train.launch gives both); none on a real fish.
+  std::string modelHash() const override;
   EpisodeMetrics runEpisode(const CpgParams& params) override;
   void setLearning(bool on) override;
   void setCompensating(bool on) override;
@@ -106,8 +111,6 @@ class TrainerNode : public EpisodeBackend {
 
   void startWorker();
   void work();
-  bool trainInproc();
-  bool trainGraph();
   void onProgress(const TrainerProgress& p);
   void onPhaseDone(const Phase& phase, const CpgParams& params, const std::string& policy_path);
   void publishStatus(const std::string& state);
@@ -123,8 +126,8 @@ class TrainerNode : public EpisodeBackend {
 
   ros::NodeHandle nh_, pnh_;
   Params params_;
-  std::unique_ptr<AscTrainer> inproc_;
-  std::unique_ptr<GraphTrainer> graph_;
+  std::unique_ptr<InprocBackend> inproc_;  // backend inproc; graph: null, this node is the backend
+  std::unique_ptr<Trainer> trainer_;
 
   ros::Publisher status_pub_, target_pub_, estop_pub_;
   ros::Subscriber odom_sub_, joints_sub_, energy_sub_;
@@ -148,14 +151,8 @@ class TrainerNode : public EpisodeBackend {
   // stopped fills it: a connection that lags (a loaded machine) must not lose ticks, so it is wide.
   static constexpr std::size_t kPairWindow = 3000;
   long skipped_ticks_ = 0;  // in the current episode
-  struct Pending {
-    nav_msgs::Odometry::ConstPtr odom;
-    sensor_msgs::JointState::ConstPtr joints;
-    bool has_energy = false;
-    double energy = 0.0;
-  };
-  std::map<ros::Time, Pending> pending_;  // by stamp
-  ros::Time last_odom_, last_joints_, last_energy_;  // the newest stamp each topic has sent
+  using Pairer = StampPairer<nav_msgs::Odometry::ConstPtr, sensor_msgs::JointState::ConstPtr>;
+  std::unique_ptr<Pairer> pairer_;  // made once the energy source is known
   nav_msgs::Odometry::ConstPtr tracker_;  // real fish: the newest odometry
   long refused_starts_ = 0;               // real fish: episodes not scored for their start pose
 };

@@ -130,6 +130,56 @@ TrainConfig loadTrainConfig(const std::string& path) {
   return trainConfigFromYaml(node, path);
 }
 
+YAML::Node trainConfigToYaml(const TrainConfig& c) {
+  YAML::Node n;
+  n["mode"] = c.mode;
+  n["rounds"] = c.rounds;
+  n["es0_generations"] = c.es0_generations;
+  n["es0_search"] = c.es0_search;
+  n["es_generations"] = c.es_generations;
+  n["compensator_episodes"] = c.compensator_episodes;
+  n["updates_per_tick"] = c.updates_per_tick;
+  n["seed"] = c.seed;
+  n["randomisation"] = c.randomisation;
+  YAML::Node es;
+  es["population"] = c.es.population;
+  es["sigma"] = c.es.sigma;
+  es["learning_rate"] = c.es.learning_rate;
+  es["adam_beta1"] = c.es.adam_beta1;
+  es["adam_beta2"] = c.es.adam_beta2;
+  es["adam_epsilon"] = c.es.adam_epsilon;
+  es["weight_decay"] = c.es.weight_decay;
+  es["sigma_decay"] = c.es.sigma_decay;
+  es["sigma_min"] = c.es.sigma_min;
+  es["learning_rate_decay"] = c.es.learning_rate_decay;
+  es["mirrored"] = c.es.mirrored;
+  es["rank_shaping"] = c.es.rank_shaping;
+  es["evaluate_mean"] = c.es.evaluate_mean;
+  es["seed"] = c.es.seed;
+  n["es"] = es;
+  const CompensatorConfig& k = c.compensator;
+  YAML::Node comp;
+  comp["algorithm"] = k.algorithm;
+  comp["obs_dim"] = k.obs_dim;
+  comp["act_dim"] = k.act_dim;
+  comp["hidden"] = k.hidden_sizes;
+  comp["k_l"] = k.action_scale;
+  comp["lr"] = k.lr;
+  comp["batch_size"] = k.batch_size;
+  comp["gamma"] = k.gamma;
+  comp["tau"] = k.tau;
+  comp["buffer_capacity"] = k.buffer_capacity;
+  comp["update_after"] = k.update_after;
+  comp["random_steps"] = k.random_steps;
+  comp["initial_alpha"] = k.initial_alpha;
+  comp["auto_alpha"] = k.auto_alpha;
+  comp["target_entropy"] = k.target_entropy;
+  comp["exploration_noise"] = k.exploration_noise;
+  comp["seed"] = k.seed;
+  n["compensator"] = comp;
+  return n;
+}
+
 const char* toString(Module module) { return module == Module::kCpg ? "cpg" : "compensator"; }
 
 long episodesPerGeneration(const EvolutionStrategy::Options& es) {

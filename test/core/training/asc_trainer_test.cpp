@@ -254,3 +254,106 @@ TEST(AscTrainer, AMissingRandomisationFileIsNamed) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/randomisation.yaml"), std::string::npos) << e.what();
   }
 }
+
+// The fingerprint is the whole run: every key of the training config, the task, the initial gait
+// and the model. A change in any refuses to resume, naming the first key that differs; the thread
+// count is not part of it (the results do not depend on it).
+TEST(AscTrainer, AResumeOfAChangedRunIsRefusedNamingTheFirstKeyThatDiffers) {
+  FishSim sim(defaultModelPath());
+  const std::string d = freshDir("fingerprint");
+  {
+    AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), d);
+    ASSERT_FALSE(trainer.run(nullptr, nullptr, 1));
+  }
+  const auto refusal = [&](const FishSim& s, const TaskSpec& task, const TrainConfig& config) -> std::string {
+    try {
+      AscTrainer trainer(s, task, config, handGaitParams(), d);
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "resumed";
+  };
+  TrainConfig lr = tinyConfig();
+  lr.es.learning_rate = 0.02;
+  EXPECT_NE(refusal(sim, shortTask(), lr).find("config.es.learning_rate is 0.05 there and 0.02 here"),
+            std::string::npos)
+      << refusal(sim, shortTask(), lr);
+  TrainConfig comp = tinyConfig();
+  comp.compensator.gamma = 0.9;
+  EXPECT_NE(refusal(sim, shortTask(), comp).find("config.compensator.gamma"), std::string::npos);
+  TrainConfig ticks = tinyConfig();
+  ticks.updates_per_tick = 2;
+  EXPECT_NE(refusal(sim, shortTask(), ticks).find("config.updates_per_tick"), std::string::npos);
+  TaskSpec task = shortTask();
+  task.time_limit = 7.0;
+  EXPECT_NE(refusal(sim, task, tinyConfig()).find("task."), std::string::npos) << refusal(sim, task, tinyConfig());
+  std::string xml = slurp(defaultModelPath());
+  const std::string viscosity = "viscosity=\"0.0009\"";
+  ASSERT_NE(xml.find(viscosity), std::string::npos);
+  xml.replace(xml.find(viscosity), viscosity.size(), "viscosity=\"0.001\"");
+  const FishSim other_model = FishSim::fromXmlString(xml);
+  EXPECT_NE(refusal(other_model, shortTask(), tinyConfig()).find("model_hash"), std::string::npos);
+  TrainConfig threads = tinyConfig();
+  threads.threads = threads.es.threads = 1;
+  EXPECT_EQ(refusal(sim, shortTask(), threads), "resumed");
+}
+
+// ~stop then ~start in one process during a compensator phase: the phase starts again from the
+// learner as it was when the phase began (no transition or update of the stopped attempt remains),
+// so the run ends exactly as an uninterrupted one. sac1 is the case a checkpoint did not cover:
+// before it the learner has never been saved.
+TEST(AscTrainer, AStopAndStartInOneProcessRestartsTheCompensatorPhaseFromItsStart) {
+  FishSim sim(defaultModelPath());
+  TrainConfig config = tinyConfig();
+  config.compensator_episodes = 2;
+  const std::string a = freshDir("restart_ref"), b = freshDir("restart");
+  {
+    AscTrainer trainer(sim, shortTask(), config, handGaitParams(), a);
+    ASSERT_TRUE(trainer.run());
+  }
+  AscTrainer trainer(sim, shortTask(), config, handGaitParams(), b);
+  std::atomic<bool> stop{false};
+  bool stopped_once = false;
+  const auto stop_in_sac1 = [&](const TrainerProgress& p) {
+    if (p.phase->module == Module::kCompensator && !stopped_once) stop = stopped_once = true;
+  };
+  EXPECT_FALSE(trainer.run(stop_in_sac1, &stop));
+  EXPECT_EQ(trainer.completedPhases(), 1);
+  EXPECT_EQ(trainer.episodes(), 10);
+  EXPECT_FALSE(trainer.compensatorActive());
+  stop = false;
+  ASSERT_TRUE(trainer.run(nullptr, &stop));
+  EXPECT_EQ(slurp(a + "/episodes.csv"), slurp(b + "/episodes.csv"));
+  EXPECT_EQ(slurp(a + "/cpg_params.yaml"), slurp(b + "/cpg_params.yaml"));
+  EXPECT_TRUE(slurp(a + "/policy.bin") == slurp(b + "/policy.bin")) << "the stopped attempt leaked into the policy";
+}
+
+// Stopped in es0 with no checkpoint yet, the trainer starts again from nothing.
+TEST(AscTrainer, AStopBeforeTheFirstCheckpointStartsAfresh) {
+  FishSim sim(defaultModelPath());
+  const std::string a = freshDir("afresh_ref"), b = freshDir("afresh");
+  ASSERT_TRUE(AscTrainer(sim, shortTask(), tinyConfig(), handGaitParams(), a).run());
+  AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), b);
+  std::atomic<bool> stop{false};
+  EXPECT_FALSE(trainer.run([&](const TrainerProgress&) { stop = true; }, &stop));
+  EXPECT_EQ(trainer.completedPhases(), 0);
+  EXPECT_EQ(trainer.episodes(), 0);
+  EXPECT_TRUE(trainer.rows().empty());
+  stop = false;
+  ASSERT_TRUE(trainer.run(nullptr, &stop));
+  EXPECT_EQ(slurp(a + "/episodes.csv"), slurp(b + "/episodes.csv"));
+}
+
+// Both backends write the same summary.json fields.
+TEST(AscTrainer, TheSummaryNamesItsBackendAndEveryField) {
+  FishSim sim(defaultModelPath());
+  const std::string d = freshDir("summary");
+  ASSERT_TRUE(AscTrainer(sim, shortTask(), tinyConfig(), handGaitParams(), d).run());
+  const YAML::Node s = YAML::LoadFile(d + "/summary.json");
+  EXPECT_EQ(s["backend"].as<std::string>(), "inproc");
+  for (const char* key : {"task", "initial", "after_es", "final", "final_cpg_only", "final_phase",
+                          "final_uses_compensator", "last_phase", "es0_search", "episodes", "planned_episodes",
+                          "wall_clock_s", "phases", "algorithm", "k_l", "seed", "threads"}) {
+    EXPECT_TRUE(s[key]) << key;
+  }
+}

@@ -50,6 +50,10 @@ struct TrainConfig {
 // initial_alpha, exploration_noise}. Unknown keys are refused, naming them.
 TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origin);
 TrainConfig loadTrainConfig(const std::string& path);
+// Every field of the config under the keys above (plus the ES and compensator options that have
+// no YAML key, and the three seeds), for the resume fingerprint. The thread counts are left out:
+// a run's results do not depend on them (tested), so a run may resume with another.
+YAML::Node trainConfigToYaml(const TrainConfig& config);
 
 enum class Module { kCpg, kCompensator };
 const char* toString(Module module);

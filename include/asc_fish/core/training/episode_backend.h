@@ -1,0 +1,77 @@
+#pragma once
+// EpisodeBackend: what the Trainer needs of the world it trains in. It owns the compensator (in
+// process: a Compensator object; through the graph: the sac_compensator node) and runs episodes:
+// a batch of ES candidates, one compensator episode learning or not, an evaluation. The Trainer
+// holds the schedule and everything written to disk; a backend holds nothing the results depend
+// on but the compensator's learner, which it saves and loads on request.
+// Every method throws std::runtime_error when it cannot do what it says.
+#include <atomic>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "asc_fish/core/cpg/cpg_params.h"
+#include "asc_fish/core/episode/episode_metrics.h"
+#include "asc_fish/core/episode/rollout.h"
+
+namespace asc_fish {
+
+class EpisodeBackend {
+ public:
+  virtual ~EpisodeBackend() = default;
+
+  // "inproc", "graph", ...: in the resume fingerprint, so one backend does not resume another's run.
+  virtual std::string name() const = 0;
+  // A hash of the model the episodes run in (empty: none known, e.g. a real fish).
+  virtual std::string modelHash() const = 0;
+
+  // The episodes of one ES generation, one per candidate, in order: the compensator acting on its
+  // mean when `compensating` (else outputting zero), nothing learning. `first_episode` is the
+  // number of training episodes before the batch (a randomised backend draws the generation's world
+  // from it). The candidates are independent, so a backend may run them in any order or place
+  // (threads, ranks); the result must not depend on that. Fewer results than candidates: *stop was
+  // set and the rest did not run (the trainer drops the generation).
+  virtual std::vector<EpisodeMetrics> evaluateCandidates(const std::vector<CpgParams>& candidates, bool compensating,
+                                                         long first_episode, const std::atomic<bool>* stop) = 0;
+  // One training episode of the compensator with the CPG frozen at `params`: exploring, storing its
+  // transitions and updating when `learn`, else acting on its mean. `episode` as first_episode.
+  virtual EpisodeMetrics runCompensatorEpisode(const CpgParams& params, bool learn, long episode) = 0;
+  // One evaluation episode (not training) in the nominal world, the compensator acting on its mean
+  // when `compensating`. With `trajectory` the backend records it there when it can (else empty).
+  virtual EpisodeMetrics evaluate(const CpgParams& params, bool compensating, std::vector<TrajectoryRow>* trajectory) = 0;
+
+  // The deployable policy (results policy.bin) and the whole learner (networks, optimisers, replay
+  // buffer, random stream: the checkpoint).
+  virtual void savePolicy(const std::string& path) = 0;
+  virtual void loadPolicy(const std::string& path) = 0;
+  virtual void saveLearner(const std::string& path) = 0;
+  virtual void loadLearner(const std::string& path) = 0;
+};
+
+// A backend that runs one episode at a time somewhere else (the ROS graph, a real fish), its
+// compensator switched by two calls. Stops between candidates.
+class SerialBackend : public EpisodeBackend {
+ public:
+  // One episode with these CPG parameters and the compensator as last switched.
+  virtual EpisodeMetrics runEpisode(const CpgParams& params) = 0;
+  // The compensator learns (exploring) during the following episodes, or acts on its mean.
+  virtual void setLearning(bool on) = 0;
+  // Off: the compensator outputs zero (before it has learnt anything, as in process); on: it acts.
+  virtual void setCompensating(bool on) = 0;
+
+  std::vector<EpisodeMetrics> evaluateCandidates(const std::vector<CpgParams>& candidates, bool compensating,
+                                                 long first_episode, const std::atomic<bool>* stop) override;
+  EpisodeMetrics runCompensatorEpisode(const CpgParams& params, bool learn, long episode) override;
+  EpisodeMetrics evaluate(const CpgParams& params, bool compensating, std::vector<TrajectoryRow>* trajectory) override;
+
+ protected:
+  // Switches only what changed since the last call (a switch of learning also ends the learner's
+  // transition chain). forgetSwitches(): the other side restarted, switch everything again.
+  void switchTo(bool compensating, bool learning);
+  void forgetSwitches();
+
+ private:
+  std::optional<bool> compensating_, learning_;
+};
+
+}  // namespace asc_fish

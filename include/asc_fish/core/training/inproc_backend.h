@@ -1,0 +1,60 @@
+#pragma once
+// InprocBackend: episodes as Rollouts of the core classes in this process (the `inproc` backend).
+// An ES generation runs in `threads` worker threads, each with its own Rollout (its own FishSim)
+// and its own frozen copy of the compensator; a compensator episode runs on the first Rollout with
+// the learner itself. With config.randomisation each generation runs in one world drawn from
+// (seed, episodes before it), shared by its whole population so the ranking compares parameters,
+// not worlds, and each compensator episode in its own; evaluations run in the nominal world.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "asc_fish/core/episode/rollout.h"
+#include "asc_fish/core/episode/task.h"
+#include "asc_fish/core/learning/compensator.h"
+#include "asc_fish/core/sim/fish_sim.h"
+#include "asc_fish/core/sim/world_randomiser.h"
+#include "asc_fish/core/training/adversarial_schedule.h"
+#include "asc_fish/core/training/episode_backend.h"
+
+namespace asc_fish {
+
+class InprocBackend : public EpisodeBackend {
+ public:
+  // Throws std::invalid_argument on a randomisation file that cannot be read or is refused.
+  InprocBackend(const FishSim& sim, const TaskSpec& task, const TrainConfig& config);
+  ~InprocBackend() override;
+
+  std::string name() const override { return "inproc"; }
+  // Of the compiled model (MuJoCo's binary form): whatever file it came from, what the episodes run.
+  std::string modelHash() const override { return model_hash_; }
+  std::vector<EpisodeMetrics> evaluateCandidates(const std::vector<CpgParams>& candidates, bool compensating,
+                                                 long first_episode, const std::atomic<bool>* stop) override;
+  EpisodeMetrics runCompensatorEpisode(const CpgParams& params, bool learn, long episode) override;
+  EpisodeMetrics evaluate(const CpgParams& params, bool compensating, std::vector<TrajectoryRow>* trajectory) override;
+  void savePolicy(const std::string& path) override { compensator_->save(path); }
+  void loadPolicy(const std::string& path) override;
+  void saveLearner(const std::string& path) override { compensator_->saveLearner(path); }
+  void loadLearner(const std::string& path) override;
+
+  // One nominal episode with `comp` (null: none) acting on its mean.
+  RolloutResult rollout(const CpgParams& params, Compensator* comp, bool record_trajectory);
+  Compensator* compensator() { return compensator_.get(); }
+  const CompensatorConfig& compensatorConfig() const { return config_.compensator; }
+
+ private:
+  // The world of the training episode (or ES generation) that starts after `episodes` episodes.
+  std::unique_ptr<EpisodeWorld> trainingWorld(long episodes) const;
+  void refreshWorkerCopies();
+
+  TrainConfig config_;
+  std::string model_hash_;
+  std::unique_ptr<Compensator> compensator_;
+  // Each worker acts with its own copy: act() uses scratch buffers and is not shared across threads.
+  std::vector<std::unique_ptr<Compensator>> worker_compensators_;
+  bool workers_stale_ = true;  // the learner changed since the copies were made
+  std::vector<std::unique_ptr<Rollout>> rollouts_;
+  std::unique_ptr<WorldRandomiser> randomiser_;  // null: nominal training
+};
+
+}  // namespace asc_fish

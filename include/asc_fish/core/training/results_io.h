@@ -1,0 +1,48 @@
+#pragma once
+// The files of a results folder and of its checkpoint that hold episodes and metrics
+// (docs/formats.md): episodes.csv rows, metrics as JSON (summary.json) and as YAML (state.yaml).
+#include <string>
+#include <vector>
+
+#include "asc_fish/core/episode/episode_metrics.h"
+#include "asc_fish/core/training/adversarial_schedule.h"
+
+namespace YAML {
+class Node;
+}
+
+namespace asc_fish {
+
+// One row of episodes.csv (docs/formats.md).
+struct EpisodeRow {
+  long episode = 0;
+  std::string phase;
+  int round = 0;
+  Module module = Module::kCpg;
+  EpisodeMetrics metrics;
+  double fitness = 0.0;  // what the phase optimised (ES: mean reward per tick; compensator: return)
+};
+
+// An evaluation that may not have run yet (after_es0 before phase es0 ends).
+struct EvaluationSet {
+  bool present = false;
+  EpisodeMetrics metrics;
+};
+
+// What ES maximises for an episode: EpisodeMetrics::score, the mean reward per tick (eq. 7
+// averaged over the episode). With the speed cap v_o this is the paper's "as fast as v_o, then as
+// little power as possible"; the return (a sum) would reward slow swimming that arrives just
+// before the time limit.
+double esFitness(const EpisodeMetrics& m);
+
+void writeEpisodesCsv(const std::string& path, const std::vector<EpisodeRow>& rows);
+// Up to max_rows rows of an episodes.csv written by writeEpisodesCsv (throws on a truncated row).
+std::vector<EpisodeRow> readEpisodesCsv(const std::string& path, long max_rows);
+std::string metricsJson(const EpisodeMetrics& m);
+// A number as summary.json writes it (10 significant digits; JSON has no infinities, so names).
+std::string jsonNumber(double v);
+// Metrics in a checkpoint's state.yaml, and back.
+YAML::Node metricsYaml(const EpisodeMetrics& m);
+EpisodeMetrics metricsFromYaml(const YAML::Node& n);
+
+}  // namespace asc_fish

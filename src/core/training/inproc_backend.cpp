@@ -1,0 +1,154 @@
+#include "asc_fish/core/training/inproc_backend.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+
+#include "asc_fish/core/learning/compensator_observation.h"
+#include "asc_fish/core/training/checkpoint.h"
+#include "asc_fish/core/util/thread_pool.h"
+
+namespace asc_fish {
+namespace fs = std::filesystem;
+namespace {
+
+JointVector toJoints(const Eigen::VectorXd& v) {
+  JointVector j;
+  for (int i = 0; i < kNumJoints; ++i) j[i] = v[i];
+  return j;
+}
+
+CompensatorFn actingOnMean(Compensator* comp) {
+  if (!comp) return nullptr;
+  return [comp](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
+    return toJoints(comp->act(compensatorObservation(s, target, cpg), true));
+  };
+}
+
+std::string compiledModelHash(const mjModel* m) {
+  std::string bytes(static_cast<std::size_t>(mj_sizeModel(m)), '\0');
+  mj_saveModel(m, nullptr, bytes.data(), static_cast<int>(bytes.size()));
+  return contentHash(bytes);
+}
+
+}  // namespace
+
+InprocBackend::InprocBackend(const FishSim& sim, const TaskSpec& task, const TrainConfig& config)
+    : config_(config), model_hash_(compiledModelHash(sim.model())) {
+  config_.compensator.obs_dim = kCompensatorObsDim;
+  config_.compensator.act_dim = kNumJoints;
+  compensator_ = makeCompensator(config_.compensator);
+  // The rollouts apply the servo_mux's arithmetic (config/servo_mux.yaml's values); its compensation
+  // clamp is widened when the compensator's own scale is wider (the SAC-alone baseline).
+  ServoMuxConfig mux;
+  mux.compensation_limit = std::max(mux.compensation_limit, config_.compensator.action_scale);
+  for (int w = 0; w < config_.threads; ++w) {
+    rollouts_.push_back(std::make_unique<Rollout>(sim, task, HopfCpg::Options{}, mux));
+  }
+  if (!config_.randomisation.empty()) {
+    if (!fs::exists(config_.randomisation)) {
+      throw std::invalid_argument("randomisation file '" + config_.randomisation + "' cannot be read");
+    }
+    randomiser_ = std::make_unique<WorldRandomiser>(loadRandomisationConfig(config_.randomisation),
+                                                    worldParamsOf(*sim.model()));
+  }
+}
+
+InprocBackend::~InprocBackend() = default;
+
+std::unique_ptr<EpisodeWorld> InprocBackend::trainingWorld(long episodes) const {
+  if (!randomiser_) return nullptr;
+  return std::make_unique<EpisodeWorld>(randomiser_->draw(config_.seed, static_cast<std::uint64_t>(episodes)));
+}
+
+void InprocBackend::refreshWorkerCopies() {
+  if (!workers_stale_) return;
+  const fs::path tmp = fs::temp_directory_path() / ("asc_fish_workers_" + std::to_string(getpid()) + "_" +
+                                                    std::to_string(reinterpret_cast<std::uintptr_t>(this)) + ".bin");
+  compensator_->save(tmp.string());
+  worker_compensators_.clear();
+  for (int w = 0; w < config_.threads; ++w) {
+    worker_compensators_.push_back(makeCompensator(config_.compensator));
+    worker_compensators_.back()->load(tmp.string());
+  }
+  fs::remove(tmp);
+  workers_stale_ = false;
+}
+
+void InprocBackend::loadPolicy(const std::string& path) {
+  compensator_->load(path);
+  workers_stale_ = true;
+}
+
+void InprocBackend::loadLearner(const std::string& path) {
+  compensator_->loadLearner(path);
+  workers_stale_ = true;
+}
+
+std::vector<EpisodeMetrics> InprocBackend::evaluateCandidates(const std::vector<CpgParams>& candidates,
+                                                              bool compensating, long first_episode,
+                                                              const std::atomic<bool>*) {
+  if (compensating) refreshWorkerCopies();
+  std::vector<EpisodeMetrics> out(candidates.size());
+  const std::unique_ptr<EpisodeWorld> world = trainingWorld(first_episode);
+  ThreadPool pool(config_.threads);
+  pool.parallelFor(static_cast<int>(candidates.size()), [&](int i, int worker) {
+    Rollout::Options ro;
+    ro.world = world.get();
+    if (compensating) ro.compensator = actingOnMean(worker_compensators_[worker].get());
+    out[i] = rollouts_[worker]->run(candidates[i], ro).metrics;
+  });
+  return out;
+}
+
+EpisodeMetrics InprocBackend::runCompensatorEpisode(const CpgParams& params, bool learn, long episode) {
+  const std::unique_ptr<EpisodeWorld> world = trainingWorld(episode);
+  Rollout& rollout = *rollouts_[0];
+  Rollout::Options ro;
+  ro.world = world.get();
+  if (!learn) {
+    ro.compensator = actingOnMean(compensator_.get());
+    return rollout.run(params, ro).metrics;
+  }
+  Compensator& comp = *compensator_;
+  Eigen::VectorXd p_obs, p_act;
+  bool pending = false;
+  ro.compensator = [&](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
+    p_obs = compensatorObservation(s, target, cpg);
+    p_act = comp.act(p_obs, false);
+    pending = true;
+    return toJoints(p_act);
+  };
+  ro.on_tick = [&](const RolloutTick& tick) {
+    if (pending) {
+      // Reaching the target or diverging ends the episode; the time limit only truncates it.
+      const bool terminal = tick.task.done && tick.task.reason != DoneReason::kTimeLimit;
+      const Eigen::VectorXd next =
+          compensatorObservation(*tick.after, rollout.task().currentTarget(), tick.cpg_command);
+      comp.observe(p_obs, p_act, tick.task.reward.reward, next, terminal);
+      pending = false;
+    }
+    for (int u = 0; u < config_.updates_per_tick; ++u) comp.update();
+  };
+  workers_stale_ = true;
+  return rollout.run(params, ro).metrics;
+}
+
+EpisodeMetrics InprocBackend::evaluate(const CpgParams& params, bool compensating,
+                                       std::vector<TrajectoryRow>* trajectory) {
+  RolloutResult r = rollout(params, compensating ? compensator_.get() : nullptr, trajectory != nullptr);
+  if (trajectory) *trajectory = std::move(r.trajectory);
+  return r.metrics;
+}
+
+RolloutResult InprocBackend::rollout(const CpgParams& params, Compensator* comp, bool record_trajectory) {
+  Rollout::Options o;
+  o.record_trajectory = record_trajectory;
+  o.compensator = actingOnMean(comp);
+  return rollouts_[0]->run(params, o);
+}
+
+}  // namespace asc_fish

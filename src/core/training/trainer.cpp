@@ -1,0 +1,290 @@
+#include "asc_fish/core/training/trainer.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "asc_fish/core/cpg/cpg_search.h"
+#include "asc_fish/core/learning/compensator_observation.h"
+#include "asc_fish/core/training/checkpoint.h"
+#include "asc_fish/core/util/atomic_file.h"
+
+namespace asc_fish {
+namespace fs = std::filesystem;
+namespace {
+
+bool stopped(const std::atomic<bool>* stop) { return stop && *stop; }
+
+std::string emit(const YAML::Node& n) {
+  YAML::Emitter out;
+  out << n;
+  return out.c_str();
+}
+
+}  // namespace
+
+double steadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+Trainer::Trainer(EpisodeBackend& backend, const TaskSpec& task, const TrainConfig& config, const CpgParams& initial,
+                 const std::string& results_dir)
+    : backend_(backend), task_(task), config_(config), dir_(results_dir), initial_(initial), params_(initial) {
+  task_.validate();
+  config_.validate();
+  initial_.validate();
+  config_.compensator.obs_dim = kCompensatorObsDim;
+  config_.compensator.act_dim = kNumJoints;
+  fingerprint_ = emit(runFingerprint(backend_.name(), config_, task_, initial_, backend_.modelHash()));
+  phases_ = buildSchedule(config_);
+  fs::create_directories(path("checkpoint"));
+  resumed_ = loadCheckpoint();
+}
+
+std::string Trainer::path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
+
+double Trainer::elapsed() const { return wall_before_ + (started_ > 0.0 ? steadySeconds() - started_ : 0.0); }
+
+void Trainer::pauseClock() {
+  wall_before_ = elapsed();
+  started_ = 0.0;
+}
+
+bool Trainer::run(const TrainerProgressFn& progress, const std::atomic<bool>* stop, int max_phases,
+                  const PhaseDoneFn& phase_done) {
+  started_ = steadySeconds();
+  int ran = 0;
+  while (completed_ < static_cast<int>(phases_.size())) {
+    if (stopped(stop) || (max_phases >= 0 && ran >= max_phases)) {
+      pauseClock();
+      return false;
+    }
+    const Phase& phase = phases_[completed_];
+    const bool finished = phase.module == Module::kCpg ? runEsPhase(phase, progress, stop)
+                                                       : runCompensatorPhase(phase, progress, stop);
+    if (!finished || stopped(stop)) {
+      // The phase did not finish: its episodes are dropped, the next run() starts it again.
+      pauseClock();
+      if (!loadCheckpoint()) startAfresh();
+      return false;
+    }
+    verifyPhase(phase);
+    ++completed_;
+    ++ran;
+    writeCheckpoint();
+    if (phase_done) phase_done(phase, params_, compensator_trained_ ? path("policy.bin") : "");
+  }
+  pauseClock();
+  writeResults();
+  return true;
+}
+
+void Trainer::addRow(const Phase& phase, const EpisodeMetrics& m, double fitness) {
+  EpisodeRow row;
+  row.episode = ++episodes_;
+  row.phase = phase.name;
+  row.round = phase.round;
+  row.module = phase.module;
+  row.metrics = m;
+  row.fitness = fitness;
+  rows_.push_back(row);
+}
+
+void Trainer::report(const TrainerProgressFn& progress, const Phase& phase, double score,
+                     const EpisodeMetrics& m) const {
+  if (!progress) return;
+  TrainerProgress p;
+  p.phase = &phase;
+  p.phase_index = completed_;
+  p.num_phases = static_cast<int>(phases_.size());
+  p.episode = episodes_;
+  p.total_episodes = plannedEpisodes(phases_);
+  p.score = score;
+  p.speed_mps = m.speed_mps;
+  p.energy_j = m.energy_j;
+  p.elapsed_s = elapsed();
+  p.eta_s = episodes_ > 0 ? p.elapsed_s / episodes_ * (p.total_episodes - episodes_) : 0.0;
+  progress(p);
+}
+
+bool Trainer::runEsPhase(const Phase& phase, const TrainerProgressFn& progress, const std::atomic<bool>* stop) {
+  EvolutionStrategy::Options o = config_.es;
+  o.seed = config_.seed * 1000003ULL + static_cast<std::uint64_t>(completed_);
+  o.threads = 1;  // the search only proposes; the backend evaluates
+  CpgSearch search(params_.toVector(), o, esScanStages(config_, phase));
+  for (int g = 0; g < phase.units; ++g) {
+    if (stopped(stop)) return false;
+    const std::vector<Eigen::VectorXd> batch = search.ask();
+    std::vector<CpgParams> candidates;
+    for (const Eigen::VectorXd& x : batch) candidates.push_back(CpgParams::fromVector(x));
+    const std::vector<EpisodeMetrics> results =
+        backend_.evaluateCandidates(candidates, compensator_trained_, episodes_, stop);
+    if (results.size() < batch.size()) return false;
+    // Progress shows the population's best (the mean is evaluated too, but it is not a candidate);
+    // while scanning, every evaluation is one.
+    const std::size_t reported = search.scanning() ? batch.size() : static_cast<std::size_t>(o.population);
+    std::vector<double> fitness;
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      fitness.push_back(esFitness(results[i]));
+      addRow(phase, results[i], fitness[i]);
+      if (i < reported && fitness[i] > fitness[best]) best = i;
+    }
+    search.tell(fitness);
+    report(progress, phase, fitness[best], results[best]);
+  }
+  params_ = CpgParams::fromVector(search.best());
+  return true;
+}
+
+bool Trainer::runCompensatorPhase(const Phase& phase, const TrainerProgressFn& progress,
+                                  const std::atomic<bool>* stop) {
+  // The learner as the phase starts: saved by the first attempt, loaded by a later one (after a
+  // stop or a kill mid-phase), so no transition or update of a dropped attempt leaks into the
+  // phase. Named by the run's fingerprint: another run's leftover is never taken for this one's.
+  const std::string start = path("checkpoint/phase_start_learner_" + std::to_string(completed_) + "_" +
+                                 contentHash(fingerprint_) + ".bin");
+  if (fs::exists(start)) {
+    backend_.loadLearner(start);
+  } else {
+    backend_.saveLearner(start + ".tmp");
+    fs::rename(start + ".tmp", start);
+  }
+  for (int e = 0; e < phase.units; ++e) {
+    if (stopped(stop)) return false;
+    const EpisodeMetrics m = backend_.runCompensatorEpisode(params_, true, episodes_);
+    addRow(phase, m, m.total_reward);
+    report(progress, phase, esFitness(m), m);
+  }
+  compensator_trained_ = true;
+  return true;
+}
+
+void Trainer::verifyPhase(const Phase& phase) {
+  // The task's own verdict on the deterministic episode (compensator on its mean action): reached
+  // the target first, then the score ES maximises. Task 2's 2.5 cm target can be missed by a
+  // controller whose score is a hair higher (measured: es0 reached it, a later round scored more).
+  const EpisodeMetrics m = backend_.evaluate(params_, compensator_trained_, nullptr);
+  last_metrics_ = m;
+  if (phase.name == "es0") {  // the first phase: the CPG alone
+    after_es0_.present = true;
+    after_es0_.metrics = m;
+  }
+  const bool better = m.success != best_metrics_.success ? m.success : m.score > best_metrics_.score;
+  if (best_phase_.empty() || better) {
+    best_params_ = params_;
+    best_phase_ = phase.name;
+    best_uses_compensator_ = compensator_trained_;
+    best_metrics_ = m;
+    // One file per phase: a run killed before state.yaml names the new best still finds the old.
+    if (compensator_trained_) backend_.savePolicy(path("checkpoint/best_policy_" + phase.name + ".bin"));
+  }
+}
+
+void Trainer::writeCheckpoint() {
+  YAML::Node state;
+  state["format"] = kCheckpointFormat;
+  state["run"] = YAML::Load(fingerprint_);
+  state["completed_phases"] = completed_;
+  state["episodes"] = episodes_;
+  state["wall_clock_s"] = elapsed();
+  state["compensator_trained"] = compensator_trained_;
+  state["cpg_params"] = YAML::Load(cpgParamsToYaml(params_));
+  if (after_es0_.present) state["after_es0"] = metricsYaml(after_es0_.metrics);
+  state["last_metrics"] = metricsYaml(last_metrics_);
+  state["best_phase"] = best_phase_;
+  state["best_uses_compensator"] = best_uses_compensator_;
+  state["best_params"] = YAML::Load(cpgParamsToYaml(best_params_));
+  state["best_metrics"] = metricsYaml(best_metrics_);
+  SaveFileFn save_learner, save_policy;
+  if (compensator_trained_) {
+    save_learner = [this](const std::string& p) { backend_.saveLearner(p); };
+    save_policy = [this](const std::string& p) { backend_.savePolicy(p); };
+  }
+  writePhaseCheckpoint(dir_, state, completed_, rows_, params_, phases_[completed_ - 1].name, save_learner, save_policy);
+}
+
+bool Trainer::loadCheckpoint() {
+  const YAML::Node state = readPhaseCheckpoint(dir_, YAML::Load(fingerprint_));
+  if (state.IsNull()) return false;
+  const std::string origin = path("checkpoint/state.yaml");
+  completed_ = state["completed_phases"].as<int>();
+  episodes_ = state["episodes"].as<long>();
+  wall_before_ = state["wall_clock_s"].as<double>();
+  compensator_trained_ = state["compensator_trained"].as<bool>();
+  params_ = cpgParamsFromYaml(state["cpg_params"], origin);
+  after_es0_.present = static_cast<bool>(state["after_es0"]);
+  if (after_es0_.present) after_es0_.metrics = metricsFromYaml(state["after_es0"]);
+  last_metrics_ = metricsFromYaml(state["last_metrics"]);
+  best_phase_ = state["best_phase"].as<std::string>();
+  best_uses_compensator_ = state["best_uses_compensator"].as<bool>();
+  best_params_ = cpgParamsFromYaml(state["best_params"], origin);
+  best_metrics_ = metricsFromYaml(state["best_metrics"]);
+  if (compensator_trained_) backend_.loadLearner(path("checkpoint/" + state["learner"].as<std::string>()));
+  rows_ = readCheckpointRows(dir_, episodes_);
+  return true;
+}
+
+void Trainer::startAfresh() {
+  // No checkpoint: everything as the constructor left it (the learner is untouched until the first
+  // compensator phase, which restores it from its phase-start file).
+  completed_ = 0;
+  episodes_ = 0;
+  wall_before_ = 0.0;
+  compensator_trained_ = false;
+  params_ = initial_;
+  rows_.clear();
+  after_es0_ = EvaluationSet{};
+  last_metrics_ = EpisodeMetrics{};
+  best_params_ = CpgParams{};
+  best_phase_.clear();
+  best_uses_compensator_ = false;
+  best_metrics_ = EpisodeMetrics{};
+}
+
+void Trainer::writeResults() {
+  fs::create_directories(path("initial"));
+  fs::create_directories(path("final"));
+  std::vector<TrajectoryRow> trajectory;
+  const auto writeTrajectory = [&](const std::string& name) {
+    if (!trajectory.empty()) writeTrajectoryCsv(path(name), trajectory);
+  };
+  const EpisodeMetrics initial = backend_.evaluate(initial_, false, &trajectory);
+  writeTrajectory("initial/trajectory.csv");
+  // `final` is the best verified controller (verifyPhase), not necessarily the last phase's.
+  const EpisodeMetrics final_cpg = backend_.evaluate(best_params_, false, &trajectory);
+  writeTrajectory("final/trajectory_cpg_only.csv");
+  EpisodeMetrics final_asc = final_cpg;
+  if (best_uses_compensator_) {
+    // Nothing learns after this: the backend's compensator becomes the best one, as deployed.
+    const std::string best_policy = path("checkpoint/best_policy_" + best_phase_ + ".bin");
+    backend_.loadPolicy(best_policy);
+    final_asc = backend_.evaluate(best_params_, true, &trajectory);
+    fs::copy_file(best_policy, path("policy.bin"), fs::copy_options::overwrite_existing);
+  }
+  writeTrajectory("final/trajectory.csv");
+  // policy.bin is the best controller's policy; when that controller is the CPG alone (es0 was
+  // best) the last trained policy stays in policy.bin and final_uses_compensator says false.
+  saveCpgParams(path("cpg_params.yaml"), best_params_, "the best verified controller's CPG (phase " + best_phase_ + ")");
+  writeFileAtomically(path("task.yaml"), taskSpecToYaml(task_));
+  std::ostringstream s;
+  s << "{\n  \"task\": \"" << task_.name << "\",\n  \"backend\": \"" << backend_.name()
+    << "\",\n  \"initial\": " << metricsJson(initial)
+    << ",\n  \"after_es\": " << (after_es0_.present ? metricsJson(after_es0_.metrics) : "null")
+    << ",\n  \"final\": " << metricsJson(final_asc) << ",\n  \"final_cpg_only\": " << metricsJson(final_cpg)
+    << ",\n  \"final_phase\": \"" << best_phase_
+    << "\",\n  \"final_uses_compensator\": " << (best_uses_compensator_ ? "true" : "false")
+    << ",\n  \"last_phase\": " << metricsJson(last_metrics_) << ",\n  \"es0_search\": \"" << config_.es0_search
+    << "\",\n  \"episodes\": " << episodes_ << ",\n  \"planned_episodes\": " << plannedEpisodes(phases_)
+    << ",\n  \"wall_clock_s\": " << jsonNumber(wall_before_) << ",\n  \"phases\": [";
+  for (std::size_t i = 0; i < phases_.size(); ++i) s << (i ? ", " : "") << "\"" << phases_[i].name << "\"";
+  s << "],\n  \"algorithm\": \"" << config_.compensator.algorithm
+    << "\",\n  \"k_l\": " << jsonNumber(config_.compensator.action_scale) << ",\n  \"seed\": " << config_.seed
+    << ",\n  \"threads\": " << config_.threads << "\n}\n";
+  writeFileAtomically(path("summary.json"), s.str());
+}
+
+}  // namespace asc_fish
