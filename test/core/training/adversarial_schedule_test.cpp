@@ -64,3 +64,29 @@ TEST(AdversarialSchedule, BadConfigsAreRefusedNamingTheField) {
   EXPECT_EQ(trainConfigFromYaml(YAML::Load("{es0_search: es}"), "cfg.yaml").es0_search, "es");
   EXPECT_EQ(trainConfigFromYaml(YAML::Load("{}"), "cfg.yaml").es0_search, "es");
 }
+
+// The resume fingerprint holds the whole config: a change of any key the YAML reader accepts
+// changes the serialisation; the thread count does not (the results do not depend on it).
+TEST(TrainConfig, EveryKeyOfTheYamlIsInItsSerialisation) {
+  const auto text = [](const char* yaml) {
+    YAML::Emitter out;
+    out << trainConfigToYaml(trainConfigFromYaml(YAML::Load(yaml), "test"));
+    return std::string(out.c_str());
+  };
+  const std::string base = text("{}");
+  for (const char* change :
+       {"{mode: compensator_only}", "{rounds: 2}", "{es0_generations: 31}", "{es0_search: scan}",
+        "{es_generations: 7}", "{compensator_episodes: 21}", "{updates_per_tick: 2}", "{seed: 9}",
+        "{randomisation: /elsewhere.yaml}", "{es: {population: 18}}", "{es: {sigma: 0.04}}",
+        "{es: {learning_rate: 0.03}}", "{es: {weight_decay: 0.1}}", "{es: {sigma_decay: 0.9}}",
+        "{es: {sigma_min: 0.01}}", "{es: {mirrored: false}}", "{es: {rank_shaping: false}}",
+        "{es: {evaluate_mean: false}}", "{compensator: {algorithm: ddpg}}", "{compensator: {k_l: 0.03}}",
+        "{compensator: {hidden: [16, 16]}}", "{compensator: {lr: 0.001}}", "{compensator: {batch_size: 64}}",
+        "{compensator: {gamma: 0.9}}", "{compensator: {tau: 0.01}}", "{compensator: {update_after: 10}}",
+        "{compensator: {random_steps: 5}}", "{compensator: {initial_alpha: 0.5}}",
+        "{compensator: {auto_alpha: false}}", "{compensator: {exploration_noise: 0.2}}",
+        "{compensator: {buffer_capacity: 1000}}"}) {
+    EXPECT_NE(text(change), base) << change << " is not in the serialisation";
+  }
+  EXPECT_EQ(text("{threads: 3}"), base);
+}
