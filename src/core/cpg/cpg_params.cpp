@@ -1,6 +1,7 @@
 #include "asc_fish/core/cpg/cpg_params.h"
 
 #include "asc_fish/core/util/atomic_file.h"
+#include "asc_fish/core/util/yaml_file.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -139,13 +140,7 @@ CpgParams cpgParamsFromYaml(const YAML::Node& node, const std::string& origin) {
 }
 
 CpgParams loadCpgParams(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw CpgParamError(path + ": cannot read CPG parameters: " + e.what());
-  }
-  return cpgParamsFromYaml(root, path);
+  return cpgParamsFromYaml(loadYamlFile<CpgParamError>(path, "CPG parameters"), path);
 }
 
 std::string cpgParamsToYaml(const CpgParams& params, const std::string& comment) {

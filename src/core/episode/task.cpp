@@ -6,6 +6,8 @@
 #include <set>
 #include <sstream>
 
+#include "asc_fish/core/util/yaml_file.h"
+
 namespace asc_fish {
 namespace {
 
@@ -15,13 +17,6 @@ std::string num(double v) {
   return s.str();
 }
 
-void refuseUnknownKeys(const YAML::Node& map, const std::set<std::string>& known,
-                       const std::string& origin, const std::string& prefix) {
-  for (const auto& kv : map) {
-    const std::string key = kv.first.as<std::string>("?");
-    if (!known.count(key)) throw TaskError(origin + ": unknown key '" + prefix + key + "'");
-  }
-}
 
 double readNumber(const YAML::Node& map, const std::string& key, const std::string& origin,
                   const std::string& prefix) {
@@ -91,11 +86,11 @@ void TaskSpec::validate() const {
 
 TaskSpec taskSpecFromYaml(const YAML::Node& node, const std::string& origin) {
   if (!node.IsMap()) throw TaskError(origin + ": a task must be a map");
-  refuseUnknownKeys(node, {"name", "start", "targets", "reach_radius", "time_limit", "reward"}, origin, "");
+  refuseUnknownKeys<TaskError>(node, {"name", "start", "targets", "reach_radius", "time_limit", "reward"}, origin, "");
   TaskSpec t;
   if (node["name"]) t.name = node["name"].as<std::string>();
   const YAML::Node start = readMap(node, "start", origin);
-  refuseUnknownKeys(start, {"x", "y", "yaw"}, origin, "start.");
+  refuseUnknownKeys<TaskError>(start, {"x", "y", "yaw"}, origin, "start.");
   t.start.x = readNumber(start, "x", origin, "start.");
   t.start.y = readNumber(start, "y", origin, "start.");
   t.start.yaw = start["yaw"] ? readNumber(start, "yaw", origin, "start.") : 0.0;
@@ -125,7 +120,7 @@ TaskSpec taskSpecFromYaml(const YAML::Node& node, const std::string& origin) {
   t.time_limit = readNumber(node, "time_limit", origin, "");
   if (t.time_limit <= 0.0) throw TaskError(origin + ": key 'time_limit' = " + num(t.time_limit) + " must be > 0");
   const YAML::Node reward = readMap(node, "reward", origin);
-  refuseUnknownKeys(reward, {"v_cap", "beta"}, origin, "reward.");
+  refuseUnknownKeys<TaskError>(reward, {"v_cap", "beta"}, origin, "reward.");
   t.reward.v_cap = readNumber(reward, "v_cap", origin, "reward.");
   if (t.reward.v_cap <= 0.0) throw TaskError(origin + ": key 'reward.v_cap' = " + num(t.reward.v_cap) + " must be > 0");
   t.reward.beta = readNumber(reward, "beta", origin, "reward.");
@@ -139,13 +134,7 @@ TaskSpec taskSpecFromYaml(const YAML::Node& node, const std::string& origin) {
 }
 
 TaskSpec loadTaskSpec(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw TaskError(path + ": cannot read task: " + e.what());
-  }
-  return taskSpecFromYaml(root, path);
+  return taskSpecFromYaml(loadYamlFile<TaskError>(path, "task"), path);
 }
 
 std::string taskSpecToYaml(const TaskSpec& t) {

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "asc_fish/core/util/yaml_file.h"
+
 namespace asc_fish {
 namespace {
 
@@ -80,13 +82,7 @@ ServoMuxConfig servoMuxConfigFromYaml(const YAML::Node& node, const std::string&
 }
 
 ServoMuxConfig loadServoMuxConfig(const std::string& path) {
-  YAML::Node node;
-  try {
-    node = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument("cannot read servo_mux config " + path + ": " + e.what());
-  }
-  return servoMuxConfigFromYaml(node, path);
+  return servoMuxConfigFromYaml(loadYamlFile<std::invalid_argument>(path, "servo_mux config"), path);
 }
 
 }  // namespace asc_fish

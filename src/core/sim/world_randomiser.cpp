@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "asc_fish/core/util/random.h"
+#include "asc_fish/core/util/yaml_file.h"
 
 namespace asc_fish {
 
@@ -156,13 +157,7 @@ RandomisationConfig randomisationConfigFromYaml(const YAML::Node& root, const st
 }
 
 RandomisationConfig loadRandomisationConfig(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument("cannot read randomisation config '" + path + "': " + e.what());
-  }
-  return randomisationConfigFromYaml(root, path);
+  return randomisationConfigFromYaml(loadYamlFile<std::invalid_argument>(path, "randomisation config"), path);
 }
 
 std::string defaultRandomisationConfigPath() { return std::string(ASC_FISH_SOURCE_DIR) + "/config/randomisation.yaml"; }

@@ -3,6 +3,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <set>
+
+#include "asc_fish/core/util/yaml_file.h"
 #include <sstream>
 #include <stdexcept>
 
@@ -16,13 +18,6 @@ void fail(const std::string& field, const T& value, const std::string& why) {
   std::ostringstream msg;
   msg << "training config: " << field << " = " << value << " " << why;
   throw std::invalid_argument(msg.str());
-}
-
-void refuseUnknown(const YAML::Node& node, const std::set<std::string>& known, const std::string& where) {
-  for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
-    if (!known.count(key)) throw std::invalid_argument(where + ": unknown key '" + key + "'");
-  }
 }
 
 template <typename T>
@@ -62,7 +57,7 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   c.compensator.obs_dim = kCompensatorObsDim;
   c.compensator.act_dim = kNumJoints;
   if (!node || !node.IsMap()) throw std::invalid_argument(origin + ": a training config must be a YAML map");
-  refuseUnknown(node, {"mode", "rounds", "es0_generations", "es0_search", "es_generations", "compensator_episodes", "updates_per_tick", "randomisation",
+  refuseUnknownKeys<std::invalid_argument>(node, {"mode", "rounds", "es0_generations", "es0_search", "es_generations", "compensator_episodes", "updates_per_tick", "randomisation",
                        "seed", "threads", "es", "compensator"},
                 origin);
   read(node, "mode", &c.mode, origin);
@@ -81,7 +76,7 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   read(node, "threads", &c.threads, origin);
   if (const YAML::Node es = node["es"]) {
     const std::string where = origin + ": es";
-    refuseUnknown(es, {"population", "sigma", "learning_rate", "weight_decay", "sigma_decay", "sigma_min",
+    refuseUnknownKeys<std::invalid_argument>(es, {"population", "sigma", "learning_rate", "weight_decay", "sigma_decay", "sigma_min",
                        "mirrored", "rank_shaping", "evaluate_mean"},
                   where);
     read(es, "population", &c.es.population, where);
@@ -96,7 +91,7 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   }
   if (const YAML::Node k = node["compensator"]) {
     const std::string where = origin + ": compensator";
-    refuseUnknown(k, {"algorithm", "k_l", "hidden", "lr", "batch_size", "gamma", "tau", "update_after",
+    refuseUnknownKeys<std::invalid_argument>(k, {"algorithm", "k_l", "hidden", "lr", "batch_size", "gamma", "tau", "update_after",
                       "random_steps", "initial_alpha", "auto_alpha", "exploration_noise", "buffer_capacity"},
                   where);
     read(k, "algorithm", &c.compensator.algorithm, where);
@@ -121,13 +116,7 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
 }
 
 TrainConfig loadTrainConfig(const std::string& path) {
-  YAML::Node node;
-  try {
-    node = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument("cannot read training config '" + path + "': " + e.what());
-  }
-  return trainConfigFromYaml(node, path);
+  return trainConfigFromYaml(loadYamlFile<std::invalid_argument>(path, "training config"), path);
 }
 
 YAML::Node trainConfigToYaml(const TrainConfig& c) {
