@@ -1,6 +1,7 @@
 #include "asc_fish/ros/sac_compensator_node.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -8,6 +9,7 @@
 #include "asc_fish/core/episode/reward.h"
 #include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/file_wait.h"
+#include "asc_fish/ros/param_reader.h"
 
 namespace asc_fish {
 
@@ -28,90 +30,50 @@ std::string show(const std::vector<T>& v) {
   return o.str();
 }
 
-// Reads ~name into value (kept as the default when absent); a value of the wrong type is an
-// error rather than a silent default.
-template <typename T>
-void get(const ros::NodeHandle& pnh, const std::string& name, T& value) {
-  if (!pnh.hasParam(name)) return;
-  if (!pnh.getParam(name, value)) {
-    throw std::invalid_argument("parameter ~" + name + " has the wrong type");
-  }
-}
-
-template <typename T>
-void check(bool ok, const std::string& name, const T& value, const std::string& rule) {
-  if (!ok) {
-    throw std::invalid_argument("parameter ~" + name + " = " + show(value) + " is invalid: " + rule);
-  }
-}
-
 bool finite(double v) { return std::isfinite(v); }
 
 }  // namespace
 
 SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle& pnh) {
+  const ParamReader r(pnh);
+  constexpr double kMax = std::numeric_limits<double>::max();
   Params p;
   CompensatorConfig& c = p.compensator;
   c.obs_dim = kCompensatorObsDim;
   c.act_dim = kNumJoints;
-  get(pnh, "algorithm", c.algorithm);
-  check(c.algorithm == "sac" || c.algorithm == "ddpg", "algorithm", c.algorithm, "one of sac, ddpg");
-  get(pnh, "k_l", c.action_scale);
-  // The paper's range is 0.01-0.03 rad; beyond 0.1 rad the compensation is no longer small next
-  // to the CPG and the servos' rate budget (the reason for K_l) is gone.
-  check(finite(c.action_scale) && c.action_scale > 0.0 && c.action_scale <= 0.1, "k_l",
-        c.action_scale, "must be in (0, 0.1] rad");
-  get(pnh, "hidden_sizes", c.hidden_sizes);
-  check(!c.hidden_sizes.empty() && c.hidden_sizes.size() <= 8, "hidden_sizes", c.hidden_sizes,
-        "1 to 8 layers");
-  for (int h : c.hidden_sizes) {
-    check(h >= 1 && h <= 1024, "hidden_sizes", c.hidden_sizes, "each layer 1 to 1024 units");
+  c.algorithm = r.get<std::string>("algorithm", c.algorithm);
+  c.action_scale = r.get<double>("k_l", c.action_scale);
+  c.hidden_sizes = r.get<std::vector<int>>("hidden_sizes", c.hidden_sizes);
+  c.lr = r.get<double>("lr", c.lr);
+  c.batch_size = r.get<int>("batch_size", c.batch_size);
+  c.gamma = r.get<double>("gamma", c.gamma);
+  c.tau = r.get<double>("tau", c.tau);
+  c.buffer_capacity = r.get<int>("buffer_capacity", static_cast<int>(c.buffer_capacity));
+  c.update_after = r.get<int>("update_after", static_cast<int>(c.update_after));
+  c.initial_alpha = r.get<double>("initial_alpha", c.initial_alpha);
+  c.exploration_noise = r.get<double>("exploration_noise", c.exploration_noise);
+  c.seed = static_cast<std::uint64_t>(r.intInRange("seed", static_cast<int>(c.seed), 0, 2000000000));
+  // The core checks its config (CompensatorConfig::validate); the node names the parameter.
+  try {
+    c.validate();
+  } catch (const ConfigFieldError& e) {
+    r.fail(e.field() == "action_scale" ? "k_l" : e.field(), std::string("is refused: ") + e.what());
   }
-  get(pnh, "lr", c.lr);
-  check(finite(c.lr) && c.lr > 0.0 && c.lr < 1.0, "lr", c.lr, "must be in (0, 1)");
-  get(pnh, "batch_size", c.batch_size);
-  check(c.batch_size >= 1 && c.batch_size <= 65536, "batch_size", c.batch_size, "1 to 65536");
-  get(pnh, "gamma", c.gamma);
-  check(c.gamma >= 0.0 && c.gamma < 1.0, "gamma", c.gamma, "must be in [0, 1)");
-  get(pnh, "tau", c.tau);
-  check(c.tau > 0.0 && c.tau <= 1.0, "tau", c.tau, "must be in (0, 1]");
-  int capacity = static_cast<int>(c.buffer_capacity);
-  get(pnh, "buffer_capacity", capacity);
-  check(capacity >= 1, "buffer_capacity", capacity, "must be >= 1");
-  c.buffer_capacity = capacity;
-  int update_after = static_cast<int>(c.update_after);
-  get(pnh, "update_after", update_after);
-  check(update_after >= 0, "update_after", update_after, "must be >= 0");
-  c.update_after = update_after;
-  get(pnh, "initial_alpha", c.initial_alpha);
-  check(finite(c.initial_alpha) && c.initial_alpha > 0.0, "initial_alpha", c.initial_alpha, "must be > 0");
-  get(pnh, "exploration_noise", c.exploration_noise);
-  check(finite(c.exploration_noise) && c.exploration_noise >= 0.0, "exploration_noise",
-        c.exploration_noise, "must be >= 0");
-  int seed = static_cast<int>(c.seed);
-  get(pnh, "seed", seed);
-  check(seed >= 0, "seed", seed, "must be >= 0");
-  c.seed = static_cast<std::uint64_t>(seed);
+  // The node's own rule beyond the core's: the paper's range is 0.01-0.03 rad; beyond 0.1 rad the
+  // compensation is no longer small next to the CPG and the servos' rate budget (the reason for
+  // K_l) is gone. (The core allows more, for the SAC-alone baseline in process.)
+  if (c.action_scale > 0.1) r.fail("k_l", "= " + show(c.action_scale) + " is invalid: must be in (0, 0.1] rad");
 
-  get(pnh, "policy_file", p.policy_file);
-  get(pnh, "file_wait", p.file_wait);
-  check(finite(p.file_wait) && p.file_wait >= 0.0 && p.file_wait <= 60.0, "file_wait", p.file_wait,
-        "must be in [0, 60] s");
-  get(pnh, "input_timeout", p.input_timeout);
-  check(finite(p.input_timeout) && p.input_timeout > 0.0 && p.input_timeout <= 10.0,
-        "input_timeout", p.input_timeout, "must be in (0, 10] s");
-  get(pnh, "deterministic", p.deterministic);
-  get(pnh, "learning", p.learning);
-  get(pnh, "active", p.active);
-  get(pnh, "wait_for_state", p.wait_for_state);
-  get(pnh, "updates_per_tick", p.updates_per_tick);
-  check(p.updates_per_tick >= 0 && p.updates_per_tick <= 64, "updates_per_tick",
-        p.updates_per_tick, "0 to 64");
-  get(pnh, "v_cap", p.v_cap);
-  check(finite(p.v_cap) && p.v_cap > 0.0, "v_cap", p.v_cap, "must be > 0 m/s");
-  get(pnh, "reward_beta", p.reward_beta);
-  check(finite(p.reward_beta) && p.reward_beta >= 0.0, "reward_beta", p.reward_beta, "must be >= 0");
-  c.validate();  // anything the checks above missed still fails here, before subscribing
+  p.policy_file = r.get<std::string>("policy_file", p.policy_file);
+  p.file_wait = r.inRange("file_wait", p.file_wait, 0.0, 60.0);
+  p.input_timeout = r.inRange("input_timeout", p.input_timeout, 1e-6, 10.0);
+  p.deterministic = r.get<bool>("deterministic", p.deterministic);
+  p.learning = r.get<bool>("learning", p.learning);
+  p.active = r.get<bool>("active", p.active);
+  p.wait_for_state = r.get<bool>("wait_for_state", p.wait_for_state);
+  p.updates_per_tick = r.intInRange("updates_per_tick", p.updates_per_tick, 0, 64);
+  p.v_cap = r.inRange("v_cap", p.v_cap, 1e-9, kMax);
+  p.reward_beta = r.inRange("reward_beta", p.reward_beta, 0.0, kMax);
   return p;
 }
 

@@ -48,19 +48,19 @@ void expectRefused(const std::string& args, const std::string& expected) {
 }
 
 TEST(SacCompensatorBadParams, KlOutOfRange) {
-  expectRefused("_k_l:=0.5", "~k_l = 0.5 is invalid");
-  expectRefused("_k_l:=-1.0", "~k_l = -1 is invalid");
+  expectRefused("_k_l:=0.5", "k_l = 0.5 is invalid");
+  expectRefused("_k_l:=-1.0", "k_l is refused: compensator config: action_scale = -1 is invalid");
 }
 
 TEST(SacCompensatorBadParams, OtherParameters) {
-  expectRefused("_algorithm:=ppo", "~algorithm = ppo is invalid");
+  expectRefused("_algorithm:=ppo", "algorithm is refused: compensator config: algorithm = 'ppo' is invalid");
   // A list cannot be given as a command-line parameter: set it on the server first.
   ros::param::set("/" + nextNodeName() + "/hidden_sizes", std::vector<int>{32, 0});
-  expectRefused("", "~hidden_sizes = [32, 0] is invalid");
+  expectRefused("", "hidden_sizes is refused: compensator config: hidden_sizes = 0 is invalid");
   ros::param::set("/" + nextNodeName() + "/hidden_sizes", std::string("wide"));
-  expectRefused("", "~hidden_sizes has the wrong type");
-  expectRefused("_input_timeout:=0.0", "~input_timeout = 0 is invalid");
-  expectRefused("_k_l:=fast", "~k_l has the wrong type");
+  expectRefused("", "hidden_sizes has the wrong type");
+  expectRefused("_input_timeout:=0.0", "input_timeout = 0 is out of range");
+  expectRefused("_k_l:=fast", "k_l has the wrong type");
   expectRefused("_policy_file:=/tmp/asc_fish_missing_policy.bin",
                 "~policy_file = /tmp/asc_fish_missing_policy.bin cannot be loaded");
 }

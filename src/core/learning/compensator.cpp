@@ -24,8 +24,7 @@ std::string str(const T& v) {
 
 void require(bool ok, const std::string& field, const std::string& value, const std::string& rule) {
   if (!ok) {
-    throw std::invalid_argument("compensator config: " + field + " = " + value + " is invalid (" +
-                                rule + ")");
+    throw ConfigFieldError(field, "compensator config: " + field + " = " + value + " is invalid (" + rule + ")");
   }
 }
 

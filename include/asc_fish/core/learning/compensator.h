@@ -10,12 +10,25 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "asc_fish/core/util/binary_io.h"
 
 namespace asc_fish {
+
+// A CompensatorConfig field that validate() refuses: what() names field, value and rule; field()
+// lets a reader that knows the field by another name (the sac_compensator node's ~k_l) name it so.
+class ConfigFieldError : public std::invalid_argument {
+ public:
+  ConfigFieldError(const std::string& field, const std::string& message)
+      : std::invalid_argument(message), field_(field) {}
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
 
 struct CompensatorConfig {
   std::string algorithm = "sac";   // "sac" or "ddpg"
