@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "asc_fish/core/training/asc_trainer.h"
+#include "support/test_files.h"
 
 using namespace asc_fish;
 namespace fs = std::filesystem;
@@ -28,18 +29,7 @@ TaskSpec shortTask() {
   return t;
 }
 
-std::string freshDir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "asc_trainer_" + name;
-  fs::remove_all(d);
-  return d;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string freshDir(const std::string& name) { return freshTestDir("asc_trainer_" + name); }
 
 CpgParams handGaitParams() { return loadCpgParams(std::string(ASC_FISH_SOURCE_DIR) + "/config/cpg_hand_gait.yaml"); }
 

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "asc_fish/core/training/asc_trainer.h"
+#include "support/test_files.h"
 #include "asc_fish/core/training/episode_backend.h"
 
 using namespace asc_fish;
@@ -74,18 +75,7 @@ class RolloutBackend : public SerialBackend {
   InprocBackend inproc_;
 };
 
-std::string freshDir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "graph_trainer_" + name;
-  fs::remove_all(d);
-  return d;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string freshDir(const std::string& name) { return freshTestDir("graph_trainer_" + name); }
 
 }  // namespace
 
