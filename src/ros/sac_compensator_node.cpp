@@ -7,6 +7,8 @@
 
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/episode/reward.h"
+#include "asc_fish/core/episode/path.h"
+#include "asc_fish/core/training/path_controller.h"
 #include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/file_wait.h"
 #include "asc_fish/ros/param_reader.h"
@@ -65,10 +67,15 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
   if (c.action_scale > 0.1) r.fail("k_l", "= " + show(c.action_scale) + " is invalid: must be in (0, 0.1] rad");
 
   p.policy_file = r.get<std::string>("policy_file", p.policy_file);
+  p.path_dir = r.get<std::string>("path_dir", p.path_dir);
+  if (!p.path_dir.empty() && !p.policy_file.empty()) {
+    r.fail("path_dir", "= " + p.path_dir + ": give ~path_dir (a path's segment policies) or ~policy_file, not both");
+  }
   p.file_wait = r.inRange("file_wait", p.file_wait, 0.0, 60.0);
   p.input_timeout = r.inRange("input_timeout", p.input_timeout, 1e-6, 10.0);
   p.deterministic = r.get<bool>("deterministic", p.deterministic);
   p.learning = r.get<bool>("learning", p.learning);
+  if (p.learning && !p.path_dir.empty()) r.fail("learning", "= true: a path's segment policies (~path_dir) do not learn");
   p.active = r.get<bool>("active", p.active);
   p.wait_for_state = r.get<bool>("wait_for_state", p.wait_for_state);
   p.updates_per_tick = r.intInRange("updates_per_tick", p.updates_per_tick, 0, 64);
@@ -88,6 +95,19 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
                                   " cannot be loaded: " + e.what());
     }
     ROS_INFO("sac_compensator: loaded policy %s", params_.policy_file.c_str());
+  }
+  if (!params_.path_dir.empty()) {
+    waitForFile(params_.path_dir + "/segments.yaml", params_.file_wait);
+    try {
+      const PathController c = loadPathController(params_.path_dir);
+      for (const SegmentController& sc : c.segments) {
+        segment_policies_.push_back(sc.policy_file.empty() ? nullptr : loadPolicyCompensator(sc.policy_file));
+        segment_waypoints_.push_back(sc.waypoint);
+      }
+    } catch (const std::exception& e) {
+      throw std::invalid_argument("parameter ~path_dir = " + params_.path_dir + ": " + e.what());
+    }
+    ROS_INFO("sac_compensator: path %s, %zu segment policies", params_.path_dir.c_str(), segment_policies_.size());
   }
   learning_ = params_.learning;
   active_ = params_.active;
@@ -190,6 +210,22 @@ void SacCompensatorNode::onTarget(const geometry_msgs::PointStamped::ConstPtr& m
   target_ = Eigen::Vector2d(msg->point.x, msg->point.y);
   have_target_ = true;
   have_previous_ = false;  // a new goal starts a new episode: no transition across it
+  if (segment_waypoints_.empty()) return;
+  double distance = 0.0;
+  const int best = nearestWaypoint(segment_waypoints_, target_, &distance);
+  if (distance > 1e-3) {
+    ROS_WARN_THROTTLE(5.0, "sac_compensator: /fish/target (%.3f, %.3f) is no waypoint of the path; segment %d's policy",
+                      target_.x(), target_.y(), best);
+  }
+  if (best != segment_) {
+    ROS_INFO("sac_compensator: segment %d's policy (waypoint %d in force)", best, best);
+    fade_pending_ = true;
+  }
+  segment_ = best;
+}
+
+Compensator* SacCompensatorNode::acting() {
+  return segment_policies_.empty() ? compensator_.get() : segment_policies_[segment_].get();
 }
 
 bool SacCompensatorNode::fresh(const ros::Time& tick, const ros::Time& stamp) const {
@@ -250,8 +286,9 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
     publish(msg->header, zero);
     return;
   }
-  if (!active_) {
-    // Switched off (the trainer's open-loop episodes): zero, and nothing learnt from them.
+  if (!active_ || !acting()) {
+    // Switched off (the trainer's open-loop episodes), or a path segment trained as the CPG alone:
+    // zero, and nothing learnt from them.
     have_previous_ = false;
     publish(msg->header, zero);
     return;
@@ -272,7 +309,7 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
     // The policy sees the noisy state; the reward below is of the true one (as in process).
     const FishState seen = noise_.isZero() ? state_ : noisyObservation(state_, noise_, &noise_rng_);
     const Eigen::VectorXd obs = compensatorObservation(seen, target_, cmd);
-    const Eigen::VectorXd action = compensator_->act(obs, learning_ ? false : params_.deterministic);
+    const Eigen::VectorXd action = acting()->act(obs, learning_ ? false : params_.deterministic);
     if (learning_) {
       if (have_previous_) {
         // The tick's mean power from the simulator's energy integral, as in process; without
@@ -322,10 +359,26 @@ void SacCompensatorNode::publish(const std_msgs::Header& header, const JointVect
   out.header.stamp = header.stamp;
   out.header.frame_id = header.frame_id;
   const double k = params_.compensator.action_scale;
+  // A switch of segment fades the new output in from the compensation in force (switchFade), as
+  // Rollout does from a start state; a new episode starts without one.
+  JointVector u = action;
+  if (isEpisodeStart(header)) fade_pending_ = fading_ = false;
+  if (fade_pending_) {
+    fade_offset_ = last_published_ - action;
+    fade_start_ = header.stamp;
+    fade_pending_ = false;
+    fading_ = true;
+  }
+  if (fading_) {
+    const double since = (header.stamp - fade_start_).toSec();
+    if (since >= kSwitchFadeSeconds || since < 0.0) fading_ = false;
+    else u = switchFade(action, fade_offset_, since);
+  }
   for (int j = 0; j < kNumJoints; ++j) {
     out.name.push_back(jointNames()[j]);
     // The learner already bounds its output; the clamp keeps the contract whatever it returns.
-    out.position.push_back(std::min(k, std::max(-k, action[j])));
+    last_published_[j] = std::min(k, std::max(-k, u[j]));
+    out.position.push_back(last_published_[j]);
   }
   compensation_pub_.publish(out);
 }

@@ -12,6 +12,10 @@
 // answered then with what there is. The compensation copies the CPG command's frame_id, so the
 // episode-start marker (episode_marker.h) reaches the mux; that marker also ends the transition chain
 // and starts the observation noise that ~set_observation_noise asked for (randomised episodes).
+// With ~path_dir (a path results folder, train_path) it holds one policy per segment and acts with
+// the one of the waypoint in force: the segment whose waypoint is /fish/target (the nearest one); a
+// segment trained as the CPG alone compensates with zero. At a switch the new policy's output fades in
+// from the compensation in force over 0.2 s (core switchFade), as in training.
 #include <functional>
 #include <memory>
 #include <string>
@@ -40,6 +44,7 @@ class SacCompensatorNode {
   struct Params {
     CompensatorConfig compensator;  // algorithm, k_l (action_scale), sizes, learner settings, seed
     std::string policy_file;        // loaded at start when not empty
+    std::string path_dir;           // a path results folder: one policy per segment (not with policy_file)
     double file_wait = 0.0;         // s to wait for policy_file to appear (file_wait.h)
     double input_timeout = 0.1;     // s
     bool deterministic = true;      // with learning off: the mean action (else a sample)
@@ -82,8 +87,19 @@ class SacCompensatorNode {
   void publish(const std_msgs::Header& header, const JointVector& action);
   bool fresh(const ros::Time& tick, const ros::Time& stamp) const;
 
+  // The policy that acts now: the segment's with ~path_dir (null: the CPG alone), else compensator_.
+  Compensator* acting();
+
   Params params_;
   std::unique_ptr<Compensator> compensator_;
+  std::vector<std::unique_ptr<Compensator>> segment_policies_;  // ~path_dir: per segment, null = CPG alone
+  std::vector<Eigen::Vector2d> segment_waypoints_;
+  int segment_ = 0;
+  // The fade of a switch of segment (switchFade): pending until the next tick, then for 0.2 s.
+  bool fade_pending_ = false, fading_ = false;
+  JointVector fade_offset_ = JointVector::Zero();
+  JointVector last_published_ = JointVector::Zero();
+  ros::Time fade_start_;
   bool learning_ = false;
   bool active_ = true;
 

@@ -98,6 +98,7 @@ std::vector<EpisodeMetrics> InprocBackend::evaluateCandidates(const std::vector<
   pool.parallelFor(static_cast<int>(candidates.size()), [&](int i, int worker) {
     Rollout::Options ro;
     ro.world = world.get();
+    ro.start = config_.start.get();
     if (compensating) ro.compensator = actingOnMean(worker_compensators_[worker].get());
     out[i] = rollouts_[worker]->run(candidates[i], ro).metrics;
   });
@@ -109,6 +110,7 @@ EpisodeMetrics InprocBackend::runCompensatorEpisode(const CpgParams& params, boo
   Rollout& rollout = *rollouts_[0];
   Rollout::Options ro;
   ro.world = world.get();
+  ro.start = config_.start.get();
   if (!learn) {
     ro.compensator = actingOnMean(compensator_.get());
     return rollout.run(params, ro).metrics;
@@ -146,6 +148,7 @@ EpisodeMetrics InprocBackend::evaluate(const CpgParams& params, bool compensatin
 
 RolloutResult InprocBackend::rollout(const CpgParams& params, Compensator* comp, bool record_trajectory) {
   Rollout::Options o;
+  o.start = config_.start.get();
   o.record_trajectory = record_trajectory;
   o.compensator = actingOnMean(comp);
   return rollouts_[0]->run(params, o);
