@@ -42,6 +42,7 @@ void CompensatorConfig::validate() const {
   require(!hidden_sizes.empty() && hidden_sizes.size() <= 8, "hidden_sizes",
           str(hidden_sizes.size()) + " layers", "1 to 8 layers");
   for (int h : hidden_sizes) require(h >= 1 && h <= 1024, "hidden_sizes", str(h), "1 to 1024 units");
+  require(activation == "tanh" || activation == "relu", "activation", activation, "tanh or relu");
   require(std::isfinite(action_scale) && action_scale > 0.0, "action_scale", str(action_scale),
           "finite and > 0");
   require(std::isfinite(lr) && lr > 0.0 && lr < 1.0, "lr", str(lr), "in (0, 1)");
@@ -84,13 +85,19 @@ std::unique_ptr<Compensator> makeCompensator(const CompensatorConfig& config) {
 std::string policyFileBytes(const PolicyFileContents& c) {
   BinaryWriter w;
   w.putBytes(std::string(kMagic, sizeof(kMagic)));
-  w.put(kPolicyFileVersion);
+  // A tanh policy is written as version 1, byte for byte what earlier builds wrote and read.
+  const bool tanh = c.activation == "tanh";
+  w.put(tanh ? std::uint32_t{1} : kPolicyFileVersion);
   w.put(static_cast<std::uint32_t>(c.algorithm.size()));
   w.putBytes(c.algorithm);
   w.put(static_cast<std::uint32_t>(c.obs_dim));
   w.put(static_cast<std::uint32_t>(c.act_dim));
   w.put(static_cast<std::uint32_t>(c.hidden_sizes.size()));
   for (int h : c.hidden_sizes) w.put(static_cast<std::uint32_t>(h));
+  if (!tanh) {
+    w.put(static_cast<std::uint32_t>(c.activation.size()));
+    w.putBytes(c.activation);
+  }
   w.put(c.action_scale);
   w.putArray(c.values.data(), c.values.size());
   return w.finish();
@@ -111,8 +118,8 @@ PolicyFileContents parsePolicyFile(const std::string& bytes, const std::string& 
     r.fail("is not an asc_fish policy (bad magic)");
   }
   const auto version = r.get<std::uint32_t>("the version");
-  if (version != kPolicyFileVersion) {
-    r.fail("has format version " + str(version) + "; this build reads version " + str(kPolicyFileVersion));
+  if (version != 1 && version != kPolicyFileVersion) {
+    r.fail("has format version " + str(version) + "; this build reads versions 1 and " + str(kPolicyFileVersion));
   }
   PolicyFileContents c;
   const auto name_len = r.get<std::uint32_t>("the algorithm name");
@@ -124,6 +131,11 @@ PolicyFileContents parsePolicyFile(const std::string& bytes, const std::string& 
   if (layers > 64) r.fail("is corrupted (layer count)");
   for (std::uint32_t i = 0; i < layers; ++i) {
     c.hidden_sizes.push_back(static_cast<int>(r.get<std::uint32_t>("the hidden sizes")));
+  }
+  if (version >= 2) {
+    const auto act_len = r.get<std::uint32_t>("the activation");
+    if (act_len > 16) r.fail("is corrupted (activation)");
+    c.activation = r.bytes(act_len, "the activation");
   }
   c.action_scale = r.get<double>("action_scale");
   c.values = r.getArray<double>("the values");
@@ -155,6 +167,10 @@ void checkPolicyMatches(const PolicyFileContents& c, const CompensatorConfig& co
                              "; this compensator has " +
                              sizes(config.obs_dim, config.act_dim, config.hidden_sizes));
   }
+  if (c.activation != config.activation) {
+    throw std::runtime_error("policy file " + path + " holds " + c.activation + " networks; this compensator's are " +
+                             config.activation);
+  }
   if (std::abs(c.action_scale - config.action_scale) > 1e-12 * config.action_scale) {
     throw std::runtime_error("policy file " + path + " was trained with action scale " +
                              str(c.action_scale) + "; this compensator uses " +
@@ -173,6 +189,7 @@ PolicyFileContents policyContents(const std::string& algorithm, const Compensato
   c.obs_dim = config.obs_dim;
   c.act_dim = config.act_dim;
   c.hidden_sizes = config.hidden_sizes;
+  c.activation = config.activation;
   c.action_scale = config.action_scale;
   c.values = std::move(values);
   return c;

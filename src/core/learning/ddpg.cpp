@@ -11,8 +11,8 @@ DdpgT<S>::DdpgT(const CompensatorConfig& config)
     : config_(checkedCompensatorConfig(config, "ddpg", "Ddpg")),
       obs_dim_(config.obs_dim),
       act_dim_(config.act_dim),
-      actor_(config.obs_dim, config.hidden_sizes, config.act_dim),
-      q_(config.obs_dim + config.act_dim, config.hidden_sizes, 1),
+      actor_(config.obs_dim, config.hidden_sizes, config.act_dim, activationFromName(config.activation)),
+      q_(config.obs_dim + config.act_dim, config.hidden_sizes, 1, activationFromName(config.activation)),
       buffer_(config.obs_dim, config.act_dim, config.buffer_capacity),
       rng_(config.seed) {
   actor_.initialise(rng_);

@@ -1,13 +1,24 @@
 #include "asc_fish/core/learning/mlp.h"
 
+#include "asc_fish/core/learning/small_gemm.h"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 namespace asc_fish {
 
+const char* activationName(Activation a) { return a == Activation::kRelu ? "relu" : "tanh"; }
+
+Activation activationFromName(const std::string& name) {
+  if (name == "tanh") return Activation::kTanh;
+  if (name == "relu") return Activation::kRelu;
+  throw std::invalid_argument("activation '" + name + "' is not tanh or relu");
+}
+
 template <typename S>
-Mlp<S>::Mlp(int input_size, const std::vector<int>& hidden_sizes, int output_size) {
+Mlp<S>::Mlp(int input_size, const std::vector<int>& hidden_sizes, int output_size, Activation activation)
+    : activation_(activation) {
   sizes_.push_back(input_size);
   sizes_.insert(sizes_.end(), hidden_sizes.begin(), hidden_sizes.end());
   sizes_.push_back(output_size);
@@ -61,12 +72,27 @@ const typename Mlp<S>::Matrix& Mlp<S>::forward(const Eigen::Ref<const Matrix>& x
     const Eigen::Map<const Vector> b(params_.data() + offsets_[l] + w.size(), sizes_[l + 1]);
     Matrix& out = cache.a[l + 1];
     out.resize(sizes_[l + 1], x.cols());
-    out.noalias() = w * cache.a[l];
-    out.colwise() += b;
-    if (l + 1 < layers) out = out.array().tanh();
+    const GemmActivation act = l + 1 == layers               ? GemmActivation::kNone
+                               : activation_ == Activation::kRelu ? GemmActivation::kRelu
+                                                                  : GemmActivation::kTanh;
+    smallGemm<S>(w.rows(), x.cols(), w.cols(), w.data(), w.rows(), cache.a[l].data(), 1,
+                 cache.a[l].rows(), out.data(), out.rows(), false, b.data(), act);
   }
   return cache.a.back();
 }
+
+namespace {
+// out = w^T * cache.delta. The product wants its left operand's rows contiguous, so w is transposed
+// once into the cache (a few thousand copies against the product's hundreds of thousands of
+// multiply-adds).
+template <typename S, typename W, typename Cache, typename Out>
+void inputGradient(const W& w, Cache& cache, Out& out) {
+  cache.wt = w.transpose();
+  smallGemm<S>(cache.wt.rows(), cache.delta.cols(), cache.wt.cols(), cache.wt.data(),
+               cache.wt.rows(), cache.delta.data(), 1, cache.delta.rows(), out.data(), out.rows(),
+               false, nullptr);
+}
+}  // namespace
 
 template <typename S>
 void Mlp<S>::backward(Cache& cache, const Eigen::Ref<const Matrix>& d_out, Vector* grad,
@@ -81,19 +107,25 @@ void Mlp<S>::backward(Cache& cache, const Eigen::Ref<const Matrix>& d_out, Vecto
     const auto w = weights(l, params_);
     if (grad != nullptr) {
       auto gw = weights(l, *grad);
-      gw.noalias() += cache.delta * cache.a[l].transpose();
+      // gw += delta * a[l]^T, a[l] read transposed in place.
+      smallGemm<S>(gw.rows(), gw.cols(), cache.delta.cols(), cache.delta.data(), cache.delta.rows(),
+                   cache.a[l].data(), cache.a[l].rows(), 1, gw.data(), gw.rows(), true, nullptr);
       Eigen::Map<Vector> gb(grad->data() + offsets_[l] + w.size(), sizes_[l + 1]);
       gb += cache.delta.rowwise().sum();
     }
     if (l > 0) {
       cache.delta_next.resize(sizes_[l], cache.delta.cols());
-      cache.delta_next.noalias() = w.transpose() * cache.delta;
-      // tanh' = 1 - tanh^2, from the activation kept by forward.
-      cache.delta_next.array() *= (S(1) - cache.a[l].array().square());
+      inputGradient<S>(w, cache, cache.delta_next);
+      // From the activation kept by forward: tanh' = 1 - tanh^2; relu' = 1 where the output is > 0.
+      if (activation_ == Activation::kRelu) {
+        cache.delta_next = (cache.a[l].array() > S(0)).select(cache.delta_next, S(0));
+      } else {
+        cache.delta_next.array() *= (S(1) - cache.a[l].array().square());
+      }
       cache.delta.swap(cache.delta_next);
     } else if (d_input != nullptr) {
       d_input->resize(sizes_[0], cache.delta.cols());
-      d_input->noalias() = w.transpose() * cache.delta;
+      inputGradient<S>(w, cache, *d_input);
     }
   }
 }

@@ -20,9 +20,9 @@ SacT<S>::SacT(const CompensatorConfig& config)
       act_dim_(config.act_dim),
       target_entropy_(config.target_entropy == 0.0 ? -static_cast<double>(config.act_dim)
                                                    : config.target_entropy),
-      actor_(config.obs_dim, config.hidden_sizes, 2 * config.act_dim),
-      q1_(config.obs_dim + config.act_dim, config.hidden_sizes, 1),
-      q2_(config.obs_dim + config.act_dim, config.hidden_sizes, 1),
+      actor_(config.obs_dim, config.hidden_sizes, 2 * config.act_dim, activationFromName(config.activation)),
+      q1_(config.obs_dim + config.act_dim, config.hidden_sizes, 1, activationFromName(config.activation)),
+      q2_(config.obs_dim + config.act_dim, config.hidden_sizes, 1, activationFromName(config.activation)),
       buffer_(config.obs_dim, config.act_dim, config.buffer_capacity),
       rng_(config.seed) {
   actor_.initialise(rng_);

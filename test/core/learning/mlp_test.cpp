@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace asc_fish {
 namespace {
@@ -48,12 +50,25 @@ TEST(Mlp, DefaultInitialisationIsBoundedByFanIn) {
   EXPECT_GT(net.params().cwiseAbs().maxCoeff(), 0.1);  // not all zero
 }
 
-TEST(Mlp, ParameterAndInputGradientsMatchFiniteDifferences) {
-  MlpD net(5, {7, 6}, 3);
+// Sizes that reach every path of the layer product (small_gemm.h): rows in two-packet blocks, one
+// packet and a tail; batches with column remainders.
+struct GradientCase {
+  int input;
+  std::vector<int> hidden;
+  int output;
+  int batch;
+  Activation activation;
+};
+
+class MlpGradient : public ::testing::TestWithParam<GradientCase> {};
+
+TEST_P(MlpGradient, ParameterAndInputGradientsMatchFiniteDifferences) {
+  const GradientCase& g = GetParam();
+  MlpD net(g.input, g.hidden, g.output, g.activation);
   Rng rng(11);
   net.initialise(rng);
-  Eigen::MatrixXd x = Eigen::MatrixXd::Random(5, 9);
-  const Eigen::MatrixXd r = Eigen::MatrixXd::Random(3, 9);
+  Eigen::MatrixXd x = Eigen::MatrixXd::Random(g.input, g.batch);
+  const Eigen::MatrixXd r = Eigen::MatrixXd::Random(g.output, g.batch);
   MlpD::Cache c;
   net.forward(x, c);
   Eigen::VectorXd grad = Eigen::VectorXd::Zero(net.numParams());
@@ -79,6 +94,34 @@ TEST(Mlp, ParameterAndInputGradientsMatchFiniteDifferences) {
     x(k) = keep;
     EXPECT_NEAR(d_input(k), (up - down) / (2 * h), 1e-7) << "input " << k;
   }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Shapes, MlpGradient,
+    ::testing::Values(GradientCase{5, {7, 6}, 3, 9, Activation::kTanh},
+                      GradientCase{4, {17, 12}, 1, 13, Activation::kTanh},
+                      GradientCase{3, {16, 9}, 2, 7, Activation::kRelu},
+                      GradientCase{22, {8, 20}, 8, 14, Activation::kRelu}));
+
+TEST(Mlp, ReluForwardMatchesHandComputation) {
+  MlpD net(2, {3}, 1, Activation::kRelu);
+  Rng rng(5);
+  net.initialise(rng);
+  const auto w0 = net.weights(0, net.params());
+  const auto w1 = net.weights(1, net.params());
+  const Eigen::Map<const Eigen::VectorXd> b0(net.params().data() + 6, 3);
+  const double b1 = net.params()[6 + 3 + 3];
+  Eigen::MatrixXd x(2, 3);
+  x << 0.3, -1.0, 2.5, 0.7, 2.0, -1.5;
+  MlpD::Cache c;
+  const Eigen::MatrixXd out = net.forward(x, c);
+  for (int j = 0; j < 3; ++j) {
+    double expected = b1;
+    for (int h = 0; h < 3; ++h) expected += w1(0, h) * std::max(0.0, w0(h, 0) * x(0, j) + w0(h, 1) * x(1, j) + b0[h]);
+    EXPECT_NEAR(out(0, j), expected, 1e-14);
+  }
+  EXPECT_STREQ(activationName(net.activation()), "relu");
+  EXPECT_THROW(activationFromName("sigmoid"), std::invalid_argument);
 }
 
 TEST(Mlp, BackwardAccumulatesIntoTheGradient) {

@@ -121,9 +121,9 @@ TEST_P(PolicyFileTest, RefusesWrongVersionTruncatedAndCorruptedFiles) {
   ASSERT_GT(bytes.size(), 100u);
 
   std::string v = bytes;
-  v[8] = 2;  // the version field follows the 8-byte magic
+  v[8] = 3;  // the version field follows the 8-byte magic
   writeBytes(bad, v);
-  expectRefused(*c, bad, "format version 2");
+  expectRefused(*c, bad, "format version 3");
 
   std::string magic = bytes;
   magic[0] = 'X';
@@ -222,6 +222,37 @@ INSTANTIATE_TEST_SUITE_P(Algorithms, PolicyFileTest, testing::Values("sac", "ddp
 TEST(PolicyFile, SaveToAnUnwritablePathThrows) {
   auto c = makeCompensator(fishConfig("sac"));
   EXPECT_THROW(c->save("/nonexistent_dir_asc_fish/policy.bin"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace asc_fish
+
+namespace asc_fish {
+namespace {
+
+// A ReLU policy round-trips (as version 2, which names the activation), a tanh file stays version 1
+// (what earlier builds wrote), and neither loads into a compensator of the other activation.
+TEST_P(PolicyFileTest, TheActivationIsRecordedAndChecked) {
+  CompensatorConfig relu = fishConfig(GetParam());
+  relu.activation = "relu";
+  auto trained = makeCompensator(relu);
+  trainABit(*trained);
+  const std::string path = tempPath(GetParam() + "_relu");
+  trained->save(path);
+  EXPECT_EQ(readBytes(path)[8], 2);
+  auto loaded = makeCompensator(relu);
+  loaded->load(path);
+  EXPECT_TRUE(loaded->act(probe(), true).isApprox(trained->act(probe(), true), 1e-12));
+  auto tanh_comp = makeCompensator(fishConfig(GetParam()));
+  expectRefused(*tanh_comp, path, "holds relu networks");
+  const std::string tanh_path = tempPath(GetParam() + "_tanh_v1");
+  tanh_comp->save(tanh_path);
+  EXPECT_EQ(readBytes(tanh_path)[8], 1);
+  expectRefused(*loaded, tanh_path, "holds tanh networks");
+  relu.activation = "sigmoid";
+  EXPECT_THROW(makeCompensator(relu), std::invalid_argument);
+  std::remove(path.c_str());
+  std::remove(tanh_path.c_str());
 }
 
 }  // namespace

@@ -22,6 +22,7 @@ struct CompensatorConfig {
   int obs_dim = 1;
   int act_dim = 1;
   std::vector<int> hidden_sizes{32, 32};  // the paper's 2 x 32, for actor and critics
+  std::string activation = "tanh";  // of the hidden layers: "tanh" or "relu" (RLtools' benchmark)
   double action_scale = 0.02;      // K_l: every action entry lies within +-action_scale
   double lr = 3e-4;                // Adam, actor and critics (and SAC's temperature)
   int batch_size = 256;
@@ -102,13 +103,14 @@ std::unique_ptr<Compensator> makeCompensator(const CompensatorConfig& config);
 // Little-endian binary: "ASCFPOL\0", uint32 version, uint32 length + algorithm name, uint32
 // obs_dim, act_dim, number of hidden layers, each hidden size, float64 action_scale, uint64 count
 // of float64 values, the values, uint64 FNV-1a hash of everything before it.
-constexpr std::uint32_t kPolicyFileVersion = 1;
+constexpr std::uint32_t kPolicyFileVersion = 2;  // 2 adds the activation (1: tanh)
 
 struct PolicyFileContents {
   std::string algorithm;
   int obs_dim = 0;
   int act_dim = 0;
   std::vector<int> hidden_sizes;
+  std::string activation = "tanh";  // version 1 files are tanh; version 2 names it
   double action_scale = 0.0;
   std::vector<double> values;  // the networks' parameters, in the algorithm's own order
 };

@@ -1,5 +1,5 @@
 #pragma once
-// Mlp: a small fully connected network, tanh hidden layers and a linear output layer, written by
+// Mlp: a small fully connected network, tanh (or ReLU) hidden layers and a linear output layer, written by
 // hand for batches stored column-major (one sample per column: input size x batch). The networks of
 // the compensator are 2 x 32 units, where a general autodiff framework spends most of its time in
 // dispatch; here a forward is one matrix product per layer and a backward two.
@@ -9,11 +9,19 @@
 // intermediates live in a Cache the caller owns, so several forwards can be held for their
 // backwards and nothing is allocated once the batch size is steady.
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "asc_fish/core/util/random.h"
 
 namespace asc_fish {
+
+// The hidden layers' nonlinearity: tanh (the compensator's networks) or ReLU (RLtools' benchmark
+// configuration).
+enum class Activation { kTanh, kRelu };
+// "tanh" / "relu"; activationFromName throws std::invalid_argument naming any other.
+const char* activationName(Activation a);
+Activation activationFromName(const std::string& name);
 
 template <typename S>
 class Mlp {
@@ -28,16 +36,19 @@ class Mlp {
   struct Cache {
     std::vector<Matrix> a;
     Matrix delta, delta_next;
+    Matrix wt;  // a layer's weights transposed, for the gradient to its input
     const Matrix& output() const { return a.back(); }
   };
 
   Mlp() = default;
   // Throws std::invalid_argument for a size < 1.
-  Mlp(int input_size, const std::vector<int>& hidden_sizes, int output_size);
+  Mlp(int input_size, const std::vector<int>& hidden_sizes, int output_size,
+      Activation activation = Activation::kTanh);
 
   // PyTorch's default: every weight and bias uniform in +-1/sqrt(fan_in).
   void initialise(Rng& rng);
 
+  Activation activation() const { return activation_; }
   int inputSize() const { return sizes_.front(); }
   int outputSize() const { return sizes_.back(); }
   int numLayers() const { return static_cast<int>(sizes_.size()) - 1; }
@@ -67,6 +78,7 @@ class Mlp {
 
  private:
   std::vector<int> sizes_;
+  Activation activation_ = Activation::kTanh;
   std::vector<Eigen::Index> offsets_;  // start of layer l's W in the flat vector; b follows it
   Vector params_;
 };

@@ -1,0 +1,39 @@
+#pragma once
+// smallGemm: C (+)= A * B for the compensator's layer shapes (tens of rows, a hundred or a few
+// hundred columns), written for them because Eigen's general product is tuned for large matrices:
+// each call packs both operands into scratch panels, zeroes the destination first and sizes its
+// cache blocks, which at 64 x 64 by 64 x 100 costs as much as a fifth of the product and at the
+// input and output layers (3-22 inputs, 1-8 outputs) more than the product itself. Here the rows of
+// A are walked in register blocks of 2 packets by 6 columns straight from A's column-major storage
+// (a layer's weights fit in L1, so packing buys nothing), and the bias is added in the same pass.
+//
+// A is column-major M x K with leading dimension lda; B is read element by element as
+// B(k, j) = b[k * b_rs + j * b_cs], so a transposed operand (a weight gradient's activations) needs
+// no copy; one of b_rs, b_cs must be 1. C is column-major with leading dimension ldc. Rows past
+// the last full packet are done one at a time, vectorised along B's contiguous dimension.
+//
+// Written with Eigen's packet primitives, so it is the same code in float and double (the double
+// build is the one the finite-difference tests check) on every instruction set Eigen supports.
+#include <Eigen/Core>
+
+namespace asc_fish {
+
+// What is applied to each result before it is stored (a hidden layer's activation), while it is
+// still in a register.
+enum class GemmActivation { kNone, kTanh, kRelu };
+
+// C = act(A * B + bias) (bias null: none) when accumulate is false; C += A * B when it is true
+// (act must then be kNone).
+template <typename S>
+void smallGemm(Eigen::Index m, Eigen::Index n, Eigen::Index k, const S* a, Eigen::Index lda,
+               const S* b, Eigen::Index b_rs, Eigen::Index b_cs, S* c, Eigen::Index ldc,
+               bool accumulate, const S* bias, GemmActivation act = GemmActivation::kNone);
+
+extern template void smallGemm<float>(Eigen::Index, Eigen::Index, Eigen::Index, const float*,
+                                      Eigen::Index, const float*, Eigen::Index, Eigen::Index,
+                                      float*, Eigen::Index, bool, const float*, GemmActivation);
+extern template void smallGemm<double>(Eigen::Index, Eigen::Index, Eigen::Index, const double*,
+                                       Eigen::Index, const double*, Eigen::Index, Eigen::Index,
+                                       double*, Eigen::Index, bool, const double*, GemmActivation);
+
+}  // namespace asc_fish
