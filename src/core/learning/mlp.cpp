@@ -87,7 +87,8 @@ namespace {
 // multiply-adds).
 template <typename S, typename W, typename Cache, typename Out>
 void inputGradient(const W& w, Cache& cache, Out& out) {
-  cache.wt = w.transpose();
+  cache.wt.resize(w.cols(), w.rows());
+  smallTranspose<S>(w.rows(), w.cols(), w.data(), w.rows(), cache.wt.data());
   smallGemm<S>(cache.wt.rows(), cache.delta.cols(), cache.wt.cols(), cache.wt.data(),
                cache.wt.rows(), cache.delta.data(), 1, cache.delta.rows(), out.data(), out.rows(),
                false, nullptr);

@@ -152,6 +152,28 @@ void smallGemm(Index m, Index n, Index k, const S* a, Index lda, const S* b, Ind
   }
 }
 
+template <typename S>
+void smallTranspose(Index rows, Index cols, const S* in, Index ldi, S* out) {
+  using Packet = typename Eigen::internal::packet_traits<S>::type;
+  constexpr int P = Eigen::internal::unpacket_traits<Packet>::size;
+  const Index full_r = rows / P * P, full_c = cols / P * P;
+  for (Index c0 = 0; c0 < full_c; c0 += P) {
+    for (Index r0 = 0; r0 < full_r; r0 += P) {
+      Eigen::internal::PacketBlock<Packet, P> tile;
+      for (int j = 0; j < P; ++j) tile.packet[j] = Eigen::internal::ploadu<Packet>(in + (c0 + j) * ldi + r0);
+      Eigen::internal::ptranspose(tile);
+      for (int i = 0; i < P; ++i) Eigen::internal::pstoreu(out + (r0 + i) * cols + c0, tile.packet[i]);
+    }
+  }
+  // The edges past the last full tile, element by element.
+  for (Index c = 0; c < cols; ++c) {
+    for (Index r = (c < full_c ? full_r : 0); r < rows; ++r) out[r * cols + c] = in[c * ldi + r];
+  }
+}
+
+template void smallTranspose<float>(Index, Index, const float*, Index, float*);
+template void smallTranspose<double>(Index, Index, const double*, Index, double*);
+
 template void smallGemm<float>(Index, Index, Index, const float*, Index, const float*, Index,
                                Index, float*, Index, bool, const float*, GemmActivation);
 template void smallGemm<double>(Index, Index, Index, const double*, Index, const double*, Index,

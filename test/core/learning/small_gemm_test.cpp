@@ -43,6 +43,24 @@ void checkShapes(S tol) {
   }
 }
 
+template <typename S>
+void checkTranspose() {
+  using M = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  for (int rows : {1, 3, 4, 8, 9, 17, 64}) {
+    for (int cols : {1, 2, 4, 8, 13, 64}) {
+      const M in = M::Random(rows + 2, cols);  // leading dimension rows + 2: a block of a larger matrix
+      M out(cols, rows);
+      smallTranspose<S>(rows, cols, in.data(), rows + 2, out.data());
+      ASSERT_TRUE(out == in.topRows(rows).transpose()) << rows << " x " << cols;
+    }
+  }
+}
+
+TEST(SmallGemm, TransposeIsExact) {
+  checkTranspose<float>();
+  checkTranspose<double>();
+}
+
 TEST(SmallGemm, MatchesEigenInDouble) { checkShapes<double>(1e-12); }
 TEST(SmallGemm, MatchesEigenInFloat) { checkShapes<float>(2e-5f); }
 

@@ -29,6 +29,14 @@ void smallGemm(Eigen::Index m, Eigen::Index n, Eigen::Index k, const S* a, Eigen
                const S* b, Eigen::Index b_rs, Eigen::Index b_cs, S* c, Eigen::Index ldc,
                bool accumulate, const S* bias, GemmActivation act = GemmActivation::kNone);
 
+// out (cols x rows, column-major, leading dimension cols) = the transpose of in (rows x cols,
+// column-major, leading dimension ldi), in register-sized square tiles.
+template <typename S>
+void smallTranspose(Eigen::Index rows, Eigen::Index cols, const S* in, Eigen::Index ldi, S* out);
+
+extern template void smallTranspose<float>(Eigen::Index, Eigen::Index, const float*, Eigen::Index, float*);
+extern template void smallTranspose<double>(Eigen::Index, Eigen::Index, const double*, Eigen::Index, double*);
+
 extern template void smallGemm<float>(Eigen::Index, Eigen::Index, Eigen::Index, const float*,
                                       Eigen::Index, const float*, Eigen::Index, Eigen::Index,
                                       float*, Eigen::Index, bool, const float*, GemmActivation);
