@@ -45,6 +45,8 @@ find_package(NLopt REQUIRED)
 # ---------------------------------------------------------------- ROS-free core
 # One concept per file under src/core/<concept>/ (docs/architecture.md); the library is everything there.
 file(GLOB_RECURSE ASC_FISH_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp)
+# The MPI candidate split is its own library, built only where MPI is found (train_asc under mpirun).
+list(FILTER ASC_FISH_CORE_SOURCES EXCLUDE REGEX "/mpi_evaluator\\.cpp$")
 add_library(asc_fish_core ${ASC_FISH_CORE_SOURCES})
 target_include_directories(asc_fish_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -67,6 +69,18 @@ target_link_libraries(asc_fish_test_support PUBLIC asc_fish_core)
 file(GLOB ASC_FISH_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cpp)
 find_package(benchmark QUIET)
 
+# ES over MPI (Debian: libopenmpi-dev, openmpi-bin): `mpirun -np N train_asc ...`.
+find_package(MPI QUIET COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  add_library(asc_fish_mpi STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/core/training/mpi_evaluator.cpp)
+  target_link_libraries(asc_fish_mpi PUBLIC asc_fish_core MPI::MPI_CXX)
+  target_compile_definitions(asc_fish_mpi PUBLIC ASC_FISH_HAVE_MPI=1)
+  set(ASC_FISH_MPIEXEC "${MPIEXEC_EXECUTABLE}")
+else()
+  message(STATUS "asc_fish: MPI not found, train_asc is built without mpirun support")
+  set(ASC_FISH_MPIEXEC "")
+endif()
+
 set(ASC_FISH_TOOL_TARGETS "")
 # Tools: ROS-free command-line programs (src/tools/<tool>.cpp) linked against the core.
 file(GLOB ASC_FISH_TOOLS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/tools/*.cpp)
@@ -76,6 +90,11 @@ foreach(tool_src ${ASC_FISH_TOOLS})
   target_link_libraries(${tool_name} asc_fish_core)
   list(APPEND ASC_FISH_TOOL_TARGETS ${tool_name})
 endforeach()
+if(TARGET asc_fish_mpi)
+  target_link_libraries(train_asc asc_fish_mpi)
+endif()
+# Tests that run train_asc (under mpirun when MPI is found) are told where both are.
+set(ASC_FISH_TEST_DEFINITIONS ASC_FISH_TRAIN_ASC="$<TARGET_FILE:train_asc>" ASC_FISH_MPIEXEC="${ASC_FISH_MPIEXEC}")
 # render_episode draws offscreen through OSMesa (no display) and writes PNG with zlib: only it links them.
 if(TARGET render_episode)
   find_library(OSMESA_LIBRARY OSMesa)
@@ -93,6 +112,10 @@ if(ASC_FISH_CORE_ONLY)
     get_filename_component(test_name ${test_src} NAME_WE)
     add_executable(${test_name} ${test_src})
     target_link_libraries(${test_name} asc_fish_core asc_fish_test_support GTest::gtest GTest::gtest_main GTest::gmock)
+    target_compile_definitions(${test_name} PRIVATE ${ASC_FISH_TEST_DEFINITIONS})
+    if(test_name STREQUAL "mpi_evaluator_test")
+      add_dependencies(${test_name} train_asc)
+    endif()
     add_test(NAME ${test_name} COMMAND ${test_name})
   endforeach()
   if(benchmark_FOUND)
@@ -163,6 +186,10 @@ if(CATKIN_ENABLE_TESTING)
     # catkin_add_gtest links gtest without a main; the core tests use gmock's main, as in the
     # core-only build.
     target_link_libraries(${test_name} asc_fish_core asc_fish_test_support gmock_main gmock gtest)
+    target_compile_definitions(${test_name} PRIVATE ${ASC_FISH_TEST_DEFINITIONS})
+    if(test_name STREQUAL "mpi_evaluator_test")
+      add_dependencies(${test_name} train_asc)
+    endif()
   endforeach()
   # A rostest is test/ros/<name>.test; when test/ros/<name>.cpp exists it is the gtest it runs.
   file(GLOB ASC_FISH_ROSTESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/*.test)

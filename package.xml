@@ -28,6 +28,8 @@
   <depend>yaml-cpp</depend>
   <depend>boost</depend>
   <depend>nlopt</depend>
+  <!-- ES over MPI (train_asc under mpirun): Debian's libopenmpi-dev and openmpi-bin. -->
+  <depend>openmpi</depend>
   <!-- MuJoCo 2.2 comes from Debian's libmujoco-dev (no rosdep key). -->
 
   <build_depend>message_generation</build_depend>

@@ -6,23 +6,45 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include "asc_fish/core/training/asc_trainer.h"
 #include "asc_fish/core/cpg/random_gait.h"
+#ifdef ASC_FISH_HAVE_MPI
+#include <unistd.h>
+
+#include "asc_fish/core/training/mpi_evaluator.h"
+#endif
 
 using namespace asc_fish;
 
 namespace {
 
 std::atomic<bool> g_stop{false};
-void onSignal(int) { g_stop = true; }
+bool g_under_mpi = false;
+void onSignal(int) {
+  g_stop = true;
+#ifdef ASC_FISH_HAVE_MPI
+  // Under mpirun a signal usually means the job is being ended (a rank died, or Ctrl-C): say how
+  // to go on, with the only output call that is safe here.
+  if (g_under_mpi) {
+    static const char kMsg[] =
+        "train_asc: stopped by a signal (mpirun ends every rank when one dies); run the same command again "
+        "to resume after the last finished phase\n";
+    [[maybe_unused]] const ssize_t n = write(2, kMsg, sizeof(kMsg) - 1);
+  }
+#endif
+}
 
 const char* kUsage =
     "usage: train_asc --results DIR [--task config/task1.yaml] [--config config/train.yaml]\n"
     "                 [--init hand|random|random:N|PARAMS.yaml] [--seed N] [--threads N]\n"
     "                 [--algorithm sac|ddpg] [--rounds N] [--baseline es|sac] [--search es|scan]\n"
     "                 [--model models/fish.xml] [--randomisation config/randomisation.yaml] [--quiet]\n"
+    "  under mpirun (mpirun -np N train_asc ...): each ES generation's candidates are split across the\n"
+    "            N ranks (and each rank's --threads); rank 0 prints and writes the results, bit-identical\n"
+    "            to the same run without mpirun\n"
     "  --init random: a random gait drawn with the training seed; random:N: drawn with seed N\n"
     "  --baseline es: ES alone with the episode budget of the ASC schedule;\n"
     "  --baseline sac: the compensator alone (no CPG, scale = the joint limit), same budget\n"
@@ -81,6 +103,25 @@ int main(int argc, char** argv) {
     std::cerr << "train_asc: --results DIR is required\n" << kUsage;
     return 2;
   }
+  CandidateSplit* split = nullptr;
+  const std::atomic<bool>* stop = &g_stop;
+#ifdef ASC_FISH_HAVE_MPI
+  std::unique_ptr<MpiEvaluator> mpi;
+  if (MpiEvaluator::launchedByMpi()) {
+    mpi = std::make_unique<MpiEvaluator>(&argc, &argv, &g_stop);
+    g_under_mpi = true;
+    split = mpi.get();
+    stop = mpi->stopFlag();
+    if (mpi->rank() != 0) quiet = true;
+  }
+#else
+  if (std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr) {
+    std::cerr << "train_asc: started by an MPI launcher, but this train_asc was built without MPI "
+                 "(install libopenmpi-dev and rebuild)\n";
+    return 2;
+  }
+#endif
+  const bool rank0 = split == nullptr || split->rank() == 0;
   try {
     const TaskSpec task = loadTaskSpec(task_path);
     TrainConfig config = loadTrainConfig(config_path);
@@ -115,11 +156,22 @@ int main(int argc, char** argv) {
     config.validate();
     FishSim sim(model);
     AscTrainer trainer(sim, task, config, initial, results);
+#ifdef ASC_FISH_HAVE_MPI
+    if (mpi) {
+      // Every rank read the same checkpoint (or none) before any can write the next one.
+      mpi->requireAgreement(trainer.completedPhases(), "the phases already done");
+      mpi->requireAgreement(trainer.episodes(), "the episodes already done");
+      trainer.setCandidateSplit(mpi.get());
+    }
+#endif
     const long total = plannedEpisodes(trainer.phases());
-    std::printf("train_asc: task %s, %zu phases, %ld training episodes planned, %d threads, seed %lu -> %s\n",
+    if (rank0 && split) {
+      std::printf("train_asc: MPI: %d ranks x %d threads share each ES generation\n", split->size(), config.threads);
+    }
+    if (rank0) std::printf("train_asc: task %s, %zu phases, %ld training episodes planned, %d threads, seed %lu -> %s\n",
                 task.name.c_str(), trainer.phases().size(), total, config.threads,
                 static_cast<unsigned long>(config.seed), results.c_str());
-    if (trainer.resumed()) {
+    if (rank0 && trainer.resumed()) {
       std::printf("train_asc: resuming after phase %d of %zu (%ld episodes done)\n", trainer.completedPhases(),
                   trainer.phases().size(), trainer.episodes());
     }
@@ -135,7 +187,22 @@ int main(int argc, char** argv) {
                   fmtTime(p.eta_s).c_str());
       std::fflush(stdout);
     };
-    const bool done = trainer.run(progress, &g_stop);
+    const bool done = trainer.run(progress, stop);
+#ifdef ASC_FISH_HAVE_MPI
+    if (mpi && std::getenv("ASC_FISH_MPI_TIMING") != nullptr) {
+      // For docs/mpi.md's model: the exchanges as they ran (communication plus waiting for the
+      // slowest rank), then the communication alone.
+      const double in_run = mpi->exchangeSeconds();
+      const long generations = mpi->exchanges();
+      const double alone = mpi->timeExchange(episodesPerGeneration(config.es), 2000);
+      if (rank0) {
+        std::printf("train_asc: MPI timing: %ld exchanges took %.4f s in the run (%.1f us each); "
+                    "one exchange alone %.1f us\n",
+                    generations, in_run, generations > 0 ? 1e6 * in_run / generations : 0.0, 1e6 * alone);
+      }
+    }
+#endif
+    if (!rank0) return done ? 0 : 3;
     if (!done) {
       std::printf("train_asc: stopped after phase %d; run the same command again to resume\n",
                   trainer.completedPhases());
@@ -146,6 +213,10 @@ int main(int argc, char** argv) {
     std::ifstream summary(results + "/summary.json");
     std::cout << summary.rdbuf();
   } catch (const std::exception& e) {
+#ifdef ASC_FISH_HAVE_MPI
+    // The other ranks would wait for this one at the next exchange: end them all.
+    if (mpi) mpi->abort("train_asc: rank " + std::to_string(mpi->rank()) + ": " + e.what(), 1);
+#endif
     std::cerr << "train_asc: " << e.what() << "\n";
     return 1;
   }

@@ -215,7 +215,8 @@ std::unique_ptr<EpisodeWorld> AscTrainer::trainingWorld(long episodes) const {
 
 void AscTrainer::cloneCompensatorForWorkers() {
   // Each worker acts with its own copy: act() uses scratch buffers and is not shared across threads.
-  const std::string tmp = path("checkpoint/workers_policy.bin");
+  const std::string tmp =
+      path("checkpoint/workers_policy" + (split_ ? ".rank" + std::to_string(split_->rank()) : std::string()) + ".bin");
   compensator_->save(tmp);
   worker_compensators_.clear();
   for (int w = 0; w < config_.threads; ++w) {
@@ -299,7 +300,7 @@ void AscTrainer::verifyPhase(const Phase& phase) {
     best_uses_compensator_ = compensator_trained_;
     best_metrics_ = m;
     // One file per phase: a run killed before state.yaml names the new best still finds the old.
-    if (compensator_trained_) compensator_->save(path("checkpoint/best_policy_" + phase.name + ".bin"));
+    if (compensator_trained_ && writesFiles()) compensator_->save(path("checkpoint/best_policy_" + phase.name + ".bin"));
   }
 }
 
@@ -314,9 +315,14 @@ void AscTrainer::runEsPhase(const Phase& phase, int phase_index, const TrainerPr
   int generations = 0;
   while (generations < phase.units && !(stop && *stop)) {
     const std::vector<Eigen::VectorXd> batch = search.ask();
-    std::vector<RolloutResult> results(batch.size());
+    std::vector<EpisodeMetrics> results(batch.size());
     const std::unique_ptr<EpisodeWorld> world = trainingWorld(episodes_);
-    pool.parallelFor(static_cast<int>(batch.size()), [&](int i, int worker) {
+    std::vector<int> mine;  // this process's candidates: all of them without a split
+    for (int i = 0; i < static_cast<int>(batch.size()); ++i) {
+      if (!split_ || split_->owns(i)) mine.push_back(i);
+    }
+    pool.parallelFor(static_cast<int>(mine.size()), [&](int j, int worker) {
+      const int i = mine[j];
       Rollout::Options ro;
       ro.world = world.get();
       if (with_comp) {
@@ -325,8 +331,9 @@ void AscTrainer::runEsPhase(const Phase& phase, int phase_index, const TrainerPr
           return toJoints(comp->act(compensatorObservation(s, target, cpg), true));
         };
       }
-      results[i] = rollouts_[worker]->run(CpgParams::fromVector(batch[i]), ro);
+      results[i] = rollouts_[worker]->run(CpgParams::fromVector(batch[i]), ro).metrics;
     });
+    if (split_) split_->exchange(results);
     std::vector<double> fitness(batch.size());
     long best_index = -1;
     for (std::size_t i = 0; i < batch.size(); ++i) {
@@ -335,8 +342,8 @@ void AscTrainer::runEsPhase(const Phase& phase, int phase_index, const TrainerPr
       row.phase = phase.name;
       row.round = phase.round;
       row.module = Module::kCpg;
-      row.metrics = results[i].metrics;
-      row.fitness = fitness[i] = esFitness(results[i].metrics);
+      row.metrics = results[i];
+      row.fitness = fitness[i] = esFitness(results[i]);
       rows_.push_back(row);
       if (i < static_cast<std::size_t>(o.population) || search.scanning()) {
         const long index = static_cast<long>(rows_.size()) - 1;
@@ -402,6 +409,7 @@ void AscTrainer::runCompensatorPhase(const Phase& phase, int phase_index, const 
 }
 
 void AscTrainer::writeCheckpoint() {
+  if (!writesFiles()) return;
   YAML::Node state;
   state["format"] = kCheckpointFormat;
   state["fingerprint"] = configFingerprint();
@@ -505,6 +513,7 @@ bool AscTrainer::loadCheckpoint() {
 }
 
 void AscTrainer::writeResults() {
+  if (!writesFiles()) return;
   fs::create_directories(path("initial"));
   fs::create_directories(path("final"));
   const RolloutResult initial = evaluate(initial_, false, true);

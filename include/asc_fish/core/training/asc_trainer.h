@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "asc_fish/core/training/adversarial_schedule.h"
+#include "asc_fish/core/training/candidate_split.h"
 #include "asc_fish/core/util/atomic_file.h"
 #include "asc_fish/core/learning/compensator.h"
 #include "asc_fish/core/cpg/cpg_params.h"
@@ -78,6 +79,10 @@ class AscTrainer {
   bool run(const TrainerProgressFn& progress = nullptr, const std::atomic<bool>* stop = nullptr,
            int max_phases = -1, const PhaseDoneFn& phase_done = nullptr);
 
+  // Shares each ES generation's candidates with other processes (candidate_split.h); process 0
+  // alone writes files. Null (the default): this process evaluates every candidate. Call before run().
+  void setCandidateSplit(CandidateSplit* split) { split_ = split; }
+
   const std::vector<Phase>& phases() const { return phases_; }
   int completedPhases() const { return completed_; }
   long episodes() const { return episodes_; }
@@ -127,6 +132,8 @@ class AscTrainer {
   std::string randomisation_text_;
   // The world of the training episode (or ES generation) that starts after `episodes` episodes.
   std::unique_ptr<EpisodeWorld> trainingWorld(long episodes) const;
+  CandidateSplit* split_ = nullptr;
+  bool writesFiles() const { return split_ == nullptr || split_->rank() == 0; }
   bool compensator_trained_ = false;
   int completed_ = 0;
   long episodes_ = 0;

@@ -1,0 +1,153 @@
+// ES over MPI, end to end through the program users run: `mpirun -np N train_asc` must give the
+// threaded run's results byte for byte for any N (an uneven split included), and a rank that dies
+// must end the job (never hang) with a checkpoint from which the same command resumes to the same
+// result. CI runs as root, hence --allow-run-as-root, and has two cores, hence --oversubscribe.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kTrainAsc = ASC_FISH_TRAIN_ASC;
+const std::string kMpiexec = ASC_FISH_MPIEXEC;
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A tiny schedule with every kind of phase (es0 2 x 5, sac1 2, es1 2 x 5 episodes) on a short task.
+std::string writeInputs(const std::string& dir) {
+  fs::create_directories(dir);
+  std::ofstream(dir + "/task.yaml") << "name: short\nstart: {x: 0.0, y: 0.0, yaw: 0.0}\ntargets: [[0.6, 0.0]]\n"
+                                       "reach_radius: 0.1\ntime_limit: 6.0\nreward: {v_cap: 0.22, beta: 0.05}\n";
+  std::ofstream(dir + "/train.yaml") << "rounds: 1\nes0_generations: 2\nes_generations: 2\ncompensator_episodes: 2\n"
+                                        "seed: 3\nthreads: 1\nes: {population: 4}\n"
+                                        "compensator: {update_after: 64, batch_size: 32}\n";
+  return "--task " + dir + "/task.yaml --config " + dir + "/train.yaml --quiet";
+}
+
+std::string mpirun(int ranks) {
+  return kMpiexec + " --allow-run-as-root --oversubscribe -np " + std::to_string(ranks) + " ";
+}
+
+int run(const std::string& command) {
+  const int rc = std::system((command + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+// Whether pid is a descendant of ancestor, following the parent ids of /proc/<pid>/stat.
+bool descendsFrom(pid_t pid, pid_t ancestor) {
+  for (int depth = 0; depth < 16 && pid > 1; ++depth) {
+    const std::string stat = slurp("/proc/" + std::to_string(pid) + "/stat");
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) return false;
+    std::istringstream rest(stat.substr(close + 2));
+    char state = 0;
+    pid_t parent = 0;
+    rest >> state >> parent;
+    if (parent == ancestor) return true;
+    pid = parent;
+  }
+  return false;
+}
+
+void expectSameResults(const std::string& a, const std::string& b) {
+  for (const char* f : {"episodes.csv", "cpg_params.yaml", "policy.bin", "final/trajectory.csv"}) {
+    const std::string fa = slurp(a + "/" + f), fb = slurp(b + "/" + f);
+    EXPECT_FALSE(fa.empty()) << f;
+    EXPECT_TRUE(fa == fb) << f << " differs between " << a << " and " << b;
+  }
+}
+
+class MpiTrainAsc : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (kMpiexec.empty()) GTEST_SKIP() << "built without MPI (libopenmpi-dev)";
+    base_ = ::testing::TempDir() + "mpi_train_asc";
+    fs::remove_all(base_);
+    args_ = writeInputs(base_);
+    reference_ = base_ + "/threads2";
+    ASSERT_EQ(run(kTrainAsc + " " + args_ + " --threads 2 --results " + reference_), 0);
+  }
+  std::string base_, args_, reference_;
+};
+
+}  // namespace
+
+TEST_F(MpiTrainAsc, AnyNumberOfRanksGivesTheThreadedRunBitForBit) {
+  for (int ranks : {2, 3}) {
+    const std::string dir = base_ + "/ranks" + std::to_string(ranks);
+    ASSERT_EQ(run(mpirun(ranks) + kTrainAsc + " " + args_ + " --threads 1 --results " + dir), 0) << ranks;
+    expectSameResults(reference_, dir);
+    // Only rank 0 writes: no other rank's scratch file is left behind.
+    for (const auto& e : fs::directory_iterator(dir + "/checkpoint")) {
+      EXPECT_EQ(e.path().filename().string().find("rank"), std::string::npos) << e.path();
+    }
+  }
+  // Ranks and threads combine.
+  const std::string dir = base_ + "/ranks2_threads2";
+  ASSERT_EQ(run(mpirun(2) + kTrainAsc + " " + args_ + " --threads 2 --results " + dir), 0);
+  expectSameResults(reference_, dir);
+}
+
+TEST_F(MpiTrainAsc, ARankThatDiesEndsTheRunAndTheCheckpointResumesIt) {
+  const std::string dir = base_ + "/killed";
+  const std::string command = mpirun(2) + kTrainAsc + " " + args_ + " --threads 1 --results " + dir;
+  const pid_t launcher = fork();
+  ASSERT_GE(launcher, 0);
+  if (launcher == 0) {
+    execl("/bin/sh", "sh", "-c", ("exec " + command + " > /dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Kill rank 1 once the first phase's checkpoint exists: found among this test's own descendants
+  // by the rank MPI gave it.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  pid_t victim = -1;
+  while (victim < 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!fs::exists(dir + "/checkpoint/state.yaml")) continue;
+    for (const auto& e : fs::directory_iterator("/proc")) {
+      const std::string pid = e.path().filename().string();
+      if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+      if (!descendsFrom(std::stoi(pid), launcher)) continue;
+      const std::string env = slurp(e.path().string() + "/environ");
+      if (env.find(std::string("OMPI_COMM_WORLD_RANK=1") + '\0') != std::string::npos &&
+          slurp(e.path().string() + "/cmdline").find("train_asc") != std::string::npos) {
+        victim = std::stoi(pid);
+      }
+    }
+  }
+  ASSERT_GT(victim, 0) << "rank 1 was not found running after the first checkpoint";
+  ASSERT_EQ(kill(victim, SIGKILL), 0);
+  // The job ends by itself, with an error, well before any run of this size would finish twice.
+  int status = 0;
+  pid_t done = 0;
+  const auto end_by = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while ((done = waitpid(launcher, &status, WNOHANG)) == 0 && std::chrono::steady_clock::now() < end_by) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  if (done == 0) {
+    kill(launcher, SIGKILL);
+    waitpid(launcher, &status, 0);
+    FAIL() << "the job hung after rank 1 died";
+  }
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0) << "the job did not report the dead rank";
+  EXPECT_FALSE(fs::exists(dir + "/summary.json")) << "rank 1 died too late to test anything";
+  // The same command resumes from the checkpoint and ends exactly as the uninterrupted run.
+  ASSERT_EQ(run(command), 0);
+  expectSameResults(reference_, dir);
+}
