@@ -66,7 +66,9 @@ std::unique_ptr<EpisodeWorld> InprocBackend::trainingWorld(long episodes) const 
 
 void InprocBackend::refreshWorkerCopies() {
   if (!workers_stale_) return;
-  const fs::path tmp = fs::temp_directory_path() / ("asc_fish_workers_" + std::to_string(getpid()) + "_" +
+  // Per process (pid, and the rank: ranks on different hosts may share a pid and a temp folder).
+  const std::string rank = split_ ? "_rank" + std::to_string(split_->rank()) : std::string();
+  const fs::path tmp = fs::temp_directory_path() / ("asc_fish_workers_" + std::to_string(getpid()) + rank + "_" +
                                                     std::to_string(reinterpret_cast<std::uintptr_t>(this)) + ".bin");
   compensator_->save(tmp.string());
   worker_compensators_.clear();
@@ -94,14 +96,21 @@ std::vector<EpisodeMetrics> InprocBackend::evaluateCandidates(const std::vector<
   if (compensating) refreshWorkerCopies();
   std::vector<EpisodeMetrics> out(candidates.size());
   const std::unique_ptr<EpisodeWorld> world = trainingWorld(first_episode);
+  std::vector<int> mine;  // this process's candidates: all of them without a split
+  for (int i = 0; i < static_cast<int>(candidates.size()); ++i) {
+    if (!split_ || split_->owns(i)) mine.push_back(i);
+  }
   ThreadPool pool(config_.threads);
-  pool.parallelFor(static_cast<int>(candidates.size()), [&](int i, int worker) {
+  pool.parallelFor(static_cast<int>(mine.size()), [&](int j, int worker) {
+    const int i = mine[j];
     Rollout::Options ro;
     ro.world = world.get();
     ro.start = config_.start.get();
     if (compensating) ro.compensator = actingOnMean(worker_compensators_[worker].get());
     out[i] = rollouts_[worker]->run(candidates[i], ro).metrics;
   });
+  // Every process, stopping or not, takes part in every exchange: the split agrees the stop there.
+  if (split_) split_->exchange(out);
   return out;
 }
 

@@ -145,8 +145,10 @@ bool Trainer::runCompensatorPhase(const Phase& phase, const TrainerProgressFn& p
   // The learner as the phase starts: saved by the first attempt, loaded by a later one (after a
   // stop or a kill mid-phase), so no transition or update of a dropped attempt leaks into the
   // phase. Named by the run's fingerprint: another run's leftover is never taken for this one's.
+  // Another process than 0 keeps its own (same bits): it never waits for, or races, process 0's.
+  const std::string rank = writesFiles() ? std::string() : ".rank" + std::to_string(split_->rank());
   const std::string start = path("checkpoint/phase_start_learner_" + std::to_string(completed_) + "_" +
-                                 contentHash(fingerprint_) + ".bin");
+                                 contentHash(fingerprint_) + rank + ".bin");
   if (fs::exists(start)) {
     backend_.loadLearner(start);
   } else {
@@ -158,6 +160,11 @@ bool Trainer::runCompensatorPhase(const Phase& phase, const TrainerProgressFn& p
     const EpisodeMetrics m = backend_.runCompensatorEpisode(params_, true, episodes_);
     addRow(phase, m, m.total_reward);
     report(progress, phase, esFitness(m), m);
+  }
+  // Process 0's goes with its next checkpoint; another process writes no checkpoint.
+  if (!writesFiles()) {
+    std::error_code ignored;
+    fs::remove(start, ignored);
   }
   compensator_trained_ = true;
   return true;
@@ -180,11 +187,14 @@ void Trainer::verifyPhase(const Phase& phase) {
     best_uses_compensator_ = compensator_trained_;
     best_metrics_ = m;
     // One file per phase: a run killed before state.yaml names the new best still finds the old.
-    if (compensator_trained_) backend_.savePolicy(path("checkpoint/best_policy_" + phase.name + ".bin"));
+    if (compensator_trained_ && writesFiles()) {
+      backend_.savePolicy(path("checkpoint/best_policy_" + phase.name + ".bin"));
+    }
   }
 }
 
 void Trainer::writeCheckpoint() {
+  if (!writesFiles()) return;
   YAML::Node state;
   state["format"] = kCheckpointFormat;
   state["run"] = YAML::Load(fingerprint_);
@@ -246,6 +256,7 @@ void Trainer::startAfresh() {
 }
 
 void Trainer::writeResults() {
+  if (!writesFiles()) return;
   fs::create_directories(path("initial"));
   fs::create_directories(path("final"));
   std::vector<TrajectoryRow> trajectory;

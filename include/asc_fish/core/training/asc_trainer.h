@@ -32,6 +32,13 @@ class AscTrainer : private detail::InprocBackendHolder, public Trainer {
     return backend.rollout(params, use_compensator ? backend.compensator() : nullptr, record_trajectory);
   }
   Compensator* compensator() { return backend.compensator(); }
+  // Shares each ES generation's candidates with other processes (candidate_split.h): the backend
+  // evaluates this process's share, the trainer writes files on process 0 alone. Null (the
+  // default): this process evaluates every candidate. Call before run().
+  void setCandidateSplit(CandidateSplit* split) {
+    backend.setCandidateSplit(split);
+    Trainer::setCandidateSplit(split);
+  }
   InprocBackend& inprocBackend() { return backend; }
 };
 

@@ -15,6 +15,7 @@
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/sim/world_randomiser.h"
 #include "asc_fish/core/training/adversarial_schedule.h"
+#include "asc_fish/core/training/candidate_split.h"
 #include "asc_fish/core/training/episode_backend.h"
 
 namespace asc_fish {
@@ -41,6 +42,9 @@ class InprocBackend : public EpisodeBackend {
   RolloutResult rollout(const CpgParams& params, Compensator* comp, bool record_trajectory);
   Compensator* compensator() { return compensator_.get(); }
   const CompensatorConfig& compensatorConfig() const { return config_.compensator; }
+  // With a split, evaluateCandidates runs only this process's candidates and exchange() fills in
+  // the rest (candidate_split.h). Null: every candidate here.
+  void setCandidateSplit(CandidateSplit* split) { split_ = split; }
 
  private:
   // The world of the training episode (or ES generation) that starts after `episodes` episodes.
@@ -55,6 +59,7 @@ class InprocBackend : public EpisodeBackend {
   bool workers_stale_ = true;  // the learner changed since the copies were made
   std::vector<std::unique_ptr<Rollout>> rollouts_;
   std::unique_ptr<WorldRandomiser> randomiser_;  // null: nominal training
+  CandidateSplit* split_ = nullptr;
 };
 
 }  // namespace asc_fish

@@ -13,6 +13,7 @@
 #include "asc_fish/core/cpg/cpg_params.h"
 #include "asc_fish/core/episode/task.h"
 #include "asc_fish/core/training/adversarial_schedule.h"
+#include "asc_fish/core/training/candidate_split.h"
 #include "asc_fish/core/training/episode_backend.h"
 #include "asc_fish/core/training/results_io.h"
 
@@ -53,6 +54,12 @@ class Trainer {
   bool run(const TrainerProgressFn& progress = nullptr, const std::atomic<bool>* stop = nullptr, int max_phases = -1,
            const PhaseDoneFn& phase_done = nullptr);
 
+  // One of several processes stepping the same schedule (candidate_split.h): process 0 alone
+  // writes the results folder; another keeps only its phase-start learner there, under its rank's
+  // name, and removes it when the phase ends. Null (the default): the only process. The backend
+  // splits the candidates (InprocBackend::setCandidateSplit). Call before run().
+  void setCandidateSplit(const CandidateSplit* split) { split_ = split; }
+
   const std::vector<Phase>& phases() const { return phases_; }
   int completedPhases() const { return completed_; }
   long episodes() const { return episodes_; }
@@ -82,8 +89,10 @@ class Trainer {
   double elapsed() const;
   void pauseClock();
   std::string path(const std::string& name) const;
+  bool writesFiles() const { return split_ == nullptr || split_->rank() == 0; }
 
   EpisodeBackend& backend_;
+  const CandidateSplit* split_ = nullptr;
   TaskSpec task_;
   TrainConfig config_;
   std::string dir_;
