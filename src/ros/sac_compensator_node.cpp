@@ -41,8 +41,17 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
   constexpr double kMax = std::numeric_limits<double>::max();
   Params p;
   CompensatorConfig& c = p.compensator;
-  c.obs_dim = kCompensatorObsDim;
   c.act_dim = kNumJoints;
+  // Empty: the policy file's (its obs_dim names it), else heading. Checked in the constructor, where
+  // the file has been waited for.
+  c.observation = r.get<std::string>("observation", "");
+  if (!c.observation.empty()) {
+    try {
+      c.obs_dim = observationDim(c.observation);
+    } catch (const std::invalid_argument& e) {
+      r.fail("observation", std::string("is refused: ") + e.what());
+    }
+  }
   c.algorithm = r.get<std::string>("algorithm", c.algorithm);
   c.action_scale = r.get<double>("k_l", c.action_scale);
   c.hidden_sizes = r.get<std::vector<int>>("hidden_sizes", c.hidden_sizes);
@@ -54,10 +63,14 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
   c.update_after = r.get<int>("update_after", static_cast<int>(c.update_after));
   c.initial_alpha = r.get<double>("initial_alpha", c.initial_alpha);
   c.exploration_noise = r.get<double>("exploration_noise", c.exploration_noise);
+  c.course_weight = r.get<double>("course_weight", c.course_weight);
   c.seed = static_cast<std::uint64_t>(r.intInRange("seed", static_cast<int>(c.seed), 0, 2000000000));
   // The core checks its config (CompensatorConfig::validate); the node names the parameter.
   try {
-    c.validate();
+    CompensatorConfig checked = c;
+    if (checked.observation.empty()) checked.observation = "heading";
+    checked.obs_dim = observationDim(checked.observation);
+    checked.validate();
   } catch (const ConfigFieldError& e) {
     r.fail(e.field() == "action_scale" ? "k_l" : e.field(), std::string("is refused: ") + e.what());
   }
@@ -85,9 +98,23 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
 }
 
 SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : params_(readParams(pnh)), compensator_(makeCompensator(params_.compensator)) {
+    : params_(readParams(pnh)) {
+  if (!params_.policy_file.empty()) waitForFile(params_.policy_file, params_.file_wait);
+  CompensatorConfig& c = params_.compensator;
+  if (c.observation.empty()) {
+    c.observation = "heading";
+    if (!params_.policy_file.empty()) {
+      try {
+        c.observation = observationForDim(readPolicyFile(params_.policy_file).obs_dim);
+      } catch (const std::exception& e) {
+        throw std::invalid_argument("parameter ~policy_file = " + params_.policy_file + " cannot be loaded: " + e.what());
+      }
+    }
+  }
+  c.obs_dim = observationDim(c.observation);
+  compensator_ = makeCompensator(c);
+  observer_ = CompensatorObserver("course");
   if (!params_.policy_file.empty()) {
-    waitForFile(params_.policy_file, params_.file_wait);
     try {
       compensator_->load(params_.policy_file);
     } catch (const std::runtime_error& e) {
@@ -124,8 +151,8 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   load_learner_srv_ = pnh.advertiseService("load_learner", &SacCompensatorNode::onLoadLearner, this);
   save_learner_srv_ = pnh.advertiseService("save_learner", &SacCompensatorNode::onSaveLearner, this);
   set_noise_srv_ = pnh.advertiseService("set_observation_noise", &SacCompensatorNode::onSetObservationNoise, this);
-  ROS_INFO("sac_compensator: %s, k_l %.4f rad, hidden %s, learning %s, %s",
-           params_.compensator.algorithm.c_str(), params_.compensator.action_scale,
+  ROS_INFO("sac_compensator: %s, %s observation, k_l %.4f rad, hidden %s, learning %s, %s",
+           params_.compensator.algorithm.c_str(), params_.compensator.observation.c_str(), params_.compensator.action_scale,
            show(params_.compensator.hidden_sizes).c_str(), learning_ ? "on" : "off",
            active_ ? "active" : "inactive (zero output)");
 }
@@ -262,6 +289,7 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
   // No transition spans two episodes.
   if (isEpisodeStart(msg->header)) {
     have_previous_ = false;
+    observer_.reset();
     noise_ = next_noise_;
     noise_rng_ = Rng(next_noise_seed_);
   }
@@ -308,14 +336,21 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
   try {
     // The policy sees the noisy state; the reward below is of the true one (as in process).
     const FishState seen = noise_.isZero() ? state_ : noisyObservation(state_, noise_, &noise_rng_);
-    const Eigen::VectorXd obs = compensatorObservation(seen, target_, cmd);
-    const Eigen::VectorXd action = acting()->act(obs, learning_ ? false : params_.deterministic);
+    // One course observer for every policy (the filter runs on every tick of the episode); a
+    // heading policy reads its first kCompensatorObsDim entries, which are compensatorObservation().
+    const Eigen::VectorXd full = observer_(seen, target_, cmd);
+    Compensator* policy = acting();
+    const Eigen::VectorXd obs = full.head(policy->config().obs_dim);
+    const Eigen::VectorXd action = policy->act(obs, learning_ ? false : params_.deterministic);
     if (learning_) {
       if (have_previous_) {
         // The tick's mean power from the simulator's energy integral, as in process; without
         // /fish/energy (a real fish) the power at this instant from the joint states.
         const double power = have_energy_ && energy_stamp_ == tick ? tick_power_ : servoPower(state_);
-        const double reward = compensatorReward(state_, target_, params_.v_cap, params_.reward_beta, power);
+        // With a course observation, the course term of the trainer's config (courseShapedReward).
+        const double reward = courseShapedReward(
+            compensatorReward(state_, target_, params_.v_cap, params_.reward_beta, power), obs,
+            params_.compensator.course_weight);
         compensator_->observe(previous_obs_, previous_action_, reward, obs, false);
         for (int k = 0; k < params_.updates_per_tick; ++k) compensator_->update();
       }

@@ -10,12 +10,14 @@
 #include <memory>
 #include <string>
 
+#include "asc_fish/core/episode/policy_compensation.h"
 #include "asc_fish/core/learning/compensator.h"
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/cpg/cpg_params.h"
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/episode/rollout.h"
 #include "asc_fish/core/episode/task.h"
+#include "asc_fish/core/training/path_controller.h"
 
 using namespace asc_fish;
 
@@ -68,26 +70,13 @@ int main(int argc, char** argv) {
     ServoMuxConfig mux;
     std::unique_ptr<Compensator> policy;
     if (!policy_path.empty()) {
-      // The file names its own algorithm, sizes and scale; load() checks them again.
-      const PolicyFileContents c = readPolicyFile(policy_path);
-      CompensatorConfig cc;
-      cc.algorithm = c.algorithm;
-      cc.obs_dim = kCompensatorObsDim;
-      cc.act_dim = kNumJoints;
-      cc.hidden_sizes = c.hidden_sizes;
-      cc.action_scale = c.action_scale;
-      policy = makeCompensator(cc);
-      policy->load(policy_path);
-      mux.compensation_limit = std::max(mux.compensation_limit, cc.action_scale);
+      // The file names its own algorithm, sizes, activation, observation and scale.
+      policy = loadPolicyCompensator(policy_path);
+      mux.compensation_limit = std::max(mux.compensation_limit, policy->actionScale());
     }
     Rollout rollout(sim, task, HopfCpg::Options{}, mux);
     Rollout::Options o;
-    if (policy) {
-      Compensator* p = policy.get();
-      o.compensator = [p](const FishState& s, const Eigen::Vector2d& target, const JointVector& u_g) {
-        return JointVector(p->act(compensatorObservation(s, target, u_g), true));
-      };
-    }
+    o.compensator = actingOnMean(policy.get());
     const RolloutResult r = rollout.run(params, o);
     const EpisodeMetrics& m = r.metrics;
     std::cout << "{\"score\": " << num(m.score) << ", \"speed_mps\": " << num(m.speed_mps)

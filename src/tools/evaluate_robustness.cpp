@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "asc_fish/core/episode/policy_compensation.h"
 #include "asc_fish/core/util/atomic_file.h"
 #include "asc_fish/core/episode/heading_feedback.h"
 #include "asc_fish/core/learning/compensator.h"
@@ -43,7 +44,8 @@ namespace {
 
 const char* kUsage =
     "usage: evaluate_robustness --task TASK.yaml --results DIR (--grid | --sample N [--seed S])\n"
-    "                           [--cpg-only] [--feedback GAIN] [--compare DIR2] [--label NAME]\n"
+    "                           [--cpg-only] [--feedback GAIN [--feedback-law heading|course]\n"
+    "                           [--feedback-limit K]] [--compare DIR2] [--label NAME]\n"
     "                           [--compare-label NAME]\n"
     "                           [--randomisation FILE] [--model MODEL.xml] [--threads T]\n"
     "                           [--csv FILE] [--json FILE] [--trajectories DIR]\n"
@@ -58,6 +60,9 @@ const char* kUsage =
     "  --feedback GAIN  also run the results' CPG with the reference heading law instead of its\n"
     "                   compensator: u = -GAIN * heading error (rad/rad) on every joint, within\n"
     "                   +-K_l of its policy.bin (0.02 rad without one) (heading_feedback.h)\n"
+    "  --feedback-law   heading (default) or course: the law on the course error, bearing minus\n"
+    "                   the filtered direction of travel (CourseFeedback)\n"
+    "  --feedback-limit K  the law's limit in rad instead of the policy's K_l\n"
     "  --compare DIR2   also run another results folder (e.g. --baseline es), same worlds\n"
     "  --label, --compare-label   names of the two folders in the table (default: their names)\n"
     "  --randomisation  ranges for --sample and the grid's noise (default config/randomisation.yaml)\n"
@@ -163,7 +168,8 @@ int main(int argc, char** argv) {
   std::string task_path, results, compare, label, compare_label, csv_path, json_path, trajectory_dir;
   std::string randomisation = defaultRandomisationConfigPath(), model = defaultModelPath();
   bool grid = false, cpg_only = false;
-  double feedback_gain = -1.0;
+  double feedback_gain = -1.0, feedback_limit = -1.0;
+  std::string feedback_law = "heading";
   long sample = 0;
   unsigned long long seed = 1;
   int threads = 1;
@@ -205,6 +211,17 @@ int main(int argc, char** argv) {
         usageError("--feedback needs a gain >= 0, got '" + v + "'");
       }
     }
+    else if (f == "--feedback-limit") {
+      char* end = nullptr;
+      feedback_limit = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !std::isfinite(feedback_limit) || feedback_limit <= 0.0) {
+        usageError("--feedback-limit needs a limit > 0 rad, got '" + v + "'");
+      }
+    }
+    else if (f == "--feedback-law") {
+      if (v != "heading" && v != "course") usageError("--feedback-law must be heading or course, got '" + v + "'");
+      feedback_law = v;
+    }
     else if (f == "--sample") sample = integer(f, v, 1);
     else if (f == "--seed") seed = static_cast<unsigned long long>(integer(f, v, 0));
     else if (f == "--threads") threads = static_cast<int>(integer(f, v, 1));
@@ -237,7 +254,7 @@ int main(int argc, char** argv) {
     controllers.push_back(loadController(results, name.empty() ? "results" : name, true));
     if (cpg_only) controllers.push_back(loadController(results, controllers[0].label + "_cpg_only", false));
     if (feedback_gain >= 0.0) {
-      controllers.push_back(loadController(results, controllers[0].label + "_cpg_heading_law", false));
+      controllers.push_back(loadController(results, controllers[0].label + "_cpg_" + feedback_law + "_law", false));
       controllers.back().feedback_gain = feedback_gain;
     }
     if (!compare.empty()) {
@@ -253,6 +270,7 @@ int main(int argc, char** argv) {
     std::vector<std::vector<std::unique_ptr<Rollout>>> rollouts(pool.size());
     double k_l = 0.02;  // the heading law's limit: the results' policy's, as the trainer's mux
     if (!controllers[0].policy_path.empty()) loadPolicy(controllers[0].policy_path, &k_l);
+    if (feedback_limit > 0.0) k_l = feedback_limit;
     for (int w = 0; w < pool.size(); ++w) {
       for (const Controller& c : controllers) {
         ServoMuxConfig mux;
@@ -271,15 +289,18 @@ int main(int argc, char** argv) {
       Rollout::Options o;
       o.world = &worlds[w].world;
       o.record_trajectory = !trajectory_dir.empty();
-      if (controllers[c].feedback_gain >= 0.0) {
+      if (controllers[c].feedback_gain >= 0.0 && feedback_law == "course") {
+        o.compensator = [law = CourseFeedback(controllers[c].feedback_gain, k_l)](
+                            const FishState& s, const Eigen::Vector2d& target, const JointVector& u_g) mutable {
+          return law(s, target, u_g);
+        };
+      } else if (controllers[c].feedback_gain >= 0.0) {
         o.compensator = [gain = controllers[c].feedback_gain, k_l](const FishState& s, const Eigen::Vector2d& target,
                                                                   const JointVector&) {
           return headingFeedback(s, target, gain, k_l);
         };
       } else if (Compensator* p = policies[worker][c].get()) {
-        o.compensator = [p](const FishState& s, const Eigen::Vector2d& target, const JointVector& u_g) {
-          return JointVector(p->act(compensatorObservation(s, target, u_g), true));
-        };
+        o.compensator = actingOnMean(p);
       }
       const RolloutResult r = rollouts[worker][c]->run(controllers[c].params, o);
       rows[index] = Row{r.metrics, r.sim_message};

@@ -33,6 +33,7 @@
 #include "asc_fish/JointCommand.h"
 #include "asc_fish/SetObservationNoise.h"
 #include "asc_fish/core/learning/compensator.h"
+#include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/sim/episode_world.h"
 #include "asc_fish/core/sim/fish_types.h"
 #include "asc_fish/core/util/random.h"
@@ -122,6 +123,8 @@ class SacCompensatorNode {
   // The previous tick's observation and action, waiting for their reward and next state.
   bool have_previous_ = false;
   Eigen::VectorXd previous_obs_, previous_action_;
+  // The observation's course filter, restarted at each episode-start marker.
+  CompensatorObserver observer_;
 
   ros::Publisher compensation_pub_;
   ros::Subscriber odom_sub_, joints_sub_, energy_sub_, target_sub_, cpg_sub_;

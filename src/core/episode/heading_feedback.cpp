@@ -16,4 +16,14 @@ JointVector headingFeedback(const FishState& s, const Eigen::Vector2d& target, d
   return JointVector::Constant(u);
 }
 
+CourseFeedback::CourseFeedback(double gain, double limit) : gain_(gain), limit_(limit) {
+  headingFeedback(FishState{}, Eigen::Vector2d(1.0, 0.0), gain, limit);  // the same checks, the same messages
+}
+
+JointVector CourseFeedback::operator()(const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg_command) {
+  const Eigen::VectorXd o = observe_(s, target, cpg_command);
+  const double error = std::atan2(o[kCompensatorObsDim + 1], o[kCompensatorObsDim]);
+  return JointVector::Constant(std::clamp(-gain_ * error, -limit_, limit_));
+}
+
 }  // namespace asc_fish

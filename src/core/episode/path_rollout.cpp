@@ -1,3 +1,4 @@
+#include "asc_fish/core/episode/policy_compensation.h"
 #include "asc_fish/core/episode/path_rollout.h"
 
 #include <cmath>
@@ -27,9 +28,7 @@ PathRunResult runPath(const FishSim& sim, const TaskSpec& path, const std::vecto
     o.capture_end = true;
     o.record_trajectory = record_trajectory;
     if (Compensator* c = policies[i].compensator) {
-      o.compensator = [c](const FishState& s, const Eigen::Vector2d& target, const JointVector& u_g) {
-        return JointVector(c->act(compensatorObservation(s, target, u_g), true));
-      };
+      o.compensator = actingOnMean(c);
     }
     const ServoMuxConfig& mc = rollout.mux().config();
     o.on_tick = [&](const RolloutTick& tick) {

@@ -64,6 +64,70 @@ Eigen::VectorXd compensatorObservation(const FishState& s, const Eigen::Vector2d
   return o;
 }
 
+int observationDim(const std::string& observation) {
+  if (observation == "heading") return kCompensatorObsDim;
+  if (observation == "course") return kCourseObsDim;
+  throw std::invalid_argument("observation '" + observation + "' is not heading or course");
+}
+
+std::string observationForDim(int obs_dim) {
+  if (obs_dim == kCompensatorObsDim) return "heading";
+  if (obs_dim == kCourseObsDim) return "course";
+  throw std::invalid_argument("an observation of " + std::to_string(obs_dim) + " entries is neither heading (" +
+                              std::to_string(kCompensatorObsDim) + ") nor course (" + std::to_string(kCourseObsDim) + ")");
+}
+
+CompensatorObserver::CompensatorObserver(const std::string& observation)
+    : course_(observationDim(observation) == kCourseObsDim) {}
+
+double CompensatorObserver::course() const {
+  // Below 1 mm/s the direction of the filtered velocity is noise: the heading stands in.
+  return std::hypot(vx_, vy_) > 1e-3 ? std::atan2(vy_, vx_) : yaw_;
+}
+
+Eigen::VectorXd CompensatorObserver::operator()(const FishState& s, const Eigen::Vector2d& target,
+                                                const JointVector& cpg_command) {
+  const Eigen::VectorXd base = compensatorObservation(s, target, cpg_command);
+  if (!course_) return base;
+  if (!std::isfinite(s.vx_world) || !std::isfinite(s.vy_world) || !std::isfinite(s.time)) {
+    throw std::invalid_argument("compensatorObservation: state.vx_world/vy_world/time is not finite");
+  }
+  if (!started_ || s.time < last_time_) {
+    started_ = true;
+    vx_ = s.vx_world;
+    vy_ = s.vy_world;
+    yaw_ = s.pose.yaw;
+    last_time_ = s.time;
+  } else if (s.time > last_time_) {
+    const double dt = s.time - last_time_;
+    const double a = dt / (kCourseFilterTau + dt);
+    vx_ += a * (s.vx_world - vx_);
+    vy_ += a * (s.vy_world - vy_);
+    yaw_ = s.pose.yaw;
+    last_time_ = s.time;
+  }
+  Eigen::VectorXd o(kCourseObsDim);
+  o.head<kCompensatorObsDim>() = base;
+  const double dx = target.x() - s.pose.x, dy = target.y() - s.pose.y;
+  const double error = (dx == 0.0 && dy == 0.0) ? 0.0 : wrapAngle(std::atan2(dy, dx) - course());
+  o[kCompensatorObsDim] = std::cos(error);
+  o[kCompensatorObsDim + 1] = std::sin(error);
+  return o;
+}
+
+double courseShapedReward(double reward, const Eigen::VectorXd& course_observation, double weight) {
+  if (!std::isfinite(weight) || weight < 0.0) {
+    throw std::invalid_argument("courseShapedReward: weight " + std::to_string(weight) + " must be >= 0");
+  }
+  if (weight == 0.0) return reward;
+  if (course_observation.size() != kCourseObsDim) {
+    throw std::invalid_argument("courseShapedReward: a course observation has " + std::to_string(kCourseObsDim) +
+                                " entries, got " + std::to_string(course_observation.size()));
+  }
+  const double error = std::atan2(course_observation[kCompensatorObsDim + 1], course_observation[kCompensatorObsDim]);
+  return reward - weight * std::abs(error);
+}
+
 double compensatorReward(const FishState& s, const Eigen::Vector2d& target, double v_cap,
                          double beta) {
   return compensatorReward(s, target, v_cap, beta, servoPower(s));

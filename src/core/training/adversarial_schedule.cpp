@@ -92,7 +92,7 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   if (const YAML::Node k = node["compensator"]) {
     const std::string where = origin + ": compensator";
     refuseUnknownKeys<std::invalid_argument>(k, {"algorithm", "k_l", "hidden", "lr", "batch_size", "gamma", "tau", "update_after",
-                      "random_steps", "initial_alpha", "auto_alpha", "exploration_noise", "buffer_capacity"},
+                      "random_steps", "initial_alpha", "auto_alpha", "exploration_noise", "buffer_capacity", "observation", "course_weight"},
                   where);
     read(k, "algorithm", &c.compensator.algorithm, where);
     read(k, "k_l", &c.compensator.action_scale, where);
@@ -107,11 +107,14 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
     read(k, "auto_alpha", &c.compensator.auto_alpha, where);
     read(k, "exploration_noise", &c.compensator.exploration_noise, where);
     read(k, "buffer_capacity", &c.compensator.buffer_capacity, where);
+    read(k, "observation", &c.compensator.observation, where);
+    read(k, "course_weight", &c.compensator.course_weight, where);
   }
   c.es.seed = c.seed;
   c.es.threads = c.threads;
   c.compensator.seed = c.seed;
   c.validate();
+  c.compensator.obs_dim = observationDim(c.compensator.observation);
   return c;
 }
 
@@ -149,6 +152,8 @@ YAML::Node trainConfigToYaml(const TrainConfig& c) {
   const CompensatorConfig& k = c.compensator;
   YAML::Node comp;
   comp["algorithm"] = k.algorithm;
+  comp["observation"] = k.observation;
+  comp["course_weight"] = k.course_weight;
   comp["obs_dim"] = k.obs_dim;
   comp["act_dim"] = k.act_dim;
   comp["hidden"] = k.hidden_sizes;

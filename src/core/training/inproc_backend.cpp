@@ -1,3 +1,4 @@
+#include "asc_fish/core/episode/policy_compensation.h"
 #include "asc_fish/core/training/inproc_backend.h"
 
 #include <unistd.h>
@@ -21,13 +22,6 @@ JointVector toJoints(const Eigen::VectorXd& v) {
   return j;
 }
 
-CompensatorFn actingOnMean(Compensator* comp) {
-  if (!comp) return nullptr;
-  return [comp](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
-    return toJoints(comp->act(compensatorObservation(s, target, cpg), true));
-  };
-}
-
 std::string compiledModelHash(const mjModel* m) {
   std::string bytes(static_cast<std::size_t>(mj_sizeModel(m)), '\0');
   mj_saveModel(m, nullptr, bytes.data(), static_cast<int>(bytes.size()));
@@ -38,7 +32,7 @@ std::string compiledModelHash(const mjModel* m) {
 
 InprocBackend::InprocBackend(const FishSim& sim, const TaskSpec& task, const TrainConfig& config)
     : config_(config), model_hash_(compiledModelHash(sim.model())) {
-  config_.compensator.obs_dim = kCompensatorObsDim;
+  config_.compensator.obs_dim = observationDim(config_.compensator.observation);
   config_.compensator.act_dim = kNumJoints;
   compensator_ = makeCompensator(config_.compensator);
   // The rollouts apply the servo_mux's arithmetic (config/servo_mux.yaml's values); its compensation
@@ -127,8 +121,9 @@ EpisodeMetrics InprocBackend::runCompensatorEpisode(const CpgParams& params, boo
   Compensator& comp = *compensator_;
   Eigen::VectorXd p_obs, p_act;
   bool pending = false;
+  CompensatorObserver observe(config_.compensator.observation);
   ro.compensator = [&](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
-    p_obs = compensatorObservation(s, target, cpg);
+    p_obs = observe(s, target, cpg);
     p_act = comp.act(p_obs, false);
     pending = true;
     return toJoints(p_act);
@@ -138,8 +133,9 @@ EpisodeMetrics InprocBackend::runCompensatorEpisode(const CpgParams& params, boo
       // Reaching the target or diverging ends the episode; the time limit only truncates it.
       const bool terminal = tick.task.done && tick.task.reason != DoneReason::kTimeLimit;
       const Eigen::VectorXd next =
-          compensatorObservation(*tick.after, rollout.task().currentTarget(), tick.cpg_command);
-      comp.observe(p_obs, p_act, tick.task.reward.reward, next, terminal);
+          observe(*tick.after, rollout.task().currentTarget(), tick.cpg_command);
+      comp.observe(p_obs, p_act, courseShapedReward(tick.task.reward.reward, next, config_.compensator.course_weight),
+                   next, terminal);
       pending = false;
     }
     for (int u = 0; u < config_.updates_per_tick; ++u) comp.update();

@@ -106,9 +106,11 @@ std::unique_ptr<Compensator> loadPolicyCompensator(const std::string& path) {
   const PolicyFileContents f = readPolicyFile(path);
   CompensatorConfig cc;
   cc.algorithm = f.algorithm;
-  cc.obs_dim = kCompensatorObsDim;
+  cc.observation = observationForDim(f.obs_dim);
+  cc.obs_dim = f.obs_dim;
   cc.act_dim = kNumJoints;
   cc.hidden_sizes = f.hidden_sizes;
+  cc.activation = f.activation;
   cc.action_scale = f.action_scale;
   std::unique_ptr<Compensator> p = makeCompensator(cc);
   p->load(path);

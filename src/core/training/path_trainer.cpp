@@ -1,3 +1,4 @@
+#include "asc_fish/core/episode/policy_compensation.h"
 #include "asc_fish/core/training/path_trainer.h"
 
 #include <filesystem>
@@ -74,9 +75,7 @@ PathTrainResult PathTrainer::run(const PathProgressFn& progress, const std::atom
     o.start = start.get();
     o.capture_end = true;
     if (Compensator* c = policies.back().get()) {
-      o.compensator = [c](const FishState& s, const Eigen::Vector2d& target, const JointVector& u_g) {
-        return JointVector(c->act(compensatorObservation(s, target, u_g), true));
-      };
+      o.compensator = actingOnMean(c);
     }
     const RolloutResult r = rollout.run(segments.back().params, o);
     if (!r.metrics.success || !r.end) {

@@ -36,7 +36,7 @@ Trainer::Trainer(EpisodeBackend& backend, const TaskSpec& task, const TrainConfi
   task_.validate();
   config_.validate();
   initial_.validate();
-  config_.compensator.obs_dim = kCompensatorObsDim;
+  config_.compensator.obs_dim = observationDim(config_.compensator.observation);
   config_.compensator.act_dim = kNumJoints;
   fingerprint_ = emit(runFingerprint(backend_.name(), config_, task_, initial_, backend_.modelHash()));
   phases_ = buildSchedule(config_);

@@ -36,6 +36,12 @@ struct CompensatorConfig {
   int act_dim = 1;
   std::vector<int> hidden_sizes{32, 32};  // the paper's 2 x 32, for actor and critics
   std::string activation = "tanh";  // of the hidden layers: "tanh" or "relu" (RLtools' benchmark)
+  // What the fish's compensator sees: "heading" (the paper's) or "course" (compensator_observation.h).
+  // It sets obs_dim where the fish's observation is built; the learners themselves read only obs_dim.
+  std::string observation = "heading";
+  // The fish's learning reward: eq. 7 minus course_weight * |course error| (rad), course observation
+  // only (courseShapedReward, compensator_observation.h). 0: the paper's reward.
+  double course_weight = 0.0;
   double action_scale = 0.02;      // K_l: every action entry lies within +-action_scale
   double lr = 3e-4;                // Adam, actor and critics (and SAC's temperature)
   int batch_size = 256;

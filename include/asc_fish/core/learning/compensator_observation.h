@@ -11,6 +11,13 @@
 //   6..9   joint angles q / kJointLimit
 //   10..13 joint velocities dq / kObsJointVelocityScale (10 rad/s)
 //   14..17 the CPG's command for this tick / kJointLimit
+// The "course" observation (kCourseObsDim = 20) appends
+//   18, 19 cos, sin of the course error = bearing to the target - the course, the direction of the
+//          head's velocity over ground low-pass filtered over kCourseFilterTau.
+// Why: the head yaws +-10 deg with the tail beat, so the heading error swings with it, and a
+// stateless policy cannot average it away; the course is where the fish goes, also in a current
+// (docs/robustness.md: a proportional law on the course error reaches every world of task 1's grid,
+// the same law on the heading error 61-83 %).
 #include <Eigen/Core>
 #include <string>
 
@@ -23,6 +30,8 @@ constexpr double kObsDistanceScale = 4.0;        // m
 constexpr double kObsSpeedScale = 0.2;           // m/s
 constexpr double kObsYawRateScale = 2.0;         // rad/s
 constexpr double kObsJointVelocityScale = 10.0;  // rad/s
+constexpr int kCourseObsDim = kCompensatorObsDim + 2;
+constexpr double kCourseFilterTau = 2.5;         // s: longer than a tail beat (2-4.5 s here)
 
 // Heading error theta_e: the angle from the fish's heading to the direction of the target, in
 // (-pi, pi]; 0 when the target is straight ahead, positive when it is to the left. At the target
@@ -38,6 +47,38 @@ std::string firstNonFiniteInput(const FishState& s, const Eigen::Vector2d& targe
 // not finite, so a NaN never reaches the policy.
 Eigen::VectorXd compensatorObservation(const FishState& s, const Eigen::Vector2d& target,
                                        const JointVector& cpg_command);
+
+// "heading" -> kCompensatorObsDim, "course" -> kCourseObsDim; anything else throws
+// std::invalid_argument naming it. A policy file's obs_dim names its observation the other way.
+int observationDim(const std::string& observation);
+std::string observationForDim(int obs_dim);
+
+// Builds one episode stream's observations ("heading": compensatorObservation(); "course": the same
+// plus the filtered course error). It has state (the course filter): one observer per stream of
+// ticks. A state whose time is not after the last one's does not move the filter (so asking twice
+// for the observation of one tick gives the same vector); a time before the last one's starts a new
+// episode, as does reset().
+class CompensatorObserver {
+ public:
+  explicit CompensatorObserver(const std::string& observation = "heading");
+  Eigen::VectorXd operator()(const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg_command);
+  void reset() { started_ = false; }
+  int dim() const { return course_ ? kCourseObsDim : kCompensatorObsDim; }
+  // The filtered course (rad) after the last call.
+  double course() const;
+
+ private:
+  bool course_;
+  bool started_ = false;
+  double last_time_ = 0.0, vx_ = 0.0, vy_ = 0.0, yaw_ = 0.0;
+};
+
+// The compensator's learning reward with the course term: `reward` (eq. 7) - weight * |course error|
+// of a course observation (kCourseObsDim entries). Why: eq. 7 pays cos(theta_e) * v, which is flat
+// at theta_e = 0, so a 5 deg error costs 0.4 % of it and the SAC never learns to steer it away
+// (docs/robustness.md); the absolute error is linear there. Throws std::invalid_argument for a
+// vector of another size or a negative weight.
+double courseShapedReward(double reward, const Eigen::VectorXd& course_observation, double weight);
 
 // The paper's reward (eq. 7) for one control tick: cos(theta_e) * min(v_m, v_o) - beta * P, with
 // v_m the head's speed over ground (m/s), v_o the cap (the ES-optimised gait's speed) and

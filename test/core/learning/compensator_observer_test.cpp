@@ -1,0 +1,165 @@
+// The course observation: the filtered direction of travel, so that a policy can steer on where the
+// fish goes rather than on a head that yaws with every tail beat.
+#include "asc_fish/core/learning/compensator_observation.h"
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+#include <unistd.h>
+#include <string>
+
+#include "asc_fish/core/episode/heading_feedback.h"
+#include "asc_fish/core/learning/compensator.h"
+#include "asc_fish/core/training/adversarial_schedule.h"
+#include "asc_fish/core/training/path_controller.h"
+
+namespace asc_fish {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The fish swims at 0.2 m/s along +x while its head yaws +-0.2 rad with a 2 s beat.
+FishState swimming(double t) {
+  FishState s;
+  s.time = t;
+  s.pose = {0.2 * t, 0.0, 0.2 * std::sin(2.0 * kPi * t / 2.0)};
+  s.vx_world = 0.2;
+  s.vy_world = 0.04 * std::cos(2.0 * kPi * t / 2.0);  // the head's sideways swing
+  s.v_forward = 0.2;
+  return s;
+}
+
+TEST(CompensatorObserver, HeadingIsTheStatelessObservation) {
+  CompensatorObserver o("heading");
+  EXPECT_EQ(o.dim(), kCompensatorObsDim);
+  const Eigen::Vector2d target(3.0, 1.0);
+  for (double t : {0.0, 0.02, 0.04, 1.3}) {
+    const FishState s = swimming(t);
+    EXPECT_EQ(o(s, target, JointVector::Zero()), compensatorObservation(s, target, JointVector::Zero())) << t;
+  }
+}
+
+TEST(CompensatorObserver, CourseErrorFollowsTheTravelNotTheSwingingHead) {
+  CompensatorObserver o("course");
+  ASSERT_EQ(o.dim(), kCourseObsDim);
+  double worst_heading = 0.0, worst_course = 0.0;
+  for (int k = 0; k <= 1000; ++k) {  // 20 s at 50 Hz
+    const FishState s = swimming(0.02 * k);
+    const Eigen::Vector2d target(s.pose.x + 10.0, 0.0);  // straight ahead of where it goes
+    const Eigen::VectorXd v = o(s, target, JointVector::Zero());
+    EXPECT_EQ(v.head(kCompensatorObsDim), compensatorObservation(s, target, JointVector::Zero()));
+    if (k < 250) continue;  // after 5 s = 2 filter time constants
+    worst_heading = std::max(worst_heading, std::abs(std::atan2(v[2], v[1])));
+    worst_course = std::max(worst_course, std::abs(std::atan2(v[kCompensatorObsDim + 1], v[kCompensatorObsDim])));
+  }
+  EXPECT_NEAR(worst_heading, 0.2, 0.01);  // the head's swing
+  EXPECT_LT(worst_course, 0.05);          // the filtered course: under a quarter of it
+}
+
+TEST(CompensatorObserver, CourseErrorIsSignedLikeTheHeadingError) {
+  CompensatorObserver o("course");
+  FishState s;
+  s.vx_world = 0.2;  // travelling along +x, head pointing at +y: the course, not the head, counts
+  s.pose.yaw = kPi / 2;
+  const Eigen::VectorXd v = o(s, Eigen::Vector2d(1.0, 1.0), JointVector::Zero());  // 45 deg to the left
+  EXPECT_NEAR(v[kCompensatorObsDim], std::cos(kPi / 4), 1e-12);
+  EXPECT_NEAR(v[kCompensatorObsDim + 1], std::sin(kPi / 4), 1e-12);
+  EXPECT_NEAR(o.course(), 0.0, 1e-12);
+}
+
+TEST(CompensatorObserver, TheSameTickTwiceGivesTheSameVectorAndTimeGoingBackStartsAnEpisode) {
+  CompensatorObserver a("course"), fresh("course");
+  const Eigen::Vector2d target(3.0, 2.0);
+  for (int k = 0; k < 200; ++k) a(swimming(0.02 * k), target, JointVector::Zero());
+  const FishState last = swimming(0.02 * 199);
+  EXPECT_EQ(a(last, target, JointVector::Zero()), a(last, target, JointVector::Zero()));
+  // A new episode (time 0 again) starts from its own state, as a new observer would.
+  FishState s = swimming(0.0);
+  s.vy_world = 0.1;
+  EXPECT_EQ(a(s, target, JointVector::Zero()), fresh(s, target, JointVector::Zero()));
+  a.reset();
+  fresh.reset();
+  EXPECT_EQ(a(last, target, JointVector::Zero()), fresh(last, target, JointVector::Zero()));
+}
+
+TEST(CompensatorObserver, NamesAndSizesAreRefusedWhenUnknown) {
+  EXPECT_EQ(observationDim("heading"), kCompensatorObsDim);
+  EXPECT_EQ(observationDim("course"), kCourseObsDim);
+  EXPECT_EQ(observationForDim(kCourseObsDim), "course");
+  try {
+    CompensatorObserver o("pressure");
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("observation 'pressure'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(observationForDim(19), std::invalid_argument);
+  FishState s;
+  s.vx_world = NAN;
+  CompensatorObserver o("course");
+  EXPECT_THROW(o(s, Eigen::Vector2d(1.0, 0.0), JointVector::Zero()), std::invalid_argument);
+}
+
+TEST(CompensatorObserver, TheTrainConfigSetsTheSizeAndThePolicyFileCarriesIt) {
+  const TrainConfig c = trainConfigFromYaml(YAML::Load("{compensator: {observation: course}}"), "test");
+  EXPECT_EQ(c.compensator.observation, "course");
+  EXPECT_EQ(c.compensator.obs_dim, kCourseObsDim);
+  try {
+    trainConfigFromYaml(YAML::Load("{compensator: {observation: sonar}}"), "test");
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("observation"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sonar"), std::string::npos) << e.what();
+  }
+  CompensatorConfig cc = c.compensator;
+  cc.act_dim = kNumJoints;
+  const auto policy = makeCompensator(cc);
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("asc_fish_course_policy_" + std::to_string(::getpid()) + ".bin")).string();
+  policy->save(path);
+  const auto loaded = loadPolicyCompensator(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(loaded->config().observation, "course");
+  EXPECT_EQ(loaded->config().obs_dim, kCourseObsDim);
+  const Eigen::VectorXd obs = Eigen::VectorXd::Constant(kCourseObsDim, 0.1);
+  EXPECT_EQ(loaded->act(obs, true), policy->act(obs, true));
+}
+
+TEST(CourseShapedReward, SubtractsTheWeightedAbsoluteCourseErrorAndRefusesOtherSizes) {
+  Eigen::VectorXd o = Eigen::VectorXd::Zero(kCourseObsDim);
+  o[kCompensatorObsDim] = std::cos(-0.3);
+  o[kCompensatorObsDim + 1] = std::sin(-0.3);
+  EXPECT_NEAR(courseShapedReward(0.1, o, 0.5), 0.1 - 0.15, 1e-12);
+  EXPECT_EQ(courseShapedReward(0.1, o, 0.0), 0.1);
+  EXPECT_EQ(courseShapedReward(0.1, Eigen::VectorXd::Zero(kCompensatorObsDim), 0.0), 0.1);  // the paper's reward
+  EXPECT_THROW(courseShapedReward(0.1, Eigen::VectorXd::Zero(kCompensatorObsDim), 0.5), std::invalid_argument);
+  EXPECT_THROW(courseShapedReward(0.1, o, -1.0), std::invalid_argument);
+  CompensatorConfig c;
+  c.course_weight = 0.5;  // with the heading observation there is no course to pay for
+  try {
+    c.validate();
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("course_weight"), std::string::npos) << e.what();
+  }
+  c.observation = "course";
+  EXPECT_NO_THROW(c.validate());
+}
+
+TEST(CourseFeedback, SteersTowardsTheTargetOnTheCourseWithinItsLimit) {
+  FishState s;
+  s.vx_world = 0.2;      // travelling along +x
+  s.pose.yaw = -0.3;     // the head swung to the right: a heading law would steer left harder
+  CourseFeedback law(0.1, 0.02);
+  // Target 0.1 rad to the left of the course: -0.01 on every joint (negative turns the fish left).
+  const JointVector u = law(s, Eigen::Vector2d(10.0 * std::cos(0.1), 10.0 * std::sin(0.1)), JointVector::Zero());
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_NEAR(u[j], -0.01, 1e-9);
+  CourseFeedback strong(10.0, 0.02);
+  EXPECT_NEAR(strong(s, Eigen::Vector2d(0.0, -5.0), JointVector::Zero())[0], 0.02, 1e-12);  // clamped
+  EXPECT_THROW(CourseFeedback(-1.0, 0.02), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace asc_fish
