@@ -15,7 +15,7 @@
   <arg name="demo" default="true" doc="inproc: a demonstration episode through the graph after each phase"/>
   <arg name="bag_dir" default="$(arg results_dir)"/>
   <arg name="model" default="$(find asc_fish)/models/fish.xml" doc="the MuJoCo model trained on (e.g. one fit_model wrote): the in-process rollouts and the simulator"/>
-  <arg name="randomisation" default="" doc="inproc: train in randomised worlds drawn from this file (a path such as the package config/randomisation.yaml; docs/robustness.md); empty: the train config (nominal)"/>
+  <arg name="randomisation" default="" doc="train in randomised worlds drawn from this file (a path such as the package config/randomisation.yaml; docs/robustness.md), with either backend (graph: the trainer sets each episode's world on the simulator and the compensator); empty: the train config (nominal)"/>
   <arg name="driver" default="sim" doc="sim | maestro: train the real fish (backend:=graph; pose from a tracker on fish/odom)"/>
   <arg name="port" default="/dev/ttyACM0" doc="maestro only: the board's command port"/>
   <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>

@@ -4,6 +4,8 @@
 #include <asc_fish/FishEnergy.h>
 #include <asc_fish/ResetSim.h>
 #include <asc_fish/SetCpgParams.h>
+#include <asc_fish/SetObservationNoise.h>
+#include <asc_fish/SetWorld.h>
 #include <asc_fish/TrainerStatus.h>
 #include <std_srvs/SetBool.h>
 
@@ -26,6 +28,8 @@ namespace {
 const std::string kSource = ASC_FISH_SOURCE_DIR;
 const char* kSimReset = "mujoco_fish_sim/reset";
 const char* kSimPause = "mujoco_fish_sim/pause";
+const char* kSimSetWorld = "mujoco_fish_sim/set_world";
+const char* kSetNoise = "sac_compensator/set_observation_noise";
 const char* kCpgSet = "cpg_global/set_params";
 const char* kLoadPolicy = "sac_compensator/load_policy";
 const char* kSavePolicy = "sac_compensator/save_policy";
@@ -94,16 +98,16 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
     r.fail("init", "= '" + p.init + "' (hand, random or a CPG parameter file): " + e.what());
   }
   if (!p.config.randomisation.empty()) {
-    if (p.backend != Backend::kInproc) {
-      r.fail("randomisation", "= '" + p.config.randomisation + "': randomised training runs with ~backend inproc only");
-    }
+    // A real fish swims in the one world there is: only the simulator's can be changed.
+    if (p.real_fish) r.fail("randomisation", "= '" + p.config.randomisation + "': a real fish's world cannot be randomised");
     try {
       loadRandomisationConfig(p.config.randomisation);
     } catch (const std::exception& e) {
       r.fail("randomisation", "= '" + p.config.randomisation + "': " + e.what());
     }
   }
-  if (p.backend == Backend::kInproc && !std::filesystem::exists(p.model_path)) {
+  // Randomised through the graph, the model gives the nominal world the randomisation scales.
+  if ((p.backend == Backend::kInproc || !p.config.randomisation.empty()) && !std::filesystem::exists(p.model_path)) {
     r.fail("model_path", "= '" + p.model_path + "': no such file");
   }
   return p;
@@ -117,6 +121,9 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     if (params_.backend == Backend::kInproc) {
       inproc_ = std::make_unique<InprocBackend>(FishSim(params_.model_path), params_.task, params_.config);
       backend = inproc_.get();
+    } else if (!params_.config.randomisation.empty()) {
+      setTrainingWorlds(TrainingWorlds(params_.config.randomisation, params_.config.seed,
+                                       worldParamsOf(*FishSim(params_.model_path).model())));
     }
     trainer_ = std::make_unique<Trainer>(*backend, params_.task, params_.config, params_.initial, params_.results_dir);
   } catch (const std::exception& e) {
@@ -341,9 +348,9 @@ EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
     waitForOperator(lock);
   } else {
     ResetSim srv;
-    srv.request.x = params_.task.start.x;
-    srv.request.y = params_.task.start.y;
-    srv.request.yaw = params_.task.start.yaw;
+    srv.request.x = params_.task.start.x + start_offset_.x;
+    srv.request.y = params_.task.start.y + start_offset_.y;
+    srv.request.yaw = params_.task.start.yaw + start_offset_.yaw;
     call(kSimReset, srv, true);
     if (!srv.response.success) throw std::runtime_error(std::string(kSimReset) + " failed: " + srv.response.message);
     start = srv.response.stamp;
@@ -448,6 +455,32 @@ void TrainerNode::setCompensating(bool on) {
   std_srvs::SetBool srv;
   srv.request.data = on;
   call(kSetActive, srv, params_.backend == Backend::kGraph);
+}
+
+void TrainerNode::applyWorld(const EpisodeWorld* world) {
+  // An empty request restores the model's own world; zero noise is none.
+  SetWorld w;
+  SetObservationNoise n;
+  if (world) {
+    for (const std::string& key : worldParamKeys()) {
+      w.request.keys.push_back(key);
+      w.request.values.push_back(worldParam(world->params, key));
+    }
+    w.request.command_delay_ticks = world->params.command_delay_ticks;
+    n.request.position = world->noise.position;
+    n.request.heading = world->noise.heading;
+    n.request.speed = world->noise.speed;
+    n.request.yaw_rate = world->noise.yaw_rate;
+    n.request.joint_angle = world->noise.joint_angle;
+    n.request.joint_velocity = world->noise.joint_velocity;
+    n.request.seed = world->noise_seed;
+  }
+  call(kSimSetWorld, w, true);
+  if (!w.response.success) throw std::runtime_error(std::string(kSimSetWorld) + " refused the world: " + w.response.message);
+  call(kSetNoise, n, true);
+  if (!n.response.success) throw std::runtime_error(std::string(kSetNoise) + " refused: " + n.response.message);
+  start_offset_ = world ? world->start_offset : Pose2D{};
+  ROS_DEBUG("trainer: world %s", world ? describe(*world).c_str() : "nominal");
 }
 
 void TrainerNode::fileCall(const char* service, const std::string& path) {

@@ -44,8 +44,14 @@ class TrainerBadParams(unittest.TestCase):
     def test_bad_init(self):
         self.assert_refused(["init", "/no/such/gait.yaml"], init="/no/such/gait.yaml")
 
-    def test_randomisation_with_the_graph_backend(self):
-        self.assert_refused(["randomisation", "backend inproc only"], backend="graph",
+    def test_refused_randomisation_with_the_graph_backend(self):
+        # The graph backend randomises too: a refused range is refused before anything runs.
+        with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
+            f.write("kp_scale: [-1.0, 1.0]\n")
+        self.assert_refused(["randomisation", f.name, "kp_scale"], backend="graph", randomisation=f.name)
+
+    def test_randomisation_of_a_real_fish(self):
+        self.assert_refused(["randomisation", "real fish"], backend="graph", real_fish="true",
                             randomisation=os.path.join(HERE, "..", "..", "config", "randomisation.yaml"))
 
     def test_bad_randomisation_file(self):

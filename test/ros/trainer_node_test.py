@@ -130,13 +130,17 @@ class TrainerNodeTest(unittest.TestCase):
 
     def assert_es0_equals_in_process(self, rows, seed):
         # The nodes are the core, for training too: phase es0 through the graph (open loop, the same
-        # ES seeded the same way) is the in-process es0 of train_asc, row for row, tick for tick.
+        # ES seeded the same way, in the same randomised worlds when ~randomisation is set) is the
+        # in-process es0 of train_asc, row for row, tick for tick.
         out = tempfile.mkdtemp(prefix="trainer_graph_inproc_")
-        proc = subprocess.run(["rosrun", "asc_fish", "train_asc", "--results", os.path.join(out, "run"),
-                               "--task", rospy.get_param("trainer/task"),
-                               "--config", rospy.get_param("trainer/train_config"),
-                               "--seed", str(seed), "--threads", "1", "--quiet"],
-                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True, timeout=300)
+        args = ["rosrun", "asc_fish", "train_asc", "--results", os.path.join(out, "run"),
+                "--task", rospy.get_param("trainer/task"), "--config", rospy.get_param("trainer/train_config"),
+                "--seed", str(seed), "--threads", "1", "--quiet"]
+        randomisation = rospy.get_param("trainer/randomisation", "")
+        if randomisation:
+            args += ["--randomisation", randomisation]
+        proc = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True,
+                              timeout=300)
         self.assertEqual(proc.returncode, 0, proc.stdout)
         with open(os.path.join(out, "run", "episodes.csv")) as f:
             inproc = [r for r in csv.DictReader(f) if r["phase"] == "es0"]

@@ -5,7 +5,8 @@
 // run in a worker thread while the main thread spins ROS. The node publishes their
 // progress on /trainer/status, the task's current target on /fish/target, and turns the live nodes'
 // services into what the core needs: cpg_global/set_params, sac_compensator/load_policy,
-// save_policy, set_learning, mujoco_fish_sim/reset and pause, and the states on /fish/odom +
+// save_policy, set_learning, set_observation_noise, mujoco_fish_sim/reset, pause and set_world
+// (randomised training: each training episode's world, as in process), and the states on /fish/odom +
 // /fish/joint_states into a core GraphEpisode (demonstration episodes, and every graph episode).
 // Every parameter is read and checked in readParams() before anything is advertised.
 #include <geometry_msgs/PointStamped.h>
@@ -47,7 +48,7 @@ class TrainerNode : public SerialBackend {
     int threads = 2;                // ~threads: ES evaluation threads (inproc), [1, 64]
     std::string results_dir;        // ~results_dir (required)
     Backend backend = Backend::kInproc;
-    std::string model_path;         // ~model_path (inproc)
+    std::string model_path;         // ~model_path (inproc; graph: the simulator's, the nominal world of ~randomisation)
     bool demo = true;               // ~demo: a demonstration episode through the graph after each phase
     bool autostart = true;
     bool shutdown_when_done = true;
@@ -85,6 +86,9 @@ class TrainerNode : public SerialBackend {
   EpisodeMetrics runEpisode(const CpgParams& params) override;
   void setLearning(bool on) override;
   void setCompensating(bool on) override;
+  // mujoco_fish_sim/set_world and sac_compensator/set_observation_noise; the start offset goes
+  // with the next resets.
+  void applyWorld(const EpisodeWorld* world) override;
   void savePolicy(const std::string& path) override;
   void loadPolicy(const std::string& path) override;
   void saveLearner(const std::string& path) override;
@@ -155,6 +159,7 @@ class TrainerNode : public SerialBackend {
   std::unique_ptr<Pairer> pairer_;  // made once the energy source is known
   nav_msgs::Odometry::ConstPtr tracker_;  // real fish: the newest odometry
   long refused_starts_ = 0;               // real fish: episodes not scored for their start pose
+  Pose2D start_offset_;                   // of the world in force (applyWorld), added to the task's start
 };
 
 }  // namespace asc_fish

@@ -1,5 +1,7 @@
 #include "asc_fish/core/training/episode_backend.h"
 
+#include <stdexcept>
+
 namespace asc_fish {
 
 void SerialBackend::switchTo(bool compensating, bool learning) {
@@ -21,11 +23,27 @@ void SerialBackend::switchTo(bool compensating, bool learning) {
 void SerialBackend::forgetSwitches() {
   compensating_.reset();
   learning_.reset();
+  world_key_.reset();
+}
+
+void SerialBackend::applyWorld(const EpisodeWorld*) {
+  throw std::runtime_error(name() + " backend cannot run an episode in another world than its own");
+}
+
+void SerialBackend::switchWorld(std::unique_ptr<EpisodeWorld> world, long key) {
+  if (!worlds_.randomised()) return;
+  if (!world) key = -1;
+  // A world is a function of its episode index: the same key, the same world.
+  if (world_key_ == key) return;
+  applyWorld(world.get());
+  world_key_ = key;
 }
 
 std::vector<EpisodeMetrics> SerialBackend::evaluateCandidates(const std::vector<CpgParams>& candidates,
-                                                              bool compensating, long, const std::atomic<bool>* stop) {
+                                                              bool compensating, long first_episode,
+                                                              const std::atomic<bool>* stop) {
   switchTo(compensating, false);
+  switchWorld(worlds_.esGeneration(first_episode), first_episode);
   std::vector<EpisodeMetrics> out;
   for (const CpgParams& p : candidates) {
     if (stop && *stop) break;
@@ -34,13 +52,15 @@ std::vector<EpisodeMetrics> SerialBackend::evaluateCandidates(const std::vector<
   return out;
 }
 
-EpisodeMetrics SerialBackend::runCompensatorEpisode(const CpgParams& params, bool learn, long) {
+EpisodeMetrics SerialBackend::runCompensatorEpisode(const CpgParams& params, bool learn, long episode) {
   switchTo(true, learn);
+  switchWorld(worlds_.compensatorEpisode(episode), episode);
   return runEpisode(params);
 }
 
 EpisodeMetrics SerialBackend::evaluate(const CpgParams& params, bool compensating, std::vector<TrajectoryRow>* trajectory) {
   switchTo(compensating, false);
+  switchWorld(nullptr, -1);
   if (trajectory) trajectory->clear();
   return runEpisode(params);
 }

@@ -49,20 +49,11 @@ InprocBackend::InprocBackend(const FishSim& sim, const TaskSpec& task, const Tra
     rollouts_.push_back(std::make_unique<Rollout>(sim, task, HopfCpg::Options{}, mux));
   }
   if (!config_.randomisation.empty()) {
-    if (!fs::exists(config_.randomisation)) {
-      throw std::invalid_argument("randomisation file '" + config_.randomisation + "' cannot be read");
-    }
-    randomiser_ = std::make_unique<WorldRandomiser>(loadRandomisationConfig(config_.randomisation),
-                                                    worldParamsOf(*sim.model()));
+    worlds_ = TrainingWorlds(config_.randomisation, config_.seed, worldParamsOf(*sim.model()));
   }
 }
 
 InprocBackend::~InprocBackend() = default;
-
-std::unique_ptr<EpisodeWorld> InprocBackend::trainingWorld(long episodes) const {
-  if (!randomiser_) return nullptr;
-  return std::make_unique<EpisodeWorld>(randomiser_->draw(config_.seed, static_cast<std::uint64_t>(episodes)));
-}
 
 void InprocBackend::refreshWorkerCopies() {
   if (!workers_stale_) return;
@@ -95,7 +86,7 @@ std::vector<EpisodeMetrics> InprocBackend::evaluateCandidates(const std::vector<
                                                               const std::atomic<bool>*) {
   if (compensating) refreshWorkerCopies();
   std::vector<EpisodeMetrics> out(candidates.size());
-  const std::unique_ptr<EpisodeWorld> world = trainingWorld(first_episode);
+  const std::unique_ptr<EpisodeWorld> world = worlds_.esGeneration(first_episode);
   std::vector<int> mine;  // this process's candidates: all of them without a split
   for (int i = 0; i < static_cast<int>(candidates.size()); ++i) {
     if (!split_ || split_->owns(i)) mine.push_back(i);
@@ -115,7 +106,7 @@ std::vector<EpisodeMetrics> InprocBackend::evaluateCandidates(const std::vector<
 }
 
 EpisodeMetrics InprocBackend::runCompensatorEpisode(const CpgParams& params, bool learn, long episode) {
-  const std::unique_ptr<EpisodeWorld> world = trainingWorld(episode);
+  const std::unique_ptr<EpisodeWorld> world = worlds_.compensatorEpisode(episode);
   Rollout& rollout = *rollouts_[0];
   Rollout::Options ro;
   ro.world = world.get();

@@ -13,6 +13,7 @@
 #include "asc_fish/core/cpg/cpg_params.h"
 #include "asc_fish/core/episode/episode_metrics.h"
 #include "asc_fish/core/episode/rollout.h"
+#include "asc_fish/core/training/training_worlds.h"
 
 namespace asc_fish {
 
@@ -49,7 +50,8 @@ class EpisodeBackend {
 };
 
 // A backend that runs one episode at a time somewhere else (the ROS graph, a real fish), its
-// compensator switched by two calls. Stops between candidates.
+// compensator switched by two calls. Stops between candidates. A randomised one (setTrainingWorlds)
+// is handed the world of each training episode by applyWorld, by InprocBackend's rule.
 class SerialBackend : public EpisodeBackend {
  public:
   // One episode with these CPG parameters and the compensator as last switched.
@@ -58,6 +60,11 @@ class SerialBackend : public EpisodeBackend {
   virtual void setLearning(bool on) = 0;
   // Off: the compensator outputs zero (before it has learnt anything, as in process); on: it acts.
   virtual void setCompensating(bool on) = 0;
+  // The following episodes run in `world` (null: the nominal world) until the next call. Called
+  // only with training worlds set, and only when the world changes: once per ES generation (its
+  // candidates share one world), before each compensator episode, and with null before the first
+  // verification or evaluation after a randomised episode.
+  virtual void applyWorld(const EpisodeWorld* world);
 
   std::vector<EpisodeMetrics> evaluateCandidates(const std::vector<CpgParams>& candidates, bool compensating,
                                                  long first_episode, const std::atomic<bool>* stop) override;
@@ -69,9 +76,17 @@ class SerialBackend : public EpisodeBackend {
   // transition chain). forgetSwitches(): the other side restarted, switch everything again.
   void switchTo(bool compensating, bool learning);
   void forgetSwitches();
+  // Randomised training: the worlds of the training episodes (default: all nominal, applyWorld is
+  // never called).
+  void setTrainingWorlds(TrainingWorlds worlds) { worlds_ = std::move(worlds); }
 
  private:
+  // Applies `world` unless it is the one in force; `key` names it (its episode index, -1 nominal).
+  void switchWorld(std::unique_ptr<EpisodeWorld> world, long key);
+
   std::optional<bool> compensating_, learning_;
+  TrainingWorlds worlds_;
+  std::optional<long> world_key_;  // the world in force: unknown until the first applyWorld
 };
 
 }  // namespace asc_fish

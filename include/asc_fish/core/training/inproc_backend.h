@@ -2,9 +2,8 @@
 // InprocBackend: episodes as Rollouts of the core classes in this process (the `inproc` backend).
 // An ES generation runs in `threads` worker threads, each with its own Rollout (its own FishSim)
 // and its own frozen copy of the compensator; a compensator episode runs on the first Rollout with
-// the learner itself. With config.randomisation each generation runs in one world drawn from
-// (seed, episodes before it), shared by its whole population so the ranking compares parameters,
-// not worlds, and each compensator episode in its own; evaluations run in the nominal world.
+// the learner itself. With config.randomisation the training episodes run in the worlds of
+// TrainingWorlds (training_worlds.h); evaluations run in the nominal world.
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,10 +12,10 @@
 #include "asc_fish/core/episode/task.h"
 #include "asc_fish/core/learning/compensator.h"
 #include "asc_fish/core/sim/fish_sim.h"
-#include "asc_fish/core/sim/world_randomiser.h"
 #include "asc_fish/core/training/adversarial_schedule.h"
 #include "asc_fish/core/training/candidate_split.h"
 #include "asc_fish/core/training/episode_backend.h"
+#include "asc_fish/core/training/training_worlds.h"
 
 namespace asc_fish {
 
@@ -47,8 +46,6 @@ class InprocBackend : public EpisodeBackend {
   void setCandidateSplit(CandidateSplit* split) { split_ = split; }
 
  private:
-  // The world of the training episode (or ES generation) that starts after `episodes` episodes.
-  std::unique_ptr<EpisodeWorld> trainingWorld(long episodes) const;
   void refreshWorkerCopies();
 
   TrainConfig config_;
@@ -58,7 +55,7 @@ class InprocBackend : public EpisodeBackend {
   std::vector<std::unique_ptr<Compensator>> worker_compensators_;
   bool workers_stale_ = true;  // the learner changed since the copies were made
   std::vector<std::unique_ptr<Rollout>> rollouts_;
-  std::unique_ptr<WorldRandomiser> randomiser_;  // null: nominal training
+  TrainingWorlds worlds_;
   CandidateSplit* split_ = nullptr;
 };
 

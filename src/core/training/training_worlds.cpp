@@ -1,0 +1,25 @@
+#include "asc_fish/core/training/training_worlds.h"
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace asc_fish {
+
+TrainingWorlds::TrainingWorlds(const std::string& randomisation_path, std::uint64_t seed, const WorldParams& nominal)
+    : seed_(seed) {
+  if (!std::filesystem::exists(randomisation_path)) {
+    throw std::invalid_argument("randomisation file '" + randomisation_path + "' cannot be read");
+  }
+  randomiser_.emplace(loadRandomisationConfig(randomisation_path), nominal);
+}
+
+std::unique_ptr<EpisodeWorld> TrainingWorlds::draw(long episodes) const {
+  if (!randomiser_) return nullptr;
+  return std::make_unique<EpisodeWorld>(randomiser_->draw(seed_, static_cast<std::uint64_t>(episodes)));
+}
+
+std::unique_ptr<EpisodeWorld> TrainingWorlds::esGeneration(long first_episode) const { return draw(first_episode); }
+
+std::unique_ptr<EpisodeWorld> TrainingWorlds::compensatorEpisode(long episode) const { return draw(episode); }
+
+}  // namespace asc_fish
