@@ -23,3 +23,5 @@ observation_noise:           # std of Gaussian noise on what the compensator obs
   joint_angle: 0.005         # rad (servo feedback)
   joint_velocity: 0.1        # rad/s
 delay_ticks: [0, 2]          # servo command delay, whole control ticks (20 ms each)
+phases: all                  # the training episodes drawn: all | es (the ES generations only) |
+                             # compensator (its episodes only); the others run in the nominal world

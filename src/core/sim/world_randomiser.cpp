@@ -76,6 +76,15 @@ void readRange(const YAML::Node& parent, const char* name, const std::string& ke
 
 }  // namespace
 
+const char* toString(RandomisedPhases p) {
+  switch (p) {
+    case RandomisedPhases::kAll: return "all";
+    case RandomisedPhases::kEs: return "es";
+    case RandomisedPhases::kCompensator: return "compensator";
+  }
+  return "?";
+}
+
 void RandomisationConfig::validate() const {
   requireNonNegative("fluid_scale.body", body_fluid_scale);
   requireNonNegative("fluid_scale.fin", fin_fluid_scale);
@@ -103,7 +112,7 @@ RandomisationConfig randomisationConfigFromYaml(const YAML::Node& root, const st
       return c;
     }
     requireOnlyKeys(root, "", {"enabled", "fluid_scale", "kp_scale", "mass_scale", "inertia_scale", "current",
-                               "start", "observation_noise", "delay_ticks"});
+                               "start", "observation_noise", "delay_ticks", "phases"});
     if (root["enabled"]) {
       try {
         c.enabled = root["enabled"].as<bool>();
@@ -146,6 +155,13 @@ RandomisationConfig randomisationConfigFromYaml(const YAML::Node& root, const st
       if (std::fabs(r.lo) > 1e6 || std::fabs(r.hi) > 1e6) refuse("delay_ticks", "is out of range");
       c.delay_lo = static_cast<int>(r.lo);
       c.delay_hi = static_cast<int>(r.hi);
+    }
+    if (const YAML::Node ph = root["phases"]) {
+      const std::string v = ph.IsScalar() ? ph.Scalar() : std::string();
+      if (v == "all") c.phases = RandomisedPhases::kAll;
+      else if (v == "es") c.phases = RandomisedPhases::kEs;
+      else if (v == "compensator") c.phases = RandomisedPhases::kCompensator;
+      else refuse("phases", "must be all, es or compensator, got '" + v + "'");
     }
     c.validate();
     return c;

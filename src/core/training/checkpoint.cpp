@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "asc_fish/core/sim/world_randomiser.h"
 #include "asc_fish/core/util/atomic_file.h"
 
 namespace asc_fish {
@@ -76,6 +77,11 @@ YAML::Node runFingerprint(const std::string& backend, const TrainConfig& config,
   n["task"] = YAML::Load(taskSpecToYaml(task));
   n["initial"] = YAML::Load(cpgParamsToYaml(initial));
   n["model_hash"] = model_hash;
+  // Spelt out before the file's hash: a refused resume then names it. Only when randomised, so a
+  // nominal run's fingerprint (and its checkpoints) stay as they were.
+  if (!config.randomisation.empty()) {
+    n["randomised_phases"] = toString(loadRandomisationConfig(config.randomisation).phases);
+  }
   n["randomisation_hash"] = config.randomisation.empty() ? std::string() : fileHash(config.randomisation);
   // Through text and back, as the checkpoint's copy went: both sides compare the emitted scalars.
   return YAML::Load(emit(n));

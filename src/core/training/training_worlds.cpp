@@ -18,8 +18,14 @@ std::unique_ptr<EpisodeWorld> TrainingWorlds::draw(long episodes) const {
   return std::make_unique<EpisodeWorld>(randomiser_->draw(seed_, static_cast<std::uint64_t>(episodes)));
 }
 
-std::unique_ptr<EpisodeWorld> TrainingWorlds::esGeneration(long first_episode) const { return draw(first_episode); }
+std::unique_ptr<EpisodeWorld> TrainingWorlds::esGeneration(long first_episode) const {
+  if (randomiser_ && randomiser_->config().phases == RandomisedPhases::kCompensator) return nullptr;
+  return draw(first_episode);
+}
 
-std::unique_ptr<EpisodeWorld> TrainingWorlds::compensatorEpisode(long episode) const { return draw(episode); }
+std::unique_ptr<EpisodeWorld> TrainingWorlds::compensatorEpisode(long episode) const {
+  if (randomiser_ && randomiser_->config().phases == RandomisedPhases::kEs) return nullptr;
+  return draw(episode);
+}
 
 }  // namespace asc_fish

@@ -172,6 +172,8 @@ TEST(WorldRandomiser, RefusedRangesNameTheirKey) {
       {"kp_scale: 1.0", "kp_scale must be a range [lo, hi]"},
       {"kp_scale: [a, 1]", "kp_scale[0] must be a number"},
       {"enabled: perhaps", "enabled must be true or false"},
+      {"phases: cpg", "phases must be all, es or compensator, got 'cpg'"},
+      {"phases: [es]", "phases must be all, es or compensator"},
   };
   for (const Case& c : cases) {
     const std::string m = refusal(c.yaml);
@@ -183,6 +185,16 @@ TEST(WorldRandomiser, RefusedRangesNameTheirKey) {
   RandomisationConfig bad;
   bad.mass_scale = Range{0.0, 1.0};
   EXPECT_THROW(WorldRandomiser(bad, WorldParams{}), std::invalid_argument);
+}
+
+TEST(WorldRandomiser, PhasesDefaultToAllAndAreRead) {
+  EXPECT_EQ(shipped().phases, RandomisedPhases::kAll);
+  EXPECT_EQ(randomisationConfigFromYaml(YAML::Load("kp_scale: [1, 1]"), "x").phases, RandomisedPhases::kAll);
+  EXPECT_EQ(randomisationConfigFromYaml(YAML::Load("phases: es"), "x").phases, RandomisedPhases::kEs);
+  EXPECT_EQ(randomisationConfigFromYaml(YAML::Load("phases: compensator"), "x").phases,
+            RandomisedPhases::kCompensator);
+  EXPECT_EQ(randomisationConfigFromYaml(YAML::Load("phases: all"), "x").phases, RandomisedPhases::kAll);
+  EXPECT_STREQ(toString(RandomisedPhases::kCompensator), "compensator");
 }
 
 TEST(WorldRandomiser, MissingFileIsNamed) {

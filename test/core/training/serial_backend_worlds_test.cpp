@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -85,7 +87,46 @@ bool sameWorld(const EpisodeWorld& a, const EpisodeWorld& b) {
          a.params.wind == b.params.wind && a.start_offset.yaw == b.start_offset.yaw;
 }
 
+// The episode indices of the worlds applied, -1 for the nominal world.
+std::vector<long> appliedKeys(const WorldsBackend& b, const TrainingWorlds& worlds) {
+  std::vector<long> keys;
+  for (const auto& w : b.applied) {
+    long key = -1;
+    for (long k = 0; w && k < 17; ++k) {
+      const auto es = worlds.esGeneration(k), comp = worlds.compensatorEpisode(k);
+      if ((es && sameWorld(*w, *es)) || (comp && sameWorld(*w, *comp))) key = k;
+    }
+    if (w && key < 0) key = -2;  // a world of no training episode
+    keys.push_back(key);
+  }
+  return keys;
+}
+
+std::vector<long> trainWithPhases(const std::string& phases) {
+  const std::string dir = freshTestDir("serial_worlds_phases_" + phases);
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/randomisation.yaml";
+  std::string text = slurp(kRandomisation);
+  const std::size_t at = text.find("\nphases: all");
+  EXPECT_NE(at, std::string::npos) << "the shipped file names its phases";
+  text.replace(at + 1, std::string("phases: all").size(), "phases: " + phases);
+  std::ofstream(file) << text;
+  WorldsBackend backend(file);
+  Trainer trainer(backend, shortTask(), tinyConfig(file), handGait(), dir + "/run");
+  EXPECT_TRUE(trainer.run());
+  const FishSim sim(defaultModelPath());
+  return appliedKeys(backend, TrainingWorlds(file, tinyConfig("").seed, worldParamsOf(*sim.model())));
+}
+
 }  // namespace
+
+TEST(SerialBackendWorlds, PhasesChooseWhichEpisodesAreRandomised) {
+  // compensator: es0 nominal (the first call sets it: the world in force is unknown), sac1's two
+  // episodes drawn, nominal again from its verification on.
+  EXPECT_EQ(trainWithPhases("compensator"), (std::vector<long>{-1, 10, 11, -1}));
+  // es: the generations drawn, sac1 nominal like the verification before it.
+  EXPECT_EQ(trainWithPhases("es"), (std::vector<long>{0, 5, -1, 12, -1}));
+}
 
 TEST(SerialBackendWorlds, EachTrainingEpisodeGetsInprocsWorldAndEvaluationsTheNominal) {
   WorldsBackend backend(kRandomisation);

@@ -21,9 +21,13 @@
 //   observation_noise: {position: 0.005, heading: 0.02, speed: 0.01, yaw_rate: 0.05,
 //                       joint_angle: 0.005, joint_velocity: 0.1}   # stds (ObservationNoise)
 //   delay_ticks: [0, 2]               # integers, servo command delay in control ticks
+//   phases: all                       # which training episodes are randomised: all, es (the ES
+//                                     # generations only) or compensator (its episodes only); the
+//                                     # others run in the nominal world. Read by the trainers, not
+//                                     # by draw().
 // Refused, with the key named (std::invalid_argument): lo > hi, a mass/inertia/K_p scale range
 // reaching 0 or below, a fluid scale or current speed below 0, a negative noise std, a delay outside
-// [0, 50], non-numbers, and unknown keys.
+// [0, 50], a phases other than all|es|compensator, non-numbers, and unknown keys.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -42,6 +46,10 @@ struct Range {
   double hi = 0.0;
 };
 
+// The training episodes a randomised training runs in drawn worlds (RandomisationConfig::phases).
+enum class RandomisedPhases { kAll, kEs, kCompensator };
+const char* toString(RandomisedPhases p);
+
 struct RandomisationConfig {
   bool enabled = true;
   Range body_fluid_scale{1.0, 1.0};
@@ -57,6 +65,7 @@ struct RandomisationConfig {
   ObservationNoise observation_noise;
   int delay_lo = 0;
   int delay_hi = 0;
+  RandomisedPhases phases = RandomisedPhases::kAll;
 
   // Throws std::invalid_argument naming the YAML key (e.g. "kp_scale", "fluid_scale.fin").
   void validate() const;

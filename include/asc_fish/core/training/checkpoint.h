@@ -21,7 +21,8 @@ constexpr int kCheckpointFormat = 4;
 
 // What a resumed run must share with the run that wrote the checkpoint: the backend, the whole
 // training config (trainConfigToYaml), the task, the initial gait, the model's hash (empty: no model,
-// a real fish) and, with randomisation, the hash of that file's text.
+// a real fish) and, with randomisation, the hash of that file's text and the phases it randomises
+// (randomised_phases).
 YAML::Node runFingerprint(const std::string& backend, const TrainConfig& config, const TaskSpec& task,
                           const CpgParams& initial, const std::string& model_hash);
 // The first key in which two fingerprints differ, dotted ("config.es.learning_rate"), with both

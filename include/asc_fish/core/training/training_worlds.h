@@ -3,8 +3,9 @@
 // every backend (InprocBackend draws it for its Rollouts, SerialBackend hands it to the graph), so
 // a run is randomised the same whichever backend runs it. An ES generation runs in the world drawn
 // for the number of episodes before it, shared by its whole population (the ranking compares
-// parameters, not worlds); a compensator episode in the world drawn for its own index.
-// Verification and evaluation episodes are not training: they run in the nominal world.
+// parameters, not worlds); a compensator episode in the world drawn for its own index. The file's
+// `phases` limits that to the ES generations (es) or the compensator episodes (compensator); the
+// others run in the nominal world, as do verification and evaluation episodes (not training).
 #include <cstdint>
 #include <memory>
 #include <optional>
