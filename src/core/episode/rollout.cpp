@@ -92,6 +92,10 @@ RolloutResult Rollout::runEpisode(const CpgParams& params, const Options& option
   EpisodeMetricsRecorder recorder(task_);
   FishState state = sim_.observe();
   recorder.reset(state);
+  // What the compensator observes of `state`: drawn once per tick, when the state is new.
+  const auto observe = [&](const FishState& s) { return noisy ? noisyObservation(s, world->noise, &noise_rng) : s; };
+  FishState observed;
+  if (options.compensator) observed = observe(state);
 
   RolloutResult result;
   // Going on from a compensation that is not zero: it fades into this episode's (switchFade).
@@ -110,9 +114,7 @@ RolloutResult Rollout::runEpisode(const CpgParams& params, const Options& option
     tick.before = &state;
     tick.cpg_command = cpg_.output();
     if (options.compensator) {
-      tick.compensation = noisy ? options.compensator(noisyObservation(state, world->noise, &noise_rng),
-                                                      task_.currentTarget(), tick.cpg_command)
-                                : options.compensator(state, task_.currentTarget(), tick.cpg_command);
+      tick.compensation = options.compensator(observed, task_.currentTarget(), tick.cpg_command);
       for (int j = 0; j < kNumJoints; ++j) {
         if (!std::isfinite(tick.compensation(j))) {
           throw std::runtime_error("Rollout: compensation for " + jointNames()[j] + " is not finite");
@@ -154,8 +156,14 @@ RolloutResult Rollout::runEpisode(const CpgParams& params, const Options& option
     }
     recorder.add(next, tick.task);
     tick.after = &next;
+    FishState observed_next;
+    if (options.compensator) {
+      observed_next = observe(next);
+      tick.observed_after = &observed_next;
+    }
     if (options.on_tick) options.on_tick(tick);
     state = next;
+    observed = observed_next;
     if (tick.task.done) {
       if (options.capture_end) {
         auto end = std::make_shared<RolloutStart>();

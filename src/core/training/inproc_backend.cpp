@@ -9,6 +9,7 @@
 
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/training/checkpoint.h"
+#include "asc_fish/core/training/learning_episode.h"
 #include "asc_fish/core/util/thread_pool.h"
 
 namespace asc_fish {
@@ -115,26 +116,8 @@ EpisodeMetrics InprocBackend::runCompensatorEpisode(const CpgParams& params, boo
     ro.compensator = actingOnMean(compensator_.get());
     return rollout.run(params, ro).metrics;
   }
-  Compensator& comp = *compensator_;
-  Eigen::VectorXd p_obs, p_act;
-  bool pending = false;
-  ro.compensator = [&](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
-    p_obs = compensatorObservation(s, target, cpg);
-    p_act = comp.act(p_obs, false);
-    pending = true;
-    return toJoints(p_act);
-  };
-  ro.on_tick = [&](const RolloutTick& tick) {
-    if (pending) {
-      // Reaching the target or diverging ends the episode; the time limit only truncates it.
-      const bool terminal = tick.task.done && tick.task.reason != DoneReason::kTimeLimit;
-      const Eigen::VectorXd next =
-          compensatorObservation(*tick.after, rollout.task().currentTarget(), tick.cpg_command);
-      comp.observe(p_obs, p_act, tick.task.reward.reward, next, terminal);
-      pending = false;
-    }
-    for (int u = 0; u < config_.updates_per_tick; ++u) comp.update();
-  };
+  LearningEpisode learning(*compensator_, rollout, config_.updates_per_tick);
+  learning.attach(&ro);
   workers_stale_ = true;
   return rollout.run(params, ro).metrics;
 }

@@ -44,6 +44,10 @@ struct RolloutTick {
   JointVector applied = JointVector::Zero();
   MuxMode mux_mode = MuxMode::kSafePose;
   const FishState* after = nullptr;           // state at t_{k+1}
+  // What the compensator will observe of `after` at tick k+1: `after` itself, or with a world's
+  // observation noise the noisy copy it is then given (drawn here, once: the same draws in the
+  // same order as without this field). Null without a compensator.
+  const FishState* observed_after = nullptr;
   TaskStep task;
 };
 using TickFn = std::function<void(const RolloutTick&)>;

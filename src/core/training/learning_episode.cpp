@@ -1,0 +1,29 @@
+#include "asc_fish/core/training/learning_episode.h"
+
+#include "asc_fish/core/learning/compensator_observation.h"
+
+namespace asc_fish {
+
+void LearningEpisode::attach(Rollout::Options* o) {
+  pending_ = false;
+  o->compensator = [this](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
+    obs_ = compensatorObservation(s, target, cpg);
+    act_ = comp_.act(obs_, false);
+    pending_ = true;
+    JointVector j;
+    for (int i = 0; i < kNumJoints; ++i) j[i] = act_[i];
+    return j;
+  };
+  o->on_tick = [this](const RolloutTick& tick) {
+    if (pending_) {
+      const bool terminal = tick.task.done && tick.task.reason != DoneReason::kTimeLimit;
+      const Eigen::VectorXd next =
+          compensatorObservation(*tick.observed_after, rollout_.task().currentTarget(), tick.cpg_command);
+      comp_.observe(obs_, act_, tick.task.reward.reward, next, terminal);
+      pending_ = false;
+    }
+    for (int u = 0; u < updates_per_tick_; ++u) comp_.update();
+  };
+}
+
+}  // namespace asc_fish
