@@ -9,6 +9,7 @@
 
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/training/checkpoint.h"
+#include "asc_fish/core/training/learning_episode.h"
 #include "asc_fish/core/util/thread_pool.h"
 
 namespace asc_fish {
@@ -49,20 +50,11 @@ InprocBackend::InprocBackend(const FishSim& sim, const TaskSpec& task, const Tra
     rollouts_.push_back(std::make_unique<Rollout>(sim, task, HopfCpg::Options{}, mux));
   }
   if (!config_.randomisation.empty()) {
-    if (!fs::exists(config_.randomisation)) {
-      throw std::invalid_argument("randomisation file '" + config_.randomisation + "' cannot be read");
-    }
-    randomiser_ = std::make_unique<WorldRandomiser>(loadRandomisationConfig(config_.randomisation),
-                                                    worldParamsOf(*sim.model()));
+    worlds_ = TrainingWorlds(config_.randomisation, config_.seed, worldParamsOf(*sim.model()));
   }
 }
 
 InprocBackend::~InprocBackend() = default;
-
-std::unique_ptr<EpisodeWorld> InprocBackend::trainingWorld(long episodes) const {
-  if (!randomiser_) return nullptr;
-  return std::make_unique<EpisodeWorld>(randomiser_->draw(config_.seed, static_cast<std::uint64_t>(episodes)));
-}
 
 void InprocBackend::refreshWorkerCopies() {
   if (!workers_stale_) return;
@@ -95,7 +87,7 @@ std::vector<EpisodeMetrics> InprocBackend::evaluateCandidates(const std::vector<
                                                               const std::atomic<bool>*) {
   if (compensating) refreshWorkerCopies();
   std::vector<EpisodeMetrics> out(candidates.size());
-  const std::unique_ptr<EpisodeWorld> world = trainingWorld(first_episode);
+  const std::unique_ptr<EpisodeWorld> world = worlds_.esGeneration(first_episode);
   std::vector<int> mine;  // this process's candidates: all of them without a split
   for (int i = 0; i < static_cast<int>(candidates.size()); ++i) {
     if (!split_ || split_->owns(i)) mine.push_back(i);
@@ -115,7 +107,7 @@ std::vector<EpisodeMetrics> InprocBackend::evaluateCandidates(const std::vector<
 }
 
 EpisodeMetrics InprocBackend::runCompensatorEpisode(const CpgParams& params, bool learn, long episode) {
-  const std::unique_ptr<EpisodeWorld> world = trainingWorld(episode);
+  const std::unique_ptr<EpisodeWorld> world = worlds_.compensatorEpisode(episode);
   Rollout& rollout = *rollouts_[0];
   Rollout::Options ro;
   ro.world = world.get();
@@ -124,26 +116,8 @@ EpisodeMetrics InprocBackend::runCompensatorEpisode(const CpgParams& params, boo
     ro.compensator = actingOnMean(compensator_.get());
     return rollout.run(params, ro).metrics;
   }
-  Compensator& comp = *compensator_;
-  Eigen::VectorXd p_obs, p_act;
-  bool pending = false;
-  ro.compensator = [&](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
-    p_obs = compensatorObservation(s, target, cpg);
-    p_act = comp.act(p_obs, false);
-    pending = true;
-    return toJoints(p_act);
-  };
-  ro.on_tick = [&](const RolloutTick& tick) {
-    if (pending) {
-      // Reaching the target or diverging ends the episode; the time limit only truncates it.
-      const bool terminal = tick.task.done && tick.task.reason != DoneReason::kTimeLimit;
-      const Eigen::VectorXd next =
-          compensatorObservation(*tick.after, rollout.task().currentTarget(), tick.cpg_command);
-      comp.observe(p_obs, p_act, tick.task.reward.reward, next, terminal);
-      pending = false;
-    }
-    for (int u = 0; u < config_.updates_per_tick; ++u) comp.update();
-  };
+  LearningEpisode learning(*compensator_, rollout, config_.updates_per_tick);
+  learning.attach(&ro);
   workers_stale_ = true;
   return rollout.run(params, ro).metrics;
 }
