@@ -106,6 +106,11 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
       r.fail("randomisation", "= '" + p.config.randomisation + "': " + e.what());
     }
   }
+  // The graph's sac_compensator learns with config/sac.yaml's observation and reward (the paper's).
+  if (p.backend == Backend::kGraph && p.config.compensator.observation != "heading") {
+    r.fail("train_config", "= '" + p.train_config_path + "': compensator.observation " + p.config.compensator.observation +
+                               " trains with ~backend inproc only (the graph's sac_compensator learns on config/sac.yaml)");
+  }
   // Randomised through the graph, the model gives the nominal world the randomisation scales.
   if ((p.backend == Backend::kInproc || !p.config.randomisation.empty()) && !std::filesystem::exists(p.model_path)) {
     r.fail("model_path", "= '" + p.model_path + "': no such file");

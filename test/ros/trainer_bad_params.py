@@ -58,6 +58,17 @@ class TrainerBadParams(unittest.TestCase):
         self.assert_refused(["randomisation", "/no/such/randomisation.yaml"],
                             randomisation="/no/such/randomisation.yaml")
 
+    def test_course_observation_with_the_graph_backend(self):
+        # The graph's sac_compensator learns on config/sac.yaml: a course config would be trained
+        # as a heading one without this refusal.
+        with open(os.path.join(HERE, "trainer_tiny.yaml")) as f:
+            tiny = f.read()
+        self.assertIn("compensator: {", tiny)
+        with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
+            f.write(tiny.replace("compensator: {", "compensator: {observation: course, ", 1))
+        self.assert_refused(["train_config", "compensator.observation course", "inproc"], backend="graph",
+                            train_config=f.name)
+
     def test_threads_out_of_range(self):
         self.assert_refused(["threads", "0"], threads=0)
 
