@@ -11,25 +11,32 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-Wall -Wextra -Werror)
 # The compensator's small networks (Eigen, float) run about 2x faster with AVX2 + FMA than with the
 # x86-64 baseline (SSE2); see docs/sac.md. Enabled only when the building machine has both, so a
-# binary never meets an instruction its CPU lacks. (-march=native is avoided: GCC 12 raises a
-# false -Wmaybe-uninitialized in its AVX-512 headers under -Werror.) Every target gets the same
-# flags, which Eigen's fixed-size types need for one memory layout across the program.
+# binary never meets an instruction its CPU lacks. Every target gets the same flags, which Eigen's
+# fixed-size types need for one memory layout across the program.
 option(ASC_FISH_AVX2 "Compile with -mavx2 -mfma when the build machine supports them" ON)
-if(ASC_FISH_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+# Opt-in: everything the build machine's CPU has (-march=native, as RLtools builds), AVX-512 on
+# this machine's EPYC, whose 512-bit FMAs run at full width: the SAC step's products get twice the
+# FLOPs per instruction (docs/sac.md). Off by default because the binary then runs only on CPUs
+# with the same extensions, and a package built against asc_fish inherits the flags.
+option(ASC_FISH_NATIVE "Compile with -march=native (the build machine's instruction set, AVX-512 where it has it)" OFF)
+set(ASC_FISH_ARCH_FLAGS "")
+if(ASC_FISH_NATIVE)
+  # GCC 12 raises false -W(maybe-)uninitialized errors inside its own AVX-512 intrinsics headers
+  # (the _mm512_undefined_* placeholders Eigen's packet functions pass), which -Werror would turn
+  # into a failed build; the default build keeps both warnings as errors for our code.
+  set(ASC_FISH_ARCH_FLAGS -march=native -Wno-uninitialized -Wno-maybe-uninitialized)
+elseif(ASC_FISH_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   include(CheckCXXSourceRuns)
   set(CMAKE_REQUIRED_FLAGS "-mavx2 -mfma")
   check_cxx_source_runs("int main() { __builtin_cpu_init(); return (__builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\")) ? 0 : 1; }" ASC_FISH_HAVE_AVX2_FMA)
   unset(CMAKE_REQUIRED_FLAGS)
   if(ASC_FISH_HAVE_AVX2_FMA)
-    add_compile_options(-mavx2 -mfma)
+    set(ASC_FISH_ARCH_FLAGS -mavx2 -mfma)
   endif()
 endif()
+add_compile_options(${ASC_FISH_ARCH_FLAGS})
 # Exported to packages that build against asc_fish (cmake/asc_fish-extras.cmake.in).
-if(ASC_FISH_HAVE_AVX2_FMA)
-  set(ASC_FISH_HAVE_AVX2_FMA_EXPORT TRUE)
-else()
-  set(ASC_FISH_HAVE_AVX2_FMA_EXPORT FALSE)
-endif()
+string(REPLACE ";" " " ASC_FISH_ARCH_FLAGS_EXPORT "${ASC_FISH_ARCH_FLAGS}")
 
 # ASC_FISH_CORE_ONLY builds the ROS-free core, its tests and benchmarks with plain CMake:
 #   cmake -S . -B build -DASC_FISH_CORE_ONLY=ON && cmake --build build && ctest --test-dir build

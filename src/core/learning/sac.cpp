@@ -158,18 +158,22 @@ double SacT<S>::actorLoss(const Matrix& obs, const Matrix& eps, Vector* grad_act
   if (log_prob != nullptr) *log_prob = w.log_prob;
   if (grad_actor == nullptr) return loss;
 
-  // min(Q1, Q2) passes its gradient to the smaller critic of each sample.
-  d_q_ = (q1.array() <= q2.array()).select(Matrix::Constant(1, n, -inv_n), S(0));
-  q1_.backward(c_q1_, d_q_, nullptr, &d_in1_);
-  d_q_ = (q1.array() <= q2.array()).select(Matrix::Zero(1, n), -inv_n);
-  q2_.backward(c_q2_, d_q_, nullptr, &d_in2_);
+  // min(Q1, Q2) passes its gradient to the smaller critic of each sample, so each critic's
+  // backward runs on its own samples alone: half the work of two whole-batch backwards, whose
+  // other columns would carry exact zeros (the result is the same to the bit).
+  cols1_.clear();
+  cols2_.clear();
+  for (Eigen::Index j = 0; j < n; ++j) (q1(0, j) <= q2(0, j) ? cols1_ : cols2_).push_back(j);
+  d_action_.resize(a, n);
+  minCriticActionGradient(q1_, c_q1_, cols1_, -inv_n);
+  minCriticActionGradient(q2_, c_q2_, cols2_, -inv_n);
 
   // u = mu + sigma eps, y = tanh(u). d log pi / du = 2 tanh(u) (from -log(1 - tanh^2 u)) and
   // d log pi / d log sigma = -1 directly, with eps held fixed (the reparameterisation).
   d_actor_.resize(2 * a, n);
   auto du = d_actor_.topRows(a);
   du = (S(2) * alpha_now * inv_n) * w.y.array() +
-       (d_in1_.bottomRows(a) + d_in2_.bottomRows(a)).array() * (S(1) - w.y.array().square());
+       d_action_.array() * (S(1) - w.y.array().square());
   const auto raw_log_std = w.cache.output().bottomRows(a).array();
   const auto inside = (raw_log_std >= S(kLogStdMin)) && (raw_log_std <= S(kLogStdMax));
   d_actor_.bottomRows(a) =
@@ -177,6 +181,21 @@ double SacT<S>::actorLoss(const Matrix& obs, const Matrix& eps, Vector* grad_act
   grad_actor->setZero(actor_.numParams());
   actor_.backward(w.cache, d_actor_, grad_actor, nullptr);
   return loss;
+}
+
+template <typename S>
+void SacT<S>::minCriticActionGradient(const Mlp<S>& net, const typename Mlp<S>::Cache& full,
+                                      const std::vector<Eigen::Index>& cols, S d_q) {
+  if (cols.empty()) return;
+  const Eigen::Index k = static_cast<Eigen::Index>(cols.size());
+  c_sub_.a.resize(full.a.size());
+  for (std::size_t l = 0; l < full.a.size(); ++l) {
+    c_sub_.a[l].resize(full.a[l].rows(), k);
+    for (Eigen::Index j = 0; j < k; ++j) c_sub_.a[l].col(j) = full.a[l].col(cols[j]);
+  }
+  d_q_.setConstant(1, k, d_q);
+  net.backward(c_sub_, d_q_, nullptr, &d_in1_);
+  for (Eigen::Index j = 0; j < k; ++j) d_action_.col(cols[j]) = d_in1_.col(j).bottomRows(act_dim_);
 }
 
 template <typename S>

@@ -126,10 +126,19 @@ void smallGemm(Index m, Index n, Index k, const S* a, Index lda, const S* b, Ind
   using Packet = typename Eigen::internal::packet_traits<S>::type;
   constexpr int P = Eigen::internal::unpacket_traits<Packet>::size;
   // Two packets by six columns: 12 accumulators, 2 row loads and a broadcast fit the 16 vector
-  // registers of AVX2; one packet by six for a last odd packet of rows.
-  const Index pairs = m / (2 * P);
-  rowBlocks<S, 2, 6>(pairs, n, k, a, lda, b, b_rs, b_cs, c, ldc, accumulate, bias, in_blocks);
-  Index done = pairs * 2 * P;
+  // registers of AVX2; one packet by six for a last odd packet of rows. With AVX-512's 32
+  // registers, four packets by six (24 + 4 + 1) first: a 64-unit layer's rows in one block, so
+  // each element of B is broadcast once instead of twice.
+  Index done = 0;
+#if EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32
+  const Index quads = m / (4 * P);
+  rowBlocks<S, 4, 6>(quads, n, k, a, lda, b, b_rs, b_cs, c, ldc, accumulate, bias, in_blocks);
+  done = quads * 4 * P;
+#endif
+  const Index pairs = (m - done) / (2 * P);
+  rowBlocks<S, 2, 6>(pairs, n, k, a + done, lda, b, b_rs, b_cs, c + done, ldc, accumulate,
+                     bias != nullptr ? bias + done : nullptr, in_blocks);
+  done += pairs * 2 * P;
   if (m - done >= P) {
     rowBlocks<S, 1, 6>(1, n, k, a + done, lda, b, b_rs, b_cs, c + done, ldc, accumulate,
                        bias != nullptr ? bias + done : nullptr, in_blocks);

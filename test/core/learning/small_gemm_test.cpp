@@ -13,7 +13,7 @@ template <typename S>
 void checkShapes(S tol) {
   using M = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
   using V = Eigen::Matrix<S, Eigen::Dynamic, 1>;
-  for (int m : {1, 2, 3, 4, 7, 8, 9, 16, 17, 24, 33, 64}) {
+  for (int m : {1, 2, 3, 4, 7, 8, 9, 16, 17, 24, 33, 64, 113}) {
     for (int n : {1, 5, 6, 7, 13, 100}) {
       for (int k : {1, 3, 4, 22, 64}) {
         const M a = M::Random(m, k), b = M::Random(k, n);

@@ -16,6 +16,7 @@
 // Scalar type: float for speed (Sac); double (SacD) for the finite-difference gradient tests.
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "asc_fish/core/learning/adam.h"
 #include "asc_fish/core/learning/compensator.h"
@@ -90,6 +91,10 @@ class SacT : public Compensator {
   };
   // Forward of the actor on obs with noise eps into w (y, log_prob, and what backward needs).
   void policyForward(const Matrix& obs, const Matrix& eps, PolicyWork& w);
+  // d min(Q1, Q2) / d action for the samples cols of the forward in full, for which net is the
+  // smaller critic (d_q: the loss's gradient w.r.t. that Q), into those columns of d_action_.
+  void minCriticActionGradient(const Mlp<S>& net, const typename Mlp<S>::Cache& full,
+                               const std::vector<Eigen::Index>& cols, S d_q);
   std::vector<double> packValues() const;
   void unpackValues(const std::vector<double>& values);
 
@@ -106,7 +111,9 @@ class SacT : public Compensator {
 
   // Workspaces, reused every update so the hot loop does not allocate.
   Batch batch_;
-  Matrix eps_, eps_next_, sa_, d_q_, d_in1_, d_in2_, d_actor_;
+  Matrix eps_, eps_next_, sa_, d_q_, d_in1_, d_action_, d_actor_;
+  std::vector<Eigen::Index> cols1_, cols2_;
+  typename Mlp<S>::Cache c_sub_;
   Vector grad_q1_, grad_q2_, grad_actor_, grad_alpha_;
   RowVector target_, log_prob_;
   PolicyWork work_next_, work_pi_, work_act_;
