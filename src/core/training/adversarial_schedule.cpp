@@ -108,12 +108,15 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
     read(k, "exploration_noise", &c.compensator.exploration_noise, where);
     read(k, "buffer_capacity", &c.compensator.buffer_capacity, where);
   }
-  c.es.seed = c.seed;
-  c.es.threads = c.threads;
-  c.compensator.seed = c.seed;
+  c.setSeed(c.seed);
+  c.setThreads(c.threads);
   c.validate();
   return c;
 }
+
+void TrainConfig::setSeed(std::uint64_t s) { seed = es.seed = compensator.seed = s; }
+
+void TrainConfig::setThreads(int n) { threads = es.threads = n; }
 
 TrainConfig loadTrainConfig(const std::string& path) {
   return trainConfigFromYaml(loadYamlFile<std::invalid_argument>(path, "training config"), path);

@@ -90,3 +90,22 @@ TEST(TrainConfig, EveryKeyOfTheYamlIsInItsSerialisation) {
   }
   EXPECT_EQ(text("{threads: 3}"), base);
 }
+
+TEST(TrainConfig, ASeedOrThreadCountSetsEveryCopyOfIt) {
+  TrainConfig c = trainConfigFromYaml(YAML::Load("{seed: 4, threads: 3}"), "test");
+  EXPECT_EQ(c.es.seed, 4u);
+  EXPECT_EQ(c.compensator.seed, 4u);
+  EXPECT_EQ(c.es.threads, 3);
+  c.setSeed(11);
+  c.setThreads(1);
+  EXPECT_EQ(c.seed, 11u);
+  EXPECT_EQ(c.es.seed, 11u);
+  EXPECT_EQ(c.compensator.seed, 11u);
+  EXPECT_EQ(c.threads, 1);
+  EXPECT_EQ(c.es.threads, 1);
+  // The same run as a config file naming that seed: the fingerprint cannot tell them apart.
+  YAML::Emitter a, b;
+  a << trainConfigToYaml(c);
+  b << trainConfigToYaml(trainConfigFromYaml(YAML::Load("{seed: 11}"), "test"));
+  EXPECT_EQ(std::string(a.c_str()), std::string(b.c_str()));
+}

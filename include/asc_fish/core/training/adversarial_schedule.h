@@ -48,6 +48,10 @@ struct TrainConfig {
   std::shared_ptr<const RolloutStart> start;
   // Throws std::invalid_argument naming the field and value.
   void validate() const;
+  // The run's seed is also ES's and the compensator's, and the ES threads are the run's: set them
+  // together (a command line's --seed / --threads), so no copy is left behind.
+  void setSeed(std::uint64_t s);
+  void setThreads(int n);
 };
 
 // YAML keys: rounds, es0_generations, es0_search, es_generations, compensator_episodes, updates_per_tick, seed,
