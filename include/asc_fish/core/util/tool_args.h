@@ -1,0 +1,78 @@
+#pragma once
+// The command line of a ROS-free tool (src/tools): a table of its flags, each value read and
+// checked here, so every tool refuses a bad argument the same way: "<tool>: <why>" and the tool's
+// usage on stderr, exit status 2 (the tools' documented usage-error status). --help and -h print
+// the usage on stdout and exit 0. Flags may come in any order; a later one overrides an earlier.
+//
+//   ToolArgs args("train_asc", kUsage);
+//   args.texts({{"--results", &results}, {"--task", &task}});
+//   args.integers({{"--seed", &seed, 0}, {"--threads", &threads, 1, 64}});
+//   args.switches({{"--quiet", &quiet}});
+//   args.parse(argc, argv);
+//   if (results.empty()) args.fail("--results DIR is required");
+#include <initializer_list>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace asc_fish {
+
+class ToolArgs {
+ public:
+  struct Text {
+    const char* flag;
+    std::string* out;
+  };
+  // A whole number in [lo, hi] ("<flag> needs a whole number >= lo, got 'v'").
+  struct Integer {
+    const char* flag;
+    long* out;
+    long lo = std::numeric_limits<long>::min();
+    long hi = std::numeric_limits<long>::max();
+  };
+  // A finite number in [lo, hi] ("<flag> needs a number >= lo, got 'v'").
+  struct Number {
+    const char* flag;
+    double* out;
+    double lo = -std::numeric_limits<double>::infinity();
+    double hi = std::numeric_limits<double>::infinity();
+  };
+  // Two numbers MIN,MAX with MIN <= MAX.
+  struct Range {
+    const char* flag;
+    std::pair<double, double>* out;
+  };
+  // A flag without a value: sets *out to true.
+  struct Switch {
+    const char* flag;
+    bool* out;
+  };
+
+  ToolArgs(std::string tool, std::string usage);
+
+  void texts(std::initializer_list<Text> flags);
+  void integers(std::initializer_list<Integer> flags);
+  void numbers(std::initializer_list<Number> flags);
+  void ranges(std::initializer_list<Range> flags);
+  void switches(std::initializer_list<Switch> flags);
+
+  // Reads argv[1..argc-1] into the flags' outputs; refuses (fail) a flag not in the table, a
+  // missing value ("<flag> needs a value") and a value out of its bounds.
+  void parse(int argc, const char* const* argv) const;
+
+  // "<tool>: <why>" and the usage on stderr; exit status 2.
+  [[noreturn]] void fail(const std::string& why) const;
+
+ private:
+  void parseOne(const std::string& flag, const std::string& value) const;
+
+  std::string tool_, usage_;
+  std::vector<Text> texts_;
+  std::vector<Integer> integers_;
+  std::vector<Number> numbers_;
+  std::vector<Range> ranges_;
+  std::vector<Switch> switches_;
+};
+
+}  // namespace asc_fish

@@ -1,0 +1,114 @@
+#include "asc_fish/core/util/tool_args.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+namespace asc_fish {
+namespace {
+
+// " >= 1", " in [0, 10]" or "": the bounds a refusal names, only those that were asked for.
+std::string boundsText(bool has_lo, bool has_hi, const std::string& lo, const std::string& hi) {
+  if (has_lo && has_hi) return " in [" + lo + ", " + hi + "]";
+  if (has_lo) return " >= " + lo;
+  if (has_hi) return " <= " + hi;
+  return "";
+}
+
+std::string shortNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// The whole of s as a finite number (strtod alone accepts "7x" as 7).
+bool parseDouble(const std::string& s, double* v) {
+  char* end = nullptr;
+  errno = 0;
+  *v = std::strtod(s.c_str(), &end);
+  return !s.empty() && *end == '\0' && errno == 0 && std::isfinite(*v);
+}
+
+bool parseLong(const std::string& s, long* v) {
+  char* end = nullptr;
+  errno = 0;
+  *v = std::strtol(s.c_str(), &end, 10);
+  return !s.empty() && *end == '\0' && errno == 0;
+}
+
+template <typename Flag>
+const Flag* find(const std::vector<Flag>& flags, const std::string& name) {
+  for (const Flag& f : flags) {
+    if (name == f.flag) return &f;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+ToolArgs::ToolArgs(std::string tool, std::string usage) : tool_(std::move(tool)), usage_(std::move(usage)) {}
+
+void ToolArgs::texts(std::initializer_list<Text> flags) { texts_.insert(texts_.end(), flags); }
+void ToolArgs::integers(std::initializer_list<Integer> flags) { integers_.insert(integers_.end(), flags); }
+void ToolArgs::numbers(std::initializer_list<Number> flags) { numbers_.insert(numbers_.end(), flags); }
+void ToolArgs::ranges(std::initializer_list<Range> flags) { ranges_.insert(ranges_.end(), flags); }
+void ToolArgs::switches(std::initializer_list<Switch> flags) { switches_.insert(switches_.end(), flags); }
+
+void ToolArgs::parse(int argc, const char* const* argv) const {
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") {
+      std::cout << usage_;
+      std::exit(0);
+    }
+    if (const Switch* s = find(switches_, flag)) {
+      *s->out = true;
+      continue;
+    }
+    if (!find(texts_, flag) && !find(integers_, flag) && !find(numbers_, flag) && !find(ranges_, flag)) {
+      fail("unknown argument '" + flag + "'");
+    }
+    if (i + 1 >= argc) fail(flag + " needs a value");
+    parseOne(flag, argv[++i]);
+  }
+}
+
+void ToolArgs::parseOne(const std::string& flag, const std::string& v) const {
+  if (const Text* t = find(texts_, flag)) {
+    *t->out = v;
+  } else if (const Integer* n = find(integers_, flag)) {
+    long x = 0;
+    if (!parseLong(v, &x) || x < n->lo || x > n->hi) {
+      fail(flag + " needs a whole number" +
+           boundsText(n->lo != std::numeric_limits<long>::min(), n->hi != std::numeric_limits<long>::max(),
+                      std::to_string(n->lo), std::to_string(n->hi)) +
+           ", got '" + v + "'");
+    }
+    *n->out = x;
+  } else if (const Number* d = find(numbers_, flag)) {
+    double x = 0.0;
+    if (!parseDouble(v, &x) || x < d->lo || x > d->hi) {
+      fail(flag + " needs a number" +
+           boundsText(std::isfinite(d->lo), std::isfinite(d->hi), shortNumber(d->lo), shortNumber(d->hi)) + ", got '" +
+           v + "'");
+    }
+    *d->out = x;
+  } else if (const Range* r = find(ranges_, flag)) {
+    const std::size_t comma = v.find(',');
+    std::pair<double, double> x;
+    if (comma == std::string::npos || !parseDouble(v.substr(0, comma), &x.first) ||
+        !parseDouble(v.substr(comma + 1), &x.second) || x.first > x.second) {
+      fail(flag + " needs two numbers MIN,MAX (MIN <= MAX), got '" + v + "'");
+    }
+    *r->out = x;
+  }
+}
+
+void ToolArgs::fail(const std::string& why) const {
+  std::cerr << tool_ << ": " << why << "\n" << usage_;
+  std::exit(2);
+}
+
+}  // namespace asc_fish

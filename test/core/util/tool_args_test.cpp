@@ -1,0 +1,89 @@
+// ToolArgs: the tools' flags and values, and the refusals that name them (exit status 2).
+#include "asc_fish/core/util/tool_args.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+using namespace asc_fish;
+
+namespace {
+
+const char* kUsage = "usage: tool --name S --count N\n";
+
+struct Parsed {
+  std::string name;
+  long count = -1;
+  double gain = -1.0;
+  std::pair<double, double> range{0.0, 0.0};
+  bool quiet = false;
+};
+
+// The table a tool declares, read from `words` (argv[0] is the tool).
+Parsed parse(std::vector<const char*> words) {
+  words.insert(words.begin(), "tool");
+  Parsed p;
+  ToolArgs args("tool", kUsage);
+  args.texts({{"--name", &p.name}});
+  args.integers({{"--count", &p.count, 1, 64}});
+  args.numbers({{"--gain", &p.gain, 0.0}});
+  args.ranges({{"--range", &p.range}});
+  args.switches({{"--quiet", &p.quiet}});
+  args.parse(static_cast<int>(words.size()), words.data());
+  return p;
+}
+
+// The refusal of `words`: exit status 2, "tool: <why>" then the usage on stderr.
+void expectRefused(std::vector<const char*> words, const std::string& why) {
+  EXPECT_EXIT(parse(words), ::testing::ExitedWithCode(2), "tool: " + why + "\nusage: tool") << why;
+}
+
+}  // namespace
+
+TEST(ToolArgs, ReadsFlagsAndTheirValuesInAnyOrder) {
+  const Parsed p = parse({"--quiet", "--count", "7", "--name", "a b", "--gain", "0.25", "--range", "-1.5,2"});
+  EXPECT_EQ(p.name, "a b");
+  EXPECT_EQ(p.count, 7);
+  EXPECT_DOUBLE_EQ(p.gain, 0.25);
+  EXPECT_DOUBLE_EQ(p.range.first, -1.5);
+  EXPECT_DOUBLE_EQ(p.range.second, 2.0);
+  EXPECT_TRUE(p.quiet);
+  const Parsed none = parse({});
+  EXPECT_EQ(none.count, -1);
+  EXPECT_FALSE(none.quiet);
+}
+
+TEST(ToolArgs, AValueMayLookLikeAFlagAndALaterFlagOverrides) {
+  EXPECT_EQ(parse({"--name", "--quiet"}).name, "--quiet");
+  EXPECT_FALSE(parse({"--name", "--quiet"}).quiet);
+  EXPECT_EQ(parse({"--count", "2", "--count", "3"}).count, 3);
+}
+
+TEST(ToolArgsDeathTest, AToolsOwnCheckIsRefusedTheSameWay) {
+  ToolArgs args("tool", kUsage);
+  EXPECT_EXIT(args.fail("--name is required"), ::testing::ExitedWithCode(2), "tool: --name is required\nusage: tool");
+}
+
+TEST(ToolArgsDeathTest, BadArgumentsAreRefusedNamingTheFlagAndValue) {
+  expectRefused({"--name"}, "--name needs a value");
+  expectRefused({"--quiet", "--count"}, "--count needs a value");
+  for (const std::string v : {"x", "7x", "0", "65", "99999999999999999999"}) {
+    expectRefused({"--count", v.c_str()}, "--count needs a whole number in \\[1, 64\\], got '" + v + "'");
+  }
+  for (const std::string v : {"-1", "abc", "inf", "nan", ""}) {
+    expectRefused({"--gain", v.c_str()}, "--gain needs a number >= 0, got '" + v + "'");
+  }
+  for (const std::string v : {"1", "1,x", "2,1", ","}) {
+    expectRefused({"--range", v.c_str()}, "--range needs two numbers MIN,MAX \\(MIN <= MAX\\), got '" + v + "'");
+  }
+  for (const char* unknown : {"--bogus", "extra", "-x"}) {
+    expectRefused({"--count", "3", unknown, "1"}, std::string("unknown argument '") + unknown + "'");
+  }
+}
+
+TEST(ToolArgsDeathTest, HelpPrintsTheUsageOnStdoutAndSucceeds) {
+  // Nothing on stderr: the usage goes to stdout, where a user pipes it into a pager.
+  EXPECT_EXIT(parse({"--count", "3", "--help"}), ::testing::ExitedWithCode(0), "^$");
+  EXPECT_EXIT(parse({"-h"}), ::testing::ExitedWithCode(0), "^$");
+}
