@@ -9,30 +9,19 @@
 
 #include "asc_fish/core/episode/path.h"
 #include "asc_fish/core/learning/compensator_observation.h"
+#include "asc_fish/core/training/results_io.h"
 #include "asc_fish/core/util/atomic_file.h"
 
 namespace fs = std::filesystem;
 
 namespace asc_fish {
-namespace {
-std::string readText(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error("cannot read '" + path + "'");
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-}  // namespace
-
 SegmentController segmentControllerFromResults(const std::string& dir, const Eigen::Vector2d& waypoint) {
   SegmentController c;
   c.waypoint = waypoint;
   c.cpg_params_file = fs::absolute(fs::path(dir) / "cpg_params.yaml").string();
   if (!fs::exists(c.cpg_params_file)) throw std::runtime_error("results folder '" + dir + "' has no cpg_params.yaml");
   c.params = loadCpgParams(c.cpg_params_file);
-  const std::string summary = readText((fs::path(dir) / "summary.json").string());
-  const bool uses = summary.find("\"final_uses_compensator\": true") != std::string::npos;
-  if (uses) {
+  if (readFinalUsesCompensator(dir)) {
     c.policy_file = fs::absolute(fs::path(dir) / "policy.bin").string();
     if (!fs::exists(c.policy_file)) throw std::runtime_error("results folder '" + dir + "' has no policy.bin");
   }

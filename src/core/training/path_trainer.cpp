@@ -1,5 +1,7 @@
 #include "asc_fish/core/training/path_trainer.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -7,6 +9,7 @@
 
 #include "asc_fish/core/episode/path.h"
 #include "asc_fish/core/learning/compensator_observation.h"
+#include "asc_fish/core/training/results_io.h"
 #include "asc_fish/core/util/atomic_file.h"
 
 namespace fs = std::filesystem;
@@ -23,13 +26,8 @@ std::string num(double v) {
 
 // The training wall-clock a segment's summary.json reports (0 when it has none).
 double summaryWallClock(const std::string& dir) {
-  std::ifstream f((fs::path(dir) / "summary.json").string());
-  std::ostringstream s;
-  s << f.rdbuf();
-  const std::string text = s.str();
-  const std::string key = "\"wall_clock_s\": ";
-  const std::size_t at = text.find(key);
-  return at == std::string::npos ? 0.0 : std::stod(text.substr(at + key.size()));
+  if (!fs::exists(fs::path(dir) / "summary.json")) return 0.0;
+  return readSummaryJson(dir)["wall_clock_s"].as<double>(0.0);
 }
 
 }  // namespace

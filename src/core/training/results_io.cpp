@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -30,6 +31,29 @@ std::string jsonNumber(double v) {
   std::ostringstream s;
   s << std::setprecision(10) << v;
   return s.str();
+}
+
+YAML::Node readSummaryJson(const std::string& results_dir) {
+  const std::string file = (std::filesystem::path(results_dir) / "summary.json").string();
+  if (!std::filesystem::exists(file)) {
+    throw std::runtime_error("results folder '" + results_dir + "' has no summary.json (train_asc writes it when it ends)");
+  }
+  try {
+    return YAML::LoadFile(file);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(file + ": " + e.what());
+  }
+}
+
+bool readFinalUsesCompensator(const std::string& results_dir) {
+  const YAML::Node summary = readSummaryJson(results_dir);
+  const YAML::Node uses = summary["final_uses_compensator"];
+  bool value = false;
+  if (!uses || !YAML::convert<bool>::decode(uses, value)) {
+    throw std::runtime_error((std::filesystem::path(results_dir) / "summary.json").string() +
+                             ": 'final_uses_compensator' must be true or false" + (uses ? "" : " (missing)"));
+  }
+  return value;
 }
 
 YAML::Node metricsYaml(const EpisodeMetrics& m) {

@@ -26,7 +26,8 @@ struct PathController {
 };
 
 // A segment's controller from a train_asc results folder: cpg_params.yaml and, when summary.json
-// says final_uses_compensator true, policy.bin. Throws std::runtime_error naming a missing file.
+// says final_uses_compensator true (readFinalUsesCompensator), policy.bin. Throws
+// std::runtime_error naming a missing file.
 SegmentController segmentControllerFromResults(const std::string& dir, const Eigen::Vector2d& waypoint);
 
 // Reads dir/segments.yaml and the path it names. Throws std::runtime_error naming the file and key

@@ -41,6 +41,13 @@ std::vector<EpisodeRow> readEpisodesCsv(const std::string& path, long max_rows);
 std::string metricsJson(const EpisodeMetrics& m);
 // A number as summary.json writes it (10 significant digits; JSON has no infinities, so names).
 std::string jsonNumber(double v);
+// A results folder's summary.json (train_asc's or train_path's; JSON is read as YAML). Throws
+// std::runtime_error naming the folder when it has none, and the file when it does not parse.
+YAML::Node readSummaryJson(const std::string& results_dir);
+// summary.json's "final_uses_compensator": false when the best verified controller of the training
+// was the CPG alone (policy.bin then holds the last trained policy, not part of the result). Throws
+// as readSummaryJson, and naming the key when it is missing or not true/false.
+bool readFinalUsesCompensator(const std::string& results_dir);
 // Metrics in a checkpoint's state.yaml, and back.
 YAML::Node metricsYaml(const EpisodeMetrics& m);
 EpisodeMetrics metricsFromYaml(const YAML::Node& n);
