@@ -14,6 +14,8 @@
 #include "asc_fish/core/episode/rollout.h"
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/util/random.h"
+#include "asc_fish/core/util/spread.h"
+#include "asc_fish/core/util/tool_args.h"
 
 using namespace asc_fish;
 
@@ -27,56 +29,23 @@ const char* kUsage =
     "  --saturation 30 (the bearing at which the turn gait runs alone)\n"
     "Exit status: 0 done, 1 an error (named), 2 a usage error.\n";
 
-[[noreturn]] void usageError(const std::string& why) {
-  std::cerr << "evaluate_family: " << why << "\n" << kUsage;
-  std::exit(2);
-}
-
-std::string stats(std::vector<double> v) {
-  if (v.empty()) return "-";
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  char buf[96];
-  std::snprintf(buf, sizeof(buf), "%.3g [%.3g, %.3g]", n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v.front(),
-                v.back());
-  return buf;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string straight, left, csv;
   long n = 100, seed = 1;
-  double sat_deg = 30.0, dmin = 1.5, dmax = 4.0, bearing_deg = 180.0, reach = 0.1, time_limit = 60.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) usageError(a + " needs a value");
-      return argv[++i];
-    };
-    try {
-      if (a == "--straight") straight = next();
-      else if (a == "--left") left = next();
-      else if (a == "--csv") csv = next();
-      else if (a == "--random") n = std::stol(next());
-      else if (a == "--seed") seed = std::stol(next());
-      else if (a == "--saturation") sat_deg = std::stod(next());
-      else if (a == "--bearing") bearing_deg = std::stod(next());
-      else if (a == "--reach") reach = std::stod(next());
-      else if (a == "--time-limit") time_limit = std::stod(next());
-      else if (a == "--distance") {
-        const std::string v = next();
-        const std::size_t c = v.find(',');
-        if (c == std::string::npos) usageError("--distance needs MIN,MAX");
-        dmin = std::stod(v.substr(0, c));
-        dmax = std::stod(v.substr(c + 1));
-      } else usageError("unknown argument '" + a + "'");
-    } catch (const std::invalid_argument&) {
-      usageError(a + " needs a number");
-    }
-  }
-  if (straight.empty() || left.empty()) usageError("--straight and --left are required");
-  if (n < 1 || seed < 0 || !(dmin > reach) || dmax < dmin) usageError("need N >= 1, seed >= 0, reach < MIN <= MAX");
+  double sat_deg = 30.0, bearing_deg = 180.0, reach = 0.1, time_limit = 60.0;
+  std::pair<double, double> distance{1.5, 4.0};
+  ToolArgs args("evaluate_family", kUsage);
+  args.texts({{"--straight", &straight}, {"--left", &left}, {"--csv", &csv}});
+  args.integers({{"--random", &n, 1}, {"--seed", &seed, 0}});
+  args.numbers({{"--saturation", &sat_deg}, {"--bearing", &bearing_deg}, {"--reach", &reach},
+                {"--time-limit", &time_limit}});
+  args.ranges({{"--distance", &distance}});
+  args.parse(argc, argv);
+  const double dmin = distance.first, dmax = distance.second;
+  if (straight.empty() || left.empty()) args.fail("--straight and --left are required");
+  if (!(dmin > reach)) args.fail("need reach < MIN of --distance");
   try {
     BearingFamily family;
     family.straight = loadCpgParams(straight);
@@ -116,8 +85,9 @@ int main(int argc, char** argv) {
     std::printf("evaluate_family: %ld random targets (seed %ld, %.2f-%.2f m, bearing +-%.0f deg, reach %.2f m): "
                 "success %d/%ld (%.0f %%)\n  deviation (all) %s %%; over the successes: energy per metre %s J/m, "
                 "speed %s m/s\n",
-                n, seed, dmin, dmax, bearing_deg, reach, ok, n, 100.0 * ok / n, stats(dev_all).c_str(),
-                stats(epm).c_str(), stats(speed).c_str());
+                n, seed, dmin, dmax, bearing_deg, reach, ok, n, 100.0 * ok / n,
+                formatSpread(spreadOf(dev_all)).c_str(), formatSpread(spreadOf(epm)).c_str(),
+                formatSpread(spreadOf(speed)).c_str());
     if (!csv.empty()) std::ofstream(csv) << rows;
   } catch (const std::exception& e) {
     std::cerr << "evaluate_family: " << e.what() << "\n";

@@ -16,6 +16,7 @@
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/episode/rollout.h"
 #include "asc_fish/core/episode/task.h"
+#include "asc_fish/core/util/tool_args.h"
 
 using namespace asc_fish;
 
@@ -27,11 +28,6 @@ const char* kUsage =
     "            mean action is added to the CPG's command. Default: no compensation.\n"
     "Prints {\"score\":..,\"speed_mps\":..,\"energy_j\":..,\"energy_per_m\":..,\"deviation_pct\":..,\n"
     "        \"success\":..,\"steps\":..,\"duration_s\":..,\"progress_m\":..,\"reason\":..}\n";
-
-[[noreturn]] void usageError(const std::string& why) {
-  std::cerr << "evaluate_gait: " << why << "\n" << kUsage;
-  std::exit(2);
-}
 
 // JSON has no inf: energy_per_m without progress is written as null.
 std::string num(double v) {
@@ -45,22 +41,11 @@ std::string num(double v) {
 
 int main(int argc, char** argv) {
   std::string task_path, params_path, policy_path, model = defaultModelPath();
-  for (int i = 1; i < argc; ++i) {
-    const std::string f = argv[i];
-    if (f == "--help" || f == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (i + 1 >= argc) usageError(f + " needs a value");
-    const std::string v = argv[++i];
-    if (f == "--task") task_path = v;
-    else if (f == "--params") params_path = v;
-    else if (f == "--policy") policy_path = v;
-    else if (f == "--model") model = v;
-    else usageError("unknown flag '" + f + "'");
-  }
-  if (task_path.empty()) usageError("--task is required");
-  if (params_path.empty()) usageError("--params is required");
+  ToolArgs args("evaluate_gait", kUsage);
+  args.texts({{"--task", &task_path}, {"--params", &params_path}, {"--policy", &policy_path}, {"--model", &model}});
+  args.parse(argc, argv);
+  if (task_path.empty()) args.fail("--task is required");
+  if (params_path.empty()) args.fail("--params is required");
   try {
     const TaskSpec task = loadTaskSpec(task_path);
     const CpgParams params = loadCpgParams(params_path);

@@ -10,11 +10,17 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 #include "asc_fish/core/cpg/random_gait.h"
 #include "asc_fish/core/episode/path.h"
 #include "asc_fish/core/training/path_trainer.h"
+#include "asc_fish/core/training/results_io.h"
+#include "asc_fish/core/util/spread.h"
+#include "asc_fish/core/util/tool_args.h"
 
 using namespace asc_fish;
 namespace fs = std::filesystem;
@@ -25,27 +31,13 @@ const char* kUsage =
     "usage: evaluate_paths --results DIR                      a path results folder (train_path) on its path\n"
     "       evaluate_paths --random N --work DIR [--seed S] [--waypoints MIN,MAX] [--legs MIN,MAX]\n"
     "                      [--bearing DEG] [--turn DEG] [--reach M] [--config config/train.yaml]\n"
-    "                      [--threads N] [--init hand|PARAMS.yaml] [--csv FILE] [--quiet]\n"
+    "                      [--threads N] [--init hand|random|random:N|PARAMS.yaml] [--csv FILE] [--quiet]\n"
     "  --random N: N seeded random paths (path k of seed S depends on (S, k) only), each trained by\n"
     "      sub-goals in DIR/path_<k>/ (resumed when run again) and then run; --waypoints 1,1 gives\n"
     "      single targets (e.g. --waypoints 1,1 --legs 1.5,4 --bearing 180: the issue's random targets)\n"
+    "  --init: every path's segment 0 starts from it (random: drawn with the training config's seed)\n"
     "  defaults: --seed 1 --waypoints 3,5 --legs 1.0,2.0 --bearing 0 --turn 90 --reach 0.2\n"
     "Exit status: 0 done, 1 an error (named), 2 a usage error.\n";
-
-[[noreturn]] void usageError(const std::string& why) {
-  std::cerr << "evaluate_paths: " << why << "\n" << kUsage;
-  std::exit(2);
-}
-
-std::pair<double, double> pairOf(const std::string& flag, const std::string& v) {
-  const std::size_t c = v.find(',');
-  if (c == std::string::npos) usageError(flag + " needs MIN,MAX");
-  try {
-    return {std::stod(v.substr(0, c)), std::stod(v.substr(c + 1))};
-  } catch (const std::exception&) {
-    usageError(flag + " needs two numbers MIN,MAX");
-  }
-}
 
 struct Row {
   std::string name;
@@ -54,16 +46,6 @@ struct Row {
   double train_s = 0.0;
   std::string note;
 };
-
-std::string stats(std::vector<double> v) {
-  if (v.empty()) return "-";
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  const double median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  char buf[96];
-  std::snprintf(buf, sizeof(buf), "%.3g [%.3g, %.3g]", median, v.front(), v.back());
-  return buf;
-}
 
 std::vector<SegmentPolicy> policiesOf(const PathController& c, std::vector<std::unique_ptr<Compensator>>* keep) {
   std::vector<SegmentPolicy> p;
@@ -82,41 +64,23 @@ int main(int argc, char** argv) {
   long random_n = -1, seed = 1, threads = -1;
   bool quiet = false;
   RandomPathOptions ro;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) usageError(a + " needs a value");
-      return argv[++i];
-    };
-    try {
-      if (a == "--results") results = next();
-      else if (a == "--work") work = next();
-      else if (a == "--config") config_path = next();
-      else if (a == "--csv") csv = next();
-      else if (a == "--init") init = next();
-      else if (a == "--random") random_n = std::stol(next());
-      else if (a == "--seed") seed = std::stol(next());
-      else if (a == "--threads") threads = std::stol(next());
-      else if (a == "--waypoints") {
-        const auto p = pairOf(a, next());
-        ro.waypoints_min = static_cast<int>(p.first);
-        ro.waypoints_max = static_cast<int>(p.second);
-      } else if (a == "--legs") {
-        const auto p = pairOf(a, next());
-        ro.leg_min = p.first;
-        ro.leg_max = p.second;
-      } else if (a == "--bearing") ro.first_bearing = std::stod(next()) * M_PI / 180.0;
-      else if (a == "--turn") ro.max_turn = std::stod(next()) * M_PI / 180.0;
-      else if (a == "--reach") ro.reach_radius = std::stod(next());
-      else if (a == "--quiet") quiet = true;
-      else usageError("unknown argument '" + a + "'");
-    } catch (const std::invalid_argument&) {
-      usageError(a + " needs a number");
-    }
-  }
-  if (results.empty() == (random_n < 0)) usageError("give --results DIR or --random N");
-  if (random_n >= 0 && (random_n < 1 || work.empty())) usageError("--random needs N >= 1 and --work DIR");
-  if (seed < 0) usageError("--seed must be >= 0");
+  // Read in the units of the command line, then put into the path options (degrees to radians).
+  std::pair<double, double> waypoints{ro.waypoints_min, ro.waypoints_max}, legs{ro.leg_min, ro.leg_max};
+  double bearing_deg = ro.first_bearing * 180.0 / M_PI, turn_deg = ro.max_turn * 180.0 / M_PI;
+  ToolArgs args("evaluate_paths", kUsage);
+  args.texts({{"--results", &results}, {"--work", &work}, {"--config", &config_path}, {"--csv", &csv}, {"--init", &init}});
+  args.integers({{"--random", &random_n, 1}, {"--seed", &seed, 0}, {"--threads", &threads, 1}});
+  args.ranges({{"--waypoints", &waypoints}, {"--legs", &legs}});
+  args.numbers({{"--bearing", &bearing_deg}, {"--turn", &turn_deg}, {"--reach", &ro.reach_radius}});
+  args.switches({{"--quiet", &quiet}});
+  args.parse(argc, argv);
+  ro.waypoints_min = static_cast<int>(waypoints.first);
+  ro.waypoints_max = static_cast<int>(waypoints.second);
+  std::tie(ro.leg_min, ro.leg_max) = legs;
+  ro.first_bearing = bearing_deg * M_PI / 180.0;
+  ro.max_turn = turn_deg * M_PI / 180.0;
+  if (results.empty() == (random_n < 0)) args.fail("give --results DIR or --random N");
+  if (random_n >= 0 && work.empty()) args.fail("--random needs --work DIR");
   try {
     FishSim sim(defaultModelPath());
     std::vector<Row> rows;
@@ -127,17 +91,15 @@ int main(int argc, char** argv) {
       r.name = c.path.name;
       r.waypoints = static_cast<int>(c.path.targets.size());
       r.run = runPath(sim, c.path, policiesOf(c, &keep), false);
-      std::ifstream f(results + "/summary.json");
-      std::ostringstream s;
-      s << f.rdbuf();
-      const std::size_t at = s.str().find("\"wall_clock_s\": ");
-      if (at != std::string::npos) r.train_s = std::stod(s.str().substr(at + 16));
+      if (fs::exists(fs::path(results) / "summary.json")) {
+        r.train_s = readSummaryJson(results)["wall_clock_s"].as<double>(0.0);
+      }
       rows.push_back(r);
     } else {
       TrainConfig config = loadTrainConfig(config_path);
-      if (threads > 0) config.threads = config.es.threads = static_cast<int>(threads);
+      if (threads > 0) config.setThreads(static_cast<int>(threads));
       config.validate();
-      const CpgParams initial = init == "hand" ? loadCpgParams(src + "/config/cpg_hand_gait.yaml") : loadCpgParams(init);
+      const CpgParams initial = initialGait(init, config.seed);
       for (long k = 0; k < random_n; ++k) {
         const TaskSpec path = randomPath(ro, static_cast<std::uint64_t>(seed), static_cast<int>(k));
         const std::string dir = (fs::path(work) / ("path_" + std::to_string(k))).string();
@@ -158,11 +120,7 @@ int main(int argc, char** argv) {
         } catch (const PathTrainingError& e) {
           // The segments before the failed one were trained and hand over; the path is not reached.
           r.note = e.what();
-          std::ifstream f(dir + "/summary.json");
-          std::ostringstream s;
-          s << f.rdbuf();
-          const std::size_t at = s.str().find("\"failed_segment\": ");
-          r.run.reached = at == std::string::npos ? 0 : std::stoi(s.str().substr(at + 18));
+          r.run.reached = fs::exists(fs::path(dir) / "summary.json") ? readSummaryJson(dir)["failed_segment"].as<int>(0) : 0;
           r.run.success = false;
           r.run.energy_per_m = std::numeric_limits<double>::quiet_NaN();
           r.run.max_deviation_pct = std::numeric_limits<double>::quiet_NaN();
@@ -192,8 +150,8 @@ int main(int argc, char** argv) {
     }
     std::printf("success %d/%zu (%.0f %%); over the successes: max deviation %s %%, energy per metre %s J/m; "
                 "training wall-clock per path %s s\n",
-                successes, rows.size(), 100.0 * successes / rows.size(), stats(dev).c_str(), stats(epm).c_str(),
-                stats(train).c_str());
+                successes, rows.size(), 100.0 * successes / rows.size(), formatSpread(spreadOf(dev)).c_str(),
+                formatSpread(spreadOf(epm)).c_str(), formatSpread(spreadOf(train)).c_str());
     if (!csv.empty()) std::ofstream(csv) << out.str();
   } catch (const std::exception& e) {
     std::cerr << "evaluate_paths: " << e.what() << "\n";

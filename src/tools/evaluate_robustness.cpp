@@ -9,8 +9,6 @@
 // numbers.
 #include <algorithm>
 #include <cmath>
-#include <regex>
-#include <iterator>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -32,8 +30,11 @@
 #include "asc_fish/core/episode/robustness_grid.h"
 #include "asc_fish/core/episode/rollout.h"
 #include "asc_fish/core/training/path_controller.h"
+#include "asc_fish/core/training/results_io.h"
 #include "asc_fish/core/episode/task.h"
+#include "asc_fish/core/util/spread.h"
 #include "asc_fish/core/util/thread_pool.h"
+#include "asc_fish/core/util/tool_args.h"
 #include "asc_fish/core/sim/world_randomiser.h"
 
 using namespace asc_fish;
@@ -68,11 +69,6 @@ const char* kUsage =
     "  --trajectories DIR  write DIR/<controller>__<world>.csv (docs/formats.md trajectory.csv)\n"
     "Exit status: 0 done, 1 an error (named), 2 a usage error.\n";
 
-[[noreturn]] void usageError(const std::string& why) {
-  std::cerr << "evaluate_robustness: " << why << "\n" << kUsage;
-  std::exit(2);
-}
-
 struct Controller {
   std::string label;
   CpgParams params;
@@ -80,30 +76,22 @@ struct Controller {
   double feedback_gain = -1.0;  // >= 0: the reference heading law instead of a policy
 };
 
-// summary.json's "final_uses_compensator": false when the best verified controller of the training
-// was a CPG alone (its policy.bin is then the last trained policy, not part of the result).
-bool finalUsesCompensator(const std::string& dir) {
-  std::ifstream f(fs::path(dir) / "summary.json");
-  if (!f) return true;  // a folder without a summary (an older trainer): its policy is its result
-  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  static const std::regex key("\"final_uses_compensator\"\\s*:\\s*(true|false)");
-  std::smatch m;
-  return !std::regex_search(text, m, key) || m[1] == "true";
-}
-
 Controller loadController(const std::string& dir, const std::string& label, bool with_policy) {
   Controller c;
   c.label = label;
-  if (with_policy && !finalUsesCompensator(dir)) {
-    std::cerr << "evaluate_robustness: " << dir << ": summary.json says final_uses_compensator false: '" << label
-              << "' runs its CPG alone (as run.launch policy:=none)\n";
-    with_policy = false;
-  }
   const std::string params = (fs::path(dir) / "cpg_params.yaml").string();
   if (!fs::exists(params)) throw std::runtime_error("results folder '" + dir + "' has no cpg_params.yaml");
   c.params = loadCpgParams(params);
   const std::string policy = (fs::path(dir) / "policy.bin").string();
-  if (with_policy && fs::exists(policy)) c.policy_path = policy;
+  // Without policy.bin the CPG runs alone whatever summary.json says; with it, summary.json must say
+  // whether the policy is part of the result (a folder of a CPG file alone needs no summary).
+  if (!with_policy || !fs::exists(policy)) return c;
+  if (readFinalUsesCompensator(dir)) {
+    c.policy_path = policy;
+  } else {
+    std::cerr << "evaluate_robustness: " << dir << ": summary.json says final_uses_compensator false: '" << label
+              << "' runs its CPG alone (as run.launch policy:=none)\n";
+  }
   return c;
 }
 
@@ -121,13 +109,6 @@ std::string num(double v, int precision = 6) {
   return o.str();
 }
 std::string jsonNum(double v) { return std::isfinite(v) ? num(v, 10) : "null"; }
-
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);  // inf + finite stays inf: honest
-}
 
 struct Row {
   EpisodeMetrics m;
@@ -151,9 +132,10 @@ Summary summarise(const std::string& controller, const std::string& family, cons
     dev.push_back(r->m.deviation_pct);
     epm.push_back(r->m.energy_per_m);
   }
-  s.deviation_median = median(dev);
-  s.deviation_max = dev.empty() ? NAN : *std::max_element(dev.begin(), dev.end());
-  s.energy_per_m_median = median(epm);
+  const Spread deviation = spreadOf(dev);
+  s.deviation_median = deviation.median;
+  s.deviation_max = deviation.max;
+  s.energy_per_m_median = spreadOf(epm).median;
   return s;
 }
 
@@ -164,60 +146,18 @@ int main(int argc, char** argv) {
   std::string randomisation = defaultRandomisationConfigPath(), model = defaultModelPath();
   bool grid = false, cpg_only = false;
   double feedback_gain = -1.0;
-  long sample = 0;
-  unsigned long long seed = 1;
-  int threads = 1;
-  auto integer = [](const std::string& flag, const std::string& v, long lo) {
-    try {
-      size_t used = 0;
-      const long n = std::stol(v, &used);
-      if (used != v.size() || n < lo) throw std::invalid_argument("");
-      return n;
-    } catch (const std::exception&) {
-      usageError(flag + " needs a whole number >= " + std::to_string(lo) + ", got '" + v + "'");
-    }
-  };
-  for (int i = 1; i < argc; ++i) {
-    const std::string f = argv[i];
-    if (f == "--help" || f == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (f == "--grid") {
-      grid = true;
-      continue;
-    }
-    if (f == "--cpg-only") {
-      cpg_only = true;
-      continue;
-    }
-    if (i + 1 >= argc) usageError(f + " needs a value");
-    const std::string v = argv[++i];
-    if (f == "--task") task_path = v;
-    else if (f == "--results") results = v;
-    else if (f == "--compare") compare = v;
-    else if (f == "--label") label = v;
-    else if (f == "--compare-label") compare_label = v;
-    else if (f == "--feedback") {
-      char* end = nullptr;
-      feedback_gain = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !std::isfinite(feedback_gain) || feedback_gain < 0.0) {
-        usageError("--feedback needs a gain >= 0, got '" + v + "'");
-      }
-    }
-    else if (f == "--sample") sample = integer(f, v, 1);
-    else if (f == "--seed") seed = static_cast<unsigned long long>(integer(f, v, 0));
-    else if (f == "--threads") threads = static_cast<int>(integer(f, v, 1));
-    else if (f == "--randomisation") randomisation = v;
-    else if (f == "--model") model = v;
-    else if (f == "--csv") csv_path = v;
-    else if (f == "--json") json_path = v;
-    else if (f == "--trajectories") trajectory_dir = v;
-    else usageError("unknown flag '" + f + "'");
-  }
-  if (task_path.empty()) usageError("--task is required");
-  if (results.empty()) usageError("--results is required");
-  if (grid == (sample > 0)) usageError("give exactly one of --grid and --sample N");
+  long sample = 0, seed = 1, threads = 1;
+  ToolArgs args("evaluate_robustness", kUsage);
+  args.texts({{"--task", &task_path}, {"--results", &results}, {"--compare", &compare}, {"--label", &label},
+              {"--compare-label", &compare_label}, {"--randomisation", &randomisation}, {"--model", &model},
+              {"--csv", &csv_path}, {"--json", &json_path}, {"--trajectories", &trajectory_dir}});
+  args.switches({{"--grid", &grid}, {"--cpg-only", &cpg_only}});
+  args.numbers({{"--feedback", &feedback_gain, 0.0}});
+  args.integers({{"--sample", &sample, 1}, {"--seed", &seed, 0}, {"--threads", &threads, 1}});
+  args.parse(argc, argv);
+  if (task_path.empty()) args.fail("--task is required");
+  if (results.empty()) args.fail("--results is required");
+  if (grid == (sample > 0)) args.fail("give exactly one of --grid and --sample N");
   try {
     const TaskSpec task = loadTaskSpec(task_path);
     const FishSim sim(model);

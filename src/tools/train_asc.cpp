@@ -11,6 +11,7 @@
 
 #include "asc_fish/core/training/asc_trainer.h"
 #include "asc_fish/core/cpg/random_gait.h"
+#include "asc_fish/core/util/tool_args.h"
 #ifdef ASC_FISH_HAVE_MPI
 #include <unistd.h>
 
@@ -67,41 +68,16 @@ int main(int argc, char** argv) {
   std::string init = "hand", results, model = defaultModelPath(), algorithm, baseline, search, randomisation;
   long seed = -1, threads = -1, rounds = -1;
   bool quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "train_asc: " << a << " needs a value\n" << kUsage;
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    try {
-      if (a == "--task") task_path = next();
-      else if (a == "--config") config_path = next();
-      else if (a == "--init") init = next();
-      else if (a == "--results") results = next();
-      else if (a == "--model") model = next();
-      else if (a == "--algorithm") algorithm = next();
-      else if (a == "--baseline") baseline = next();
-      else if (a == "--search") search = next();
-      else if (a == "--randomisation") randomisation = next();
-      else if (a == "--seed") seed = std::stol(next());
-      else if (a == "--threads") threads = std::stol(next());
-      else if (a == "--rounds") rounds = std::stol(next());
-      else if (a == "--quiet") quiet = true;
-      else {
-        std::cerr << "train_asc: unknown argument '" << a << "'\n" << kUsage;
-        return 2;
-      }
-    } catch (const std::exception&) {
-      std::cerr << "train_asc: " << a << " needs a number\n" << kUsage;
-      return 2;
-    }
-  }
-  if (results.empty()) {
-    std::cerr << "train_asc: --results DIR is required\n" << kUsage;
-    return 2;
+  ToolArgs args("train_asc", kUsage);
+  args.texts({{"--task", &task_path}, {"--config", &config_path}, {"--init", &init}, {"--results", &results},
+              {"--model", &model}, {"--algorithm", &algorithm}, {"--baseline", &baseline}, {"--search", &search},
+              {"--randomisation", &randomisation}});
+  args.integers({{"--seed", &seed, 0}, {"--threads", &threads, 1}, {"--rounds", &rounds, 0}});
+  args.switches({{"--quiet", &quiet}});
+  args.parse(argc, argv);
+  if (results.empty()) args.fail("--results DIR is required");
+  if (!baseline.empty() && baseline != "es" && baseline != "sac") {
+    args.fail("--baseline must be es or sac, got '" + baseline + "'");
   }
   CandidateSplit* split = nullptr;
   const std::atomic<bool>* stop = &g_stop;
@@ -125,18 +101,14 @@ int main(int argc, char** argv) {
   try {
     const TaskSpec task = loadTaskSpec(task_path);
     TrainConfig config = loadTrainConfig(config_path);
-    if (seed >= 0) config.seed = config.es.seed = config.compensator.seed = static_cast<std::uint64_t>(seed);
-    if (threads > 0) config.threads = config.es.threads = static_cast<int>(threads);
+    if (seed >= 0) config.setSeed(static_cast<std::uint64_t>(seed));
+    if (threads > 0) config.setThreads(static_cast<int>(threads));
     if (rounds >= 0) config.rounds = static_cast<int>(rounds);
     if (!algorithm.empty()) config.compensator.algorithm = algorithm;
     if (!search.empty()) config.es0_search = search;
     if (!randomisation.empty()) config.randomisation = randomisation;
     config.validate();
-    CpgParams initial;
-    if (init == "hand") initial = loadCpgParams(src + "/config/cpg_hand_gait.yaml");
-    else if (init == "random") initial = randomCpgParams(config.seed);
-    else if (init.rfind("random:", 0) == 0) initial = randomCpgParams(std::stoul(init.substr(7)));
-    else initial = loadCpgParams(init);
+    CpgParams initial = initialGait(init, config.seed);
     // Baselines get the episode budget of the ASC schedule they are compared with.
     const long budget = plannedEpisodes(buildSchedule(config));
     if (baseline == "es") {
@@ -149,9 +121,6 @@ int main(int argc, char** argv) {
       config.compensator.action_scale = kJointLimit;
       initial.amplitude.setZero();
       initial.offset.setZero();
-    } else if (!baseline.empty()) {
-      std::cerr << "train_asc: --baseline must be es or sac, got '" << baseline << "'\n";
-      return 2;
     }
     config.validate();
     FishSim sim(model);

@@ -11,6 +11,7 @@
 
 #include "asc_fish/core/cpg/random_gait.h"
 #include "asc_fish/core/training/path_trainer.h"
+#include "asc_fish/core/util/tool_args.h"
 
 using namespace asc_fish;
 
@@ -37,48 +38,20 @@ int main(int argc, char** argv) {
   std::string init = "hand", results, model = defaultModelPath();
   long seed = -1, threads = -1;
   bool quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "train_path: " << a << " needs a value\n" << kUsage;
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    try {
-      if (a == "--task") task_path = next();
-      else if (a == "--config") config_path = next();
-      else if (a == "--init") init = next();
-      else if (a == "--results") results = next();
-      else if (a == "--model") model = next();
-      else if (a == "--seed") seed = std::stol(next());
-      else if (a == "--threads") threads = std::stol(next());
-      else if (a == "--quiet") quiet = true;
-      else {
-        std::cerr << "train_path: unknown argument '" << a << "'\n" << kUsage;
-        return 2;
-      }
-    } catch (const std::exception&) {
-      std::cerr << "train_path: " << a << " needs a number\n" << kUsage;
-      return 2;
-    }
-  }
-  if (results.empty()) {
-    std::cerr << "train_path: --results DIR is required\n" << kUsage;
-    return 2;
-  }
+  ToolArgs args("train_path", kUsage);
+  args.texts({{"--task", &task_path}, {"--config", &config_path}, {"--init", &init}, {"--results", &results},
+              {"--model", &model}});
+  args.integers({{"--seed", &seed, 0}, {"--threads", &threads, 1}});
+  args.switches({{"--quiet", &quiet}});
+  args.parse(argc, argv);
+  if (results.empty()) args.fail("--results DIR is required");
   try {
     const TaskSpec path = loadTaskSpec(task_path);
     TrainConfig config = loadTrainConfig(config_path);
-    if (seed >= 0) config.seed = config.es.seed = config.compensator.seed = static_cast<std::uint64_t>(seed);
-    if (threads > 0) config.threads = config.es.threads = static_cast<int>(threads);
+    if (seed >= 0) config.setSeed(static_cast<std::uint64_t>(seed));
+    if (threads > 0) config.setThreads(static_cast<int>(threads));
     config.validate();
-    CpgParams initial;
-    if (init == "hand") initial = loadCpgParams(src + "/config/cpg_hand_gait.yaml");
-    else if (init == "random") initial = randomCpgParams(config.seed);
-    else if (init.rfind("random:", 0) == 0) initial = randomCpgParams(std::stoul(init.substr(7)));
-    else initial = loadCpgParams(init);
+    const CpgParams initial = initialGait(init, config.seed);
     FishSim sim(model);
     PathTrainer trainer(sim, path, config, initial, results);
     std::printf("train_path: path %s, %zu waypoints (one segment each), %ld training episodes per segment, "
