@@ -8,6 +8,7 @@
 
 #include "asc_fish/core/episode/graph_episode.h"
 #include "asc_fish/core/episode/rollout.h"
+#include "support/training_fixture.h"
 
 using namespace asc_fish;
 
@@ -20,15 +21,13 @@ TaskSpec shortTask() {
   return t;
 }
 
-CpgParams handGait() { return loadCpgParams(std::string(ASC_FISH_SOURCE_DIR) + "/config/cpg_hand_gait.yaml"); }
-
 // The in-process episode the graph's states are taken from.
 RolloutResult recordedRollout() {
   FishSim sim(defaultModelPath());
   Rollout rollout(sim, shortTask());
   Rollout::Options o;
   o.record_trajectory = true;
-  return rollout.run(handGait(), o);
+  return rollout.run(handGaitParams(), o);
 }
 
 }  // namespace

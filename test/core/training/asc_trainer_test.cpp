@@ -9,18 +9,12 @@
 
 #include "asc_fish/core/training/asc_trainer.h"
 #include "support/test_files.h"
+#include "support/training_fixture.h"
 
 using namespace asc_fish;
 namespace fs = std::filesystem;
 
 namespace {
-
-TrainConfig tinyConfig() {
-  return trainConfigFromYaml(YAML::Load("{rounds: 1, es0_generations: 2, es_generations: 1, compensator_episodes: 1,"
-                                        " threads: 2, es: {population: 4},"
-                                        " compensator: {update_after: 64, batch_size: 32}}"),
-                             "tiny");
-}
 
 TaskSpec shortTask() {
   TaskSpec t = loadTaskSpec(std::string(ASC_FISH_SOURCE_DIR) + "/config/task1.yaml");
@@ -31,14 +25,12 @@ TaskSpec shortTask() {
 
 std::string freshDir(const std::string& name) { return freshTestDir("asc_trainer_" + name); }
 
-CpgParams handGaitParams() { return loadCpgParams(std::string(ASC_FISH_SOURCE_DIR) + "/config/cpg_hand_gait.yaml"); }
-
 }  // namespace
 
 TEST(AscTrainer, RunsTheScheduleAndWritesTheResultsFolder) {
   const std::string dir = freshDir("full");
   FishSim sim(defaultModelPath());
-  AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), dir);
+  AscTrainer trainer(sim, shortTask(), tinyTrainConfig(), handGaitParams(), dir);
   long last_episode = 0;
   int reports = 0;
   ASSERT_TRUE(trainer.run([&](const TrainerProgress& p) {
@@ -72,16 +64,16 @@ TEST(AscTrainer, AStoppedRunResumesFromItsCheckpointWithNothingLost) {
   FishSim sim(defaultModelPath());
   const std::string a = freshDir("uninterrupted"), b = freshDir("interrupted");
   {
-    AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), a);
+    AscTrainer trainer(sim, shortTask(), tinyTrainConfig(), handGaitParams(), a);
     ASSERT_TRUE(trainer.run());
   }
   {
-    AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), b);
+    AscTrainer trainer(sim, shortTask(), tinyTrainConfig(), handGaitParams(), b);
     EXPECT_FALSE(trainer.resumed());
     EXPECT_FALSE(trainer.run(nullptr, nullptr, /*max_phases=*/1));  // "killed" after phase es0
     EXPECT_EQ(trainer.completedPhases(), 1);
   }
-  AscTrainer resumed(sim, shortTask(), tinyConfig(), handGaitParams(), b);
+  AscTrainer resumed(sim, shortTask(), tinyTrainConfig(), handGaitParams(), b);
   EXPECT_TRUE(resumed.resumed());
   EXPECT_EQ(resumed.completedPhases(), 1);
   EXPECT_EQ(resumed.episodes(), 10);
@@ -95,7 +87,7 @@ TEST(AscTrainer, AStoppedRunResumesFromItsCheckpointWithNothingLost) {
 // compensator phase learns exactly as in the uninterrupted run.
 TEST(AscTrainer, ARunKilledAfterACompensatorPhaseResumesWithTheWholeLearner) {
   FishSim sim(defaultModelPath());
-  TrainConfig config = tinyConfig();
+  TrainConfig config = tinyTrainConfig();
   config.rounds = 2;  // es0, sac1, es1, sac2, es2
   const std::string a = freshDir("uninterrupted2"), b = freshDir("interrupted2");
   {
@@ -119,10 +111,10 @@ TEST(AscTrainer, AStopRequestMidPhaseDropsOnlyThatPhase) {
   const std::string d = freshDir("stop");
   std::atomic<bool> stop{false};
   {
-    AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), d);
+    AscTrainer trainer(sim, shortTask(), tinyTrainConfig(), handGaitParams(), d);
     ASSERT_FALSE(trainer.run(nullptr, nullptr, 1));
   }
-  AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), d);
+  AscTrainer trainer(sim, shortTask(), tinyTrainConfig(), handGaitParams(), d);
   EXPECT_FALSE(trainer.run([&](const TrainerProgress&) { stop = true; }, &stop));
   EXPECT_EQ(trainer.completedPhases(), 1);
   EXPECT_EQ(trainer.episodes(), 10) << "the unfinished phase's episodes are not counted";
@@ -132,10 +124,10 @@ TEST(AscTrainer, ACheckpointOfAnotherConfigIsRefused) {
   FishSim sim(defaultModelPath());
   const std::string d = freshDir("other");
   {
-    AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), d);
+    AscTrainer trainer(sim, shortTask(), tinyTrainConfig(), handGaitParams(), d);
     trainer.run(nullptr, nullptr, 1);
   }
-  TrainConfig other = tinyConfig();
+  TrainConfig other = tinyTrainConfig();
   other.seed = 7;
   EXPECT_THROW(AscTrainer(sim, shortTask(), other, handGaitParams(), d), std::runtime_error);
 
@@ -145,7 +137,7 @@ TEST(AscTrainer, ACheckpointOfAnotherConfigIsRefused) {
   state["format"] = 1;
   std::ofstream(state_path) << state;
   try {
-    AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), d);
+    AscTrainer trainer(sim, shortTask(), tinyTrainConfig(), handGaitParams(), d);
     ADD_FAILURE() << "an old-format checkpoint was resumed";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("format version"), std::string::npos) << e.what();
@@ -154,10 +146,10 @@ TEST(AscTrainer, ACheckpointOfAnotherConfigIsRefused) {
 
 namespace {
 TrainConfig scanConfig(int threads) {
-  TrainConfig c = tinyConfig();
+  TrainConfig c = tinyTrainConfig();
   c.es0_search = "scan";
   c.es0_generations = 4;  // 3 scan generations, then one ES generation
-  c.threads = c.es.threads = threads;
+  c.setThreads(threads);
   return c;
 }
 }  // namespace
@@ -178,7 +170,7 @@ TEST(AscTrainer, TheScanGivesTheSameRunForAnyThreadCount) {
 // below after_es, and the results' cpg_params.yaml is that controller's.
 TEST(AscTrainer, FinalIsTheBestVerifiedControllerNeverWorseThanAfterEs) {
   FishSim sim(defaultModelPath());
-  TrainConfig config = tinyConfig();
+  TrainConfig config = tinyTrainConfig();
   config.rounds = 2;
   const std::string d = freshDir("best");
   AscTrainer trainer(sim, shortTask(), config, handGaitParams(), d);
@@ -210,7 +202,7 @@ TEST(AscTrainer, FinalIsTheBestVerifiedControllerNeverWorseThanAfterEs) {
 namespace {
 
 TrainConfig randomisedConfig(int threads) {
-  TrainConfig c = tinyConfig();
+  TrainConfig c = tinyTrainConfig();
   c.randomisation = std::string(ASC_FISH_SOURCE_DIR) + "/config/randomisation.yaml";
   c.threads = threads;
   return c;
@@ -224,7 +216,7 @@ TEST(AscTrainer, RandomisedTrainingIsThreadCountInvariantAndNotTheNominalOne) {
   // The whole tiny schedule: ES phases (one world per generation) and a compensator phase.
   EXPECT_TRUE(AscTrainer(sim, shortTask(), randomisedConfig(1), handGaitParams(), one).run());
   EXPECT_TRUE(AscTrainer(sim, shortTask(), randomisedConfig(2), handGaitParams(), two).run());
-  EXPECT_TRUE(AscTrainer(sim, shortTask(), tinyConfig(), handGaitParams(), nominal).run());
+  EXPECT_TRUE(AscTrainer(sim, shortTask(), tinyTrainConfig(), handGaitParams(), nominal).run());
   const std::string rows = slurp(one + "/episodes.csv");
   ASSERT_FALSE(rows.empty());
   EXPECT_EQ(rows, slurp(two + "/episodes.csv")) << "the worlds depend on the thread count";
@@ -235,7 +227,7 @@ TEST(AscTrainer, RandomisedTrainingIsThreadCountInvariantAndNotTheNominalOne) {
 
 TEST(AscTrainer, AMissingRandomisationFileIsNamed) {
   FishSim sim(defaultModelPath());
-  TrainConfig c = tinyConfig();
+  TrainConfig c = tinyTrainConfig();
   c.randomisation = "/nonexistent/randomisation.yaml";
   try {
     AscTrainer trainer(sim, shortTask(), c, handGaitParams(), freshDir("rand_missing"));
@@ -252,7 +244,7 @@ TEST(AscTrainer, AResumeOfAChangedRunIsRefusedNamingTheFirstKeyThatDiffers) {
   FishSim sim(defaultModelPath());
   const std::string d = freshDir("fingerprint");
   {
-    AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), d);
+    AscTrainer trainer(sim, shortTask(), tinyTrainConfig(), handGaitParams(), d);
     ASSERT_FALSE(trainer.run(nullptr, nullptr, 1));
   }
   const auto refusal = [&](const FishSim& s, const TaskSpec& task, const TrainConfig& config) -> std::string {
@@ -263,28 +255,28 @@ TEST(AscTrainer, AResumeOfAChangedRunIsRefusedNamingTheFirstKeyThatDiffers) {
     }
     return "resumed";
   };
-  TrainConfig lr = tinyConfig();
+  TrainConfig lr = tinyTrainConfig();
   lr.es.learning_rate = 0.02;
   EXPECT_NE(refusal(sim, shortTask(), lr).find("config.es.learning_rate is 0.05 there and 0.02 here"),
             std::string::npos)
       << refusal(sim, shortTask(), lr);
-  TrainConfig comp = tinyConfig();
+  TrainConfig comp = tinyTrainConfig();
   comp.compensator.gamma = 0.9;
   EXPECT_NE(refusal(sim, shortTask(), comp).find("config.compensator.gamma"), std::string::npos);
-  TrainConfig ticks = tinyConfig();
+  TrainConfig ticks = tinyTrainConfig();
   ticks.updates_per_tick = 2;
   EXPECT_NE(refusal(sim, shortTask(), ticks).find("config.updates_per_tick"), std::string::npos);
   TaskSpec task = shortTask();
   task.time_limit = 7.0;
-  EXPECT_NE(refusal(sim, task, tinyConfig()).find("task."), std::string::npos) << refusal(sim, task, tinyConfig());
+  EXPECT_NE(refusal(sim, task, tinyTrainConfig()).find("task."), std::string::npos) << refusal(sim, task, tinyTrainConfig());
   std::string xml = slurp(defaultModelPath());
   const std::string viscosity = "viscosity=\"0.0009\"";
   ASSERT_NE(xml.find(viscosity), std::string::npos);
   xml.replace(xml.find(viscosity), viscosity.size(), "viscosity=\"0.001\"");
   const FishSim other_model = FishSim::fromXmlString(xml);
-  EXPECT_NE(refusal(other_model, shortTask(), tinyConfig()).find("model_hash"), std::string::npos);
-  TrainConfig threads = tinyConfig();
-  threads.threads = threads.es.threads = 1;
+  EXPECT_NE(refusal(other_model, shortTask(), tinyTrainConfig()).find("model_hash"), std::string::npos);
+  TrainConfig threads = tinyTrainConfig();
+  threads.setThreads(1);
   EXPECT_EQ(refusal(sim, shortTask(), threads), "resumed");
 }
 
@@ -294,7 +286,7 @@ TEST(AscTrainer, AResumeOfAChangedRunIsRefusedNamingTheFirstKeyThatDiffers) {
 // before it the learner has never been saved.
 TEST(AscTrainer, AStopAndStartInOneProcessRestartsTheCompensatorPhaseFromItsStart) {
   FishSim sim(defaultModelPath());
-  TrainConfig config = tinyConfig();
+  TrainConfig config = tinyTrainConfig();
   config.compensator_episodes = 2;
   const std::string a = freshDir("restart_ref"), b = freshDir("restart");
   {
@@ -322,8 +314,8 @@ TEST(AscTrainer, AStopAndStartInOneProcessRestartsTheCompensatorPhaseFromItsStar
 TEST(AscTrainer, AStopBeforeTheFirstCheckpointStartsAfresh) {
   FishSim sim(defaultModelPath());
   const std::string a = freshDir("afresh_ref"), b = freshDir("afresh");
-  ASSERT_TRUE(AscTrainer(sim, shortTask(), tinyConfig(), handGaitParams(), a).run());
-  AscTrainer trainer(sim, shortTask(), tinyConfig(), handGaitParams(), b);
+  ASSERT_TRUE(AscTrainer(sim, shortTask(), tinyTrainConfig(), handGaitParams(), a).run());
+  AscTrainer trainer(sim, shortTask(), tinyTrainConfig(), handGaitParams(), b);
   std::atomic<bool> stop{false};
   EXPECT_FALSE(trainer.run([&](const TrainerProgress&) { stop = true; }, &stop));
   EXPECT_EQ(trainer.completedPhases(), 0);
@@ -338,7 +330,7 @@ TEST(AscTrainer, AStopBeforeTheFirstCheckpointStartsAfresh) {
 TEST(AscTrainer, TheSummaryNamesItsBackendAndEveryField) {
   FishSim sim(defaultModelPath());
   const std::string d = freshDir("summary");
-  ASSERT_TRUE(AscTrainer(sim, shortTask(), tinyConfig(), handGaitParams(), d).run());
+  ASSERT_TRUE(AscTrainer(sim, shortTask(), tinyTrainConfig(), handGaitParams(), d).run());
   const YAML::Node s = YAML::LoadFile(d + "/summary.json");
   EXPECT_EQ(s["backend"].as<std::string>(), "inproc");
   for (const char* key : {"task", "initial", "after_es", "final", "final_cpg_only", "final_phase",

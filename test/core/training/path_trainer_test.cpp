@@ -2,25 +2,21 @@
 // waypoint; the folder a path controller is loaded from.
 #include "asc_fish/core/training/path_trainer.h"
 
-#include <yaml-cpp/yaml.h>
+#include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
 #include "asc_fish/core/episode/path.h"
+#include "support/test_files.h"
+#include "support/training_fixture.h"
 
 using namespace asc_fish;
 namespace fs = std::filesystem;
 
 namespace {
-
-TrainConfig tinyConfig() {
-  return trainConfigFromYaml(YAML::Load("{rounds: 1, es0_generations: 2, es_generations: 1, compensator_episodes: 1,"
-                                        " threads: 2, es: {population: 4},"
-                                        " compensator: {update_after: 64, batch_size: 32}}"),
-                             "tiny");
-}
 
 TaskSpec straightPath() {
   TaskSpec t = loadTaskSpec(std::string(ASC_FISH_SOURCE_DIR) + "/config/task1.yaml");
@@ -31,23 +27,20 @@ TaskSpec straightPath() {
   return t;
 }
 
-CpgParams hand() { return loadCpgParams(std::string(ASC_FISH_SOURCE_DIR) + "/config/cpg_hand_gait.yaml"); }
-
+// Per process: two builds' test runs at once must not share a folder.
 std::string tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("asc_fish_path_trainer_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d.string();
+  return freshTestDir("asc_fish_path_trainer_" + name + "_" + std::to_string(::getpid()));
 }
 
 TEST(PathTrainer, TrainsASegmentPerWaypointFromTheHandOver) {
   FishSim sim(defaultModelPath());
   const std::string dir = tempDir("two");
-  PathTrainer trainer(sim, straightPath(), tinyConfig(), hand(), dir);
+  PathTrainer trainer(sim, straightPath(), tinyTrainConfig(), handGaitParams(), dir);
   const PathTrainResult r = trainer.run();
   ASSERT_TRUE(r.complete);
   EXPECT_TRUE(r.run.success);
   EXPECT_EQ(r.run.reached, 2);
-  EXPECT_EQ(r.episodes, 2 * plannedEpisodes(buildSchedule(tinyConfig())));
+  EXPECT_EQ(r.episodes, 2 * plannedEpisodes(buildSchedule(tinyTrainConfig())));
   for (const char* f : {"path.yaml", "segments.yaml", "summary.json", "trajectory.csv", "segment_0/summary.json",
                         "segment_1/summary.json", "segment_1/cpg_params.yaml"}) {
     EXPECT_TRUE(fs::exists(fs::path(dir) / f)) << f;
@@ -67,7 +60,7 @@ TEST(PathTrainer, TrainsASegmentPerWaypointFromTheHandOver) {
   EXPECT_LT(d, 0.02);
 
   // Run again: every segment is finished, nothing is trained again, the same path run.
-  PathTrainer again(sim, straightPath(), tinyConfig(), hand(), dir);
+  PathTrainer again(sim, straightPath(), tinyTrainConfig(), handGaitParams(), dir);
   const PathTrainResult r2 = again.run();
   EXPECT_TRUE(r2.complete);
   EXPECT_EQ(r2.run.energy_j, r.run.energy_j);
@@ -79,7 +72,7 @@ TEST(PathTrainer, RefusesABadPathNamingIt) {
   TaskSpec p = straightPath();
   p.targets.push_back({0.62, 0.05});
   try {
-    PathTrainer t(sim, p, tinyConfig(), hand(), tempDir("bad"));
+    PathTrainer t(sim, p, tinyTrainConfig(), handGaitParams(), tempDir("bad"));
     FAIL() << "a duplicate waypoint was accepted";
   } catch (const TaskError& e) {
     EXPECT_NE(std::string(e.what()).find("waypoint 2 (0.62, 0.05) duplicates waypoint 0"), std::string::npos) << e.what();
@@ -91,7 +84,7 @@ TEST(PathTrainer, ASegmentThatMissesItsWaypointIsNamed) {
   TaskSpec p = straightPath();
   p.targets = {{0.6, 0.0}, {0.6, 1.0}};  // a right-angle turn the tiny budget cannot learn
   const std::string dir = tempDir("miss");
-  PathTrainer t(sim, p, tinyConfig(), hand(), dir);
+  PathTrainer t(sim, p, tinyTrainConfig(), handGaitParams(), dir);
   try {
     t.run();
     FAIL() << "the missed waypoint was not reported";
@@ -100,6 +93,25 @@ TEST(PathTrainer, ASegmentThatMissesItsWaypointIsNamed) {
   }
   EXPECT_TRUE(fs::exists(dir + "/summary.json"));
   EXPECT_FALSE(fs::exists(dir + "/segments.yaml"));
+  fs::remove_all(dir);
+}
+
+TEST(PathController, ASegmentFolderWithoutASummaryIsRefusedNamingIt) {
+  // Without summary.json nothing says whether policy.bin is part of the segment's controller.
+  const std::string dir = tempDir("no_summary");
+  fs::create_directories(dir);
+  saveCpgParams(dir + "/cpg_params.yaml", handGaitParams());
+  std::ofstream(dir + "/policy.bin") << "stale";
+  try {
+    segmentControllerFromResults(dir, {0.6, 0.0});
+    FAIL() << "a folder without summary.json was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'" + dir + "' has no summary.json"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir + "/summary.json") << "{\"final_uses_compensator\": false}";
+  const SegmentController c = segmentControllerFromResults(dir, {0.6, 0.0});
+  EXPECT_TRUE(c.policy_file.empty());
+  EXPECT_EQ(c.params, handGaitParams());
   fs::remove_all(dir);
 }
 

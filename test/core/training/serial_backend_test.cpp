@@ -11,6 +11,7 @@
 
 #include "asc_fish/core/training/asc_trainer.h"
 #include "support/test_files.h"
+#include "support/training_fixture.h"
 #include "asc_fish/core/training/episode_backend.h"
 
 using namespace asc_fish;
@@ -31,8 +32,6 @@ TrainConfig tinyConfig() {
                  " compensator: {update_after: 64, batch_size: 32}}"),
       "tiny");
 }
-
-CpgParams handGait() { return loadCpgParams(std::string(ASC_FISH_SOURCE_DIR) + "/config/cpg_hand_gait.yaml"); }
 
 // The graph backend's shape in process: one episode at a time, the compensator switched by
 // setLearning/setCompensating, as the trainer node runs it through the topics, with a real learner
@@ -82,7 +81,7 @@ std::string freshDir(const std::string& name) { return freshTestDir("graph_train
 TEST(SerialBackend, RunsEveryPlannedEpisodeThroughTheBackend) {
   const std::string dir = freshDir("full");
   RolloutBackend backend;
-  Trainer trainer(backend, shortTask(), tinyConfig(), handGait(), dir);
+  Trainer trainer(backend, shortTask(), tinyConfig(), handGaitParams(), dir);
   const long planned = plannedEpisodes(trainer.phases());
   ASSERT_EQ(planned, 2 * 5 + 2 + 1 * 5);  // es0: 2 x (4 + mean), sac1: 2, es1: 1 x 5
   long last = 0;
@@ -114,7 +113,7 @@ TEST(SerialBackend, AStoppedRunResumesToTheUninterruptedResult) {
   const std::string full_dir = freshDir("ref"), dir = freshDir("resumed");
   {
     RolloutBackend backend;
-    Trainer trainer(backend, shortTask(), tinyConfig(), handGait(), full_dir);
+    Trainer trainer(backend, shortTask(), tinyConfig(), handGaitParams(), full_dir);
     ASSERT_TRUE(trainer.run());
   }
   std::atomic<bool> stop{false};
@@ -122,13 +121,13 @@ TEST(SerialBackend, AStoppedRunResumesToTheUninterruptedResult) {
     RolloutBackend backend;
     backend.stop = &stop;
     backend.stop_after = 12;  // inside sac1 (episodes 1-10: es0, 11: its verification, 12-13: sac1)
-    Trainer trainer(backend, shortTask(), tinyConfig(), handGait(), dir);
+    Trainer trainer(backend, shortTask(), tinyConfig(), handGaitParams(), dir);
     EXPECT_FALSE(trainer.run(nullptr, &stop));
     EXPECT_EQ(trainer.completedPhases(), 1);
     EXPECT_EQ(trainer.episodes(), 10) << "the unfinished phase is dropped";
   }
   RolloutBackend backend;
-  Trainer trainer(backend, shortTask(), tinyConfig(), handGait(), dir);
+  Trainer trainer(backend, shortTask(), tinyConfig(), handGaitParams(), dir);
   EXPECT_TRUE(trainer.resumed());
   EXPECT_EQ(trainer.completedPhases(), 1);
   ASSERT_TRUE(trainer.run());
@@ -143,13 +142,13 @@ TEST(SerialBackend, RefusesAnotherRunsCheckpoint) {
     std::atomic<bool> stop{false};
     backend.stop = &stop;
     backend.stop_after = 12;
-    Trainer trainer(backend, shortTask(), tinyConfig(), handGait(), dir);
+    Trainer trainer(backend, shortTask(), tinyConfig(), handGaitParams(), dir);
     EXPECT_FALSE(trainer.run(nullptr, &stop));
   }
   RolloutBackend backend;
   TrainConfig other = tinyConfig();
   other.seed = 7;
-  EXPECT_THROW(Trainer(backend, shortTask(), other, handGait(), dir), std::runtime_error);
+  EXPECT_THROW(Trainer(backend, shortTask(), other, handGaitParams(), dir), std::runtime_error);
 }
 
 // The graph backend drives the same CpgSearch as the in-process trainer: with es0's scan, phase
@@ -183,14 +182,14 @@ TEST(SerialBackend, AStopAndStartInOneProcessRestartsTheCompensatorPhaseFromItsS
   const std::string ref = freshDir("restart_ref"), dir = freshDir("restart");
   {
     RolloutBackend backend;
-    Trainer trainer(backend, shortTask(), tinyConfig(), handGait(), ref);
+    Trainer trainer(backend, shortTask(), tinyConfig(), handGaitParams(), ref);
     ASSERT_TRUE(trainer.run());
   }
   RolloutBackend backend;
   std::atomic<bool> stop{false};
   backend.stop = &stop;
   backend.stop_after = 12;  // the first sac1 episode (1-10: es0, 11: its verification)
-  Trainer trainer(backend, shortTask(), tinyConfig(), handGait(), dir);
+  Trainer trainer(backend, shortTask(), tinyConfig(), handGaitParams(), dir);
   EXPECT_FALSE(trainer.run(nullptr, &stop));
   EXPECT_EQ(trainer.completedPhases(), 1);
   EXPECT_EQ(trainer.episodes(), 10);
