@@ -16,6 +16,7 @@
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/episode/rollout.h"
 #include "asc_fish/core/episode/task.h"
+#include "asc_fish/core/training/path_controller.h"
 #include "asc_fish/core/util/tool_args.h"
 
 using namespace asc_fish;
@@ -54,16 +55,8 @@ int main(int argc, char** argv) {
     std::unique_ptr<Compensator> policy;
     if (!policy_path.empty()) {
       // The file names its own algorithm, sizes and scale; load() checks them again.
-      const PolicyFileContents c = readPolicyFile(policy_path);
-      CompensatorConfig cc;
-      cc.algorithm = c.algorithm;
-      cc.obs_dim = kCompensatorObsDim;
-      cc.act_dim = kNumJoints;
-      cc.hidden_sizes = c.hidden_sizes;
-      cc.action_scale = c.action_scale;
-      policy = makeCompensator(cc);
-      policy->load(policy_path);
-      mux.compensation_limit = std::max(mux.compensation_limit, cc.action_scale);
+      policy = loadPolicyCompensator(policy_path);
+      mux.compensation_limit = std::max(mux.compensation_limit, policy->actionScale());
     }
     Rollout rollout(sim, task, HopfCpg::Options{}, mux);
     Rollout::Options o;

@@ -17,19 +17,11 @@
 #include "asc_fish/core/sim/sim_recording.h"
 #include "asc_fish/core/sysid/synthetic_fish.h"
 #include "asc_fish/core/sysid/system_identification.h"
+#include "asc_fish/core/util/tool_args.h"
 
 using namespace asc_fish;
 
 namespace {
-
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
 
 constexpr const char* kUsage =
     "usage: sysid_synthetic [--model PATH] [--seconds T] [--free K1,K2,..] [--delay-true N] [--delays 0,1,2]\n"

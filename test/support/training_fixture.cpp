@@ -15,4 +15,11 @@ TrainConfig tinyTrainConfig() {
 
 CpgParams handGaitParams() { return loadCpgParams(handGaitPath()); }
 
+TaskSpec shortTask1(double target_x, double time_limit) {
+  TaskSpec t = loadTaskSpec(std::string(ASC_FISH_SOURCE_DIR) + "/config/task1.yaml");
+  t.targets = {Eigen::Vector2d(target_x, 0.0)};
+  t.time_limit = time_limit;
+  return t;
+}
+
 }  // namespace asc_fish

@@ -9,6 +9,7 @@
 
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/sysid/system_identification.h"
+#include "asc_fish/core/util/tool_args.h"
 #include "asc_fish/core/sim/world_params.h"
 
 namespace asc_fish {
@@ -38,15 +39,6 @@ the fitted model XML and a report.
   --outlier-distance M   tracker jump treated as an outlier (default 0.1 m)
   --position-scale M, --heading-scale RAD, --velocity-scale MPS, --huber K   error scales and loss
 )";
-
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
 
 std::string summaryLine(const TrajectoryErrorSummary& s) {
   std::ostringstream o;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
 
 namespace asc_fish {
 namespace {
@@ -104,6 +105,15 @@ void ToolArgs::parseOne(const std::string& flag, const std::string& v) const {
     }
     *r->out = x;
   }
+}
+
+std::vector<std::string> splitList(const std::string& comma_separated) {
+  std::vector<std::string> out;
+  std::stringstream ss(comma_separated);
+  for (std::string item; std::getline(ss, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
 }
 
 void ToolArgs::fail(const std::string& why) const {

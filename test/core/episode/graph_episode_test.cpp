@@ -14,12 +14,7 @@ using namespace asc_fish;
 
 namespace {
 
-TaskSpec shortTask() {
-  TaskSpec t = loadTaskSpec(std::string(ASC_FISH_SOURCE_DIR) + "/config/task1.yaml");
-  t.targets = {Eigen::Vector2d(0.6, 0.0)};
-  t.time_limit = 8.0;
-  return t;
-}
+TaskSpec shortTask() { return shortTask1(0.6, 8.0); }
 
 // The in-process episode the graph's states are taken from.
 RolloutResult recordedRollout() {

@@ -16,12 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-TaskSpec shortTask() {
-  TaskSpec t = loadTaskSpec(std::string(ASC_FISH_SOURCE_DIR) + "/config/task1.yaml");
-  t.targets = {Eigen::Vector2d(0.6, 0.0)};
-  t.time_limit = 6.0;
-  return t;
-}
+TaskSpec shortTask() { return shortTask1(0.6, 6.0); }
 
 std::string freshDir(const std::string& name) { return freshTestDir("asc_trainer_" + name); }
 

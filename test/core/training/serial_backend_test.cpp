@@ -19,12 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-TaskSpec shortTask() {
-  TaskSpec t = loadTaskSpec(std::string(ASC_FISH_SOURCE_DIR) + "/config/task1.yaml");
-  t.targets = {Eigen::Vector2d(0.4, 0.0)};
-  t.time_limit = 4.0;
-  return t;
-}
+TaskSpec shortTask() { return shortTask1(0.4, 4.0); }
 
 TrainConfig tinyConfig() {
   return trainConfigFromYaml(

@@ -87,3 +87,9 @@ TEST(ToolArgsDeathTest, HelpPrintsTheUsageOnStdoutAndSucceeds) {
   EXPECT_EXIT(parse({"--count", "3", "--help"}), ::testing::ExitedWithCode(0), "^$");
   EXPECT_EXIT(parse({"-h"}), ::testing::ExitedWithCode(0), "^$");
 }
+
+TEST(ToolArgs, SplitListDropsEmptyItems) {
+  EXPECT_EQ(splitList("a,b,,c,"), (std::vector<std::string>{"a", "b", "c"}));
+  EXPECT_EQ(splitList("5"), (std::vector<std::string>{"5"}));
+  EXPECT_TRUE(splitList("").empty());
+}

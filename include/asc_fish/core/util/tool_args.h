@@ -75,4 +75,7 @@ class ToolArgs {
   std::vector<Switch> switches_;
 };
 
+// "a,b,,c" -> {"a", "b", "c"}: a flag's comma-separated list (empty items dropped).
+std::vector<std::string> splitList(const std::string& comma_separated);
+
 }  // namespace asc_fish
