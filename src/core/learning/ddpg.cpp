@@ -8,13 +8,9 @@ namespace asc_fish {
 
 template <typename S>
 DdpgT<S>::DdpgT(const CompensatorConfig& config)
-    : config_(checkedCompensatorConfig(config, "ddpg", "Ddpg")),
-      obs_dim_(config.obs_dim),
-      act_dim_(config.act_dim),
+    : Base(config, "ddpg", "Ddpg"),
       actor_(config.obs_dim, config.hidden_sizes, config.act_dim, activationFromName(config.activation)),
-      q_(config.obs_dim + config.act_dim, config.hidden_sizes, 1, activationFromName(config.activation)),
-      buffer_(config.obs_dim, config.act_dim, config.buffer_capacity),
-      rng_(config.seed) {
+      q_(config.obs_dim + config.act_dim, config.hidden_sizes, 1, activationFromName(config.activation)) {
   actor_.initialise(rng_);
   q_.initialise(rng_);
   actor_target_ = actor_;
@@ -23,36 +19,16 @@ DdpgT<S>::DdpgT(const CompensatorConfig& config)
   adam.lr = config.lr;
   actor_opt_ = Adam<S>(actor_.numParams(), adam);
   q_opt_ = Adam<S>(q_.numParams(), adam);
+  this->setFileContents({&actor_, &q_, &actor_target_, &q_target_}, {}, {&actor_opt_, &q_opt_});
 }
 
 template <typename S>
-Eigen::VectorXd DdpgT<S>::act(const Eigen::VectorXd& obs, bool deterministic) {
-  if (obs.size() != obs_dim_ || !obs.allFinite()) {
-    throw std::invalid_argument("Ddpg::act: observation of size " + std::to_string(obs.size()) +
-                                (obs.allFinite() ? "" : " with non-finite entries") +
-                                "; expected " + std::to_string(obs_dim_) + " finite values");
+Eigen::VectorXd DdpgT<S>::policyAction(bool deterministic) {
+  Eigen::VectorXd y = actor_.forward(obs_one_, c_act_).col(0).template cast<double>().array().tanh().matrix();
+  if (!deterministic) {
+    for (int i = 0; i < act_dim_; ++i) y[i] = std::clamp(y[i] + config_.exploration_noise * rng_.normal(), -1.0, 1.0);
   }
-  Eigen::VectorXd y(act_dim_);
-  if (!deterministic && steps_seen_ < config_.random_steps) {
-    for (int i = 0; i < act_dim_; ++i) y[i] = rng_.uniform(-1.0, 1.0);
-  } else {
-    obs_one_ = obs.cast<S>();
-    y = actor_.forward(obs_one_, c_act_).col(0).template cast<double>().array().tanh().matrix();
-    if (!deterministic) {
-      for (int i = 0; i < act_dim_; ++i) {
-        y[i] = std::clamp(y[i] + config_.exploration_noise * rng_.normal(), -1.0, 1.0);
-      }
-    }
-  }
-  if (!y.allFinite()) throw std::runtime_error("Ddpg::act: the policy produced a non-finite action");
-  return config_.action_scale * y;
-}
-
-template <typename S>
-void DdpgT<S>::observe(const Eigen::VectorXd& obs, const Eigen::VectorXd& action, double reward,
-                       const Eigen::VectorXd& next_obs, bool done) {
-  buffer_.add(obs, normalisedAction(action, config_.action_scale, "Ddpg::observe"), reward, next_obs, done);
-  ++steps_seen_;
+  return y;
 }
 
 template <typename S>
@@ -111,47 +87,6 @@ UpdateStats DdpgT<S>::update() {
   ++updates_;
   stats.updated = true;
   return stats;
-}
-
-template <typename S>
-std::vector<double> DdpgT<S>::packValues() const {
-  std::vector<double> v;
-  for (const Mlp<S>* net : {&actor_, &q_, &actor_target_, &q_target_}) {
-    for (Eigen::Index i = 0; i < net->numParams(); ++i) v.push_back(net->params()[i]);
-  }
-  return v;
-}
-
-template <typename S>
-void DdpgT<S>::save(const std::string& path) const {
-  savePolicyValues(path, "ddpg", config_, packValues());
-}
-
-template <typename S>
-void DdpgT<S>::unpackValues(const std::vector<double>& values) {
-  std::size_t k = 0;
-  for (Mlp<S>* net : {&actor_, &q_, &actor_target_, &q_target_}) {
-    for (Eigen::Index i = 0; i < net->numParams(); ++i) net->params()[i] = static_cast<S>(values[k++]);
-  }
-}
-
-template <typename S>
-void DdpgT<S>::load(const std::string& path) {
-  unpackValues(loadPolicyValues(path, config_, packValues().size()));
-  // The optimiser moments belong to the parameters they were accumulated for.
-  actor_opt_.reset();
-  q_opt_.reset();
-}
-
-template <typename S>
-void DdpgT<S>::saveLearner(const std::string& path) const {
-  saveLearnerFile<S>(path, "ddpg", config_, packValues(), {&actor_opt_, &q_opt_}, buffer_, rng_, steps_seen_, updates_);
-}
-
-template <typename S>
-void DdpgT<S>::loadLearner(const std::string& path) {
-  const LearnerRefs<S> refs{{&actor_opt_, &q_opt_}, &buffer_, &rng_, &steps_seen_, &updates_};
-  unpackValues(loadLearnerFile(path, config_, packValues().size(), refs));
 }
 
 template class DdpgT<float>;

@@ -15,16 +15,12 @@ constexpr double kLog2 = 0.69314718055994530942;
 
 template <typename S>
 SacT<S>::SacT(const CompensatorConfig& config)
-    : config_(checkedCompensatorConfig(config, "sac", "Sac")),
-      obs_dim_(config.obs_dim),
-      act_dim_(config.act_dim),
+    : Base(config, "sac", "Sac"),
       target_entropy_(config.target_entropy == 0.0 ? -static_cast<double>(config.act_dim)
                                                    : config.target_entropy),
       actor_(config.obs_dim, config.hidden_sizes, 2 * config.act_dim, activationFromName(config.activation)),
       q1_(config.obs_dim + config.act_dim, config.hidden_sizes, 1, activationFromName(config.activation)),
-      q2_(config.obs_dim + config.act_dim, config.hidden_sizes, 1, activationFromName(config.activation)),
-      buffer_(config.obs_dim, config.act_dim, config.buffer_capacity),
-      rng_(config.seed) {
+      q2_(config.obs_dim + config.act_dim, config.hidden_sizes, 1, activationFromName(config.activation)) {
   actor_.initialise(rng_);
   q1_.initialise(rng_);
   q2_.initialise(rng_);
@@ -38,6 +34,8 @@ SacT<S>::SacT(const CompensatorConfig& config)
   alpha_opt_ = Adam<S>(1, adam);
   log_alpha_ = Vector::Constant(1, static_cast<S>(std::log(config.initial_alpha)));
   grad_alpha_ = Vector::Zero(1);
+  this->setFileContents({&actor_, &q1_, &q2_, &q1_target_, &q2_target_}, {&log_alpha_[0]},
+                        {&actor_opt_, &q1_opt_, &q2_opt_, &alpha_opt_});
 }
 
 template <typename S>
@@ -73,36 +71,16 @@ void SacT<S>::samplePolicy(const Matrix& obs, const Matrix& eps, Matrix* y, RowV
 }
 
 template <typename S>
-Eigen::VectorXd SacT<S>::act(const Eigen::VectorXd& obs, bool deterministic) {
-  if (obs.size() != obs_dim_ || !obs.allFinite()) {
-    throw std::invalid_argument("Sac::act: observation of size " + std::to_string(obs.size()) +
-                                (obs.allFinite() ? "" : " with non-finite entries") +
-                                "; expected " + std::to_string(obs_dim_) + " finite values");
-  }
-  Eigen::VectorXd y(act_dim_);
-  if (!deterministic && steps_seen_ < config_.random_steps) {
-    for (int i = 0; i < act_dim_; ++i) y[i] = rng_.uniform(-1.0, 1.0);
+Eigen::VectorXd SacT<S>::policyAction(bool deterministic) {
+  eps_one_.resize(act_dim_, 1);
+  // The deployed action is the mean's squash, tanh(mu): the sample with eps = 0.
+  if (deterministic) {
+    eps_one_.setZero();
   } else {
-    obs_one_ = obs.cast<S>();
-    eps_one_.resize(act_dim_, 1);
-    // The deployed action is the mean's squash, tanh(mu): the sample with eps = 0.
-    if (deterministic) {
-      eps_one_.setZero();
-    } else {
-      rng_.fillNormal(eps_one_);
-    }
-    policyForward(obs_one_, eps_one_, work_act_);
-    y = work_act_.y.col(0).template cast<double>();
+    rng_.fillNormal(eps_one_);
   }
-  if (!y.allFinite()) throw std::runtime_error("Sac::act: the policy produced a non-finite action");
-  return config_.action_scale * y;
-}
-
-template <typename S>
-void SacT<S>::observe(const Eigen::VectorXd& obs, const Eigen::VectorXd& action, double reward,
-                      const Eigen::VectorXd& next_obs, bool done) {
-  buffer_.add(obs, normalisedAction(action, config_.action_scale, "Sac::observe"), reward, next_obs, done);
-  ++steps_seen_;
+  policyForward(obs_one_, eps_one_, work_act_);
+  return work_act_.y.col(0).template cast<double>();
 }
 
 template <typename S>
@@ -222,51 +200,6 @@ UpdateStats SacT<S>::update() {
   stats.alpha = alpha();
   stats.entropy = -static_cast<double>(log_prob_.mean());
   return stats;
-}
-
-template <typename S>
-std::vector<double> SacT<S>::packValues() const {
-  std::vector<double> v;
-  for (const Mlp<S>* net : {&actor_, &q1_, &q2_, &q1_target_, &q2_target_}) {
-    for (Eigen::Index i = 0; i < net->numParams(); ++i) v.push_back(net->params()[i]);
-  }
-  v.push_back(log_alpha_[0]);
-  return v;
-}
-
-template <typename S>
-void SacT<S>::save(const std::string& path) const {
-  savePolicyValues(path, "sac", config_, packValues());
-}
-
-template <typename S>
-void SacT<S>::unpackValues(const std::vector<double>& values) {
-  std::size_t k = 0;
-  for (Mlp<S>* net : {&actor_, &q1_, &q2_, &q1_target_, &q2_target_}) {
-    for (Eigen::Index i = 0; i < net->numParams(); ++i) net->params()[i] = static_cast<S>(values[k++]);
-  }
-  log_alpha_[0] = static_cast<S>(values[k]);
-}
-
-template <typename S>
-void SacT<S>::load(const std::string& path) {
-  unpackValues(loadPolicyValues(path, config_, packValues().size()));
-  // The optimiser moments belong to the parameters they were accumulated for.
-  actor_opt_.reset();
-  q1_opt_.reset();
-  q2_opt_.reset();
-  alpha_opt_.reset();
-}
-
-template <typename S>
-void SacT<S>::saveLearner(const std::string& path) const {
-  saveLearnerFile<S>(path, "sac", config_, packValues(), {&actor_opt_, &q1_opt_, &q2_opt_, &alpha_opt_}, buffer_, rng_, steps_seen_, updates_);
-}
-
-template <typename S>
-void SacT<S>::loadLearner(const std::string& path) {
-  const LearnerRefs<S> refs{{&actor_opt_, &q1_opt_, &q2_opt_, &alpha_opt_}, &buffer_, &rng_, &steps_seen_, &updates_};
-  unpackValues(loadLearnerFile(path, config_, packValues().size(), refs));
 }
 
 template class SacT<float>;

@@ -14,25 +14,17 @@
 // normalised action y, so the whole learner is independent of K_l except for the output scale.
 //
 // Scalar type: float for speed (Sac); double (SacD) for the finite-difference gradient tests.
-#include <Eigen/Core>
 #include <string>
 
-#include "asc_fish/core/learning/adam.h"
-#include "asc_fish/core/learning/compensator.h"
-#include "asc_fish/core/learning/learner_file.h"
-#include "asc_fish/core/learning/mlp.h"
-#include "asc_fish/core/util/random.h"
-#include "asc_fish/core/learning/replay_buffer.h"
+#include "asc_fish/core/learning/actor_critic.h"
 
 namespace asc_fish {
 
 template <typename S>
-class SacT : public Compensator {
+class SacT : public ActorCriticT<S> {
  public:
-  using Matrix = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
-  using Vector = Eigen::Matrix<S, Eigen::Dynamic, 1>;
-  using RowVector = Eigen::Matrix<S, 1, Eigen::Dynamic>;
-  using Batch = typename ReplayBuffer<S>::Batch;
+  using Base = ActorCriticT<S>;
+  using typename Base::Batch, typename Base::Matrix, typename Base::RowVector, typename Base::Vector;
 
   // log sigma is clamped to this range (CleanRL/SB3 use the same), outside it its gradient is 0.
   static constexpr double kLogStdMin = -5.0;
@@ -41,18 +33,7 @@ class SacT : public Compensator {
   // Throws std::invalid_argument for a bad config (or one whose algorithm is not "sac").
   explicit SacT(const CompensatorConfig& config);
 
-  std::string algorithm() const override { return "sac"; }
-  const CompensatorConfig& config() const override { return config_; }
-  Eigen::VectorXd act(const Eigen::VectorXd& obs, bool deterministic) override;
-  void observe(const Eigen::VectorXd& obs, const Eigen::VectorXd& action, double reward,
-               const Eigen::VectorXd& next_obs, bool done) override;
   UpdateStats update() override;
-  long bufferSize() const override { return static_cast<long>(buffer_.size()); }
-  long updates() const override { return updates_; }
-  void save(const std::string& path) const override;
-  void load(const std::string& path) override;
-  void saveLearner(const std::string& path) const override;
-  void loadLearner(const std::string& path) override;
 
   double alpha() const;
   double targetEntropy() const { return target_entropy_; }
@@ -90,19 +71,16 @@ class SacT : public Compensator {
   };
   // Forward of the actor on obs with noise eps into w (y, log_prob, and what backward needs).
   void policyForward(const Matrix& obs, const Matrix& eps, PolicyWork& w);
-  std::vector<double> packValues() const;
-  void unpackValues(const std::vector<double>& values);
+  // tanh(mu) when deterministic, else tanh(mu + sigma eps).
+  Eigen::VectorXd policyAction(bool deterministic) override;
 
-  CompensatorConfig config_;
-  int obs_dim_ = 0, act_dim_ = 0;
+  // The shared state, by name (a dependent base's members are not found otherwise).
+  using Base::act_dim_, Base::buffer_, Base::config_, Base::obs_dim_, Base::obs_one_, Base::rng_, Base::updates_;
+
   double target_entropy_ = 0.0;
   Mlp<S> actor_, q1_, q2_, q1_target_, q2_target_;
   Adam<S> actor_opt_, q1_opt_, q2_opt_, alpha_opt_;
   Vector log_alpha_;
-  ReplayBuffer<S> buffer_;
-  Rng rng_;
-  long steps_seen_ = 0;
-  long updates_ = 0;
 
   // Workspaces, reused every update so the hot loop does not allocate.
   Batch batch_;
@@ -111,7 +89,7 @@ class SacT : public Compensator {
   RowVector target_, log_prob_;
   PolicyWork work_next_, work_pi_, work_act_;
   typename Mlp<S>::Cache c_q1_, c_q2_, c_q1t_, c_q2t_;
-  Matrix obs_one_, eps_one_;
+  Matrix eps_one_;
 };
 
 extern template class SacT<float>;

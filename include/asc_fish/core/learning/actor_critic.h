@@ -1,0 +1,77 @@
+#pragma once
+// What Sac and Ddpg share: a config checked for the algorithm, a replay buffer of normalised
+// actions, one random stream, act() (uniform random actions for the first random_steps steps,
+// then the policy; the output scaled by K_l) and the policy and learner files (the networks'
+// parameters in a fixed order, then the optimisers, buffer, random stream and counters). A learner
+// supplies its policy's tanh-space action and, in its constructor, the networks, extra values and
+// optimisers its files hold (setFileContents).
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "asc_fish/core/learning/adam.h"
+#include "asc_fish/core/learning/compensator.h"
+#include "asc_fish/core/learning/mlp.h"
+#include "asc_fish/core/learning/replay_buffer.h"
+#include "asc_fish/core/util/random.h"
+
+namespace asc_fish {
+
+template <typename S>
+class ActorCriticT : public Compensator {
+ public:
+  using Matrix = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vector = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+  using RowVector = Eigen::Matrix<S, 1, Eigen::Dynamic>;
+  using Batch = typename ReplayBuffer<S>::Batch;
+
+  // The file contents point into the learner itself.
+  ActorCriticT(const ActorCriticT&) = delete;
+  ActorCriticT& operator=(const ActorCriticT&) = delete;
+
+  std::string algorithm() const override { return algorithm_; }
+  const CompensatorConfig& config() const override { return config_; }
+  Eigen::VectorXd act(const Eigen::VectorXd& obs, bool deterministic) override;
+  void observe(const Eigen::VectorXd& obs, const Eigen::VectorXd& action, double reward,
+               const Eigen::VectorXd& next_obs, bool done) override;
+  long bufferSize() const override { return static_cast<long>(buffer_.size()); }
+  long updates() const override { return updates_; }
+  void save(const std::string& path) const override;
+  void load(const std::string& path) override;
+  void saveLearner(const std::string& path) const override;
+  void loadLearner(const std::string& path) override;
+
+ protected:
+  // Throws std::invalid_argument for a bad config or one whose algorithm is not `algorithm`
+  // (class_name, e.g. "Sac", prefixes the errors of act and observe).
+  ActorCriticT(const CompensatorConfig& config, const std::string& algorithm, const std::string& class_name);
+
+  // The policy's action in tanh space ([-1, 1] per joint) for obs_one_, the observation act() was
+  // given; deterministic: the deployed action, else an exploring one.
+  virtual Eigen::VectorXd policyAction(bool deterministic) = 0;
+  // What the files hold, in their order: the networks' parameters, then the extra values (Sac's
+  // log alpha); the learner file also the optimisers' moments.
+  void setFileContents(std::vector<Mlp<S>*> networks, std::vector<S*> extra_values, std::vector<Adam<S>*> optimisers);
+
+  CompensatorConfig config_;
+  int obs_dim_ = 0, act_dim_ = 0;
+  ReplayBuffer<S> buffer_;
+  Rng rng_;
+  long steps_seen_ = 0;
+  long updates_ = 0;
+  Matrix obs_one_;
+
+ private:
+  std::vector<double> packValues() const;
+  void unpackValues(const std::vector<double>& values);
+
+  std::string algorithm_, class_name_;
+  std::vector<Mlp<S>*> networks_;
+  std::vector<S*> extra_values_;
+  std::vector<Adam<S>*> optimisers_;
+};
+
+extern template class ActorCriticT<float>;
+extern template class ActorCriticT<double>;
+
+}  // namespace asc_fish
