@@ -4,58 +4,15 @@
 
 #include <cmath>
 
+#include "support/learner_fixture.h"
 #include "support/pendulum.h"
 
 namespace asc_fish {
 namespace {
 
-CompensatorConfig smallConfig() {
-  CompensatorConfig c;
-  c.algorithm = "ddpg";
-  c.obs_dim = 3;
-  c.act_dim = 2;
-  c.hidden_sizes = {6, 5};
-  c.action_scale = 0.02;
-  c.batch_size = 7;
-  c.update_after = 0;
-  c.seed = 4;
-  return c;
-}
+CompensatorConfig smallConfig() { return smallLearnerConfig("ddpg"); }
 
-DdpgD::Batch randomBatch(int n, Rng& rng) {
-  DdpgD::Batch b;
-  b.obs.resize(3, n);
-  b.next_obs.resize(3, n);
-  b.action.resize(2, n);
-  b.reward.resize(n);
-  b.done.resize(n);
-  rng.fillNormal(b.obs);
-  rng.fillNormal(b.next_obs);
-  for (int j = 0; j < n; ++j) {
-    b.action(0, j) = rng.uniform(-1, 1);
-    b.action(1, j) = rng.uniform(-1, 1);
-    b.reward[j] = rng.normal();
-    b.done[j] = j % 2 == 0 ? 1.0 : 0.0;
-  }
-  return b;
-}
-
-template <typename F>
-void expectGradientMatches(Eigen::VectorXd& params, const Eigen::VectorXd& grad, F loss,
-                           const char* what) {
-  ASSERT_EQ(params.size(), grad.size());
-  const double h = 1e-6;
-  for (Eigen::Index i = 0; i < params.size(); ++i) {
-    const double keep = params[i];
-    params[i] = keep + h;
-    const double up = loss();
-    params[i] = keep - h;
-    const double down = loss();
-    params[i] = keep;
-    const double fd = (up - down) / (2 * h);
-    EXPECT_NEAR(grad[i], fd, 1e-6 * std::max(1.0, std::abs(fd))) << what << " parameter " << i;
-  }
-}
+DdpgD::Batch randomBatch(int n, Rng& rng) { return randomLearnerBatch(3, 2, n, rng, 2); }
 
 TEST(Ddpg, CriticAndActorGradientsMatchFiniteDifferences) {
   DdpgD ddpg(smallConfig());

@@ -5,57 +5,15 @@
 
 #include <cmath>
 
+#include "support/learner_fixture.h"
 #include "support/pendulum.h"
 
 namespace asc_fish {
 namespace {
 
-CompensatorConfig smallConfig() {
-  CompensatorConfig c;
-  c.algorithm = "sac";
-  c.obs_dim = 3;
-  c.act_dim = 2;
-  c.hidden_sizes = {6, 5};
-  c.action_scale = 0.02;
-  c.batch_size = 7;
-  c.update_after = 0;
-  c.seed = 4;
-  return c;
-}
+CompensatorConfig smallConfig() { return smallLearnerConfig("sac"); }
 
-SacD::Batch randomBatch(int obs_dim, int act_dim, int n, Rng& rng) {
-  SacD::Batch b;
-  b.obs.resize(obs_dim, n);
-  b.next_obs.resize(obs_dim, n);
-  b.action.resize(act_dim, n);
-  b.reward.resize(n);
-  b.done.resize(n);
-  rng.fillNormal(b.obs);
-  rng.fillNormal(b.next_obs);
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < act_dim; ++i) b.action(i, j) = rng.uniform(-1, 1);
-    b.reward[j] = rng.normal();
-    b.done[j] = j % 3 == 0 ? 1.0 : 0.0;
-  }
-  return b;
-}
-
-template <typename F>
-void expectGradientMatches(Eigen::VectorXd& params, const Eigen::VectorXd& grad, F loss,
-                           const char* what) {
-  ASSERT_EQ(params.size(), grad.size());
-  const double h = 1e-6;
-  for (Eigen::Index i = 0; i < params.size(); ++i) {
-    const double keep = params[i];
-    params[i] = keep + h;
-    const double up = loss();
-    params[i] = keep - h;
-    const double down = loss();
-    params[i] = keep;
-    const double fd = (up - down) / (2 * h);
-    EXPECT_NEAR(grad[i], fd, 1e-6 * std::max(1.0, std::abs(fd))) << what << " parameter " << i;
-  }
-}
+SacD::Batch randomBatch(int obs_dim, int act_dim, int n, Rng& rng) { return randomLearnerBatch(obs_dim, act_dim, n, rng, 3); }
 
 TEST(Sac, CriticLossGradientMatchesFiniteDifferences) {
   SacD sac(smallConfig());

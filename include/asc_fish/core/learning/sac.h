@@ -23,12 +23,12 @@ namespace asc_fish {
 template <typename S>
 class SacT : public ActorCriticT<S> {
  public:
-  using Base = ActorCriticT<S>;
-  using typename Base::Batch, typename Base::Matrix, typename Base::RowVector, typename Base::Vector;
-
   // log sigma is clamped to this range (CleanRL/SB3 use the same), outside it its gradient is 0.
   static constexpr double kLogStdMin = -5.0;
   static constexpr double kLogStdMax = 2.0;
+
+  using Base = ActorCriticT<S>;
+  using typename Base::Batch, typename Base::Matrix, typename Base::RowVector, typename Base::Vector;
 
   // Throws std::invalid_argument for a bad config (or one whose algorithm is not "sac").
   explicit SacT(const CompensatorConfig& config);
