@@ -52,6 +52,14 @@ void ActorCriticT<S>::observe(const Eigen::VectorXd& obs, const Eigen::VectorXd&
 }
 
 template <typename S>
+void ActorCriticT<S>::criticGradient(Mlp<S>& critic, typename Mlp<S>::Cache& cache, const Matrix& q,
+                                     const RowVector& target, S inv_n, Matrix& d_q, Vector* grad) {
+  grad->setZero(critic.numParams());
+  d_q = S(2) * inv_n * (q - target);
+  critic.backward(cache, d_q, grad, nullptr);
+}
+
+template <typename S>
 std::vector<double> ActorCriticT<S>::packValues() const {
   std::vector<double> v;
   for (const Mlp<S>* net : networks_) {

@@ -44,11 +44,7 @@ double DdpgT<S>::criticLoss(const Batch& batch, Vector* grad_q) {
   const Matrix& q = q_.forward(sa_, c_q_);
   const S inv_n = S(1) / static_cast<S>(n);
   const double loss = static_cast<double>((q - target_).squaredNorm() * inv_n);
-  if (grad_q != nullptr) {
-    grad_q->setZero(q_.numParams());
-    d_q_ = S(2) * inv_n * (q - target_);
-    q_.backward(c_q_, d_q_, grad_q, nullptr);
-  }
+  if (grad_q != nullptr) this->criticGradient(q_, c_q_, q, target_, inv_n, d_q_, grad_q);
   return loss;
 }
 

@@ -104,16 +104,8 @@ double SacT<S>::criticLoss(const Batch& batch, const Matrix& eps_next, Vector* g
   const S inv_n = S(1) / static_cast<S>(n);
   const double loss = static_cast<double>(((q1 - target_).squaredNorm() +
                                            (q2 - target_).squaredNorm()) * inv_n);
-  if (grad_q1 != nullptr) {
-    grad_q1->setZero(q1_.numParams());
-    d_q_ = S(2) * inv_n * (q1 - target_);
-    q1_.backward(c_q1_, d_q_, grad_q1, nullptr);
-  }
-  if (grad_q2 != nullptr) {
-    grad_q2->setZero(q2_.numParams());
-    d_q_ = S(2) * inv_n * (q2 - target_);
-    q2_.backward(c_q2_, d_q_, grad_q2, nullptr);
-  }
+  if (grad_q1 != nullptr) this->criticGradient(q1_, c_q1_, q1, target_, inv_n, d_q_, grad_q1);
+  if (grad_q2 != nullptr) this->criticGradient(q2_, c_q2_, q2, target_, inv_n, d_q_, grad_q2);
   return loss;
 }
 

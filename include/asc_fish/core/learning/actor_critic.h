@@ -53,6 +53,11 @@ class ActorCriticT : public Compensator {
   // log alpha); the learner file also the optimisers' moments.
   void setFileContents(std::vector<Mlp<S>*> networks, std::vector<S*> extra_values, std::vector<Adam<S>*> optimisers);
 
+  // d mean((q - target)^2) / d critic parameters into *grad, q being the critic's output of the
+  // forward pass that filled cache (d_q: the workspace for d loss / d q, inv_n: 1 / batch size).
+  static void criticGradient(Mlp<S>& critic, typename Mlp<S>::Cache& cache, const Matrix& q, const RowVector& target,
+                             S inv_n, Matrix& d_q, Vector* grad);
+
   CompensatorConfig config_;
   int obs_dim_ = 0, act_dim_ = 0;
   ReplayBuffer<S> buffer_;
