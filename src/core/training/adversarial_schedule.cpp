@@ -110,13 +110,16 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
     read(k, "observation", &c.compensator.observation, where);
     read(k, "course_weight", &c.compensator.course_weight, where);
   }
-  c.es.seed = c.seed;
-  c.es.threads = c.threads;
-  c.compensator.seed = c.seed;
+  c.setSeed(c.seed);
+  c.setThreads(c.threads);
   c.validate();
   c.compensator.obs_dim = observationDim(c.compensator.observation);
   return c;
 }
+
+void TrainConfig::setSeed(std::uint64_t s) { seed = es.seed = compensator.seed = s; }
+
+void TrainConfig::setThreads(int n) { threads = es.threads = n; }
 
 TrainConfig loadTrainConfig(const std::string& path) {
   return trainConfigFromYaml(loadYamlFile<std::invalid_argument>(path, "training config"), path);

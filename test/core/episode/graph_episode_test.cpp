@@ -8,19 +8,13 @@
 
 #include "asc_fish/core/episode/graph_episode.h"
 #include "asc_fish/core/episode/rollout.h"
+#include "support/training_fixture.h"
 
 using namespace asc_fish;
 
 namespace {
 
-TaskSpec shortTask() {
-  TaskSpec t = loadTaskSpec(std::string(ASC_FISH_SOURCE_DIR) + "/config/task1.yaml");
-  t.targets = {Eigen::Vector2d(0.6, 0.0)};
-  t.time_limit = 8.0;
-  return t;
-}
-
-CpgParams handGait() { return loadCpgParams(std::string(ASC_FISH_SOURCE_DIR) + "/config/cpg_hand_gait.yaml"); }
+TaskSpec shortTask() { return shortTask1(0.6, 8.0); }
 
 // The in-process episode the graph's states are taken from.
 RolloutResult recordedRollout() {
@@ -28,7 +22,7 @@ RolloutResult recordedRollout() {
   Rollout rollout(sim, shortTask());
   Rollout::Options o;
   o.record_trajectory = true;
-  return rollout.run(handGait(), o);
+  return rollout.run(handGaitParams(), o);
 }
 
 }  // namespace
