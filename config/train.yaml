@@ -26,3 +26,6 @@ compensator:
   gamma: 0.99
   tau: 0.005
   update_after: 1000
+  observation: heading     # heading (the paper's 18 entries) | course (+ the filtered course error:
+                           # docs/robustness.md, "A compensator that can steer")
+  course_weight: 0.0       # course only: learning reward = eq. 7 - course_weight * |course error| (rad)
