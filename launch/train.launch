@@ -9,7 +9,7 @@
   <arg name="backend" default="inproc" doc="inproc | graph"/>
   <arg name="record" default="true" doc="rosbag of the graph's topics (launch/record.launch)"/>
   <arg name="results_dir" default="$(env HOME)/.ros/asc_fish_results/$(arg task)_seed$(arg seed)"/>
-  <arg name="init" default="hand" doc="hand | random | a CPG parameter file"/>
+  <arg name="init" default="hand" doc="hand | random | random:N | a CPG parameter file"/>
   <arg name="train_config" default="$(find asc_fish)/config/train.yaml"/>
   <arg name="threads" default="2"/>
   <arg name="demo" default="true" doc="inproc: a demonstration episode through the graph after each phase"/>

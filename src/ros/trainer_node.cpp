@@ -83,19 +83,17 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
   }
   try {
     p.config = loadTrainConfig(p.train_config_path);
-    if (p.seed >= 0) p.config.seed = p.config.es.seed = p.config.compensator.seed = static_cast<std::uint64_t>(p.seed);
-    p.config.threads = p.config.es.threads = p.threads;
+    if (p.seed >= 0) p.config.setSeed(static_cast<std::uint64_t>(p.seed));
+    p.config.setThreads(p.threads);
     if (!randomisation.empty()) p.config.randomisation = randomisation;
     p.config.validate();
   } catch (const std::exception& e) {
     r.fail("train_config", "= '" + p.train_config_path + "': " + e.what());
   }
   try {
-    if (p.init == "hand") p.initial = loadCpgParams(kSource + "/config/cpg_hand_gait.yaml");
-    else if (p.init == "random") p.initial = randomCpgParams(p.config.seed);
-    else p.initial = loadCpgParams(p.init);
+    p.initial = initialGait(p.init, p.config.seed);
   } catch (const std::exception& e) {
-    r.fail("init", "= '" + p.init + "' (hand, random or a CPG parameter file): " + e.what());
+    r.fail("init", "= '" + p.init + "' (hand, random, random:N or a CPG parameter file): " + e.what());
   }
   if (!p.config.randomisation.empty()) {
     // A real fish swims in the one world there is: only the simulator's can be changed.
