@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "asc_fish/core/episode/policy_compensation.h"
 #include "asc_fish/core/learning/compensator.h"
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/cpg/cpg_params.h"
@@ -54,18 +55,13 @@ int main(int argc, char** argv) {
     ServoMuxConfig mux;
     std::unique_ptr<Compensator> policy;
     if (!policy_path.empty()) {
-      // The file names its own algorithm, sizes and scale; load() checks them again.
+      // The file names its own algorithm, sizes, activation, observation and scale.
       policy = loadPolicyCompensator(policy_path);
       mux.compensation_limit = std::max(mux.compensation_limit, policy->actionScale());
     }
     Rollout rollout(sim, task, HopfCpg::Options{}, mux);
     Rollout::Options o;
-    if (policy) {
-      Compensator* p = policy.get();
-      o.compensator = [p](const FishState& s, const Eigen::Vector2d& target, const JointVector& u_g) {
-        return JointVector(p->act(compensatorObservation(s, target, u_g), true));
-      };
-    }
+    o.compensator = actingOnMean(policy.get());
     const RolloutResult r = rollout.run(params, o);
     const EpisodeMetrics& m = r.metrics;
     std::cout << "{\"score\": " << num(m.score) << ", \"speed_mps\": " << num(m.speed_mps)

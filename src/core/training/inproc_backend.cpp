@@ -1,3 +1,4 @@
+#include "asc_fish/core/episode/policy_compensation.h"
 #include "asc_fish/core/training/inproc_backend.h"
 
 #include <unistd.h>
@@ -16,19 +17,6 @@ namespace asc_fish {
 namespace fs = std::filesystem;
 namespace {
 
-JointVector toJoints(const Eigen::VectorXd& v) {
-  JointVector j;
-  for (int i = 0; i < kNumJoints; ++i) j[i] = v[i];
-  return j;
-}
-
-CompensatorFn actingOnMean(Compensator* comp) {
-  if (!comp) return nullptr;
-  return [comp](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
-    return toJoints(comp->act(compensatorObservation(s, target, cpg), true));
-  };
-}
-
 std::string compiledModelHash(const mjModel* m) {
   std::string bytes(static_cast<std::size_t>(mj_sizeModel(m)), '\0');
   mj_saveModel(m, nullptr, bytes.data(), static_cast<int>(bytes.size()));
@@ -39,7 +27,7 @@ std::string compiledModelHash(const mjModel* m) {
 
 InprocBackend::InprocBackend(const FishSim& sim, const TaskSpec& task, const TrainConfig& config)
     : config_(config), model_hash_(compiledModelHash(sim.model())) {
-  config_.compensator.obs_dim = kCompensatorObsDim;
+  config_.compensator.obs_dim = observationDim(config_.compensator.observation);
   config_.compensator.act_dim = kNumJoints;
   compensator_ = makeCompensator(config_.compensator);
   // The rollouts apply the servo_mux's arithmetic (config/servo_mux.yaml's values); its compensation

@@ -6,8 +6,9 @@ namespace asc_fish {
 
 void LearningEpisode::attach(Rollout::Options* o) {
   pending_ = false;
+  observe_ = CompensatorObserver(comp_.config().observation);
   o->compensator = [this](const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg) {
-    obs_ = compensatorObservation(s, target, cpg);
+    obs_ = observe_(s, target, cpg);
     act_ = comp_.act(obs_, false);
     pending_ = true;
     JointVector j;
@@ -18,8 +19,9 @@ void LearningEpisode::attach(Rollout::Options* o) {
     if (pending_) {
       const bool terminal = tick.task.done && tick.task.reason != DoneReason::kTimeLimit;
       const Eigen::VectorXd next =
-          compensatorObservation(*tick.observed_after, rollout_.task().currentTarget(), tick.cpg_command);
-      comp_.observe(obs_, act_, tick.task.reward.reward, next, terminal);
+          observe_(*tick.observed_after, rollout_.task().currentTarget(), tick.cpg_command);
+      comp_.observe(obs_, act_, courseShapedReward(tick.task.reward.reward, next, comp_.config().course_weight), next,
+                    terminal);
       pending_ = false;
     }
     for (int u = 0; u < updates_per_tick_; ++u) comp_.update();

@@ -4,11 +4,13 @@
 // state in a world with observation noise), stores the tick's transition with what the next tick
 // will observe as its next observation (as the node: the noisy one, not the true state), and updates
 // `updates_per_tick` times. Reaching the target or diverging ends the episode (a terminal
-// transition); the time limit only truncates it.
+// transition); the time limit only truncates it. The observation is the compensator's config's
+// (heading or course) and the reward eq. 7 with its course term (courseShapedReward).
 #include <Eigen/Core>
 
 #include "asc_fish/core/episode/rollout.h"
 #include "asc_fish/core/learning/compensator.h"
+#include "asc_fish/core/learning/compensator_observation.h"
 
 namespace asc_fish {
 
@@ -23,6 +25,7 @@ class LearningEpisode {
   Compensator& comp_;
   const Rollout& rollout_;
   int updates_per_tick_;
+  CompensatorObserver observe_;  // the policy's observation (its course filter restarts per run)
   Eigen::VectorXd obs_, act_;
   bool pending_ = false;
 };
