@@ -35,6 +35,7 @@ void read(const YAML::Node& node, const char* key, T* out, const std::string& wh
 void TrainConfig::validate() const {
   if (mode != "asc" && mode != "compensator_only") fail("mode", mode, "must be 'asc' or 'compensator_only'");
   if (rounds < 0 || rounds > 50) fail("rounds", rounds, "must be in [0, 50]");
+  if (verify_worlds < 0 || verify_worlds > 64) fail("verify_worlds", verify_worlds, "must be in [0, 64]");
   if (es0_generations < 1 || es0_generations > 10000) fail("es0_generations", es0_generations, "must be in [1, 10000]");
   if (es0_search != "es" && es0_search != "scan") fail("es0_search", "'" + es0_search + "'", "must be 'es' or 'scan'");
   if (mode == "asc" && es0_search == "scan" && es0_generations <= 3)
@@ -57,7 +58,7 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   c.compensator.obs_dim = kCompensatorObsDim;
   c.compensator.act_dim = kNumJoints;
   if (!node || !node.IsMap()) throw std::invalid_argument(origin + ": a training config must be a YAML map");
-  refuseUnknownKeys<std::invalid_argument>(node, {"mode", "rounds", "es0_generations", "es0_search", "es_generations", "compensator_episodes", "updates_per_tick", "randomisation",
+  refuseUnknownKeys<std::invalid_argument>(node, {"mode", "rounds", "es0_generations", "es0_search", "es_generations", "compensator_episodes", "updates_per_tick", "randomisation", "verify_worlds",
                        "seed", "threads", "es", "compensator"},
                 origin);
   read(node, "mode", &c.mode, origin);
@@ -66,6 +67,7 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   read(node, "es_generations", &c.es_generations, origin);
   read(node, "es0_search", &c.es0_search, origin);
   read(node, "randomisation", &c.randomisation, origin);
+  read(node, "verify_worlds", &c.verify_worlds, origin);
   if (!c.randomisation.empty() && c.randomisation.front() != '/') {
     const std::string::size_type slash = origin.find_last_of('/');
     if (slash != std::string::npos) c.randomisation = origin.substr(0, slash + 1) + c.randomisation;
@@ -136,6 +138,8 @@ YAML::Node trainConfigToYaml(const TrainConfig& c) {
   n["updates_per_tick"] = c.updates_per_tick;
   n["seed"] = c.seed;
   n["randomisation"] = c.randomisation;
+  // Only when set: the fingerprints of earlier runs (without it) stay as they were.
+  if (c.verify_worlds != 0) n["verify_worlds"] = c.verify_worlds;
   YAML::Node es;
   es["population"] = c.es.population;
   es["sigma"] = c.es.sigma;

@@ -65,4 +65,11 @@ EpisodeMetrics SerialBackend::evaluate(const CpgParams& params, bool compensatin
   return runEpisode(params);
 }
 
+EpisodeMetrics SerialBackend::evaluateInVerificationWorld(const CpgParams& params, bool compensating, int k) {
+  switchTo(compensating, false);
+  // Keys below -1: no training episode's (>= 0) nor the nominal world's (-1).
+  switchWorld(worlds_.verification(k), -2 - static_cast<long>(k));
+  return runEpisode(params);
+}
+
 }  // namespace asc_fish

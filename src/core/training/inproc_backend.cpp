@@ -117,6 +117,15 @@ EpisodeMetrics InprocBackend::evaluate(const CpgParams& params, bool compensatin
   return r.metrics;
 }
 
+EpisodeMetrics InprocBackend::evaluateInVerificationWorld(const CpgParams& params, bool compensating, int k) {
+  const std::unique_ptr<EpisodeWorld> world = worlds_.verification(k);
+  Rollout::Options o;
+  o.world = world.get();
+  o.start = config_.start.get();
+  o.compensator = actingOnMean(compensating ? compensator_.get() : nullptr);
+  return rollouts_[0]->run(params, o).metrics;
+}
+
 RolloutResult InprocBackend::rollout(const CpgParams& params, Compensator* comp, bool record_trajectory) {
   Rollout::Options o;
   o.start = config_.start.get();

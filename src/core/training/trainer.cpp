@@ -35,6 +35,10 @@ Trainer::Trainer(EpisodeBackend& backend, const TaskSpec& task, const TrainConfi
     : backend_(backend), task_(task), config_(config), dir_(results_dir), initial_(initial), params_(initial) {
   task_.validate();
   config_.validate();
+  if (config_.verify_worlds > 0 && config_.randomisation.empty()) {
+    throw std::invalid_argument("verify_worlds = " + std::to_string(config_.verify_worlds) +
+                                " needs a randomisation file (its worlds are drawn from it)");
+  }
   initial_.validate();
   config_.compensator.obs_dim = observationDim(config_.compensator.observation);
   config_.compensator.act_dim = kNumJoints;
@@ -170,6 +174,10 @@ bool Trainer::runCompensatorPhase(const Phase& phase, const TrainerProgressFn& p
   return true;
 }
 
+bool betterVerdict(const VerificationVerdict& a, const VerificationVerdict& b) {
+  return a.successes != b.successes ? a.successes > b.successes : a.mean_score > b.mean_score;
+}
+
 void Trainer::verifyPhase(const Phase& phase) {
   // The task's own verdict on the deterministic episode (compensator on its mean action): reached
   // the target first, then the score ES maximises. Task 2's 2.5 cm target can be missed by a
@@ -180,8 +188,19 @@ void Trainer::verifyPhase(const Phase& phase) {
     after_es0_.present = true;
     after_es0_.metrics = m;
   }
-  const bool better = m.success != best_metrics_.success ? m.success : m.score > best_metrics_.score;
-  if (best_phase_.empty() || better) {
+  // In the verification worlds too: the nominal world alone rewards a compensator that has nothing
+  // to correct there with its energy cost only (docs/robustness.md).
+  VerificationVerdict v{1, m.success ? 1 : 0, m.score};
+  for (int k = 0; k < config_.verify_worlds; ++k) {
+    const EpisodeMetrics w = backend_.evaluateInVerificationWorld(params_, compensator_trained_, k);
+    ++v.episodes;
+    v.successes += w.success ? 1 : 0;
+    v.mean_score += w.score;
+  }
+  v.mean_score /= v.episodes;
+  last_verdict_ = v;
+  if (best_phase_.empty() || betterVerdict(v, best_verdict_)) {
+    best_verdict_ = v;
     best_params_ = params_;
     best_phase_ = phase.name;
     best_uses_compensator_ = compensator_trained_;
@@ -209,6 +228,9 @@ void Trainer::writeCheckpoint() {
   state["best_uses_compensator"] = best_uses_compensator_;
   state["best_params"] = YAML::Load(cpgParamsToYaml(best_params_));
   state["best_metrics"] = metricsYaml(best_metrics_);
+  state["best_verdict"] = YAML::Load("{episodes: " + std::to_string(best_verdict_.episodes) + ", successes: " +
+                                     std::to_string(best_verdict_.successes) + "}");
+  state["best_verdict"]["mean_score"] = best_verdict_.mean_score;
   SaveFileFn save_learner, save_policy;
   if (compensator_trained_) {
     save_learner = [this](const std::string& p) { backend_.saveLearner(p); };
@@ -233,6 +255,11 @@ bool Trainer::loadCheckpoint() {
   best_uses_compensator_ = state["best_uses_compensator"].as<bool>();
   best_params_ = cpgParamsFromYaml(state["best_params"], origin);
   best_metrics_ = metricsFromYaml(state["best_metrics"]);
+  if (const YAML::Node v = state["best_verdict"]) {
+    best_verdict_ = {v["episodes"].as<int>(), v["successes"].as<int>(), v["mean_score"].as<double>()};
+  } else {  // a checkpoint of a build before verify_worlds: the nominal verdict of its best
+    best_verdict_ = {1, best_metrics_.success ? 1 : 0, best_metrics_.score};
+  }
   if (compensator_trained_) backend_.loadLearner(path("checkpoint/" + state["learner"].as<std::string>()));
   rows_ = readCheckpointRows(dir_, episodes_);
   return true;
@@ -253,6 +280,7 @@ void Trainer::startAfresh() {
   best_phase_.clear();
   best_uses_compensator_ = false;
   best_metrics_ = EpisodeMetrics{};
+  best_verdict_ = last_verdict_ = VerificationVerdict{};
 }
 
 void Trainer::writeResults() {
@@ -288,7 +316,10 @@ void Trainer::writeResults() {
     << ",\n  \"final\": " << metricsJson(final_asc) << ",\n  \"final_cpg_only\": " << metricsJson(final_cpg)
     << ",\n  \"final_phase\": \"" << best_phase_
     << "\",\n  \"final_uses_compensator\": " << (best_uses_compensator_ ? "true" : "false")
-    << ",\n  \"last_phase\": " << metricsJson(last_metrics_) << ",\n  \"es0_search\": \"" << config_.es0_search
+    << ",\n  \"last_phase\": " << metricsJson(last_metrics_)
+    << ",\n  \"verification\": {\"worlds\": " << config_.verify_worlds << ", \"final_successes\": " << best_verdict_.successes
+    << ", \"final_episodes\": " << best_verdict_.episodes << ", \"final_mean_score\": " << jsonNumber(best_verdict_.mean_score)
+    << "}" << ",\n  \"es0_search\": \"" << config_.es0_search
     << "\",\n  \"episodes\": " << episodes_ << ",\n  \"planned_episodes\": " << plannedEpisodes(phases_)
     << ",\n  \"wall_clock_s\": " << jsonNumber(wall_before_) << ",\n  \"phases\": [";
   for (std::size_t i = 0; i < phases_.size(); ++i) s << (i ? ", " : "") << "\"" << phases_[i].name << "\"";

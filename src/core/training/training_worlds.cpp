@@ -28,4 +28,11 @@ std::unique_ptr<EpisodeWorld> TrainingWorlds::compensatorEpisode(long episode) c
   return draw(episode);
 }
 
+std::unique_ptr<EpisodeWorld> TrainingWorlds::verification(int k) const {
+  if (!randomiser_) return nullptr;
+  // Another seed of the same splitmix chain: no training episode's world.
+  constexpr std::uint64_t kVerificationStream = 0x7665726966790001ULL;
+  return std::make_unique<EpisodeWorld>(randomiser_->draw(seed_ ^ kVerificationStream, static_cast<std::uint64_t>(k)));
+}
+
 }  // namespace asc_fish

@@ -175,3 +175,35 @@ TEST(SerialBackendWorlds, RandomisedEs0EqualsTheInProcessOne) {
   }
   EXPECT_EQ(differs, 10) << "every randomised es0 episode differs from the nominal one";
 }
+
+TEST(SerialBackendWorlds, VerificationWorldsFollowEachPhasesNominalVerificationAndBothBackendsAgree) {
+  TrainConfig c = tinyConfig(kRandomisation);
+  c.verify_worlds = 2;
+  WorldsBackend backend(kRandomisation);
+  const std::string dir = freshTestDir("serial_worlds_verify");
+  Trainer trainer(backend, shortTask(), c, handGait(), dir);
+  ASSERT_TRUE(trainer.run());
+  const FishSim sim(defaultModelPath());
+  const TrainingWorlds worlds(kRandomisation, c.seed, worldParamsOf(*sim.model()));
+  // Per phase: its training worlds, the nominal verification, then verification worlds 0 and 1.
+  int seen[2] = {0, 0};
+  for (const auto& w : backend.applied) {
+    for (int k = 0; k < 2; ++k) seen[k] += w && sameWorld(*w, *worlds.verification(k));
+  }
+  EXPECT_EQ(seen[0], 3) << "verification world 0 once in each of es0, sac1, es1";
+  EXPECT_EQ(seen[1], 3);
+  EXPECT_FALSE(sameWorld(*worlds.verification(0), *worlds.verification(1)));
+  for (long e = 0; e < 17; ++e) {
+    EXPECT_FALSE(sameWorld(*worlds.verification(0), *worlds.compensatorEpisode(e))) << "no training episode's world";
+  }
+  // In process too, each verification counts the nominal episode and the two worlds. (This fake's
+  // compensator episodes run nominal, so the phases after es0 are not compared with it.)
+  c.threads = 2;
+  const std::string inproc_dir = freshTestDir("serial_worlds_verify_inproc");
+  AscTrainer inproc(sim, shortTask(), c, handGait(), inproc_dir);
+  ASSERT_TRUE(inproc.run());
+  for (const std::string& summary : {slurp(dir + "/summary.json"), slurp(inproc_dir + "/summary.json")}) {
+    EXPECT_NE(summary.find("\"verification\": {\"worlds\": 2, \"final_successes\": "), std::string::npos) << summary;
+    EXPECT_NE(summary.find("\"final_episodes\": 3"), std::string::npos) << summary;
+  }
+}

@@ -43,6 +43,11 @@ struct TrainConfig {
   // compares parameters, not worlds; each compensator episode in its own. Verification and the
   // results' episodes stay nominal.
   std::string randomisation;
+  // Verification of each phase's controller in the nominal world and in verify_worlds worlds drawn
+  // from the randomisation file (all its quantities, whatever its `phases`; the same worlds for every
+  // phase): the best verified is the one reaching the target in most of them, then the best mean
+  // score. 0: the nominal world alone. > 0 needs a randomisation file (Trainer refuses otherwise).
+  int verify_worlds = 0;
   // Every episode goes on from this state (a path's segment: where the previous segment reached its
   // waypoint; PathTrainer) instead of the task's start at rest. Not in a config file; null: at rest.
   std::shared_ptr<const RolloutStart> start;

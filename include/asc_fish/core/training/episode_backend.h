@@ -40,6 +40,8 @@ class EpisodeBackend {
   // One evaluation episode (not training) in the nominal world, the compensator acting on its mean
   // when `compensating`. With `trajectory` the backend records it there when it can (else empty).
   virtual EpisodeMetrics evaluate(const CpgParams& params, bool compensating, std::vector<TrajectoryRow>* trajectory) = 0;
+  // The same in verification world k (TrainingWorlds::verification; TrainConfig::verify_worlds).
+  virtual EpisodeMetrics evaluateInVerificationWorld(const CpgParams& params, bool compensating, int k) = 0;
 
   // The deployable policy (results policy.bin) and the whole learner (networks, optimisers, replay
   // buffer, random stream: the checkpoint).
@@ -70,6 +72,7 @@ class SerialBackend : public EpisodeBackend {
                                                  long first_episode, const std::atomic<bool>* stop) override;
   EpisodeMetrics runCompensatorEpisode(const CpgParams& params, bool learn, long episode) override;
   EpisodeMetrics evaluate(const CpgParams& params, bool compensating, std::vector<TrajectoryRow>* trajectory) override;
+  EpisodeMetrics evaluateInVerificationWorld(const CpgParams& params, bool compensating, int k) override;
 
  protected:
   // Switches only what changed since the last call (a switch of learning also ends the learner's

@@ -32,6 +32,7 @@ class InprocBackend : public EpisodeBackend {
                                                  long first_episode, const std::atomic<bool>* stop) override;
   EpisodeMetrics runCompensatorEpisode(const CpgParams& params, bool learn, long episode) override;
   EpisodeMetrics evaluate(const CpgParams& params, bool compensating, std::vector<TrajectoryRow>* trajectory) override;
+  EpisodeMetrics evaluateInVerificationWorld(const CpgParams& params, bool compensating, int k) override;
   void savePolicy(const std::string& path) override { compensator_->save(path); }
   void loadPolicy(const std::string& path) override;
   void saveLearner(const std::string& path) override { compensator_->saveLearner(path); }

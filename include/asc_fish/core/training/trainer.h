@@ -19,6 +19,16 @@
 
 namespace asc_fish {
 
+// How a phase's controller fared in its verification: the nominal episode and, with
+// TrainConfig::verify_worlds, the verification worlds too.
+struct VerificationVerdict {
+  int episodes = 0;
+  int successes = 0;       // episodes that reached the target
+  double mean_score = 0.0;
+};
+// The rule of the best verified: more successes, then a higher mean score.
+bool betterVerdict(const VerificationVerdict& a, const VerificationVerdict& b);
+
 struct TrainerProgress {
   const Phase* phase = nullptr;
   int phase_index = 0;
@@ -112,6 +122,8 @@ class Trainer {
   std::string best_phase_;  // "" before the first phase
   bool best_uses_compensator_ = false;
   EpisodeMetrics best_metrics_;
+  // With verify_worlds: the best's and the last phase's verdict over the nominal and verification worlds.
+  VerificationVerdict best_verdict_, last_verdict_;
 };
 
 }  // namespace asc_fish

@@ -29,6 +29,9 @@ class TrainingWorlds {
   // Null: the nominal world (Rollout's default, a graph's restored world).
   std::unique_ptr<EpisodeWorld> esGeneration(long first_episode) const;
   std::unique_ptr<EpisodeWorld> compensatorEpisode(long episode) const;
+  // The k-th verification world (TrainConfig::verify_worlds): every quantity of the file, whatever
+  // its `phases`, from a stream of its own (the same k, the same world, in every phase and backend).
+  std::unique_ptr<EpisodeWorld> verification(int k) const;
 
  private:
   std::unique_ptr<EpisodeWorld> draw(long episodes) const;
