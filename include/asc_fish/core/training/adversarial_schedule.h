@@ -43,6 +43,11 @@ struct TrainConfig {
   // compares parameters, not worlds; each compensator episode in its own. Verification and the
   // results' episodes stay nominal.
   std::string randomisation;
+  // Verification of each phase's controller in the nominal world and in verify_worlds worlds drawn
+  // from the randomisation file (all its quantities, whatever its `phases`; the same worlds for every
+  // phase): the best verified is the one reaching the target in most of them, then the best mean
+  // score. 0: the nominal world alone. > 0 needs a randomisation file (Trainer refuses otherwise).
+  int verify_worlds = 0;
   // Every episode goes on from this state (a path's segment: where the previous segment reached its
   // waypoint; PathTrainer) instead of the task's start at rest. Not in a config file; null: at rest.
   std::shared_ptr<const RolloutStart> start;
@@ -55,9 +60,9 @@ struct TrainConfig {
 };
 
 // YAML keys: rounds, es0_generations, es0_search, es_generations, compensator_episodes, updates_per_tick, seed,
-// threads, randomisation, es: {population, sigma, learning_rate, weight_decay, sigma_decay, mirrored, rank_shaping},
+// threads, randomisation, verify_worlds, es: {population, sigma, learning_rate, weight_decay, sigma_decay, mirrored, rank_shaping},
 // compensator: {algorithm, k_l, hidden, lr, batch_size, gamma, tau, update_after, random_steps,
-// initial_alpha, exploration_noise}. Unknown keys are refused, naming them.
+// initial_alpha, exploration_noise, observation, course_weight}. Unknown keys are refused, naming them.
 TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origin);
 TrainConfig loadTrainConfig(const std::string& path);
 // Every field of the config under the keys above (plus the ES and compensator options that have
