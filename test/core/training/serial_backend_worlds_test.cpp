@@ -15,6 +15,7 @@
 #include "asc_fish/core/training/episode_backend.h"
 #include "asc_fish/core/training/training_worlds.h"
 #include "support/test_files.h"
+#include "support/training_fixture.h"
 
 using namespace asc_fish;
 
@@ -22,12 +23,7 @@ namespace {
 
 const std::string kRandomisation = std::string(ASC_FISH_SOURCE_DIR) + "/config/randomisation.yaml";
 
-TaskSpec shortTask() {
-  TaskSpec t = loadTaskSpec(std::string(ASC_FISH_SOURCE_DIR) + "/config/task1.yaml");
-  t.targets = {Eigen::Vector2d(0.4, 0.0)};
-  t.time_limit = 4.0;
-  return t;
-}
+TaskSpec shortTask() { return shortTask1(0.4, 4.0); }
 
 TrainConfig tinyConfig(const std::string& randomisation) {
   TrainConfig c = trainConfigFromYaml(
