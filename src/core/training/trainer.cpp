@@ -175,6 +175,7 @@ bool Trainer::runCompensatorPhase(const Phase& phase, const TrainerProgressFn& p
 }
 
 bool betterVerdict(const VerificationVerdict& a, const VerificationVerdict& b) {
+  if (a.nominal_success != b.nominal_success) return a.nominal_success;
   return a.successes != b.successes ? a.successes > b.successes : a.mean_score > b.mean_score;
 }
 
@@ -190,7 +191,7 @@ void Trainer::verifyPhase(const Phase& phase) {
   }
   // In the verification worlds too: the nominal world alone rewards a compensator that has nothing
   // to correct there with its energy cost only (docs/robustness.md).
-  VerificationVerdict v{1, m.success ? 1 : 0, m.score};
+  VerificationVerdict v{m.success, 1, m.success ? 1 : 0, m.score};
   for (int k = 0; k < config_.verify_worlds; ++k) {
     const EpisodeMetrics w = backend_.evaluateInVerificationWorld(params_, compensator_trained_, k);
     ++v.episodes;
@@ -256,9 +257,9 @@ bool Trainer::loadCheckpoint() {
   best_params_ = cpgParamsFromYaml(state["best_params"], origin);
   best_metrics_ = metricsFromYaml(state["best_metrics"]);
   if (const YAML::Node v = state["best_verdict"]) {
-    best_verdict_ = {v["episodes"].as<int>(), v["successes"].as<int>(), v["mean_score"].as<double>()};
+    best_verdict_ = {best_metrics_.success, v["episodes"].as<int>(), v["successes"].as<int>(), v["mean_score"].as<double>()};
   } else {  // a checkpoint of a build before verify_worlds: the nominal verdict of its best
-    best_verdict_ = {1, best_metrics_.success ? 1 : 0, best_metrics_.score};
+    best_verdict_ = {best_metrics_.success, 1, best_metrics_.success ? 1 : 0, best_metrics_.score};
   }
   if (compensator_trained_) backend_.loadLearner(path("checkpoint/" + state["learner"].as<std::string>()));
   rows_ = readCheckpointRows(dir_, episodes_);

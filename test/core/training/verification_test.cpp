@@ -17,11 +17,15 @@ namespace {
 const std::string kRandomisation = std::string(ASC_FISH_SOURCE_DIR) + "/config/randomisation.yaml";
 const std::string kCompensatorOnly = std::string(ASC_FISH_SOURCE_DIR) + "/config/randomisation_compensator.yaml";
 
-TEST(Verification, MoreSuccessesWinThenTheMeanScore) {
-  EXPECT_TRUE(betterVerdict({9, 5, 0.10}, {9, 4, 0.14}));   // a target reached more often beats a higher score
-  EXPECT_FALSE(betterVerdict({9, 4, 0.14}, {9, 5, 0.10}));
-  EXPECT_TRUE(betterVerdict({9, 5, 0.12}, {9, 5, 0.11}));
-  EXPECT_FALSE(betterVerdict({9, 5, 0.11}, {9, 5, 0.11}));  // a tie keeps the earlier phase
+TEST(Verification, TheNominalTargetFirstThenMoreSuccessesThenTheMeanScore) {
+  EXPECT_TRUE(betterVerdict({true, 9, 5, 0.10}, {true, 9, 4, 0.14}));   // reached more often beats a higher score
+  EXPECT_FALSE(betterVerdict({true, 9, 4, 0.14}, {true, 9, 5, 0.10}));
+  EXPECT_TRUE(betterVerdict({true, 9, 5, 0.12}, {true, 9, 5, 0.11}));
+  EXPECT_FALSE(betterVerdict({true, 9, 5, 0.11}, {true, 9, 5, 0.11}));  // a tie keeps the earlier phase
+  // Measured (task 1, seed 4, before this rule): sac2 missed the nominal target (5.9 % deviation)
+  // and was kept for reaching it in 3 of the 9 episodes; the nominal result must not be given up.
+  EXPECT_TRUE(betterVerdict({true, 9, 2, 0.14}, {false, 9, 3, 0.12}));
+  EXPECT_FALSE(betterVerdict({false, 9, 3, 0.12}, {true, 9, 2, 0.14}));
 }
 
 TEST(Verification, TheWorldsAreFixedDrawnFromEveryQuantityAndNotTrainingEpisodes) {

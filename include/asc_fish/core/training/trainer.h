@@ -22,11 +22,13 @@ namespace asc_fish {
 // How a phase's controller fared in its verification: the nominal episode and, with
 // TrainConfig::verify_worlds, the verification worlds too.
 struct VerificationVerdict {
+  bool nominal_success = false;  // the nominal episode reached the target
   int episodes = 0;
   int successes = 0;       // episodes that reached the target
   double mean_score = 0.0;
 };
-// The rule of the best verified: more successes, then a higher mean score.
+// The rule of the best verified: reaching the target in the nominal world first (the nominal result
+// is never given up for robustness), then more successes, then a higher mean score.
 bool betterVerdict(const VerificationVerdict& a, const VerificationVerdict& b);
 
 struct TrainerProgress {
