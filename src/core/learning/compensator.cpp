@@ -59,6 +59,12 @@ void CompensatorConfig::validate() const {
   require(std::isfinite(initial_alpha) && initial_alpha > 0.0, "initial_alpha",
           str(initial_alpha), "finite and > 0");
   require(std::isfinite(target_entropy), "target_entropy", str(target_entropy), "finite");
+  if (initial_log_std) {
+    require(std::isfinite(*initial_log_std) && *initial_log_std >= Sac::kLogStdMin &&
+                *initial_log_std <= Sac::kLogStdMax,
+            "initial_log_std", str(*initial_log_std), "in [-5, 2], the range log sigma is clamped to");
+    require(algorithm == "sac", "initial_log_std", str(*initial_log_std), "unset unless algorithm is sac");
+  }
   require(std::isfinite(exploration_noise) && exploration_noise >= 0.0, "exploration_noise",
           str(exploration_noise), "finite and >= 0");
 }

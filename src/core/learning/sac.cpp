@@ -22,6 +22,15 @@ SacT<S>::SacT(const CompensatorConfig& config)
       q1_(config.obs_dim + config.act_dim, config.hidden_sizes, 1, activationFromName(config.activation)),
       q2_(config.obs_dim + config.act_dim, config.hidden_sizes, 1, activationFromName(config.activation)) {
   actor_.initialise(rng_);
+  if (config.initial_log_std) {
+    // The last layer's log-sigma rows: no weights, the bias the given value (before the critics
+    // are drawn, so the random stream and everything else stay as without it).
+    const int last = actor_.numLayers() - 1;
+    auto w = actor_.weights(last, actor_.params());
+    w.bottomRows(act_dim_).setZero();
+    const Eigen::Index bias = (w.data() - actor_.params().data()) + w.size();
+    actor_.params().segment(bias + act_dim_, act_dim_).setConstant(static_cast<S>(*config.initial_log_std));
+  }
   q1_.initialise(rng_);
   q2_.initialise(rng_);
   q1_target_ = q1_;

@@ -94,7 +94,8 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   if (const YAML::Node k = node["compensator"]) {
     const std::string where = origin + ": compensator";
     refuseUnknownKeys<std::invalid_argument>(k, {"algorithm", "k_l", "hidden", "lr", "batch_size", "gamma", "tau", "update_after",
-                      "random_steps", "initial_alpha", "auto_alpha", "exploration_noise", "buffer_capacity", "observation", "course_weight"},
+                      "random_steps", "initial_alpha", "auto_alpha", "target_entropy", "initial_log_std", "exploration_noise",
+                      "buffer_capacity", "observation", "course_weight"},
                   where);
     read(k, "algorithm", &c.compensator.algorithm, where);
     read(k, "k_l", &c.compensator.action_scale, where);
@@ -107,6 +108,12 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
     read(k, "random_steps", &c.compensator.random_steps, where);
     read(k, "initial_alpha", &c.compensator.initial_alpha, where);
     read(k, "auto_alpha", &c.compensator.auto_alpha, where);
+    read(k, "target_entropy", &c.compensator.target_entropy, where);
+    if (k["initial_log_std"]) {
+      double v = 0.0;
+      read(k, "initial_log_std", &v, where);
+      c.compensator.initial_log_std = v;
+    }
     read(k, "exploration_noise", &c.compensator.exploration_noise, where);
     read(k, "buffer_capacity", &c.compensator.buffer_capacity, where);
     read(k, "observation", &c.compensator.observation, where);
@@ -175,6 +182,8 @@ YAML::Node trainConfigToYaml(const TrainConfig& c) {
   comp["initial_alpha"] = k.initial_alpha;
   comp["auto_alpha"] = k.auto_alpha;
   comp["target_entropy"] = k.target_entropy;
+  // Only when set, as verify_worlds: earlier runs' fingerprints stay as they were.
+  if (k.initial_log_std) comp["initial_log_std"] = *k.initial_log_std;
   comp["exploration_noise"] = k.exploration_noise;
   comp["seed"] = k.seed;
   n["compensator"] = comp;

@@ -155,12 +155,68 @@ TEST(Sac, ActionsAreBoundedByTheScaleAndTheMeanIsRepeatable) {
   EXPECT_NE(sac.act(o, false), sac.act(o, false));
 }
 
+// Exploration that does not dither the servos: with initial_log_std the first actions spread by
+// about K_l * sigma around the mean for every observation, and nothing else of the learner changes.
+TEST(Sac, InitialLogStdSetsTheFirstSpreadAndNothingElse) {
+  CompensatorConfig c = smallConfig();
+  c.action_scale = 0.1;
+  Sac wide(c);
+  c.initial_log_std = -3.0;
+  Sac narrow(c);
+  const double sigma = std::exp(-3.0);
+  Rng rng(4);
+  for (int trial = 0; trial < 3; ++trial) {
+    Eigen::VectorXd o(3);
+    for (int k = 0; k < 3; ++k) o[k] = 2.0 * rng.normal();
+    const Eigen::VectorXd mean = narrow.act(o, true);
+    EXPECT_EQ(mean, wide.act(o, true)) << "the mean moved";
+    Eigen::ArrayXd sum_sq = Eigen::ArrayXd::Zero(2);
+    Eigen::ArrayXd wide_sq = Eigen::ArrayXd::Zero(2);
+    const int n = 4000;
+    for (int i = 0; i < n; ++i) {
+      sum_sq += (narrow.act(o, false) - mean).array().square();
+      wide_sq += (wide.act(o, false) - wide.act(o, true)).array().square();
+    }
+    const Eigen::ArrayXd spread = (sum_sq / n).sqrt();
+    // tanh'(mu) * K_l * sigma, tanh' in (0.5, 1] for the untrained means here.
+    for (int j = 0; j < 2; ++j) {
+      EXPECT_LT(spread[j], 1.05 * 0.1 * sigma);
+      EXPECT_GT(spread[j], 0.5 * 0.1 * sigma);
+      EXPECT_GT(std::sqrt(wide_sq[j] / n), 4.0 * spread[j]) << "without it the spread is the whole box";
+    }
+  }
+  // The critics are drawn as without it: the same random stream after the actor.
+  EXPECT_EQ(narrow.q1Net().params(), wide.q1Net().params());
+}
+
+TEST(Sac, RefusesAnInitialLogStdOutsideItsClampOrForDdpg) {
+  for (double bad : {-6.0, 2.5, std::nan("")}) {
+    CompensatorConfig c = smallConfig();
+    c.initial_log_std = bad;
+    try {
+      Sac s(c);
+      FAIL() << "initial_log_std = " << bad << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), testing::HasSubstr("initial_log_std"));
+    }
+  }
+  CompensatorConfig c = smallLearnerConfig("ddpg");
+  c.initial_log_std = -2.0;
+  try {
+    makeCompensator(c);
+    FAIL() << "initial_log_std was accepted for ddpg";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("unset unless algorithm is sac"));
+  }
+}
+
 TEST(Sac, RefusesBadInputsAndConfigs) {
   Sac sac(smallConfig());
   EXPECT_THROW(sac.act(Eigen::VectorXd::Zero(2), true), std::invalid_argument);
   EXPECT_THROW(sac.act(Eigen::Vector3d(0, NAN, 0), true), std::invalid_argument);
-  EXPECT_THROW(sac.observe(Eigen::Vector3d::Zero(), Eigen::Vector2d(0.03, 0), 0.0,
-                           Eigen::Vector3d::Zero(), false),
+  // A dynamic vector: gcc 12's -Warray-bounds misreads a fixed Vector2d temporary here.
+  const Eigen::VectorXd outside = Eigen::VectorXd::Constant(2, 0.03);
+  EXPECT_THROW(sac.observe(Eigen::VectorXd::Zero(3), outside, 0.0, Eigen::VectorXd::Zero(3), false),
                std::invalid_argument);
   EXPECT_EQ(sac.bufferSize(), 0);
   CompensatorConfig c = smallConfig();

@@ -85,10 +85,13 @@ TEST(TrainConfig, EveryKeyOfTheYamlIsInItsSerialisation) {
         "{compensator: {gamma: 0.9}}", "{compensator: {tau: 0.01}}", "{compensator: {update_after: 10}}",
         "{compensator: {random_steps: 5}}", "{compensator: {initial_alpha: 0.5}}",
         "{compensator: {auto_alpha: false}}", "{compensator: {exploration_noise: 0.2}}",
-        "{compensator: {buffer_capacity: 1000}}"}) {
+        "{compensator: {buffer_capacity: 1000}}", "{compensator: {target_entropy: -8}}",
+        "{compensator: {initial_log_std: -3}}"}) {
     EXPECT_NE(text(change), base) << change << " is not in the serialisation";
   }
   EXPECT_EQ(text("{threads: 3}"), base);
+  // An unset initial_log_std is not written: the runs before the key resume as they did.
+  EXPECT_EQ(base.find("initial_log_std"), std::string::npos);
 }
 
 TEST(TrainConfig, ASeedOrThreadCountSetsEveryCopyOfIt) {

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -54,6 +55,11 @@ struct CompensatorConfig {
   double initial_alpha = 1.0;
   bool auto_alpha = true;
   double target_entropy = 0.0;     // of the tanh-space policy; 0 means -act_dim (see sac.h)
+  // The actor's initial log sigma (tanh space), the same for every observation; unset: what the
+  // network's initialisation gives (about 0, a spread over the whole +-K_l). Why: at K_l = 0.1 an
+  // exploring action that spans +-K_l every 20 ms dithers the servos at 50 Hz, and the learning
+  // episodes cost 40-80 times the gait's energy (docs/robustness.md, task 2).
+  std::optional<double> initial_log_std;
   // DDPG
   double exploration_noise = 0.1;  // Gaussian std, in units of action_scale
   std::uint64_t seed = 1;

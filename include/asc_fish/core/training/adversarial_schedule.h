@@ -62,7 +62,8 @@ struct TrainConfig {
 // YAML keys: rounds, es0_generations, es0_search, es_generations, compensator_episodes, updates_per_tick, seed,
 // threads, randomisation, verify_worlds, es: {population, sigma, learning_rate, weight_decay, sigma_decay, mirrored, rank_shaping},
 // compensator: {algorithm, k_l, hidden, lr, batch_size, gamma, tau, update_after, random_steps,
-// initial_alpha, exploration_noise, observation, course_weight}. Unknown keys are refused, naming them.
+// initial_alpha, auto_alpha, target_entropy, initial_log_std, exploration_noise, buffer_capacity, observation,
+// course_weight}. Unknown keys are refused, naming them.
 TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origin);
 TrainConfig loadTrainConfig(const std::string& path);
 // Every field of the config under the keys above (plus the ES and compensator options that have
