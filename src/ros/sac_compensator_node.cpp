@@ -337,10 +337,10 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
     // The policy sees the noisy state; the reward below is of the true one (as in process).
     const FishState seen = noise_.isZero() ? state_ : noisyObservation(state_, noise_, &noise_rng_);
     // One course observer for every policy (the filter runs on every tick of the episode); a
-    // heading policy reads its first kCompensatorObsDim entries, which are compensatorObservation().
+    // heading or steer policy reads its part of it (observationFromCourse).
     const Eigen::VectorXd full = observer_(seen, target_, cmd);
     Compensator* policy = acting();
-    const Eigen::VectorXd obs = full.head(policy->config().obs_dim);
+    const Eigen::VectorXd obs = observationFromCourse(full, policy->config().obs_dim);
     const Eigen::VectorXd action = policy->act(obs, learning_ ? false : params_.deterministic);
     if (learning_) {
       if (have_previous_) {

@@ -69,7 +69,7 @@ TEST(SacCompensatorBadParams, OtherParameters) {
   expectRefused("", "hidden_sizes has the wrong type");
   expectRefused("_input_timeout:=0.0", "input_timeout = 0 is out of range");
   expectRefused("_k_l:=fast", "k_l has the wrong type");
-  expectRefused("_observation:=pressure", "observation is refused: observation 'pressure' is not heading or course");
+  expectRefused("_observation:=pressure", "observation is refused: observation 'pressure' is not heading, course or steer");
   expectRefused("_policy_file:=/tmp/asc_fish_missing_policy.bin",
                 "~policy_file = /tmp/asc_fish_missing_policy.bin cannot be loaded");
 }

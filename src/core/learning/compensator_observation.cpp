@@ -67,18 +67,38 @@ Eigen::VectorXd compensatorObservation(const FishState& s, const Eigen::Vector2d
 int observationDim(const std::string& observation) {
   if (observation == "heading") return kCompensatorObsDim;
   if (observation == "course") return kCourseObsDim;
-  throw std::invalid_argument("observation '" + observation + "' is not heading or course");
+  if (observation == "steer") return kSteerObsDim;
+  throw std::invalid_argument("observation '" + observation + "' is not heading, course or steer");
 }
 
 std::string observationForDim(int obs_dim) {
   if (obs_dim == kCompensatorObsDim) return "heading";
   if (obs_dim == kCourseObsDim) return "course";
-  throw std::invalid_argument("an observation of " + std::to_string(obs_dim) + " entries is neither heading (" +
-                              std::to_string(kCompensatorObsDim) + ") nor course (" + std::to_string(kCourseObsDim) + ")");
+  if (obs_dim == kSteerObsDim) return "steer";
+  throw std::invalid_argument("an observation of " + std::to_string(obs_dim) + " entries is not heading (" +
+                              std::to_string(kCompensatorObsDim) + "), course (" + std::to_string(kCourseObsDim) +
+                              ") or steer (" + std::to_string(kSteerObsDim) + ")");
+}
+
+Eigen::VectorXd observationFromCourse(const Eigen::VectorXd& course_observation, int obs_dim) {
+  if (course_observation.size() != kCourseObsDim) {
+    throw std::invalid_argument("observationFromCourse: a course observation has " + std::to_string(kCourseObsDim) +
+                                " entries, got " + std::to_string(course_observation.size()));
+  }
+  if (obs_dim == kCourseObsDim) return course_observation;
+  if (obs_dim == kCompensatorObsDim) return course_observation.head(kCompensatorObsDim);
+  if (obs_dim == kSteerObsDim) {
+    Eigen::VectorXd o(kSteerObsDim);
+    o.head<6>() = course_observation.head<6>();
+    o.tail<2>() = course_observation.tail<2>();
+    return o;
+  }
+  observationForDim(obs_dim);  // throws, naming the sizes
+  return {};
 }
 
 CompensatorObserver::CompensatorObserver(const std::string& observation)
-    : course_(observationDim(observation) == kCourseObsDim) {}
+    : dim_(observationDim(observation)), course_(dim_ != kCompensatorObsDim) {}
 
 double CompensatorObserver::course() const {
   // Below 1 mm/s the direction of the filtered velocity is noise: the heading stands in.
@@ -112,7 +132,7 @@ Eigen::VectorXd CompensatorObserver::operator()(const FishState& s, const Eigen:
   const double error = (dx == 0.0 && dy == 0.0) ? 0.0 : wrapAngle(std::atan2(dy, dx) - course());
   o[kCompensatorObsDim] = std::cos(error);
   o[kCompensatorObsDim + 1] = std::sin(error);
-  return o;
+  return dim_ == kCourseObsDim ? o : observationFromCourse(o, dim_);
 }
 
 double courseShapedReward(double reward, const Eigen::VectorXd& course_observation, double weight) {
@@ -120,11 +140,12 @@ double courseShapedReward(double reward, const Eigen::VectorXd& course_observati
     throw std::invalid_argument("courseShapedReward: weight " + std::to_string(weight) + " must be >= 0");
   }
   if (weight == 0.0) return reward;
-  if (course_observation.size() != kCourseObsDim) {
-    throw std::invalid_argument("courseShapedReward: a course observation has " + std::to_string(kCourseObsDim) +
-                                " entries, got " + std::to_string(course_observation.size()));
+  const Eigen::Index n = course_observation.size();
+  if (n != kCourseObsDim && n != kSteerObsDim) {
+    throw std::invalid_argument("courseShapedReward: a course or steer observation has " + std::to_string(kCourseObsDim) +
+                                " or " + std::to_string(kSteerObsDim) + " entries, got " + std::to_string(n));
   }
-  const double error = std::atan2(course_observation[kCompensatorObsDim + 1], course_observation[kCompensatorObsDim]);
+  const double error = std::atan2(course_observation[n - 1], course_observation[n - 2]);
   return reward - weight * std::abs(error);
 }
 

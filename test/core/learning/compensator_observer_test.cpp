@@ -85,6 +85,57 @@ TEST(CompensatorObserver, TheSameTickTwiceGivesTheSameVectorAndTimeGoingBackStar
   EXPECT_EQ(a(last, target, JointVector::Zero()), fresh(last, target, JointVector::Zero()));
 }
 
+// The steer observation is the course observation without the joints and the CPG command, so a
+// policy on it cannot close a loop through the servos (docs/robustness.md, task 2's delay worlds).
+TEST(CompensatorObserver, SteerIsTheCourseObservationWithoutJointsOrCpgCommand) {
+  EXPECT_EQ(observationDim("steer"), kSteerObsDim);
+  EXPECT_EQ(observationForDim(kSteerObsDim), "steer");
+  CompensatorObserver course("course"), steer("steer");
+  EXPECT_EQ(steer.dim(), kSteerObsDim);
+  const Eigen::Vector2d target(3.0, 1.0);
+  JointVector cmd;
+  cmd << 0.1, -0.2, 0.3, -0.4;
+  for (int i = 0; i < 50; ++i) {
+    FishState s = swimming(0.02 * i);
+    s.vy_world = 0.05;
+    s.q << 0.1 * i, 0.2, -0.3, 0.01 * i;
+    s.dq << 1.0, -2.0, 3.0, 0.5 * i;
+    const Eigen::VectorXd c = course(s, target, cmd);
+    const Eigen::VectorXd o = steer(s, target, cmd);
+    ASSERT_EQ(o.size(), kSteerObsDim);
+    EXPECT_EQ(o.head(6), c.head(6));
+    EXPECT_EQ(o.tail(2), c.tail(2)) << "the course filter runs as in the course observation";
+    EXPECT_EQ(observationFromCourse(c, kSteerObsDim), o);
+    EXPECT_EQ(observationFromCourse(c, kCompensatorObsDim), c.head(kCompensatorObsDim));
+    EXPECT_EQ(observationFromCourse(c, kCourseObsDim), c);
+    // Nothing of the joints or the command reaches it.
+    FishState still = s;
+    still.q.setZero();
+    still.dq.setZero();
+    CompensatorObserver other("steer");
+    for (int k = 0; k <= i; ++k) {
+      FishState t = swimming(0.02 * k);
+      t.vy_world = 0.05;
+      if (k == i) t = still;
+      const Eigen::VectorXd v = other(t, target, JointVector::Zero());
+      if (k == i) {
+        EXPECT_EQ(v, o);
+      }
+    }
+  }
+  EXPECT_THROW(observationFromCourse(Eigen::VectorXd::Zero(kSteerObsDim), kSteerObsDim), std::invalid_argument);
+  EXPECT_THROW(observationFromCourse(Eigen::VectorXd::Zero(kCourseObsDim), 5), std::invalid_argument);
+  Eigen::VectorXd so = Eigen::VectorXd::Zero(kSteerObsDim);
+  so[kSteerObsDim - 2] = std::cos(0.4);
+  so[kSteerObsDim - 1] = std::sin(0.4);
+  EXPECT_NEAR(courseShapedReward(0.1, so, 0.5), 0.1 - 0.2, 1e-12);
+  CompensatorConfig cc;
+  cc.observation = "steer";
+  cc.obs_dim = kSteerObsDim;
+  cc.course_weight = 0.5;
+  EXPECT_NO_THROW(cc.validate());
+}
+
 TEST(CompensatorObserver, NamesAndSizesAreRefusedWhenUnknown) {
   EXPECT_EQ(observationDim("heading"), kCompensatorObsDim);
   EXPECT_EQ(observationDim("course"), kCourseObsDim);

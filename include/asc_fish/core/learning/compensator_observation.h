@@ -18,6 +18,11 @@
 // stateless policy cannot average it away; the course is where the fish goes, also in a current
 // (docs/robustness.md: a proportional law on the course error reaches every world of task 1's grid,
 // the same law on the heading error 61-83 %).
+// The "steer" observation (kSteerObsDim = 8) is the course observation without the joint states and
+// the CPG command: entries 0..5 and the course error's cos, sin. Why: a policy that sees the joints
+// can close a loop through the servos, and with a servo delay of one or two ticks (20-40 ms) that
+// loop chatters at K_l = 0.1 (task 2's learnt controllers: 496 J/m in the grid's delay worlds against
+// 6.8 J/m nominal, docs/robustness.md); steering needs only the fish's motion over ground.
 #include <Eigen/Core>
 #include <string>
 
@@ -31,6 +36,7 @@ constexpr double kObsSpeedScale = 0.2;           // m/s
 constexpr double kObsYawRateScale = 2.0;         // rad/s
 constexpr double kObsJointVelocityScale = 10.0;  // rad/s
 constexpr int kCourseObsDim = kCompensatorObsDim + 2;
+constexpr int kSteerObsDim = 8;
 constexpr double kCourseFilterTau = 2.5;         // s: longer than a tail beat (2-4.5 s here)
 
 // Heading error theta_e: the angle from the fish's heading to the direction of the target, in
@@ -48,10 +54,15 @@ std::string firstNonFiniteInput(const FishState& s, const Eigen::Vector2d& targe
 Eigen::VectorXd compensatorObservation(const FishState& s, const Eigen::Vector2d& target,
                                        const JointVector& cpg_command);
 
-// "heading" -> kCompensatorObsDim, "course" -> kCourseObsDim; anything else throws
-// std::invalid_argument naming it. A policy file's obs_dim names its observation the other way.
+// "heading" -> kCompensatorObsDim, "course" -> kCourseObsDim, "steer" -> kSteerObsDim; anything
+// else throws std::invalid_argument naming it. A policy file's obs_dim names its observation the
+// other way.
 int observationDim(const std::string& observation);
 std::string observationForDim(int obs_dim);
+// The observation of obs_dim entries (one of the three) taken from a course observation: what a
+// stream that builds the course observation once (the sac_compensator node, whose policies may
+// differ by path segment) hands each policy. Throws std::invalid_argument for other sizes.
+Eigen::VectorXd observationFromCourse(const Eigen::VectorXd& course_observation, int obs_dim);
 
 // Builds one episode stream's observations ("heading": compensatorObservation(); "course": the same
 // plus the filtered course error). It has state (the course filter): one observer per stream of
@@ -63,18 +74,19 @@ class CompensatorObserver {
   explicit CompensatorObserver(const std::string& observation = "heading");
   Eigen::VectorXd operator()(const FishState& s, const Eigen::Vector2d& target, const JointVector& cpg_command);
   void reset() { started_ = false; }
-  int dim() const { return course_ ? kCourseObsDim : kCompensatorObsDim; }
+  int dim() const { return dim_; }
   // The filtered course (rad) after the last call.
   double course() const;
 
  private:
+  int dim_;
   bool course_;
   bool started_ = false;
   double last_time_ = 0.0, vx_ = 0.0, vy_ = 0.0, yaw_ = 0.0;
 };
 
 // The compensator's learning reward with the course term: `reward` (eq. 7) - weight * |course error|
-// of a course observation (kCourseObsDim entries). Why: eq. 7 pays cos(theta_e) * v, which is flat
+// of a course or steer observation (kCourseObsDim or kSteerObsDim entries, the error the last two). Why: eq. 7 pays cos(theta_e) * v, which is flat
 // at theta_e = 0, so a 5 deg error costs 0.4 % of it and the SAC never learns to steer it away
 // (docs/robustness.md); the absolute error is linear there. Throws std::invalid_argument for a
 // vector of another size or a negative weight.
