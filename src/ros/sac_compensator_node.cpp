@@ -62,6 +62,8 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
   c.buffer_capacity = r.get<int>("buffer_capacity", static_cast<int>(c.buffer_capacity));
   c.update_after = r.get<int>("update_after", static_cast<int>(c.update_after));
   c.initial_alpha = r.get<double>("initial_alpha", c.initial_alpha);
+  c.target_entropy = r.get<double>("target_entropy", c.target_entropy);
+  if (pnh.hasParam("initial_log_std")) c.initial_log_std = r.get<double>("initial_log_std", 0.0);
   c.exploration_noise = r.get<double>("exploration_noise", c.exploration_noise);
   c.course_weight = r.get<double>("course_weight", c.course_weight);
   c.seed = static_cast<std::uint64_t>(r.intInRange("seed", static_cast<int>(c.seed), 0, 2000000000));
