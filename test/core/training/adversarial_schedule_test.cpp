@@ -33,11 +33,20 @@ TEST(AdversarialSchedule, CompensatorOnlyBaselineIsOneCompensatorPhase) {
   EXPECT_EQ(plannedEpisodes(phases), 40);
 }
 
-TEST(AdversarialSchedule, ShippedConfigStaysWithinThePapersBudget) {
-  const TrainConfig c = loadTrainConfig(std::string(ASC_FISH_SOURCE_DIR) + "/config/train.yaml");
-  const auto phases = buildSchedule(c);
-  EXPECT_GE(c.rounds, 3) << "the paper trains for at least three rounds";
-  EXPECT_LE(plannedEpisodes(phases), 1000);
+TEST(AdversarialSchedule, ShippedConfigsStayWithinThePapersBudget) {
+  for (const char* name : {"train.yaml", "train_course.yaml", "train_steer.yaml", "train_steer_k01.yaml"}) {
+    const TrainConfig c = loadTrainConfig(std::string(ASC_FISH_SOURCE_DIR) + "/config/" + name);
+    const auto phases = buildSchedule(c);
+    EXPECT_GE(c.rounds, 3) << name << ": the paper trains for at least three rounds";
+    EXPECT_LE(plannedEpisodes(phases), 1000) << name;
+    // Issue 14's budget of 1000 counts the verification episodes too (each phase: nominal + N).
+    EXPECT_LE(plannedEpisodes(phases) + static_cast<long>(phases.size()) * (c.verify_worlds + 1), 1000) << name;
+  }
+  const TrainConfig steer = loadTrainConfig(std::string(ASC_FISH_SOURCE_DIR) + "/config/train_steer_k01.yaml");
+  EXPECT_EQ(steer.compensator.observation, "steer");
+  EXPECT_EQ(steer.compensator.action_scale, 0.1);
+  ASSERT_TRUE(steer.compensator.initial_log_std.has_value());
+  EXPECT_EQ(*steer.compensator.initial_log_std, -3.0);
 }
 
 TEST(AdversarialSchedule, BadConfigsAreRefusedNamingTheField) {
