@@ -26,21 +26,22 @@ FishMarkersConfig FishMarkersNode::readConfig(const ros::NodeHandle& pnh) {
   ParamReader p(pnh);
   FishMarkersConfig c;
   c.world_frame = p.get<std::string>("world_frame", c.world_frame);
-  if (c.world_frame.empty()) p.fail("world_frame", "is empty");
+  if (c.world_frame.empty()) p.reject("world_frame", "is empty");
   c.frame_prefix = p.get<std::string>("frame_prefix", c.frame_prefix);
   c.rate = p.inRange("rate", c.rate, 1e-3, 100.0);
   c.trail_length = p.intInRange("trail_length", c.trail_length, 0, 1000000);
   c.reach_radius = p.inRange("reach_radius", c.reach_radius, 1e-6, 10.0);
   c.link_lengths = p.get<std::vector<double>>("link_lengths", c.link_lengths);
   if (c.link_lengths.size() != 5) {
-    p.fail("link_lengths", "has " + std::to_string(c.link_lengths.size()) + " values, needs 5 (head, link1..link4)");
+    p.reject("link_lengths", "has " + std::to_string(c.link_lengths.size()) + " values, needs 5 (head, link1..link4)");
   }
   for (std::size_t i = 0; i < c.link_lengths.size(); ++i) {
     const double l = c.link_lengths[i];
     if (!(l > 0.0 && l <= 2.0)) {
-      p.fail("link_lengths", "[" + std::to_string(i) + "] = " + std::to_string(l) + " is out of range (0, 2]");
+      p.reject("link_lengths", "[" + std::to_string(i) + "] = " + std::to_string(l) + " is out of range (0, 2]");
     }
   }
+  p.refuseIfAny();
   return c;
 }
 

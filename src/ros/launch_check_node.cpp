@@ -34,8 +34,10 @@ LaunchCheckNode::LaunchCheckNode(ros::NodeHandle, ros::NodeHandle pnh) {
   const std::string path = r.required<std::string>("launch_file");
   const std::vector<std::string> one_of = r.get<std::vector<std::string>>("require_one_of", {});
   const std::string why = r.get<std::string>("require_one_of_reason", "");
+  const double refuse_after = r.inRange("refuse_after", 2.0, 0.0, 30.0);
   std::ifstream f(path);
-  if (!f) r.fail("launch_file", "= '" + path + "' cannot be read");
+  if (!f) r.reject("launch_file", "= '" + path + "' cannot be read");
+  r.refuseIfAny();
   std::stringstream text;
   text << f.rdbuf();
   const std::string name = path.substr(path.find_last_of('/') + 1);
@@ -60,7 +62,7 @@ LaunchCheckNode::LaunchCheckNode(ros::NodeHandle, ros::NodeHandle pnh) {
     // roslaunch starts the file's other nodes after this one; a required node that dies while it
     // is still starting them makes roslaunch's own shutdown hang (RLException "cannot add process
     // after process monitor has been shut down"). So the refusal waits until they are started.
-    ros::WallDuration(r.inRange("refuse_after", 2.0, 0.0, 30.0)).sleep();
+    ros::WallDuration(refuse_after).sleep();
     throw std::invalid_argument(refusal);
   }
   ROS_DEBUG("launch_check: %s: %zu arguments, all declared", name.c_str(), call.names.size());

@@ -39,7 +39,7 @@ MujocoFishSimConfig MujocoFishSimNode::readConfig(const ros::NodeHandle& pnh) {
   c.model_path = p.get<std::string>("model_path", defaultModelPath());
   c.control_period = p.inRange("control_period", 0.02, 1e-4, 1.0);
   const std::string mode = p.get<std::string>("mode", "paced");
-  if (mode != "paced" && mode != "lockstep") p.fail("mode", "= '" + mode + "' must be 'paced' or 'lockstep'");
+  if (mode != "paced" && mode != "lockstep") p.reject("mode", "= '" + mode + "' must be 'paced' or 'lockstep'");
   c.lockstep = mode == "lockstep";
   c.real_time_factor = p.inRange("real_time_factor", 1.0, 0.0, 1000.0);
   c.start.x = p.inRange("start_x", 0.0, -1e4, 1e4);
@@ -52,8 +52,9 @@ MujocoFishSimConfig MujocoFishSimNode::readConfig(const ros::NodeHandle& pnh) {
   ros::param::get("/use_sim_time", use_sim_time);
   c.publish_clock = use_sim_time;
   if (c.lockstep && !c.publish_clock) {
-    p.fail("mode", "= 'lockstep' needs /use_sim_time:=true (the simulator is then the clock)");
+    p.reject("mode", "= 'lockstep' needs /use_sim_time:=true (the simulator is then the clock)");
   }
+  p.refuseIfAny();
   return c;
 }
 

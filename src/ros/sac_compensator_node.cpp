@@ -45,11 +45,13 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
   // Empty: the policy file's (its obs_dim names it), else heading. Checked in the constructor, where
   // the file has been waited for.
   c.observation = r.get<std::string>("observation", "");
+  bool observation_known = true;
   if (!c.observation.empty()) {
     try {
       c.obs_dim = observationDim(c.observation);
     } catch (const std::invalid_argument& e) {
-      r.fail("observation", std::string("is refused: ") + e.what());
+      r.reject("observation", std::string("is refused: ") + e.what());
+      observation_known = false;
     }
   }
   c.algorithm = r.get<std::string>("algorithm", c.algorithm);
@@ -68,32 +70,34 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
   // The core checks its config (CompensatorConfig::validate); the node names the parameter.
   try {
     CompensatorConfig checked = c;
-    if (checked.observation.empty()) checked.observation = "heading";
+    // A refused observation is named already: the other fields are checked with the default one.
+    if (checked.observation.empty() || !observation_known) checked.observation = "heading";
     checked.obs_dim = observationDim(checked.observation);
     checked.validate();
   } catch (const ConfigFieldError& e) {
-    r.fail(e.field() == "action_scale" ? "k_l" : e.field(), std::string("is refused: ") + e.what());
+    r.reject(e.field() == "action_scale" ? "k_l" : e.field(), std::string("is refused: ") + e.what());
   }
   // The node's own rule beyond the core's: the paper's range is 0.01-0.03 rad; beyond 0.1 rad the
   // compensation is no longer small next to the CPG and the servos' rate budget (the reason for
   // K_l) is gone. (The core allows more, for the SAC-alone baseline in process.)
-  if (c.action_scale > 0.1) r.fail("k_l", "= " + show(c.action_scale) + " is invalid: must be in (0, 0.1] rad");
+  if (c.action_scale > 0.1) r.reject("k_l", "= " + show(c.action_scale) + " is invalid: must be in (0, 0.1] rad");
 
   p.policy_file = r.get<std::string>("policy_file", p.policy_file);
   p.path_dir = r.get<std::string>("path_dir", p.path_dir);
   if (!p.path_dir.empty() && !p.policy_file.empty()) {
-    r.fail("path_dir", "= " + p.path_dir + ": give ~path_dir (a path's segment policies) or ~policy_file, not both");
+    r.reject("path_dir", "= " + p.path_dir + ": give ~path_dir (a path's segment policies) or ~policy_file, not both");
   }
   p.file_wait = r.inRange("file_wait", p.file_wait, 0.0, 60.0);
   p.input_timeout = r.inRange("input_timeout", p.input_timeout, 1e-6, 10.0);
   p.deterministic = r.get<bool>("deterministic", p.deterministic);
   p.learning = r.get<bool>("learning", p.learning);
-  if (p.learning && !p.path_dir.empty()) r.fail("learning", "= true: a path's segment policies (~path_dir) do not learn");
+  if (p.learning && !p.path_dir.empty()) r.reject("learning", "= true: a path's segment policies (~path_dir) do not learn");
   p.active = r.get<bool>("active", p.active);
   p.wait_for_state = r.get<bool>("wait_for_state", p.wait_for_state);
   p.updates_per_tick = r.intInRange("updates_per_tick", p.updates_per_tick, 0, 64);
   p.v_cap = r.inRange("v_cap", p.v_cap, 1e-9, kMax);
   p.reward_beta = r.inRange("reward_beta", p.reward_beta, 0.0, kMax);
+  r.refuseIfAny();
   return p;
 }
 

@@ -18,11 +18,11 @@ std::string ServoParamReader::describe(const std::string& name) const {
 }
 
 void ServoParamReader::fail(const std::string& name, const std::string& why) {
-  if (error_.empty()) error_ = "parameter " + describe(name) + ": " + why;
+  errors_.add(name, "parameter " + describe(name) + ": " + why);
 }
 
 void ServoParamReader::fail(const std::string& message) {
-  if (error_.empty()) error_ = message;
+  errors_.add(message, message);
 }
 
 double ServoParamReader::number(const std::string& name, double def, double lo, double hi,

@@ -55,11 +55,11 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
   p.seed = r.intInRange("seed", -1, -1, 2000000000);
   p.threads = r.intInRange("threads", 2, 1, 64);
   p.results_dir = r.required<std::string>("results_dir");
-  if (p.results_dir.empty()) r.fail("results_dir", "is empty: give a folder for the results");
+  if (p.results_dir.empty()) r.reject("results_dir", "is empty: give a folder for the results");
   const std::string backend = r.get<std::string>("backend", "inproc");
   if (backend == "inproc") p.backend = Backend::kInproc;
   else if (backend == "graph") p.backend = Backend::kGraph;
-  else r.fail("backend", "= '" + backend + "' must be 'inproc' or 'graph'");
+  else r.reject("backend", "= '" + backend + "' must be 'inproc' or 'graph'");
   p.model_path = r.get<std::string>("model_path", defaultModelPath());
   const std::string randomisation = r.get<std::string>("randomisation", "");
   p.demo = r.get<bool>("demo", true);
@@ -69,17 +69,17 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
   const std::string energy = r.get<std::string>("energy_source", p.real_fish ? "efforts" : "measured");
   if (energy == "measured") p.measured_energy = true;
   else if (energy == "efforts") p.measured_energy = false;
-  else r.fail("energy_source", "= '" + energy + "' must be 'measured' (/fish/energy) or 'efforts' (from /fish/joint_states)");
+  else r.reject("energy_source", "= '" + energy + "' must be 'measured' (/fish/energy) or 'efforts' (from /fish/joint_states)");
   p.episode_timeout = r.inRange("episode_timeout", 300.0, 1e-3, 86400.0);
   p.start_tolerance = r.inRange("start_tolerance", p.start_tolerance, 1e-6, 100.0);
   p.tracker_timeout = r.inRange("tracker_timeout", p.tracker_timeout, 1e-6, 10.0);
-  if (p.real_fish && p.backend != Backend::kGraph) r.fail("real_fish", "= true needs ~backend graph");
+  if (p.real_fish && p.backend != Backend::kGraph) r.reject("real_fish", "= true needs ~backend graph");
 
   // The files: a missing or malformed one stops the node, naming the parameter and the file.
   try {
     p.task = loadTaskSpec(p.task_path);
   } catch (const std::exception& e) {
-    r.fail("task", "= '" + p.task_path + "': " + e.what());
+    r.reject("task", "= '" + p.task_path + "': " + e.what());
   }
   try {
     p.config = loadTrainConfig(p.train_config_path);
@@ -88,31 +88,32 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
     if (!randomisation.empty()) p.config.randomisation = randomisation;
     p.config.validate();
   } catch (const std::exception& e) {
-    r.fail("train_config", "= '" + p.train_config_path + "': " + e.what());
+    r.reject("train_config", "= '" + p.train_config_path + "': " + e.what());
   }
   try {
     p.initial = initialGait(p.init, p.config.seed);
   } catch (const std::exception& e) {
-    r.fail("init", "= '" + p.init + "' (hand, random, random:N or a CPG parameter file): " + e.what());
+    r.reject("init", "= '" + p.init + "' (hand, random, random:N or a CPG parameter file): " + e.what());
   }
   if (!p.config.randomisation.empty()) {
     // A real fish swims in the one world there is: only the simulator's can be changed.
-    if (p.real_fish) r.fail("randomisation", "= '" + p.config.randomisation + "': a real fish's world cannot be randomised");
+    if (p.real_fish) r.reject("randomisation", "= '" + p.config.randomisation + "': a real fish's world cannot be randomised");
     try {
       loadRandomisationConfig(p.config.randomisation);
     } catch (const std::exception& e) {
-      r.fail("randomisation", "= '" + p.config.randomisation + "': " + e.what());
+      r.reject("randomisation", "= '" + p.config.randomisation + "': " + e.what());
     }
   }
   // The graph's sac_compensator learns with config/sac.yaml's observation and reward (the paper's).
   if (p.backend == Backend::kGraph && p.config.compensator.observation != "heading") {
-    r.fail("train_config", "= '" + p.train_config_path + "': compensator.observation " + p.config.compensator.observation +
+    r.reject("train_config", "= '" + p.train_config_path + "': compensator.observation " + p.config.compensator.observation +
                                " trains with ~backend inproc only (the graph's sac_compensator learns on config/sac.yaml)");
   }
   // Randomised through the graph, the model gives the nominal world the randomisation scales.
   if ((p.backend == Backend::kInproc || !p.config.randomisation.empty()) && !std::filesystem::exists(p.model_path)) {
-    r.fail("model_path", "= '" + p.model_path + "': no such file");
+    r.reject("model_path", "= '" + p.model_path + "': no such file");
   }
+  r.refuseIfAny();
   return p;
 }
 

@@ -49,6 +49,17 @@ void expectRefused(const std::string& type, const std::string& started, const st
   EXPECT_EQ(run.output.find(started), std::string::npos) << "it started: " << run.output;
 }
 
+// expectRefused for one node type: `const Refusals expectRefused{"servo_mux", "trigger cpg"};` and
+// each test calls expectRefused(name, param, value, shown).
+struct Refusals {
+  std::string type, started;
+  template <typename T>
+  void operator()(const std::string& name, const std::string& param, const T& value,
+                  const std::string& shown) const {
+    expectRefused(type, started, name, param, value, shown);
+  }
+};
+
 // Spins the global queue until `done` or the wall-clock time runs out.
 inline bool spinUntil(const std::function<bool()>& done, double seconds) {
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);

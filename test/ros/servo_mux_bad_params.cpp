@@ -2,15 +2,12 @@
 #include <ros/ros.h>
 
 #include "node_runner.h"
+#include "rostest_support.h"
 
 namespace asc_fish {
 namespace {
 
-template <typename T>
-void expectRefused(const std::string& name, const std::string& param, const T& value,
-                   const std::string& shown) {
-  test::expectRefused("servo_mux", "trigger cpg", name, param, value, shown);
-}
+const test::Refusals expectRefused{"servo_mux", "trigger cpg"};
 
 TEST(ServoMuxBadParams, UnknownTrigger) { expectRefused("mux_b1", "trigger", std::string("sideways"), "sideways"); }
 TEST(ServoMuxBadParams, NegativeRate) { expectRefused("mux_b2", "rate", -5.0, "-5"); }
@@ -29,6 +26,16 @@ TEST(ServoMuxBadParams, SafePoseOutsideNarrowerLimits) {
   expectRefused("mux_b8", "safe_pose", std::vector<double>{0.0, 0.0, 0.0, 0.7}, "0.7");
 }
 
+TEST(ServoMuxBadParams, TwoBadParametersAreBothNamed) {
+  ros::param::set("/mux_b9/rate", -5.0);
+  ros::param::set("/mux_b9/trigger", std::string("sideways"));
+  const test::NodeRun run = test::runNode("servo_mux", "mux_b9");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("2 bad parameters"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("/mux_b9/rate = -5"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("/mux_b9/trigger = sideways"), std::string::npos) << run.output;
+}
+
 TEST(ServoMuxBadParams, GoodParametersStart) {
   // The control case: the same runner with valid parameters sees the node come up (then kills it).
   ros::param::set("/mux_good/trigger", std::string("timer"));
@@ -40,9 +47,4 @@ TEST(ServoMuxBadParams, GoodParametersStart) {
 }  // namespace
 }  // namespace asc_fish
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "servo_mux_bad_params_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
-}
+int main(int argc, char** argv) { return asc_fish::test::rostestMain(argc, argv, "servo_mux_bad_params_test"); }

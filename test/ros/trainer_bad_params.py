@@ -72,6 +72,10 @@ class TrainerBadParams(unittest.TestCase):
     def test_threads_out_of_range(self):
         self.assert_refused(["threads", "0"], threads=0)
 
+    def test_two_bad_parameters_are_both_named(self):
+        # One refusal names every bad parameter, not only the first one read.
+        self.assert_refused(["2 bad parameters", "threads = 0", "backend = 'foo'"], threads=0, backend="foo")
+
     def test_wrong_type(self):
         self.assert_refused(["demo", "wrong type"], demo="maybe")
 

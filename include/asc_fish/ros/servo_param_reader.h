@@ -1,8 +1,8 @@
 #pragma once
-// ServoParamReader: reads a node's private parameters with their checks, keeping the first problem
-// as "~name = value: why", so a node can refuse to start with a message naming the parameter and the
-// value. Reading goes on after a failure (returning the default) so one call site per parameter
-// suffices; the node checks ok() once at the end.
+// ServoParamReader: reads a node's private parameters with their checks, collecting each bad one as
+// "~name = value: why" (core ParamErrors), so a node refuses once with a message naming every bad
+// parameter and its value. Reading goes on after a failure (returning the default) so one call site
+// per parameter suffices; the node checks ok() once at the end.
 #include <ros/node_handle.h>
 
 #include <set>
@@ -11,6 +11,7 @@
 
 #include "asc_fish/core/sim/fish_types.h"
 #include "asc_fish/core/servo/rate_limiter.h"
+#include "asc_fish/core/util/param_errors.h"
 
 namespace asc_fish {
 
@@ -31,15 +32,15 @@ class ServoParamReader {
 
   // Records a problem found later (e.g. by a core validate()) against a parameter.
   void fail(const std::string& message);
-  bool ok() const { return error_.empty(); }
-  const std::string& error() const { return error_; }
+  bool ok() const { return errors_.empty(); }
+  std::string error() const { return errors_.message(); }
 
  private:
   std::string describe(const std::string& name) const;  // "~name = <value as set>"
   void fail(const std::string& name, const std::string& why);
 
   ros::NodeHandle pnh_;
-  std::string error_;
+  ParamErrors errors_;
 };
 
 // lower_limits, upper_limits (rad, within +-kJointLimit), max_speed (rad/s), max_dt (s): the guard
