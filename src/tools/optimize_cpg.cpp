@@ -16,6 +16,7 @@
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/episode/rollout.h"
 #include "asc_fish/core/episode/task.h"
+#include "asc_fish/core/util/tool_args.h"
 
 using namespace asc_fish;
 
@@ -45,18 +46,16 @@ struct Args {
 }
 
 long toInt(const std::string& flag, const std::string& v, long lo, long hi) {
-  char* end = nullptr;
-  const long x = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || x < lo || x > hi) {
+  long x = 0;
+  if (!parseLong(v, &x) || x < lo || x > hi) {
     usageError(flag + " = '" + v + "' must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
   return x;
 }
 
 double toDouble(const std::string& flag, const std::string& v, double lo, double hi) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !(x > lo && x <= hi)) {
+  double x = 0.0;
+  if (!parseDouble(v, &x) || !(x > lo && x <= hi)) {
     usageError(flag + " = '" + v + "' must be a number in (" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
   return x;

@@ -28,6 +28,7 @@
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/sim/fish_types.h"
 #include "asc_fish/core/sim/trajectory_io.h"
+#include "asc_fish/core/util/tool_args.h"
 
 namespace {
 
@@ -49,9 +50,8 @@ struct Options {
 }
 
 double number(const std::string& flag, const std::string& v, double lo, double hi) {
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !std::isfinite(d) || d < lo || d > hi) {
+  double d = 0.0;
+  if (!asc_fish::parseDouble(v, &d) || d < lo || d > hi) {
     usage(flag + " = '" + v + "' must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
   return d;

@@ -10,21 +10,15 @@ import unittest
 
 import rostest
 
+from trainer_proc import find_node  # the executables of this package (devel/lib/asc_fish)
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 CONFIG = os.path.join(HERE, "..", "..", "config")
 FAMILIES = ["all", "nominal", "fluid", "kp", "mass", "current", "heading", "delay", "noise"]
 
 
-def find_tool(name):
-    for d in os.environ.get("CMAKE_PREFIX_PATH", "").split(":"):
-        cand = os.path.join(d, "lib", "asc_fish", name)
-        if os.path.exists(cand):
-            return cand
-    raise RuntimeError("cannot find executable " + name)
-
-
 def run(*args):
-    p = subprocess.run([find_tool("evaluate_robustness")] + list(args), stdout=subprocess.PIPE,
+    p = subprocess.run([find_node("evaluate_robustness")] + list(args), stdout=subprocess.PIPE,
                        stderr=subprocess.STDOUT, universal_newlines=True, timeout=240)
     return p.returncode, p.stdout
 

@@ -9,6 +9,8 @@
 #include <limits>
 #include <mutex>
 
+#include "rostest_support.h"
+
 namespace {
 
 struct Last {
@@ -28,14 +30,7 @@ struct Last {
   }
 };
 
-bool waitFor(const std::function<bool()>& done, double wall_seconds) {
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(wall_seconds);
-  while (ros::ok() && ros::WallTime::now() < end) {
-    if (done()) return true;
-    ros::WallDuration(0.01).sleep();
-  }
-  return done();
-}
+using asc_fish::test::waitFor;
 
 geometry_msgs::PointStamped target(double x, double y) {
   geometry_msgs::PointStamped t;
@@ -116,10 +111,4 @@ TEST(FishMarkers, NonFiniteTargetIsIgnored) {
   EXPECT_DOUBLE_EQ(last.find("target", 0)->pose.position.y, 3.0);
 }
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "fish_markers_test");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  return RUN_ALL_TESTS();
-}
+int main(int argc, char** argv) { return asc_fish::test::rostestMain(argc, argv, "fish_markers_test", 2); }

@@ -11,16 +11,10 @@ import matplotlib.image as mpimg
 import numpy as np
 import rostest
 
+from trainer_proc import find_node  # the executables of this package (devel/lib/asc_fish)
+
 COLUMNS = "t,x,y,yaw,q1,q2,q3,q4,dq1,dq2,dq3,dq4,tau1,tau2,tau3,tau4,energy,cmd1,cmd2,cmd3,cmd4"
 W, H = 320, 200
-
-
-def find_tool(name):
-    for d in os.environ.get("CMAKE_PREFIX_PATH", "").split(":"):
-        cand = os.path.join(d, "lib", "asc_fish", name)
-        if os.path.exists(cand):
-            return cand
-    raise RuntimeError("cannot find executable " + name)
 
 
 def write_trajectory(path, duration=2.0, dt=0.02, bend=0.6):
@@ -54,7 +48,7 @@ class RenderEpisode(unittest.TestCase):
 
     def render(self, *args):
         out = os.path.join(self.dir, "out")
-        p = subprocess.run([find_tool("render_episode"), "--trajectory", self.traj, "--out", out,
+        p = subprocess.run([find_node("render_episode"), "--trajectory", self.traj, "--out", out,
                             "--width", str(W), "--height", str(H)] + list(args),
                            capture_output=True, text=True, timeout=180)
         return p.returncode, p.stdout + p.stderr, out

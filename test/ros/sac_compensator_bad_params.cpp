@@ -12,6 +12,8 @@
 #include <ros/package.h>
 #include <ros/ros.h>
 
+#include "rostest_support.h"
+
 namespace {
 
 struct Outcome {
@@ -93,8 +95,4 @@ TEST(SacCompensatorBadParams, GoodParametersKeepItRunning) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "sac_compensator_bad_params_test");
-  return RUN_ALL_TESTS();
-}
+int main(int argc, char** argv) { return asc_fish::test::rostestMain(argc, argv, "sac_compensator_bad_params_test"); }

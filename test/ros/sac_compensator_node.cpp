@@ -15,6 +15,8 @@
 #include "asc_fish/FilePath.h"
 #include "asc_fish/JointCommand.h"
 
+#include "rostest_support.h"
+
 namespace {
 
 constexpr double kKl = 0.02;
@@ -256,9 +258,4 @@ TEST_F(SacCompensatorNodeTest, SwitchedOffItCompensatesWithZeroAndLearnsNothing)
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "sac_compensator_node_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
-}
+int main(int argc, char** argv) { return asc_fish::test::rostestMain(argc, argv, "sac_compensator_node_test"); }

@@ -2,15 +2,12 @@
 #include <ros/ros.h>
 
 #include "node_runner.h"
+#include "rostest_support.h"
 
 namespace asc_fish {
 namespace {
 
-template <typename T>
-void expectRefused(const std::string& name, const std::string& param, const T& value,
-                   const std::string& shown) {
-  test::expectRefused("servo_driver", "Maestro on", name, param, value, shown);
-}
+const test::Refusals expectRefused{"servo_driver", "Maestro on"};
 
 TEST(ServoDriverBadParams, EmptyPort) { expectRefused("drv_b1", "port", std::string(""), "port = : must not be empty"); }
 TEST(ServoDriverBadParams, ChannelOutOfRange) {
@@ -49,9 +46,4 @@ TEST(ServoDriverBadParams, GoodParametersStartEvenWithoutTheBoard) {
 }  // namespace
 }  // namespace asc_fish
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "servo_driver_bad_params_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
-}
+int main(int argc, char** argv) { return asc_fish::test::rostestMain(argc, argv, "servo_driver_bad_params_test"); }

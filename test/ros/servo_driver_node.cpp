@@ -15,6 +15,7 @@
 #include "asc_fish/JointCommand.h"
 #include "asc_fish/core/sim/fish_types.h"
 #include "node_runner.h"
+#include "rostest_support.h"
 
 namespace asc_fish {
 namespace {
@@ -146,9 +147,4 @@ TEST_F(ServoDriverNodeTest, SurvivesThePortVanishingAndComesBack) {
 }  // namespace
 }  // namespace asc_fish
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "servo_driver_node_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
-}
+int main(int argc, char** argv) { return asc_fish::test::rostestMain(argc, argv, "servo_driver_node_test"); }

@@ -17,6 +17,8 @@
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/cpg/travelling_wave.h"
 
+#include "rostest_support.h"
+
 namespace {
 
 constexpr int kTicks = 150;
@@ -111,10 +113,4 @@ TEST(SimLockstep, SameCommandsGiveIdenticalPosesAndMatchTheCore) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "sim_lockstep_test");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  return RUN_ALL_TESTS();
-}
+int main(int argc, char** argv) { return asc_fish::test::rostestMain(argc, argv, "sim_lockstep_test", 2); }

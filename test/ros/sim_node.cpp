@@ -15,6 +15,8 @@
 #include <limits>
 #include <mutex>
 
+#include "rostest_support.h"
+
 namespace {
 
 struct Recorder {
@@ -42,14 +44,7 @@ struct Recorder {
   }
 };
 
-bool waitFor(const std::function<bool()>& done, double wall_seconds) {
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(wall_seconds);
-  while (ros::ok() && ros::WallTime::now() < end) {
-    if (done()) return true;
-    ros::WallDuration(0.01).sleep();
-  }
-  return done();
-}
+using asc_fish::test::waitFor;
 
 asc_fish::JointCommand command(const std::vector<double>& q) {
   asc_fish::JointCommand c;
@@ -166,10 +161,4 @@ TEST_F(SimNodeTest, BadCommandsAreRejectedCountedAndTheLastGoodOneHolds) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "sim_node_test");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  return RUN_ALL_TESTS();
-}
+int main(int argc, char** argv) { return asc_fish::test::rostestMain(argc, argv, "sim_node_test", 2); }

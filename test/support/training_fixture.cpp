@@ -13,6 +13,14 @@ TrainConfig tinyTrainConfig() {
                              "tiny");
 }
 
+TrainConfig tinyRandomisedConfig(const std::string& randomisation, int threads) {
+  TrainConfig c = tinyTrainConfig();
+  c.compensator_episodes = 2;
+  c.randomisation = randomisation;
+  c.setThreads(threads);
+  return c;
+}
+
 CpgParams handGaitParams() { return loadCpgParams(handGaitPath()); }
 
 TaskSpec shortTask1(double target_x, double time_limit) {

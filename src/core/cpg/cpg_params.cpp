@@ -131,11 +131,7 @@ CpgParams cpgParamsFromYaml(const YAML::Node& node, const std::string& origin) {
       }
     }
   }
-  try {
-    p.validate();
-  } catch (const CpgParamError& e) {
-    throw CpgParamError(origin + ": " + e.what());
-  }
+  validateFrom<CpgParamError>(p, origin);
   return p;
 }
 

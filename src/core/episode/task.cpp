@@ -127,11 +127,7 @@ TaskSpec taskSpecFromYaml(const YAML::Node& node, const std::string& origin) {
   if (t.reward.v_cap <= 0.0) throw TaskError(origin + ": key 'reward.v_cap' = " + num(t.reward.v_cap) + " must be > 0");
   t.reward.beta = readNumber(reward, "beta", origin, "reward.");
   if (t.reward.beta < 0.0) throw TaskError(origin + ": key 'reward.beta' = " + num(t.reward.beta) + " must be >= 0");
-  try {
-    t.validate();
-  } catch (const TaskError& e) {
-    throw TaskError(origin + ": " + e.what());
-  }
+  validateFrom<TaskError>(t, origin);
   return t;
 }
 

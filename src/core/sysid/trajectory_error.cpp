@@ -14,6 +14,21 @@ void requirePositive(const char* name, double v) {
   }
 }
 
+// The RMS and mean errors of a summary from their sums: p2 and h2 (squared position and heading
+// errors) over its samples, v, sp and speed over its velocity samples. One recording and several
+// combined end the same way.
+void setFromSums(TrajectoryErrorSummary* s, double p2, double h2, double v, double sp, double speed) {
+  if (s->samples > 0) {
+    s->rms_position = std::sqrt(p2 / s->samples);
+    s->rms_heading = std::sqrt(h2 / s->samples);
+  }
+  if (s->velocity_samples > 0) {
+    s->mean_velocity_error = v / s->velocity_samples;
+    s->mean_speed_error = sp / s->velocity_samples;
+    s->mean_tracked_speed = speed / s->velocity_samples;
+  }
+}
+
 }  // namespace
 
 void ErrorScales::validate() const {
@@ -60,15 +75,7 @@ void appendTrajectoryResiduals(const Recording& rec, const SimTrajectory& traj, 
     sum_speed += std::hypot(rvx, rvy);
     ++s.velocity_samples;
   }
-  if (s.samples > 0) {
-    s.rms_position = std::sqrt(sum_p2 / s.samples);
-    s.rms_heading = std::sqrt(sum_h2 / s.samples);
-  }
-  if (s.velocity_samples > 0) {
-    s.mean_velocity_error = sum_v / s.velocity_samples;
-    s.mean_speed_error = sum_sp / s.velocity_samples;
-    s.mean_tracked_speed = sum_speed / s.velocity_samples;
-  }
+  setFromSums(&s, sum_p2, sum_h2, sum_v, sum_sp, sum_speed);
   if (summary) *summary = s;
 }
 
@@ -85,15 +92,7 @@ TrajectoryErrorSummary combine(const std::vector<TrajectoryErrorSummary>& parts)
     speed += s.mean_tracked_speed * s.velocity_samples;
     fin = std::max(fin, s.final_position_error);
   }
-  if (out.samples > 0) {
-    out.rms_position = std::sqrt(p2 / out.samples);
-    out.rms_heading = std::sqrt(h2 / out.samples);
-  }
-  if (out.velocity_samples > 0) {
-    out.mean_velocity_error = v / out.velocity_samples;
-    out.mean_speed_error = sp / out.velocity_samples;
-    out.mean_tracked_speed = speed / out.velocity_samples;
-  }
+  setFromSums(&out, p2, h2, v, sp, speed);
   out.final_position_error = fin;  // the worst recording's
   return out;
 }

@@ -24,7 +24,16 @@ std::string shortNumber(double v) {
   return buf;
 }
 
-// The whole of s as a finite number (strtod alone accepts "7x" as 7).
+template <typename Flag>
+const Flag* find(const std::vector<Flag>& flags, const std::string& name) {
+  for (const Flag& f : flags) {
+    if (name == f.flag) return &f;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
 bool parseDouble(const std::string& s, double* v) {
   char* end = nullptr;
   errno = 0;
@@ -38,16 +47,6 @@ bool parseLong(const std::string& s, long* v) {
   *v = std::strtol(s.c_str(), &end, 10);
   return !s.empty() && *end == '\0' && errno == 0;
 }
-
-template <typename Flag>
-const Flag* find(const std::vector<Flag>& flags, const std::string& name) {
-  for (const Flag& f : flags) {
-    if (name == f.flag) return &f;
-  }
-  return nullptr;
-}
-
-}  // namespace
 
 ToolArgs::ToolArgs(std::string tool, std::string usage) : tool_(std::move(tool)), usage_(std::move(usage)) {}
 

@@ -31,16 +31,18 @@ double rosenbrock(const Vec& x) {
   return -s;
 }
 
-EvolutionStrategy::Options sphereOptions() {
+// Population 32, learning rate 0.05; sigma and learning rate both decaying by `decay` per generation.
+EvolutionStrategy::Options decayingOptions(double sigma, double decay, std::uint64_t seed) {
   EvolutionStrategy::Options o;
   o.population = 32;
-  o.sigma = 0.05;
+  o.sigma = sigma;
   o.learning_rate = 0.05;
-  o.sigma_decay = 0.985;
-  o.learning_rate_decay = 0.985;
-  o.seed = 7;
+  o.sigma_decay = o.learning_rate_decay = decay;
+  o.seed = seed;
   return o;
 }
+
+EvolutionStrategy::Options sphereOptions() { return decayingOptions(0.05, 0.985, 7); }
 
 // Budget: 200 generations x (32 + 1) = 6600 evaluations. Tolerance: every coordinate within 0.05
 // (1 % of the box width 10 is 0.1) of the optimum.
@@ -60,14 +62,7 @@ TEST(EvolutionStrategy, ReachesTheOptimumOfA16DSphere) {
 // 0.15 of 1 (the valley floor is flat, so coordinates converge last).
 TEST(EvolutionStrategy, ReachesTheOptimumOfA16DRosenbrock) {
   const int d = 16;
-  EvolutionStrategy::Options o;
-  o.population = 32;
-  o.sigma = 0.02;
-  o.learning_rate = 0.05;
-  o.sigma_decay = 0.999;
-  o.learning_rate_decay = 0.999;
-  o.seed = 3;
-  EvolutionStrategy es(Vec::Zero(d), Vec::Constant(d, -2.0), Vec::Constant(d, 2.0), o);
+  EvolutionStrategy es(Vec::Zero(d), Vec::Constant(d, -2.0), Vec::Constant(d, 2.0), decayingOptions(0.02, 0.999, 3));
   const Vec best = es.optimize([](const Vec& x, std::uint64_t, int) { return rosenbrock(x); }, 4000);
   EXPECT_EQ(es.evaluations(), 4000u * 33u);
   EXPECT_GT(rosenbrock(best), -0.02);

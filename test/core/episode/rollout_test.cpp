@@ -16,25 +16,14 @@
 #include <thread>
 
 #include "asc_fish/core/servo/servo_mux_config.h"
+#include "support/rollout_fixture.h"
 
 namespace asc_fish {
 namespace {
 
 const std::string kConfig = std::string(ASC_FISH_SOURCE_DIR) + "/config/";
 
-class RolloutTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { sim_ = new FishSim(defaultModelPath()); }
-  static void TearDownTestSuite() { delete sim_; }
-  static TaskSpec shortTask(double seconds) {
-    TaskSpec t = loadTaskSpec(kConfig + "task1.yaml");
-    t.time_limit = seconds;
-    return t;
-  }
-  static FishSim* sim_;
-  const CpgParams hand_ = loadCpgParams(kConfig + "cpg_hand_gait.yaml");
-};
-FishSim* RolloutTest::sim_ = nullptr;
+using RolloutTest = RolloutFixture;
 
 TEST_F(RolloutTest, HandGaitSwimsTowardsTheTarget) {
   Rollout r(*sim_, shortTask(10.0));

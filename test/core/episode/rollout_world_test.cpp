@@ -9,26 +9,15 @@
 
 #include "asc_fish/core/episode/rollout.h"
 #include "asc_fish/core/sim/world_params.h"
+#include "support/rollout_fixture.h"
 
 namespace asc_fish {
 namespace {
 
-const std::string kConfig = std::string(ASC_FISH_SOURCE_DIR) + "/config/";
-
-class RolloutWorldTest : public ::testing::Test {
+class RolloutWorldTest : public RolloutFixture {
  protected:
-  static void SetUpTestSuite() { sim_ = new FishSim(defaultModelPath()); }
-  static void TearDownTestSuite() { delete sim_; }
-  static TaskSpec shortTask(double seconds) {
-    TaskSpec t = loadTaskSpec(kConfig + "task1.yaml");
-    t.time_limit = seconds;
-    return t;
-  }
   EpisodeWorld nominal() const { return nominalWorld(worldParamsOf(*sim_->model())); }
-  static FishSim* sim_;
-  const CpgParams hand_ = loadCpgParams(kConfig + "cpg_hand_gait.yaml");
 };
-FishSim* RolloutWorldTest::sim_ = nullptr;
 
 std::vector<TrajectoryRow> trajectoryOf(Rollout& r, const CpgParams& p, const EpisodeWorld* w,
                                         const CompensatorFn& comp = nullptr) {

@@ -69,9 +69,3 @@ TEST(MaestroProtocol, SpeedForRateNeverExceedsTheRatedSpeed) {
 }  // namespace
 }  // namespace maestro
 }  // namespace asc_fish
-
-// catkin_add_gtest links no gtest main (the core-only build does; a main here takes precedence there).
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
-}

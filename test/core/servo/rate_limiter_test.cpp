@@ -44,9 +44,3 @@ TEST(RateLimiter, ResetIsClampedIntoTheLimits) {
 
 }  // namespace
 }  // namespace asc_fish
-
-// catkin_add_gtest links no gtest main (the core-only build does; a main here takes precedence there).
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
-}

@@ -3,7 +3,6 @@
 // run's) and the compensator episodes in drawn worlds; with `es` the other way round. The choice is
 // part of the resume fingerprint, named when a resume is refused.
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 #include <fstream>
@@ -19,17 +18,7 @@ namespace {
 
 TaskSpec shortTask() { return shortTask1(0.4, 4.0); }
 
-TrainConfig tinyConfig(const std::string& randomisation) {
-  TrainConfig c = trainConfigFromYaml(
-      YAML::Load("{rounds: 1, es0_generations: 2, es_generations: 1, compensator_episodes: 2, es: {population: 4},"
-                 " compensator: {update_after: 64, batch_size: 32}}"),
-      "tiny");
-  c.randomisation = randomisation;
-  c.threads = c.es.threads = 2;
-  return c;
-}
-
-CpgParams handGait() { return loadCpgParams(std::string(ASC_FISH_SOURCE_DIR) + "/config/cpg_hand_gait.yaml"); }
+TrainConfig tinyConfig(const std::string& randomisation) { return tinyRandomisedConfig(randomisation, 2); }
 
 // The shipped file with its `phases: all` line replaced by `phases: <phases>` ("": left out).
 std::string withPhases(const std::string& phases) {
@@ -52,7 +41,7 @@ std::string randomisationFile(const std::string& name, const std::string& phases
 
 std::vector<EpisodeRow> train(const std::string& name, const std::string& randomisation) {
   const FishSim sim(defaultModelPath());
-  AscTrainer t(sim, shortTask(), tinyConfig(randomisation), handGait(), freshTestDir("randomised_phases_run_" + name));
+  AscTrainer t(sim, shortTask(), tinyConfig(randomisation), handGaitParams(), freshTestDir("randomised_phases_run_" + name));
   EXPECT_TRUE(t.run());
   EXPECT_EQ(t.rows().size(), 17u);
   return t.rows();
@@ -96,16 +85,16 @@ TEST(RandomisedPhases, AreInTheResumeFingerprint) {
   const std::string dir = freshTestDir("randomised_phases_run_fingerprint");
   const FishSim sim(defaultModelPath());
   {
-    AscTrainer t(sim, shortTask(), tinyConfig(file), handGait(), dir);
+    AscTrainer t(sim, shortTask(), tinyConfig(file), handGaitParams(), dir);
     ASSERT_FALSE(t.run(nullptr, nullptr, 1));
   }
   {
-    AscTrainer t(sim, shortTask(), tinyConfig(file), handGait(), dir);
+    AscTrainer t(sim, shortTask(), tinyConfig(file), handGaitParams(), dir);
     EXPECT_TRUE(t.resumed());
   }
   std::ofstream(file) << withPhases("compensator");
   try {
-    AscTrainer t(sim, shortTask(), tinyConfig(file), handGait(), dir);
+    AscTrainer t(sim, shortTask(), tinyConfig(file), handGaitParams(), dir);
     FAIL() << "resumed a run randomised in other phases";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("randomised_phases is all there and compensator here"), std::string::npos)

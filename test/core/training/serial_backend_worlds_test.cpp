@@ -3,7 +3,6 @@
 // per compensator episode, nominal for verifications and evaluations), so es0 through it equals
 // the in-process randomised es0 row for row.
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 #include <fstream>
@@ -25,17 +24,7 @@ const std::string kRandomisation = std::string(ASC_FISH_SOURCE_DIR) + "/config/r
 
 TaskSpec shortTask() { return shortTask1(0.4, 4.0); }
 
-TrainConfig tinyConfig(const std::string& randomisation) {
-  TrainConfig c = trainConfigFromYaml(
-      YAML::Load("{rounds: 1, es0_generations: 2, es_generations: 1, compensator_episodes: 2, es: {population: 4},"
-                 " compensator: {update_after: 64, batch_size: 32}}"),
-      "tiny");
-  c.randomisation = randomisation;
-  c.threads = 1;
-  return c;
-}
-
-CpgParams handGait() { return loadCpgParams(std::string(ASC_FISH_SOURCE_DIR) + "/config/cpg_hand_gait.yaml"); }
+TrainConfig tinyConfig(const std::string& randomisation) { return tinyRandomisedConfig(randomisation, 1); }
 
 // One Rollout at a time in the world last applied, open loop or with the learner of a nominal
 // InprocBackend acting on its mean (its learning episodes run there, nominal: only es0's rows are
@@ -108,7 +97,7 @@ std::vector<long> trainWithPhases(const std::string& phases) {
   text.replace(at + 1, std::string("phases: all").size(), "phases: " + phases);
   std::ofstream(file) << text;
   WorldsBackend backend(file);
-  Trainer trainer(backend, shortTask(), tinyConfig(file), handGait(), dir + "/run");
+  Trainer trainer(backend, shortTask(), tinyConfig(file), handGaitParams(), dir + "/run");
   EXPECT_TRUE(trainer.run());
   const FishSim sim(defaultModelPath());
   return appliedKeys(backend, TrainingWorlds(file, tinyConfig("").seed, worldParamsOf(*sim.model())));
@@ -126,7 +115,7 @@ TEST(SerialBackendWorlds, PhasesChooseWhichEpisodesAreRandomised) {
 
 TEST(SerialBackendWorlds, EachTrainingEpisodeGetsInprocsWorldAndEvaluationsTheNominal) {
   WorldsBackend backend(kRandomisation);
-  Trainer trainer(backend, shortTask(), tinyConfig(kRandomisation), handGait(), freshTestDir("serial_worlds_calls"));
+  Trainer trainer(backend, shortTask(), tinyConfig(kRandomisation), handGaitParams(), freshTestDir("serial_worlds_calls"));
   ASSERT_TRUE(trainer.run());
   // es0: generations after 0 and 5 episodes, its verification; sac1: episodes 10 and 11, its
   // verification; es1: the generation after 12, its verification (the results' evaluations stay
@@ -150,15 +139,15 @@ TEST(SerialBackendWorlds, EachTrainingEpisodeGetsInprocsWorldAndEvaluationsTheNo
 
 TEST(SerialBackendWorlds, RandomisedEs0EqualsTheInProcessOne) {
   WorldsBackend backend(kRandomisation);
-  Trainer serial(backend, shortTask(), tinyConfig(kRandomisation), handGait(), freshTestDir("serial_worlds_rand"));
+  Trainer serial(backend, shortTask(), tinyConfig(kRandomisation), handGaitParams(), freshTestDir("serial_worlds_rand"));
   ASSERT_TRUE(serial.run());
   const FishSim sim(defaultModelPath());
   TrainConfig two_threads = tinyConfig(kRandomisation);
   two_threads.threads = 2;
-  AscTrainer inproc(sim, shortTask(), two_threads, handGait(), freshTestDir("serial_worlds_inproc"));
+  AscTrainer inproc(sim, shortTask(), two_threads, handGaitParams(), freshTestDir("serial_worlds_inproc"));
   ASSERT_TRUE(inproc.run());
   WorldsBackend nominal_backend("");
-  Trainer nominal(nominal_backend, shortTask(), tinyConfig(""), handGait(), freshTestDir("serial_worlds_nominal"));
+  Trainer nominal(nominal_backend, shortTask(), tinyConfig(""), handGaitParams(), freshTestDir("serial_worlds_nominal"));
   ASSERT_TRUE(nominal.run());
   EXPECT_TRUE(nominal_backend.applied.empty()) << "a nominal training never changes the world";
   int differs = 0;
@@ -177,7 +166,7 @@ TEST(SerialBackendWorlds, VerificationWorldsFollowEachPhasesNominalVerificationA
   c.verify_worlds = 2;
   WorldsBackend backend(kRandomisation);
   const std::string dir = freshTestDir("serial_worlds_verify");
-  Trainer trainer(backend, shortTask(), c, handGait(), dir);
+  Trainer trainer(backend, shortTask(), c, handGaitParams(), dir);
   ASSERT_TRUE(trainer.run());
   const FishSim sim(defaultModelPath());
   const TrainingWorlds worlds(kRandomisation, c.seed, worldParamsOf(*sim.model()));
@@ -196,7 +185,7 @@ TEST(SerialBackendWorlds, VerificationWorldsFollowEachPhasesNominalVerificationA
   // compensator episodes run nominal, so the phases after es0 are not compared with it.)
   c.threads = 2;
   const std::string inproc_dir = freshTestDir("serial_worlds_verify_inproc");
-  AscTrainer inproc(sim, shortTask(), c, handGait(), inproc_dir);
+  AscTrainer inproc(sim, shortTask(), c, handGaitParams(), inproc_dir);
   ASSERT_TRUE(inproc.run());
   for (const std::string& summary : {slurp(dir + "/summary.json"), slurp(inproc_dir + "/summary.json")}) {
     EXPECT_NE(summary.find("\"verification\": {\"worlds\": 2, \"final_successes\": "), std::string::npos) << summary;

@@ -75,6 +75,11 @@ class ToolArgs {
   std::vector<Switch> switches_;
 };
 
+// The whole of s as a finite number / a whole number (strtod alone accepts "7x" as 7), for a tool
+// that checks its values itself.
+bool parseDouble(const std::string& s, double* v);
+bool parseLong(const std::string& s, long* v);
+
 // "a,b,,c" -> {"a", "b", "c"}: a flag's comma-separated list (empty items dropped).
 std::vector<std::string> splitList(const std::string& comma_separated);
 

@@ -1,7 +1,8 @@
 #pragma once
 // Reading the package's YAML files (task, CPG parameters, training config, servo_mux config,
-// randomisation): one way to load a file and to refuse keys a reader does not know. Each reader
-// throws its own error type (TaskError, CpgParamError, std::invalid_argument), so it is a parameter.
+// randomisation): one way to load a file, to refuse keys a reader does not know and to name the file
+// in a validation error. Each reader throws its own error type (TaskError, CpgParamError,
+// std::invalid_argument), so it is a parameter.
 #include <yaml-cpp/yaml.h>
 
 #include <set>
@@ -27,6 +28,16 @@ void refuseUnknownKeys(const YAML::Node& map, const std::set<std::string>& known
   for (const auto& kv : map) {
     const std::string key = kv.first.as<std::string>("?");
     if (!known.count(key)) throw Error(origin + ": unknown key '" + prefix + key + "'");
+  }
+}
+
+// The value read from a file, checked by its own validate(): its Error says where, "<origin>: <why>".
+template <class Error, class Value>
+void validateFrom(const Value& value, const std::string& origin) {
+  try {
+    value.validate();
+  } catch (const Error& e) {
+    throw Error(origin + ": " + e.what());
   }
 }
 
