@@ -36,6 +36,8 @@ void TrainConfig::validate() const {
   if (mode != "asc" && mode != "compensator_only") fail("mode", mode, "must be 'asc' or 'compensator_only'");
   if (rounds < 0 || rounds > 50) fail("rounds", rounds, "must be in [0, 50]");
   if (verify_worlds < 0 || verify_worlds > 64) fail("verify_worlds", verify_worlds, "must be in [0, 64]");
+  if (compensator_collectors < 1 || compensator_collectors > 256)
+    fail("compensator_collectors", compensator_collectors, "must be in [1, 256]");
   if (es0_generations < 1 || es0_generations > 10000) fail("es0_generations", es0_generations, "must be in [1, 10000]");
   if (es0_search != "es" && es0_search != "scan") fail("es0_search", "'" + es0_search + "'", "must be 'es' or 'scan'");
   if (mode == "asc" && es0_search == "scan" && es0_generations <= 3)
@@ -59,7 +61,7 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   c.compensator.act_dim = kNumJoints;
   if (!node || !node.IsMap()) throw std::invalid_argument(origin + ": a training config must be a YAML map");
   refuseUnknownKeys<std::invalid_argument>(node, {"mode", "rounds", "es0_generations", "es0_search", "es_generations", "compensator_episodes", "updates_per_tick", "randomisation", "verify_worlds",
-                       "seed", "threads", "es", "compensator"},
+                       "compensator_collectors", "seed", "threads", "es", "compensator"},
                 origin);
   read(node, "mode", &c.mode, origin);
   read(node, "rounds", &c.rounds, origin);
@@ -68,6 +70,7 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   read(node, "es0_search", &c.es0_search, origin);
   read(node, "randomisation", &c.randomisation, origin);
   read(node, "verify_worlds", &c.verify_worlds, origin);
+  read(node, "compensator_collectors", &c.compensator_collectors, origin);
   if (!c.randomisation.empty() && c.randomisation.front() != '/') {
     const std::string::size_type slash = origin.find_last_of('/');
     if (slash != std::string::npos) c.randomisation = origin.substr(0, slash + 1) + c.randomisation;
@@ -140,6 +143,7 @@ YAML::Node trainConfigToYaml(const TrainConfig& c) {
   n["randomisation"] = c.randomisation;
   // Only when set: the fingerprints of earlier runs (without it) stay as they were.
   if (c.verify_worlds != 0) n["verify_worlds"] = c.verify_worlds;
+  if (c.compensator_collectors != 1) n["compensator_collectors"] = c.compensator_collectors;
   YAML::Node es;
   es["population"] = c.es.population;
   es["sigma"] = c.es.sigma;

@@ -4,6 +4,10 @@
 
 namespace asc_fish {
 
+std::vector<EpisodeMetrics> EpisodeBackend::collectCompensatorEpisodes(const CpgParams&, long, int) {
+  throw std::runtime_error(name() + " backend cannot collect compensator episodes in parallel (compensator_collectors)");
+}
+
 void SerialBackend::switchTo(bool compensating, bool learning) {
   // Learning off first: a learner never runs learning while its output is off.
   if (learning_ != learning && !learning) {

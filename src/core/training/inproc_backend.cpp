@@ -23,6 +23,15 @@ std::string compiledModelHash(const mjModel* m) {
   return contentHash(bytes);
 }
 
+// The exploration stream of collector episode `episode` (splitmix64 of the learner's seed and the
+// index): the same whichever thread or process runs it.
+std::uint64_t collectorSeed(std::uint64_t seed, long episode) {
+  std::uint64_t z = seed ^ (0x636f6c6c6563746fULL + static_cast<std::uint64_t>(episode) * 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
 }  // namespace
 
 InprocBackend::InprocBackend(const FishSim& sim, const TaskSpec& task, const TrainConfig& config)
@@ -44,12 +53,17 @@ InprocBackend::InprocBackend(const FishSim& sim, const TaskSpec& task, const Tra
 
 InprocBackend::~InprocBackend() = default;
 
-void InprocBackend::refreshWorkerCopies() {
-  if (!workers_stale_) return;
+std::string InprocBackend::scratchPath(const std::string& what) const {
   // Per process (pid, and the rank: ranks on different hosts may share a pid and a temp folder).
   const std::string rank = split_ ? "_rank" + std::to_string(split_->rank()) : std::string();
-  const fs::path tmp = fs::temp_directory_path() / ("asc_fish_workers_" + std::to_string(getpid()) + rank + "_" +
-                                                    std::to_string(reinterpret_cast<std::uintptr_t>(this)) + ".bin");
+  return (fs::temp_directory_path() / ("asc_fish_" + what + "_" + std::to_string(getpid()) + rank + "_" +
+                                       std::to_string(reinterpret_cast<std::uintptr_t>(this)) + ".bin"))
+      .string();
+}
+
+void InprocBackend::refreshWorkerCopies() {
+  if (!workers_stale_) return;
+  const fs::path tmp = scratchPath("workers");
   compensator_->save(tmp.string());
   worker_compensators_.clear();
   for (int w = 0; w < config_.threads; ++w) {
@@ -108,6 +122,39 @@ EpisodeMetrics InprocBackend::runCompensatorEpisode(const CpgParams& params, boo
   learning.attach(&ro);
   workers_stale_ = true;
   return rollout.run(params, ro).metrics;
+}
+
+std::vector<EpisodeMetrics> InprocBackend::collectCompensatorEpisodes(const CpgParams& params, long first_episode,
+                                                                      int count) {
+  const std::string snapshot = scratchPath("collectors");
+  compensator_->save(snapshot);
+  // A collector acts only: no replay buffer to speak of. Its warm-up (uniform actions) lasts as long
+  // as the learner's would have had left at the snapshot.
+  CompensatorConfig acting = config_.compensator;
+  acting.buffer_capacity = 1;
+  acting.random_steps = std::max(0L, acting.random_steps - compensator_->bufferSize());
+  std::vector<EpisodeMetrics> out(count);
+  std::vector<CollectedEpisode> collected(count);
+  ThreadPool pool(config_.threads);
+  pool.parallelFor(count, [&](int j, int worker) {
+    const long episode = first_episode + j;
+    CompensatorConfig own = acting;
+    own.seed = collectorSeed(config_.compensator.seed, episode);
+    const std::unique_ptr<Compensator> collector = makeCompensator(own);
+    collector->load(snapshot);
+    const std::unique_ptr<EpisodeWorld> world = worlds_.compensatorEpisode(episode);
+    Rollout& rollout = *rollouts_[worker];
+    Rollout::Options ro;
+    ro.world = world.get();
+    ro.start = config_.start.get();
+    LearningEpisode learning(*collector, rollout, &collected[j]);
+    learning.attach(&ro);
+    out[j] = rollout.run(params, ro).metrics;
+  });
+  fs::remove(snapshot);
+  learnFrom(*compensator_, collected, config_.updates_per_tick);
+  workers_stale_ = true;
+  return out;
 }
 
 EpisodeMetrics InprocBackend::evaluate(const CpgParams& params, bool compensating,

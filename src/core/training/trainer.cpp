@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -38,6 +39,11 @@ Trainer::Trainer(EpisodeBackend& backend, const TaskSpec& task, const TrainConfi
   if (config_.verify_worlds > 0 && config_.randomisation.empty()) {
     throw std::invalid_argument("verify_worlds = " + std::to_string(config_.verify_worlds) +
                                 " needs a randomisation file (its worlds are drawn from it)");
+  }
+  if (config_.compensator_collectors > 1 && !backend_.collects()) {
+    throw std::invalid_argument("compensator_collectors = " + std::to_string(config_.compensator_collectors) +
+                                " needs a backend that collects episodes in parallel (inproc); the " +
+                                backend_.name() + " backend runs one at a time");
   }
   initial_.validate();
   config_.compensator.obs_dim = observationDim(config_.compensator.observation);
@@ -159,11 +165,19 @@ bool Trainer::runCompensatorPhase(const Phase& phase, const TrainerProgressFn& p
     backend_.saveLearner(start + ".tmp");
     fs::rename(start + ".tmp", start);
   }
-  for (int e = 0; e < phase.units; ++e) {
+  const int collectors = config_.compensator_collectors;
+  for (int e = 0; e < phase.units; e += collectors) {
     if (stopped(stop)) return false;
-    const EpisodeMetrics m = backend_.runCompensatorEpisode(params_, true, episodes_);
-    addRow(phase, m, m.total_reward);
-    report(progress, phase, esFitness(m), m);
+    std::vector<EpisodeMetrics> batch;
+    if (collectors == 1) {
+      batch.push_back(backend_.runCompensatorEpisode(params_, true, episodes_));
+    } else {
+      batch = backend_.collectCompensatorEpisodes(params_, episodes_, std::min(collectors, phase.units - e));
+    }
+    for (const EpisodeMetrics& m : batch) {
+      addRow(phase, m, m.total_reward);
+      report(progress, phase, esFitness(m), m);
+    }
   }
   // Process 0's goes with its next checkpoint; another process writes no checkpoint.
   if (!writesFiles()) {

@@ -151,3 +151,15 @@ TEST_F(MpiTrainAsc, ARankThatDiesEndsTheRunAndTheCheckpointResumesIt) {
   ASSERT_EQ(run(command), 0);
   expectSameResults(reference_, dir);
 }
+
+// Compensator collectors (compensator_collectors: 2): every rank runs the batch's episodes itself,
+// so the ranks' learners stay the same and the run is the threaded one's.
+TEST_F(MpiTrainAsc, CompensatorCollectorsGiveTheThreadedRunForAnyNumberOfRanks) {
+  std::ofstream(base_ + "/collectors.yaml") << slurp(base_ + "/train.yaml") << "compensator_collectors: 2\n";
+  const std::string args = "--task " + base_ + "/task.yaml --config " + base_ + "/collectors.yaml --quiet";
+  const std::string threaded = base_ + "/collectors_threads2", ranks = base_ + "/collectors_ranks2";
+  ASSERT_EQ(run(kTrainAsc + " " + args + " --threads 2 --results " + threaded), 0);
+  ASSERT_EQ(run(mpirun(2) + kTrainAsc + " " + args + " --threads 1 --results " + ranks), 0);
+  expectSameResults(threaded, ranks);
+  EXPECT_FALSE(slurp(threaded + "/episodes.csv") == slurp(reference_ + "/episodes.csv")) << "the collectors did nothing";
+}

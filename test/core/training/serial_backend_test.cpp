@@ -194,3 +194,16 @@ TEST(SerialBackend, AStopAndStartInOneProcessRestartsTheCompensatorPhaseFromItsS
   EXPECT_EQ(slurp(dir + "/episodes.csv"), slurp(ref + "/episodes.csv"));
   EXPECT_TRUE(slurp(dir + "/policy.bin") == slurp(ref + "/policy.bin")) << "the stopped attempt leaked into the policy";
 }
+
+TEST(SerialBackend, RefusesCompensatorCollectorsNamingTheKey) {
+  TrainConfig c = tinyConfig();
+  c.compensator_collectors = 2;
+  RolloutBackend backend;
+  try {
+    Trainer trainer(backend, shortTask(), c, handGaitParams(), freshDir("collectors"));
+    FAIL() << "a one-at-a-time backend took compensator collectors";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("compensator_collectors = 2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("serial_test backend"), std::string::npos) << e.what();
+  }
+}

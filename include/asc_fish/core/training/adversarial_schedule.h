@@ -48,6 +48,11 @@ struct TrainConfig {
   // phase): the best verified is the one reaching the target in most of them, then the best mean
   // score. 0: the nominal world alone. > 0 needs a randomisation file (Trainer refuses otherwise).
   int verify_worlds = 0;
+  // Compensator episodes collected at a time (docs/trainer.md, "Collectors"): 1, one episode
+  // learning as it runs (the paper's, the node's); K > 1: K episodes at a time explore with one
+  // snapshot of the policy in their own worlds (in threads), then their transitions go to the
+  // learner in episode order and it updates as often as it would have during them. In process only.
+  int compensator_collectors = 1;
   // Every episode goes on from this state (a path's segment: where the previous segment reached its
   // waypoint; PathTrainer) instead of the task's start at rest. Not in a config file; null: at rest.
   std::shared_ptr<const RolloutStart> start;
@@ -60,7 +65,7 @@ struct TrainConfig {
 };
 
 // YAML keys: rounds, es0_generations, es0_search, es_generations, compensator_episodes, updates_per_tick, seed,
-// threads, randomisation, verify_worlds, es: {population, sigma, learning_rate, weight_decay, sigma_decay, mirrored, rank_shaping},
+// threads, randomisation, verify_worlds, compensator_collectors, es: {population, sigma, learning_rate, weight_decay, sigma_decay, mirrored, rank_shaping},
 // compensator: {algorithm, k_l, hidden, lr, batch_size, gamma, tau, update_after, random_steps,
 // initial_alpha, exploration_noise, observation, course_weight}. Unknown keys are refused, naming them.
 TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origin);

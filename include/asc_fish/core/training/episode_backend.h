@@ -37,6 +37,14 @@ class EpisodeBackend {
   // One training episode of the compensator with the CPG frozen at `params`: exploring, storing its
   // transitions and updating when `learn`, else acting on its mean. `episode` as first_episode.
   virtual EpisodeMetrics runCompensatorEpisode(const CpgParams& params, bool learn, long episode) = 0;
+  // TrainConfig::compensator_collectors > 1: `count` learning episodes (indices first_episode, ...)
+  // exploring with one snapshot of the compensator, each in its own world and exploration stream
+  // (drawn from the seed and its index, so where it runs does not matter), then their transitions
+  // stored in episode order and the updates. Only a backend whose collects() is true can
+  // (the default throws std::runtime_error).
+  virtual bool collects() const { return false; }
+  virtual std::vector<EpisodeMetrics> collectCompensatorEpisodes(const CpgParams& params, long first_episode,
+                                                                 int count);
   // One evaluation episode (not training) in the nominal world, the compensator acting on its mean
   // when `compensating`. With `trajectory` the backend records it there when it can (else empty).
   virtual EpisodeMetrics evaluate(const CpgParams& params, bool compensating, std::vector<TrajectoryRow>* trajectory) = 0;

@@ -31,6 +31,11 @@ class InprocBackend : public EpisodeBackend {
   std::vector<EpisodeMetrics> evaluateCandidates(const std::vector<CpgParams>& candidates, bool compensating,
                                                  long first_episode, const std::atomic<bool>* stop) override;
   EpisodeMetrics runCompensatorEpisode(const CpgParams& params, bool learn, long episode) override;
+  // In the threads, each episode with its own acting copy of the learner, seeded by (seed, episode).
+  // Every process of a split runs all of them (they are not split across ranks).
+  bool collects() const override { return true; }
+  std::vector<EpisodeMetrics> collectCompensatorEpisodes(const CpgParams& params, long first_episode,
+                                                         int count) override;
   EpisodeMetrics evaluate(const CpgParams& params, bool compensating, std::vector<TrajectoryRow>* trajectory) override;
   EpisodeMetrics evaluateInVerificationWorld(const CpgParams& params, bool compensating, int k) override;
   void savePolicy(const std::string& path) override { compensator_->save(path); }
@@ -48,6 +53,8 @@ class InprocBackend : public EpisodeBackend {
 
  private:
   void refreshWorkerCopies();
+  // A file in the temp folder named for this process (its pid and rank) and this backend.
+  std::string scratchPath(const std::string& what) const;
 
   TrainConfig config_;
   std::string model_hash_;
