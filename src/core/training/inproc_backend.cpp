@@ -128,6 +128,13 @@ std::vector<EpisodeMetrics> InprocBackend::collectCompensatorEpisodes(const CpgP
                                                                       int count) {
   const std::string snapshot = scratchPath("collectors");
   compensator_->save(snapshot);
+  struct RemoveAtExit {  // also when an episode throws
+    const std::string& path;
+    ~RemoveAtExit() {
+      std::error_code ignored;
+      fs::remove(path, ignored);
+    }
+  } remove_snapshot{snapshot};
   // A collector acts only: no replay buffer to speak of. Its warm-up (uniform actions) lasts as long
   // as the learner's would have had left at the snapshot.
   CompensatorConfig acting = config_.compensator;
@@ -151,7 +158,6 @@ std::vector<EpisodeMetrics> InprocBackend::collectCompensatorEpisodes(const CpgP
     learning.attach(&ro);
     out[j] = rollout.run(params, ro).metrics;
   });
-  fs::remove(snapshot);
   learnFrom(*compensator_, collected, config_.updates_per_tick);
   workers_stale_ = true;
   return out;
