@@ -4,7 +4,8 @@
        The simulator runs in lockstep on sim time; cpg_global answers each joint state and servo_mux
        each CPG command (waiting for the compensation of the same tick), so an episode through the
        graph is deterministic. The trainer is required: the launch ends when training ends. -->
-  <arg name="task" default="task1" doc="task1 | task2 | task_waypoints: config/TASK.yaml"/>
+  <arg name="task" default="task1" doc="task1 | task2 | task_waypoints: config/TASK.yaml; family: the controller family (train_family)"/>
+  <arg name="family" default="$(find asc_fish)/config/family.yaml" doc="task:=family only: the family spec"/>
   <arg name="seed" default="1"/>
   <arg name="backend" default="inproc" doc="inproc | graph"/>
   <arg name="record" default="true" doc="rosbag of the graph's topics (launch/record.launch)"/>
@@ -25,7 +26,7 @@
 
   <!-- A misspelt backend or task is refused by roslaunch. -->
   <arg name="backend_is_known" value="$(eval {'inproc': True, 'graph': True}[backend])"/>
-  <arg name="task_is_known" value="$(eval {'task1': True, 'task2': True, 'task_waypoints': True}[task])"/>
+  <arg name="task_is_known" value="$(eval {'task1': True, 'task2': True, 'task_waypoints': True, 'family': True}[task])"/>
   <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
   <!-- The real fish trains through the graph only (nothing to roll out in process). -->
   <arg name="maestro_needs_graph" value="$(eval {True: True}[driver == 'sim' or backend == 'graph'])"/>
@@ -35,6 +36,11 @@
     <param name="launch_file" value="$(dirname)/train.launch"/>
   </node>
 
+  <!-- The family: its sets trained in process (train_family; results_dir/family.yaml is the family file). -->
+  <node if="$(eval task == 'family')" pkg="asc_fish" type="train_family" name="train_family" output="screen" required="true"
+        args="--results $(arg results_dir) --family $(arg family) --config $(arg train_config) --init $(arg init) --seed $(arg seed) --threads $(arg threads) --model $(arg model) --quiet"/>
+
+  <group unless="$(eval task == 'family')">
   <!-- The graph of one deterministic episode at a time (docs/graph.md): lockstep sim, cpg_global,
        sac_compensator and servo_mux. The trainer publishes /fish/target itself. -->
   <include file="$(find asc_fish)/launch/graph_episode.launch">
@@ -66,4 +72,5 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="dir" value="$(arg bag_dir)"/>
   </include>
+  </group>
 </launch>

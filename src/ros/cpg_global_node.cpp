@@ -9,6 +9,7 @@
 
 #include "asc_fish/core/cpg/evolution_strategy.h"
 #include "asc_fish/core/episode/path.h"
+#include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/training/path_controller.h"
 #include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/file_wait.h"
@@ -68,6 +69,14 @@ CpgGlobalNode::Config CpgGlobalNode::readParameters(const ros::NodeHandle& pnh) 
       }
       c.params = c.segment_params.front();
       c.params_source = path_dir + " (" + std::to_string(c.segment_params.size()) + " segments)";
+    } else if (!file.empty() && isBearingFamilyFile(file)) {
+      try {
+        c.family = loadBearingFamily(file);
+      } catch (const std::invalid_argument& e) {
+        r.fail("params_file", "= '" + file + "' (a family file): " + e.what());
+      }
+      c.params = c.family->sets.front().params;
+      c.params_source = file + " (a family of " + std::to_string(c.family->sets.size()) + " sets)";
     } else if (!file.empty()) {
       c.params = loadCpgParams(file);
       c.params_source = file;
@@ -97,6 +106,7 @@ CpgGlobalNode::CpgGlobalNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh), pnh_(pnh), config_(readParameters(pnh)), cpg_(config_.params), base_(config_.params) {
   command_pub_ = nh_.advertise<JointCommand>("fish/cpg_command", 10);
   target_sub_ = nh_.subscribe("fish/target", 1, &CpgGlobalNode::onTarget, this);
+  if (config_.family) odom_sub_ = nh_.subscribe("fish/odom", 10, &CpgGlobalNode::onOdom, this, ros::TransportHints().tcpNoDelay());
   set_srv_ = pnh_.advertiseService("set_params", &CpgGlobalNode::onSetParams, this);
   get_srv_ = pnh_.advertiseService("get_params", &CpgGlobalNode::onGetParams, this);
   explore_srv_ = pnh_.advertiseService("set_exploration", &CpgGlobalNode::onSetExploration, this);
@@ -128,6 +138,7 @@ void CpgGlobalNode::tick(const ros::Time& stamp, bool episode_start) {
     cpg_.reset();
     have_stamp_ = false;
   }
+  if (config_.family) applyFamily();
   if (have_stamp_) {
     double dt = (stamp - last_stamp_).toSec();
     const double period = 1.0 / config_.control_rate;
@@ -154,7 +165,43 @@ void CpgGlobalNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
     ROS_WARN_THROTTLE(5.0, "cpg_global: /fish/joint_states without a stamp: ignored");
     return;
   }
+  if (config_.family && !(have_odom_ && odom_stamp_ >= msg->header.stamp)) {
+    if (pending_) {
+      ROS_WARN_THROTTLE(1.0, "cpg_global: the odometry of tick %.3f never came; answered with the last pose",
+                        pending_->first.toSec());
+      tick(pending_->first, pending_->second);
+    }
+    pending_ = std::make_pair(msg->header.stamp, isEpisodeStart(msg->header));
+    return;
+  }
   tick(msg->header.stamp, isEpisodeStart(msg->header));
+}
+
+void CpgGlobalNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
+  const auto& p = msg->pose.pose.position;
+  const auto& o = msg->pose.pose.orientation;
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(o.x) || !std::isfinite(o.y) ||
+      !std::isfinite(o.z) || !std::isfinite(o.w)) {
+    ROS_WARN_THROTTLE(1.0, "cpg_global: non-finite /fish/odom dropped");
+    return;
+  }
+  pose_ = {p.x, p.y, std::atan2(2.0 * (o.w * o.z + o.x * o.y), 1.0 - 2.0 * (o.y * o.y + o.z * o.z))};
+  odom_stamp_ = msg->header.stamp;
+  have_odom_ = true;
+  if (pending_ && odom_stamp_ >= pending_->first) {
+    const auto t = *pending_;
+    pending_.reset();
+    tick(t.first, t.second);
+  }
+}
+
+void CpgGlobalNode::applyFamily() {
+  if (!have_target_ || !have_odom_) {
+    base_ = config_.family->sets.front().params;
+  } else {
+    base_ = config_.family->at(headingError(pose_, Eigen::Vector2d(target_.x, target_.y)));
+  }
+  cpg_.setParams(base_);
 }
 
 void CpgGlobalNode::onTimer(const ros::TimerEvent& event) {
@@ -199,6 +246,11 @@ void CpgGlobalNode::applyActive() {
 }
 
 bool CpgGlobalNode::onSetParams(SetCpgParams::Request& req, SetCpgParams::Response& res) {
+  if (config_.family) {
+    res.success = false;
+    res.message = "refused: a family (~params_file " + config_.params_source + ") sets the parameters every tick";
+    return true;
+  }
   Eigen::VectorXd v(kNumCpgParams);
   for (int i = 0; i < kNumCpgParams; ++i) v(i) = req.params[i];
   try {
@@ -227,6 +279,11 @@ bool CpgGlobalNode::onGetParams(GetCpgParams::Request&, GetCpgParams::Response& 
 }
 
 bool CpgGlobalNode::onSetExploration(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+  if (config_.family) {
+    res.success = false;
+    res.message = "refused: a family sets the parameters every tick (no exploration)";
+    return true;
+  }
   exploring_ = req.data;
   applyActive();
   res.success = true;

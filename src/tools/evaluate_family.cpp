@@ -1,5 +1,5 @@
-// One controller family for any target (issue 16 part 2, a first measurement, ROS-free): a straight
-// gait and a left-turn gait, the right turn mirrored, blended by the bearing to the target
+// One controller family for any target (issue 16 part 2, ROS-free): a family file (train_family), or
+// a straight and a left-turn gait, the right side mirrored, blended by the bearing to the target
 // (BearingFamily), no compensator, no retraining. Runs N seeded random targets from rest at the
 // origin heading +x and prints success, deviation and energy per metre.
 #include <algorithm>
@@ -22,36 +22,38 @@ using namespace asc_fish;
 namespace {
 
 const char* kUsage =
-    "usage: evaluate_family --straight CPG.yaml --left CPG.yaml [--saturation DEG] [--random N] [--seed S]\n"
+    "usage: evaluate_family (--family FAMILY.yaml | --straight CPG.yaml --left CPG.yaml [--saturation DEG])\n"
+    "                       [--random N] [--seed S]\n"
     "                       [--distance MIN,MAX] [--bearing DEG] [--reach M] [--time-limit S] [--csv FILE]\n"
     "  target k of seed S: distance uniform in MIN,MAX (default 1.5,4 m), bearing uniform in +-DEG\n"
     "  (default 180) from the start heading; defaults --random 100 --seed 1 --reach 0.1 --time-limit 60\n"
-    "  --saturation 30 (the bearing at which the turn gait runs alone)\n"
+    "  --family: a family file (docs/formats.md, train_family writes it); or two gaits, --saturation\n"
+    "  (default 30) the bearing at which the turn gait runs alone\n"
     "Exit status: 0 done, 1 an error (named), 2 a usage error.\n";
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string straight, left, csv;
+  std::string family_file, straight, left, csv;
   long n = 100, seed = 1;
   double sat_deg = 30.0, bearing_deg = 180.0, reach = 0.1, time_limit = 60.0;
   std::pair<double, double> distance{1.5, 4.0};
   ToolArgs args("evaluate_family", kUsage);
-  args.texts({{"--straight", &straight}, {"--left", &left}, {"--csv", &csv}});
+  args.texts({{"--family", &family_file}, {"--straight", &straight}, {"--left", &left}, {"--csv", &csv}});
   args.integers({{"--random", &n, 1}, {"--seed", &seed, 0}});
   args.numbers({{"--saturation", &sat_deg}, {"--bearing", &bearing_deg}, {"--reach", &reach},
                 {"--time-limit", &time_limit}});
   args.ranges({{"--distance", &distance}});
   args.parse(argc, argv);
   const double dmin = distance.first, dmax = distance.second;
-  if (straight.empty() || left.empty()) args.fail("--straight and --left are required");
+  if (family_file.empty() == (straight.empty() || left.empty())) {
+    args.fail("give --family FILE, or --straight and --left (not both)");
+  }
   if (!(dmin > reach)) args.fail("need reach < MIN of --distance");
   try {
-    BearingFamily family;
-    family.straight = loadCpgParams(straight);
-    family.left = loadCpgParams(left);
-    family.saturation = sat_deg * M_PI / 180.0;
-    family.validate();
+    const BearingFamily family = family_file.empty()
+                                     ? twoSetFamily(loadCpgParams(straight), loadCpgParams(left), sat_deg * M_PI / 180.0)
+                                     : loadBearingFamily(family_file);
     FishSim sim(defaultModelPath());
     Rng rng(static_cast<std::uint64_t>(seed) * 7919ULL + 3);
     std::vector<double> dev_all, epm, speed;
@@ -69,7 +71,7 @@ int main(int argc, char** argv) {
       o.cpg_params = [&](const FishState& s, const Eigen::Vector2d& target) -> std::optional<CpgParams> {
         return family.at(headingError(s.pose, target));
       };
-      const EpisodeMetrics m = rollout.run(family.straight, o).metrics;
+      const EpisodeMetrics m = rollout.run(family.sets[0].params, o).metrics;
       dev_all.push_back(m.deviation_pct);
       if (m.success) {
         ++ok;

@@ -73,6 +73,21 @@ TEST(CpgGlobalBadParams, RefusesBadOrMissingCpgParameters) {
   expectRefused("cpg_no_params", "", "~amplitude");
 }
 
+TEST(CpgGlobalBadParams, RefusesABadFamilyFile) {
+  const std::string path = "/tmp/cpg_global_bad_family_" + std::to_string(::getpid()) + ".yaml";
+  std::ofstream(path) << "sets: []\n";
+  expectRefused("cpg_family_empty", "_params_file:=" + path, "'sets' must be a non-empty list");
+  const std::string cpg = "cpg: {amplitude: [0.2, 0.3, 0.4, 0.5], frequency: [1, 1, 1, 1], "
+                          "phase: [0, 0.8, 0.8, 0.8], offset: [0, 0, 0, 0]}";
+  std::ofstream(path) << "sets:\n  - {bearing_deg: 0, " << cpg << "}\n  - {bearing_deg: .nan, " << cpg << "}\n";
+  expectRefused("cpg_family_nan", "_params_file:=" + path, "sets[1].bearing_deg is not finite");
+  std::string inf = cpg;
+  inf.replace(inf.find("offset: [0"), 10, "offset: [.inf");
+  std::ofstream(path) << "sets:\n  - {bearing_deg: 0, " << inf << "}\n";
+  expectRefused("cpg_family_inf", "_params_file:=" + path, "sets[0].cpg");
+  std::remove(path.c_str());
+}
+
 TEST(CpgGlobalBadParams, RefusesABadPathFolder) {
   const std::string fixture = ros::package::getPath("asc_fish") + "/test/ros/path_fixture";
   expectRefused("cpg_path_and_file", "_path_dir:=" + fixture + " _params_file:=" + handGait(),

@@ -1,9 +1,13 @@
 // cpg_global on the graph: it publishes at its rate with the right names, answers joint states with
-// exactly the core CPG's output, and obeys its services (refusing bad parameters).
+// exactly the core CPG's output, and obeys its services (refusing bad parameters); with a family
+// file its commands are the core BearingFamily's blend for the same poses and target.
 #include <asc_fish/GetCpgParams.h>
 #include <asc_fish/JointCommand.h>
 #include <asc_fish/SetCpgParams.h>
+#include <geometry_msgs/PointStamped.h>
 #include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/package.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_srvs/SetBool.h>
@@ -13,7 +17,9 @@
 #include <mutex>
 #include <vector>
 
+#include "asc_fish/core/cpg/bearing_family.h"
 #include "asc_fish/core/cpg/hopf_cpg.h"
+#include "asc_fish/core/learning/compensator_observation.h"
 
 namespace asc_fish {
 namespace {
@@ -196,6 +202,77 @@ TEST_F(StateNode, SetGetAndRefuse) {
   r = get();
   EXPECT_FALSE(r.exploration);
   for (int i = 0; i < 16; ++i) EXPECT_EQ(r.active[i], r.params[i]) << i;
+}
+
+TEST(FamilyNode, CommandsAreTheCoreFamilysBlendForTheSamePoses) {
+  ros::NodeHandle nh;
+  Collector c;
+  ros::Subscriber sub = nh.subscribe("/family/cpg_command", 1000, &Collector::cb, &c);
+  ros::Publisher state_pub = nh.advertise<sensor_msgs::JointState>("/family/joint_states", 1000);
+  ros::Publisher odom_pub = nh.advertise<nav_msgs::Odometry>("/family/odom", 1000);
+  ros::Publisher target_pub = nh.advertise<geometry_msgs::PointStamped>("/family/target", 1, true);
+  ASSERT_TRUE(waitFor([&] {
+    return state_pub.getNumSubscribers() > 0 && odom_pub.getNumSubscribers() > 0 &&
+           target_pub.getNumSubscribers() > 0 && sub.getNumPublishers() > 0;
+  }, 20.0));
+  const Eigen::Vector2d target(1.0, 1.0);
+  geometry_msgs::PointStamped t;
+  t.point.x = target.x();
+  t.point.y = target.y();
+  target_pub.publish(t);
+  // Refused: the family sets the parameters every tick.
+  ASSERT_TRUE(ros::service::waitForService("/cpg_family/set_params", ros::Duration(20.0)));
+  SetCpgParams set;
+  ASSERT_TRUE(ros::service::call("/cpg_family/set_params", set));
+  EXPECT_FALSE(set.response.success);
+  EXPECT_NE(set.response.message.find("family"), std::string::npos) << set.response.message;
+
+  const BearingFamily family = loadBearingFamily(ros::package::getPath("asc_fish") + "/test/ros/family_fixture.yaml");
+  // The fish turns left through the target's bearing: the bearing sweeps from +79 deg to about -83 deg,
+  // through every set on both sides. Every fifth tick the joint state comes before its odometry.
+  const int n = 100;
+  std::vector<Pose2D> poses;
+  for (int k = 0; k < n; ++k) {
+    const Pose2D p{0.004 * k, 0.002 * k, -0.6 + 0.03 * k};
+    poses.push_back(p);
+    nav_msgs::Odometry o;
+    o.header.stamp = ros::Time(5.0 + 0.02 * k);
+    o.pose.pose.position.x = p.x;
+    o.pose.pose.position.y = p.y;
+    o.pose.pose.orientation.z = std::sin(p.yaw / 2);
+    o.pose.pose.orientation.w = std::cos(p.yaw / 2);
+    sensor_msgs::JointState s;
+    s.header.stamp = o.header.stamp;
+    s.name = {"joint1", "joint2", "joint3", "joint4"};
+    s.position = {0, 0, 0, 0};
+    const std::size_t before = c.size();
+    if (k % 5 == 4) {
+      state_pub.publish(s);
+      ros::WallDuration(0.02).sleep();
+      odom_pub.publish(o);
+    } else {
+      odom_pub.publish(o);
+      ros::WallDuration(0.002).sleep();
+      state_pub.publish(s);
+    }
+    ASSERT_TRUE(waitFor([&] { return c.size() > before; }, 5.0)) << "no answer to tick " << k;
+  }
+  std::lock_guard<std::mutex> lock(c.mutex);
+  ASSERT_EQ(c.msgs.size(), static_cast<std::size_t>(n));
+  HopfCpg core(family.sets[0].params);
+  double min_bearing = 0.0, max_bearing = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double bearing = headingError(poses[k], target);
+    min_bearing = std::min(min_bearing, bearing);
+    max_bearing = std::max(max_bearing, bearing);
+    core.setParams(family.at(bearing));
+    if (k > 0) core.step(0.02);
+    for (int j = 0; j < 4; ++j) {
+      ASSERT_NEAR(c.msgs[k].position[j], core.output()(j), 1e-9) << "tick " << k << " joint " << j;
+    }
+  }
+  EXPECT_GT(max_bearing, 1.1);   // beyond the last set on the left
+  EXPECT_LT(min_bearing, -1.1);  // and on the right
 }
 
 }  // namespace

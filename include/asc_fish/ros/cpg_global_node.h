@@ -17,19 +17,28 @@
 // With ~path_dir (a path results folder, train_path) it runs the CPG parameters of the waypoint in
 // force: when /fish/target becomes segment i's waypoint (the nearest), segment i's parameters are
 // set without a restart, so the oscillators converge smoothly to the new gait (no jump for the mux).
+// With ~params_file a family file (docs/formats.md "Family file", train_family) it runs the family:
+// each tick's CPG parameters are the family's blend (BearingFamily::at) for the bearing from the
+// /fish/odom pose of the tick's stamp to /fish/target, set before the CPG steps, as Rollout's
+// cpg_params hook does (trigger state: a joint state is answered once the odometry of its stamp is
+// in; the simulator publishes odometry first). Before any target the first (straight) set runs;
+// set_params and set_exploration are refused (the family sets the parameters every tick).
 // Parameters are read and validated in readParameters() before anything is advertised; a bad one
 // stops the node with a message naming it.
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <geometry_msgs/PointStamped.h>
+#include <nav_msgs/Odometry.h>
 #include <std_srvs/SetBool.h>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "asc_fish/GetCpgParams.h"
 #include "asc_fish/SetCpgParams.h"
+#include "asc_fish/core/cpg/bearing_family.h"
 #include "asc_fish/core/cpg/hopf_cpg.h"
 
 namespace asc_fish {
@@ -46,6 +55,7 @@ class CpgGlobalNode {
     std::string params_source;        // for the log: the file or "parameter server"
     std::vector<CpgParams> segment_params;          // ~path_dir: one per waypoint (params = segment 0's)
     std::vector<Eigen::Vector2d> segment_waypoints;
+    std::optional<BearingFamily> family;            // ~params_file a family file (params = its first set)
   };
 
   // Throws std::invalid_argument naming the bad parameter and value.
@@ -58,6 +68,9 @@ class CpgGlobalNode {
   void onJointState(const sensor_msgs::JointState::ConstPtr& msg);
   void onTimer(const ros::TimerEvent& event);
   void onTarget(const geometry_msgs::PointStamped::ConstPtr& msg);
+  void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
+  // Family: the blend for the latest pose and target (the first set before a target).
+  void applyFamily();
   bool onSetParams(SetCpgParams::Request& req, SetCpgParams::Response& res);
   bool onGetParams(GetCpgParams::Request& req, GetCpgParams::Response& res);
   bool onSetExploration(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
@@ -76,9 +89,13 @@ class CpgGlobalNode {
   bool have_stamp_ = false;
   bool have_target_ = false;
   geometry_msgs::Point target_;
+  bool have_odom_ = false;
+  ros::Time odom_stamp_;
+  Pose2D pose_;
+  std::optional<std::pair<ros::Time, bool>> pending_;  // family, trigger state: a tick waiting for its odometry
 
   ros::Publisher command_pub_;
-  ros::Subscriber state_sub_, target_sub_;
+  ros::Subscriber state_sub_, target_sub_, odom_sub_;
   ros::Timer timer_;
   ros::ServiceServer set_srv_, get_srv_, explore_srv_;
 };

@@ -11,6 +11,7 @@
 #include "asc_fish/core/episode/path.h"
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/training/results_io.h"
+#include "asc_fish/core/training/retried_training.h"
 #include "asc_fish/core/util/atomic_file.h"
 
 namespace fs = std::filesystem;
@@ -25,17 +26,12 @@ std::string num(double v) {
   return s.str();
 }
 
-// The training wall-clock a segment's summary.json reports (0 when it has none).
-double summaryWallClock(const std::string& dir) {
-  if (!fs::exists(fs::path(dir) / "summary.json")) return 0.0;
-  return readSummaryJson(dir)["wall_clock_s"].as<double>(0.0);
-}
-
 }  // namespace
 
 PathTrainer::PathTrainer(const FishSim& sim, const TaskSpec& path, const TrainConfig& config, const CpgParams& initial,
-                         const std::string& results_dir)
-    : sim_(sim), path_(path), config_(config), initial_(initial), dir_(results_dir) {
+                         const std::string& results_dir, int retries)
+    : sim_(sim), path_(path), config_(config), initial_(initial), dir_(results_dir), retries_(retries) {
+  if (retries_ < 0) throw std::invalid_argument("PathTrainer: retries = " + std::to_string(retries_) + " must be >= 0");
   validatePath(path_);
   config_.validate();
   initial_.validate();
@@ -57,32 +53,38 @@ PathTrainResult PathTrainer::run(const PathProgressFn& progress, const std::atom
     const TaskSpec task = segmentTask(path_, i, pose);
     TrainConfig config = config_;
     config.start = start;
-    AscTrainer trainer(sim_, task, config, init, segmentDir(i));
     TrainerProgressFn p;
     if (progress) p = [&, i](const TrainerProgress& tp) { progress(i, n, tp); };
-    const bool done = trainer.run(p, stop);
-    result.episodes += trainer.episodes();
-    if (!done) return result;
-    result.wall_clock_s += summaryWallClock(segmentDir(i));
-
-    // The hand-over: the segment's best controller, run from its start, and the state it ends in.
-    segments.push_back(segmentControllerFromResults(segmentDir(i), path_.targets[i]));
-    policies.push_back(segments.back().policy_file.empty() ? nullptr : loadPolicyCompensator(segments.back().policy_file));
-    Rollout rollout(sim_, task);
-    Rollout::Options o;
-    o.start = start.get();
-    o.capture_end = true;
-    if (Compensator* c = policies.back().get()) {
-      o.compensator = actingOnMean(c);
-    }
-    const RolloutResult r = rollout.run(segments.back().params, o);
-    if (!r.metrics.success || !r.end) {
+    // The hand-over: an attempt's best controller, run from the segment's start, and the state it ends in.
+    SegmentController controller;
+    std::unique_ptr<Compensator> policy;
+    RolloutResult r;
+    const AttemptCheckFn check = [&](const std::string& d) -> std::string {
+      controller = segmentControllerFromResults(d, path_.targets[i]);
+      policy = controller.policy_file.empty() ? nullptr : loadPolicyCompensator(controller.policy_file);
+      Rollout rollout(sim_, task);
+      Rollout::Options o;
+      o.start = start.get();
+      o.capture_end = true;
+      if (Compensator* c = policy.get()) o.compensator = actingOnMean(c);
+      r = rollout.run(controller.params, o);
+      if (r.metrics.success && r.end) return "";
+      return std::string(toString(r.metrics.reason)) + ", deviation " + num(r.metrics.deviation_pct) + " %";
+    };
+    const RetriedTraining t = trainWithRetries(sim_, task, config, init, segmentDir(i), retries_, check, p, stop);
+    result.episodes += t.episodes;
+    if (t.stopped) return result;
+    if (t.attempt < 0) {
       writeSummary(result, i);
+      std::string all;
+      for (const std::string& m : t.misses) all += "; " + m;
       throw PathTrainingError("path '" + path_.name + "': the trained controller of segment " + std::to_string(i) +
-                              " does not reach waypoint " + std::to_string(i) + " (" +
-                              toString(r.metrics.reason) + ", deviation " + num(r.metrics.deviation_pct) +
-                              " %); results in " + segmentDir(i));
+                              " does not reach waypoint " + std::to_string(i) + " in any of " +
+                              std::to_string(retries_ + 1) + " attempts" + all);
     }
+    result.wall_clock_s += t.wall_clock_s;
+    segments.push_back(controller);
+    policies.push_back(std::move(policy));
     start = r.end;
     pose = start->pose;
     init = segments.back().params;

@@ -67,6 +67,12 @@ TEST(PathTrainer, TrainsASegmentPerWaypointFromTheHandOver) {
   fs::remove_all(dir);
 }
 
+TEST(PathTrainer, RefusesNegativeRetries) {
+  FishSim sim(defaultModelPath());
+  EXPECT_THROW(PathTrainer(sim, straightPath(), tinyTrainConfig(), handGaitParams(), "/tmp/asc_fish_path_trainer_never_made", -1),
+               std::invalid_argument);
+}
+
 TEST(PathTrainer, RefusesABadPathNamingIt) {
   FishSim sim(defaultModelPath());
   TaskSpec p = straightPath();
@@ -84,13 +90,19 @@ TEST(PathTrainer, ASegmentThatMissesItsWaypointIsNamed) {
   TaskSpec p = straightPath();
   p.targets = {{0.6, 0.0}, {0.6, 1.0}};  // a right-angle turn the tiny budget cannot learn
   const std::string dir = tempDir("miss");
-  PathTrainer t(sim, p, tinyTrainConfig(), handGaitParams(), dir);
+  PathTrainer t(sim, p, tinyTrainConfig(), handGaitParams(), dir, 1);  // one retry
   try {
     t.run();
     FAIL() << "the missed waypoint was not reported";
   } catch (const PathTrainingError& e) {
-    EXPECT_NE(std::string(e.what()).find("segment 1 does not reach waypoint 1"), std::string::npos) << e.what();
+    // Retried once (another seed) before the path stops; both attempts' misses are named.
+    const std::string what = e.what();
+    EXPECT_NE(what.find("segment 1 does not reach waypoint 1 in any of 2 attempts"), std::string::npos) << what;
+    EXPECT_NE(what.find(dir + "/segment_1: "), std::string::npos) << what;
+    EXPECT_NE(what.find(dir + "/segment_1_retry1: "), std::string::npos) << what;
   }
+  EXPECT_TRUE(fs::exists(dir + "/segment_1_retry1/summary.json"));
+  EXPECT_FALSE(fs::exists(dir + "/segment_0_retry1"));  // segment 0 reached at the first attempt
   EXPECT_TRUE(fs::exists(dir + "/summary.json"));
   EXPECT_FALSE(fs::exists(dir + "/segments.yaml"));
   fs::remove_all(dir);

@@ -6,6 +6,9 @@
 // controller reached waypoint i - 1 (TrainConfig::start: simulator, CPG oscillators, mux), so a
 // segment is trained for the very pose, heading and CPG phase it will take over. Segment i > 0 starts
 // its ES from segment i - 1's CPG parameters (the gait the fish is swimming when it takes over).
+// A segment whose best controller misses its waypoint (ES found no reaching episode) is trained
+// again with another seed, up to `retries` times (retried_training.h: segment_<i>_retry<r>/), before
+// the path stops.
 // Each AscTrainer checkpoints and resumes by itself, so a killed path training resumes too (a
 // finished segment is not trained again; its hand-over state is recomputed, deterministically).
 // At the end runPath runs the whole path as the graph does, and the folder gets path.yaml,
@@ -20,7 +23,7 @@
 
 namespace asc_fish {
 
-// A segment whose trained controller does not reach its waypoint: the next one has no start.
+// A segment whose trained controller does not reach its waypoint in any attempt: the next one has no start.
 class PathTrainingError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -37,12 +40,13 @@ struct PathTrainResult {
 
 class PathTrainer {
  public:
-  // Throws TaskError for a bad path (validatePath), std::invalid_argument for a bad config.
+  // Throws TaskError for a bad path (validatePath), std::invalid_argument for a bad config or retries < 0.
   PathTrainer(const FishSim& sim, const TaskSpec& path, const TrainConfig& config, const CpgParams& initial,
-              const std::string& results_dir);
+              const std::string& results_dir, int retries = 2);
 
   // Trains the segments not yet finished, in turn. Throws PathTrainingError naming the segment
-  // whose controller misses its waypoint (summary.json is written first, saying so).
+  // whose controller misses its waypoint in every attempt, and each attempt's miss (summary.json is
+  // written first, saying so).
   PathTrainResult run(const PathProgressFn& progress = nullptr, const std::atomic<bool>* stop = nullptr);
 
   std::string segmentDir(int i) const;
@@ -55,6 +59,7 @@ class PathTrainer {
   TrainConfig config_;
   CpgParams initial_;
   std::string dir_;
+  int retries_;
 };
 
 }  // namespace asc_fish
