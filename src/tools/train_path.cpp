@@ -23,10 +23,12 @@ void onSignal(int) { g_stop = true; }
 const char* kUsage =
     "usage: train_path --results DIR [--task config/task_waypoints.yaml] [--config config/train.yaml]\n"
     "                  [--init hand|random|random:N|PARAMS.yaml] [--seed N] [--threads N]\n"
-    "                  [--model models/fish.xml] [--quiet]\n"
+    "                  [--retries N] [--model models/fish.xml] [--quiet]\n"
     "  --task: a task whose targets are the path's waypoints, reached in turn; each segment gets the\n"
     "          task's reach radius, time limit and reward\n"
     "  --init: segment 0's initial CPG; segment i > 0 starts from segment i - 1's trained CPG\n"
+    "  --retries: a segment whose best controller misses its waypoint is trained again with seed + r\n"
+    "             in segment_<i>_retry<r>/, up to N times (default 2), before the path stops\n"
     "Exit status: 0 every waypoint reached, 1 an error (named), 2 a usage error, 3 stopped (resumable),\n"
     "4 trained but the path run misses a waypoint.\n";
 
@@ -36,12 +38,12 @@ int main(int argc, char** argv) {
   const std::string src = ASC_FISH_SOURCE_DIR;
   std::string task_path = src + "/config/task_waypoints.yaml", config_path = src + "/config/train.yaml";
   std::string init = "hand", results, model = defaultModelPath();
-  long seed = -1, threads = -1;
+  long seed = -1, threads = -1, retries = 2;
   bool quiet = false;
   ToolArgs args("train_path", kUsage);
   args.texts({{"--task", &task_path}, {"--config", &config_path}, {"--init", &init}, {"--results", &results},
               {"--model", &model}});
-  args.integers({{"--seed", &seed, 0}, {"--threads", &threads, 1}});
+  args.integers({{"--seed", &seed, 0}, {"--threads", &threads, 1}, {"--retries", &retries, 0, 20}});
   args.switches({{"--quiet", &quiet}});
   args.parse(argc, argv);
   if (results.empty()) args.fail("--results DIR is required");
@@ -53,7 +55,7 @@ int main(int argc, char** argv) {
     config.validate();
     const CpgParams initial = initialGait(init, config.seed);
     FishSim sim(model);
-    PathTrainer trainer(sim, path, config, initial, results);
+    PathTrainer trainer(sim, path, config, initial, results, static_cast<int>(retries));
     std::printf("train_path: path %s, %zu waypoints (one segment each), %ld training episodes per segment, "
                 "%d threads, seed %lu -> %s\n",
                 path.name.c_str(), path.targets.size(), plannedEpisodes(buildSchedule(config)), config.threads,

@@ -136,6 +136,7 @@ FamilyTrainer::FamilyTrainer(const FishSim& sim, const FamilySpec& spec, const T
 FamilyTrainResult FamilyTrainer::run(const FamilyProgressFn& progress, const std::atomic<bool>* stop) {
   FamilyTrainResult result;
   const int n = static_cast<int>(spec_.sets.size());
+  CpgParams init = initial_;
   for (int i = 0; i < n; ++i) {
     const TaskSpec task = familySetTask(spec_, i);
     EpisodeMetrics metrics;
@@ -149,7 +150,7 @@ FamilyTrainResult FamilyTrainer::run(const FamilyProgressFn& progress, const std
     TrainerProgressFn p;
     if (progress) p = [&, i](const TrainerProgress& tp) { progress(i, n, tp); };
     const RetriedTraining t =
-        trainWithRetries(sim_, task, config_, initial_, (fs::path(dir_) / ("set_" + std::to_string(i))).string(),
+        trainWithRetries(sim_, task, config_, init, (fs::path(dir_) / ("set_" + std::to_string(i))).string(),
                          spec_.retries, check, p, stop);
     result.episodes += t.episodes;
     if (t.stopped) return result;
@@ -165,6 +166,7 @@ FamilyTrainResult FamilyTrainer::run(const FamilyProgressFn& progress, const std
     set.has_target = true;
     set.trained_for = spec_.sets[i].target;
     result.family.sets.push_back(set);
+    init = set.params;
     result.sets.push_back(metrics);
     result.set_dirs.push_back(t.dir);
     result.wall_clock_s += t.wall_clock_s;

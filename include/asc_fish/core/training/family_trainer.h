@@ -3,6 +3,8 @@
 // trains one task. Set i of the family spec is the task of reaching its target from rest at the
 // origin heading +x (familySetTask): a gait that reaches a target at bearing b and distance d from
 // rest swims about the arc of radius d / (2 sin b), so the sets are gaits of increasing turn rate.
+// Set i > 0 starts its ES from set i - 1's trained CPG (a harder turn is a small step from the
+// previous one; from a straight gait ES found no gait for a 90 deg target at 1.2 m: docs/family.md).
 // Each set is trained by an AscTrainer in results_dir/set_<i>/ (retried with another seed in
 // set_<i>_retry<r>/ when its best controller misses: retried_training.h), its CPG checked alone
 // (the family blends CPG sets; a compensator the config trains is not part of it). At the end the
