@@ -135,6 +135,9 @@ void CpgGlobalNode::tick(const ros::Time& stamp, bool episode_start) {
     restart = true;
   }
   if (restart) {
+    // A family's episode starts from its first set, as Rollout::run(family.sets[0]) does (the reset
+    // state depends on the parameters); this tick's blend is set right after.
+    if (config_.family) cpg_.setParams(config_.family->sets.front().params);
     cpg_.reset();
     have_stamp_ = false;
   }
@@ -165,7 +168,8 @@ void CpgGlobalNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
     ROS_WARN_THROTTLE(5.0, "cpg_global: /fish/joint_states without a stamp: ignored");
     return;
   }
-  if (config_.family && !(have_odom_ && odom_stamp_ >= msg->header.stamp)) {
+  if (config_.family && !odomFor(msg->header.stamp)) {
+    if (pending_ && pending_->first == msg->header.stamp) return;  // sent again while its odometry is on the way
     if (pending_) {
       ROS_WARN_THROTTLE(1.0, "cpg_global: the odometry of tick %.3f never came; answered with the last pose",
                         pending_->first.toSec());
@@ -188,11 +192,17 @@ void CpgGlobalNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
   pose_ = {p.x, p.y, std::atan2(2.0 * (o.w * o.z + o.x * o.y), 1.0 - 2.0 * (o.y * o.y + o.z * o.z))};
   odom_stamp_ = msg->header.stamp;
   have_odom_ = true;
-  if (pending_ && odom_stamp_ >= pending_->first) {
+  if (pending_ && odomFor(pending_->first)) {
     const auto t = *pending_;
     pending_.reset();
     tick(t.first, t.second);
   }
+}
+
+bool CpgGlobalNode::odomFor(const ros::Time& stamp) const {
+  // Of this tick: not older, and not from later than one period on (after time went back, the
+  // previous episode's odometry is newer than every state of the next one).
+  return have_odom_ && odom_stamp_ >= stamp && (odom_stamp_ - stamp).toSec() < 1.0 / config_.control_rate;
 }
 
 void CpgGlobalNode::applyFamily() {

@@ -230,47 +230,57 @@ TEST(FamilyNode, CommandsAreTheCoreFamilysBlendForTheSamePoses) {
   const BearingFamily family = loadBearingFamily(ros::package::getPath("asc_fish") + "/test/ros/family_fixture.yaml");
   // The fish turns left through the target's bearing: the bearing sweeps from +79 deg to about -83 deg,
   // through every set on both sides. Every fifth tick the joint state comes before its odometry.
-  const int n = 100;
-  std::vector<Pose2D> poses;
-  for (int k = 0; k < n; ++k) {
-    const Pose2D p{0.004 * k, 0.002 * k, -0.6 + 0.03 * k};
-    poses.push_back(p);
-    nav_msgs::Odometry o;
-    o.header.stamp = ros::Time(5.0 + 0.02 * k);
-    o.pose.pose.position.x = p.x;
-    o.pose.pose.position.y = p.y;
-    o.pose.pose.orientation.z = std::sin(p.yaw / 2);
-    o.pose.pose.orientation.w = std::cos(p.yaw / 2);
-    sensor_msgs::JointState s;
-    s.header.stamp = o.header.stamp;
-    s.name = {"joint1", "joint2", "joint3", "joint4"};
-    s.position = {0, 0, 0, 0};
-    const std::size_t before = c.size();
-    if (k % 5 == 4) {
-      state_pub.publish(s);
-      ros::WallDuration(0.02).sleep();
-      odom_pub.publish(o);
-    } else {
-      odom_pub.publish(o);
-      ros::WallDuration(0.002).sleep();
-      state_pub.publish(s);
+  const auto episode = [&](double t0, int n, double yaw0) {
+    std::vector<Pose2D> poses;
+    const std::size_t first = c.size();
+    for (int k = 0; k < n; ++k) {
+      const Pose2D p{0.004 * k, 0.002 * k, yaw0 + 0.03 * k};
+      poses.push_back(p);
+      nav_msgs::Odometry o;
+      o.header.stamp = ros::Time(t0 + 0.02 * k);
+      o.pose.pose.position.x = p.x;
+      o.pose.pose.position.y = p.y;
+      o.pose.pose.orientation.z = std::sin(p.yaw / 2);
+      o.pose.pose.orientation.w = std::cos(p.yaw / 2);
+      sensor_msgs::JointState s;
+      s.header.stamp = o.header.stamp;
+      s.name = {"joint1", "joint2", "joint3", "joint4"};
+      s.position = {0, 0, 0, 0};
+      const std::size_t before = c.size();
+      if (k % 5 == 4) {
+        state_pub.publish(s);
+        ros::WallDuration(0.02).sleep();
+        odom_pub.publish(o);
+      } else {
+        odom_pub.publish(o);
+        ros::WallDuration(0.002).sleep();
+        state_pub.publish(s);
+      }
+      if (!waitFor([&] { return c.size() > before; }, 5.0)) {
+        ADD_FAILURE() << "no answer to tick " << k;
+        return std::make_pair(-1.0, 1.0);
+      }
     }
-    ASSERT_TRUE(waitFor([&] { return c.size() > before; }, 5.0)) << "no answer to tick " << k;
-  }
-  std::lock_guard<std::mutex> lock(c.mutex);
-  ASSERT_EQ(c.msgs.size(), static_cast<std::size_t>(n));
-  HopfCpg core(family.sets[0].params);
-  double min_bearing = 0.0, max_bearing = 0.0;
-  for (int k = 0; k < n; ++k) {
-    const double bearing = headingError(poses[k], target);
-    min_bearing = std::min(min_bearing, bearing);
-    max_bearing = std::max(max_bearing, bearing);
-    core.setParams(family.at(bearing));
-    if (k > 0) core.step(0.02);
-    for (int j = 0; j < 4; ++j) {
-      ASSERT_NEAR(c.msgs[k].position[j], core.output()(j), 1e-9) << "tick " << k << " joint " << j;
+    // The core family from a fresh CPG on its first set, as Rollout runs it.
+    std::lock_guard<std::mutex> lock(c.mutex);
+    EXPECT_EQ(c.msgs.size(), first + n);
+    HopfCpg core(family.sets[0].params);
+    double lo = 0.0, hi = 0.0;
+    for (int k = 0; k < n && first + k < c.msgs.size(); ++k) {
+      const double bearing = headingError(poses[k], target);
+      lo = std::min(lo, bearing);
+      hi = std::max(hi, bearing);
+      core.setParams(family.at(bearing));
+      if (k > 0) core.step(0.02);
+      for (int j = 0; j < 4; ++j) {
+        EXPECT_NEAR(c.msgs[first + k].position[j], core.output()(j), 1e-9) << "tick " << k << " joint " << j;
+      }
     }
-  }
+    return std::make_pair(lo, hi);
+  };
+  const auto [min_bearing, max_bearing] = episode(5.0, 100, -0.6);
+  // An earlier stamp restarts the CPG: from the family's first set again, whatever it ran last.
+  episode(1.0, 30, 1.0);
   EXPECT_GT(max_bearing, 1.1);   // beyond the last set on the left
   EXPECT_LT(min_bearing, -1.1);  // and on the right
 }

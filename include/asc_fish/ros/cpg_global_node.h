@@ -20,8 +20,10 @@
 // With ~params_file a family file (docs/formats.md "Family file", train_family) it runs the family:
 // each tick's CPG parameters are the family's blend (BearingFamily::at) for the bearing from the
 // /fish/odom pose of the tick's stamp to /fish/target, set before the CPG steps, as Rollout's
-// cpg_params hook does (trigger state: a joint state is answered once the odometry of its stamp is
-// in; the simulator publishes odometry first). Before any target the first (straight) set runs;
+// cpg_params hook does (trigger state: a joint state is answered once odometry stamped within one
+// period from its stamp is in; the simulator publishes odometry first; a state whose odometry never
+// comes is answered with the last pose when the next state arrives). An episode start restarts the
+// CPG from the family's first set, as Rollout::run does. Before any target the first (straight) set runs;
 // set_params and set_exploration are refused (the family sets the parameters every tick).
 // Parameters are read and validated in readParameters() before anything is advertised; a bad one
 // stops the node with a message naming it.
@@ -71,6 +73,8 @@ class CpgGlobalNode {
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
   // Family: the blend for the latest pose and target (the first set before a target).
   void applyFamily();
+  // Family, trigger state: the odometry in is that of the tick at `stamp` (stamped in [stamp, stamp + 1 period)).
+  bool odomFor(const ros::Time& stamp) const;
   bool onSetParams(SetCpgParams::Request& req, SetCpgParams::Response& res);
   bool onGetParams(GetCpgParams::Request& req, GetCpgParams::Response& res);
   bool onSetExploration(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
