@@ -6,7 +6,7 @@
 #   train_asc --task config/task2.yaml --config config/train_steer_k01.yaml --results results/task2_steer
 #   roslaunch asc_fish train.launch task:=task2 train_config:=$(rospack find asc_fish)/config/train_steer_k01.yaml
 # Task 2 (its arc gait turns 4.5 deg/s, 0.02 rad only 2.25 deg/s) needs K_l = 0.1 rad, which this
-# file gives; otherwise it is config/train_steer.yaml.
+# file gives, and a course weight of 1; otherwise it is config/train_steer.yaml.
 rounds: 3
 es0_generations: 30        # 30 x 17 = 510 episodes
 es0_search: scan
@@ -35,6 +35,6 @@ compensator:
   tau: 0.005
   update_after: 1000
   observation: steer       # 8 entries: distance, heading error, speeds, yaw rate, course error
-  course_weight: 0.5
+  course_weight: 1.0       # task 2's 2.5 cm radius pays for precision: 69 % of the grid, 47 % at 0.5
   initial_alpha: 0.01      # the reward is about 0.1 per tick: a temperature of 1 drowns it
   initial_log_std: -3      # the first exploring actions spread by 5 % of K_l, not the whole box
