@@ -2,9 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <cmath>
 #include <filesystem>
-#include <iomanip>
 #include <sstream>
 
 #include "asc_fish/core/episode/path.h"
@@ -18,13 +16,6 @@ namespace fs = std::filesystem;
 
 namespace asc_fish {
 namespace {
-
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream s;
-  s << std::setprecision(10) << v;
-  return s.str();
-}
 
 int readInt(const YAML::Node& node, const std::string& key, int def, int lo, int hi, const std::string& origin) {
   if (!node[key]) return def;
@@ -145,7 +136,7 @@ FamilyTrainResult FamilyTrainer::run(const FamilyProgressFn& progress, const std
       metrics = rollout.run(loadCpgParams((fs::path(d) / "cpg_params.yaml").string())).metrics;
       if (metrics.success) return "";
       return std::string("its CPG misses the target (") + toString(metrics.reason) + ", deviation " +
-             num(metrics.deviation_pct) + " %)";
+             jsonNumberOrNull(metrics.deviation_pct) + " %)";
     };
     TrainerProgressFn p;
     if (progress) p = [&, i](const TrainerProgress& tp) { progress(i, n, tp); };
@@ -176,10 +167,10 @@ FamilyTrainResult FamilyTrainer::run(const FamilyProgressFn& progress, const std
                     "family '" + spec_.name + "', trained by train_family (set i in set_<i>/ or its retry)");
   std::ostringstream s;
   s << "{\n  \"family\": \"" << spec_.name << "\",\n  \"episodes\": " << result.episodes
-    << ",\n  \"wall_clock_s\": " << num(result.wall_clock_s) << ",\n  \"sets\": [";
+    << ",\n  \"wall_clock_s\": " << jsonNumberOrNull(result.wall_clock_s) << ",\n  \"sets\": [";
   for (int i = 0; i < n; ++i) {
-    s << (i ? "," : "") << "\n    {\"bearing_deg\": " << num(spec_.sets[i].bearing * 180.0 / M_PI) << ", \"target\": ["
-      << num(spec_.sets[i].target.x()) << ", " << num(spec_.sets[i].target.y()) << "], \"dir\": \""
+    s << (i ? "," : "") << "\n    {\"bearing_deg\": " << jsonNumberOrNull(spec_.sets[i].bearing * 180.0 / M_PI) << ", \"target\": ["
+      << jsonNumberOrNull(spec_.sets[i].target.x()) << ", " << jsonNumberOrNull(spec_.sets[i].target.y()) << "], \"dir\": \""
       << fs::path(result.set_dirs[i]).filename().string() << "\", \"metrics\": " << metricsJson(result.sets[i]) << "}";
   }
   s << "\n  ]\n}\n";

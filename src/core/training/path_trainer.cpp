@@ -5,7 +5,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
 #include <sstream>
 
 #include "asc_fish/core/episode/path.h"
@@ -17,16 +16,6 @@
 namespace fs = std::filesystem;
 
 namespace asc_fish {
-namespace {
-
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream s;
-  s << std::setprecision(10) << v;
-  return s.str();
-}
-
-}  // namespace
 
 PathTrainer::PathTrainer(const FishSim& sim, const TaskSpec& path, const TrainConfig& config, const CpgParams& initial,
                          const std::string& results_dir, int retries)
@@ -69,7 +58,7 @@ PathTrainResult PathTrainer::run(const PathProgressFn& progress, const std::atom
       if (Compensator* c = policy.get()) o.compensator = actingOnMean(c);
       r = rollout.run(controller.params, o);
       if (r.metrics.success && r.end) return "";
-      return std::string(toString(r.metrics.reason)) + ", deviation " + num(r.metrics.deviation_pct) + " %";
+      return std::string(toString(r.metrics.reason)) + ", deviation " + jsonNumberOrNull(r.metrics.deviation_pct) + " %";
     };
     const RetriedTraining t = trainWithRetries(sim_, task, config, init, segmentDir(i), retries_, check, p, stop);
     result.episodes += t.episodes;
@@ -106,11 +95,11 @@ void PathTrainer::writeSummary(const PathTrainResult& r, int failed_segment) con
     << ",\n  \"complete\": " << (failed_segment < 0 ? "true" : "false")
     << ",\n  \"failed_segment\": " << failed_segment << ",\n  \"reached\": " << p.reached
     << ",\n  \"success\": " << (p.success ? "true" : "false")
-    << ",\n  \"max_deviation_pct\": " << num(p.max_deviation_pct) << ",\n  \"energy_j\": " << num(p.energy_j)
-    << ",\n  \"progress_m\": " << num(p.progress_m) << ",\n  \"energy_per_m\": " << num(p.energy_per_m)
-    << ",\n  \"duration_s\": " << num(p.duration_s) << ",\n  \"rate_limited_ticks\": " << p.rate_limited_ticks
+    << ",\n  \"max_deviation_pct\": " << jsonNumberOrNull(p.max_deviation_pct) << ",\n  \"energy_j\": " << jsonNumberOrNull(p.energy_j)
+    << ",\n  \"progress_m\": " << jsonNumberOrNull(p.progress_m) << ",\n  \"energy_per_m\": " << jsonNumberOrNull(p.energy_per_m)
+    << ",\n  \"duration_s\": " << jsonNumberOrNull(p.duration_s) << ",\n  \"rate_limited_ticks\": " << p.rate_limited_ticks
     << ",\n  \"rate_limited_after_switch\": " << p.rate_limited_after_switch
-    << ",\n  \"episodes\": " << r.episodes << ",\n  \"wall_clock_s\": " << num(r.wall_clock_s)
+    << ",\n  \"episodes\": " << r.episodes << ",\n  \"wall_clock_s\": " << jsonNumberOrNull(r.wall_clock_s)
     << ",\n  \"segments\": [";
   for (std::size_t i = 0; i < p.segments.size(); ++i) s << (i ? ", " : "") << "\n    " << metricsJson(p.segments[i]);
   s << "\n  ]\n}\n";

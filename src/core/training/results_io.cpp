@@ -33,6 +33,8 @@ std::string jsonNumber(double v) {
   return s.str();
 }
 
+std::string jsonNumberOrNull(double v) { return std::isfinite(v) ? jsonNumber(v) : "null"; }
+
 YAML::Node readSummaryJson(const std::string& results_dir) {
   const std::string file = (std::filesystem::path(results_dir) / "summary.json").string();
   if (!std::filesystem::exists(file)) {

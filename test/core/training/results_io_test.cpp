@@ -6,7 +6,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -34,6 +36,16 @@ std::string refusal(const std::string& dir) {
 }
 
 }  // namespace
+
+// The two number writers of the results: summary.json names a non-finite value, the path and
+// family summaries write null; finite values the same 10 digits in both.
+TEST(ResultsIo, NumbersAreWrittenWithTenDigitsAndNonFiniteOnesNamedOrNull) {
+  EXPECT_EQ(jsonNumber(1.0 / 3.0), "0.3333333333");
+  EXPECT_EQ(jsonNumberOrNull(1.0 / 3.0), "0.3333333333");
+  EXPECT_EQ(jsonNumber(std::numeric_limits<double>::infinity()), "Infinity");
+  EXPECT_EQ(jsonNumberOrNull(std::numeric_limits<double>::infinity()), "null");
+  EXPECT_EQ(jsonNumberOrNull(std::nan("")), "null");
+}
 
 TEST(ResultsIo, FinalUsesCompensatorIsReadFromTheTrainersSummary) {
   // The layout the trainer writes (metrics objects before the key, names after it).

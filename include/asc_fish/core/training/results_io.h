@@ -41,6 +41,8 @@ std::vector<EpisodeRow> readEpisodesCsv(const std::string& path, long max_rows);
 std::string metricsJson(const EpisodeMetrics& m);
 // A number as summary.json writes it (10 significant digits; JSON has no infinities, so names).
 std::string jsonNumber(double v);
+// The same with a non-finite value as null: what the path and family summaries write.
+std::string jsonNumberOrNull(double v);
 // A results folder's summary.json (train_asc's or train_path's; JSON is read as YAML). Throws
 // std::runtime_error naming the folder when it has none, and the file when it does not parse.
 YAML::Node readSummaryJson(const std::string& results_dir);
