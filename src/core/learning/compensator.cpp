@@ -42,11 +42,11 @@ void CompensatorConfig::validate() const {
           str(hidden_sizes.size()) + " layers", "1 to 8 layers");
   for (int h : hidden_sizes) require(h >= 1 && h <= 1024, "hidden_sizes", str(h), "1 to 1024 units");
   require(activation == "tanh" || activation == "relu", "activation", activation, "tanh or relu");
-  require(observation == "heading" || observation == "course" || observation == "steer", "observation",
-          "'" + observation + "'", "heading, course or steer");
+  require(observation == "heading" || observation == "course" || observation == "steer" || observation == "track",
+          "observation", "'" + observation + "'", "heading, course, steer or track");
   require(std::isfinite(course_weight) && course_weight >= 0.0, "course_weight", str(course_weight), "finite and >= 0");
-  require(course_weight == 0.0 || observation == "course" || observation == "steer", "course_weight",
-          str(course_weight), "0 unless observation is course or steer");
+  require(course_weight == 0.0 || observation != "heading", "course_weight", str(course_weight),
+          "0 unless observation is course, steer or track");
   require(std::isfinite(action_scale) && action_scale > 0.0, "action_scale", str(action_scale),
           "finite and > 0");
   require(std::isfinite(lr) && lr > 0.0 && lr < 1.0, "lr", str(lr), "in (0, 1)");

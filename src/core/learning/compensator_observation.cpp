@@ -68,16 +68,19 @@ int observationDim(const std::string& observation) {
   if (observation == "heading") return kCompensatorObsDim;
   if (observation == "course") return kCourseObsDim;
   if (observation == "steer") return kSteerObsDim;
-  throw std::invalid_argument("observation '" + observation + "' is not heading, course or steer");
+  if (observation == "track") return kTrackObsDim;
+  throw std::invalid_argument("observation '" + observation + "' is not heading, course, steer or track");
 }
 
 std::string observationForDim(int obs_dim) {
   if (obs_dim == kCompensatorObsDim) return "heading";
   if (obs_dim == kCourseObsDim) return "course";
   if (obs_dim == kSteerObsDim) return "steer";
+  if (obs_dim == kTrackObsDim) return "track";
   throw std::invalid_argument("an observation of " + std::to_string(obs_dim) + " entries is not heading (" +
                               std::to_string(kCompensatorObsDim) + "), course (" + std::to_string(kCourseObsDim) +
-                              ") or steer (" + std::to_string(kSteerObsDim) + ")");
+                              "), steer (" + std::to_string(kSteerObsDim) + ") or track (" +
+                              std::to_string(kTrackObsDim) + ")");
 }
 
 Eigen::VectorXd observationFromCourse(const Eigen::VectorXd& course_observation, int obs_dim) {
@@ -90,6 +93,12 @@ Eigen::VectorXd observationFromCourse(const Eigen::VectorXd& course_observation,
   if (obs_dim == kSteerObsDim) {
     Eigen::VectorXd o(kSteerObsDim);
     o.head<6>() = course_observation.head<6>();
+    o.tail<2>() = course_observation.tail<2>();
+    return o;
+  }
+  if (obs_dim == kTrackObsDim) {
+    Eigen::VectorXd o(kTrackObsDim);
+    o[0] = course_observation[0];
     o.tail<2>() = course_observation.tail<2>();
     return o;
   }
@@ -141,9 +150,10 @@ double courseShapedReward(double reward, const Eigen::VectorXd& course_observati
   }
   if (weight == 0.0) return reward;
   const Eigen::Index n = course_observation.size();
-  if (n != kCourseObsDim && n != kSteerObsDim) {
-    throw std::invalid_argument("courseShapedReward: a course or steer observation has " + std::to_string(kCourseObsDim) +
-                                " or " + std::to_string(kSteerObsDim) + " entries, got " + std::to_string(n));
+  if (n != kCourseObsDim && n != kSteerObsDim && n != kTrackObsDim) {
+    throw std::invalid_argument("courseShapedReward: a course, steer or track observation has " +
+                                std::to_string(kCourseObsDim) + ", " + std::to_string(kSteerObsDim) + " or " +
+                                std::to_string(kTrackObsDim) + " entries, got " + std::to_string(n));
   }
   const double error = std::atan2(course_observation[n - 1], course_observation[n - 2]);
   return reward - weight * std::abs(error);

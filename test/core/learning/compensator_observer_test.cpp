@@ -136,6 +136,55 @@ TEST(CompensatorObserver, SteerIsTheCourseObservationWithoutJointsOrCpgCommand) 
   EXPECT_NO_THROW(cc.validate());
 }
 
+// The track observation is what the hand course law reads: the distance and the course error. The
+// heading error, the speeds and the yaw rate, which swing with the tail beat, do not reach it.
+TEST(CompensatorObserver, TrackIsTheDistanceAndTheCourseErrorOnly) {
+  EXPECT_EQ(observationDim("track"), kTrackObsDim);
+  EXPECT_EQ(observationForDim(kTrackObsDim), "track");
+  CompensatorObserver course("course"), track("track"), swung("track");
+  EXPECT_EQ(track.dim(), kTrackObsDim);
+  const Eigen::Vector2d target(3.0, 1.0);
+  JointVector cmd;
+  cmd << 0.1, -0.2, 0.3, -0.4;
+  for (int i = 0; i < 50; ++i) {
+    FishState s = swimming(0.02 * i);
+    s.vy_world = 0.05;
+    const Eigen::VectorXd c = course(s, target, cmd);
+    const Eigen::VectorXd o = track(s, target, cmd);
+    ASSERT_EQ(o.size(), kTrackObsDim);
+    EXPECT_EQ(o[0], c[0]);
+    EXPECT_EQ(o.tail(2), c.tail(2)) << "the course filter runs as in the course observation";
+    EXPECT_EQ(observationFromCourse(c, kTrackObsDim), o);
+    // The same motion over ground with the body swinging: the heading, the body-frame speeds, the
+    // yaw rate, the joints and the command all differ, the observation does not.
+    FishState t = s;
+    t.pose.yaw += 0.2 * std::sin(0.7 * i);
+    t.v_forward = 0.5 * s.v_forward;
+    t.v_lateral = 0.03 * i;
+    t.yaw_rate = -0.5 + 0.1 * i;
+    t.q << 0.1 * i, 0.2, -0.3, 0.01 * i;
+    t.dq << 1.0, -2.0, 3.0, 0.5 * i;
+    EXPECT_EQ(swung(t, target, JointVector::Constant(0.3 * i)), o) << "tick " << i;
+  }
+  Eigen::VectorXd to = Eigen::VectorXd::Zero(kTrackObsDim);
+  to[kTrackObsDim - 2] = std::cos(-0.4);
+  to[kTrackObsDim - 1] = std::sin(-0.4);
+  EXPECT_NEAR(courseShapedReward(0.1, to, 0.5), 0.1 - 0.2, 1e-12);
+  CompensatorConfig cc;
+  cc.observation = "track";
+  cc.obs_dim = kTrackObsDim;
+  cc.course_weight = 0.5;
+  EXPECT_NO_THROW(cc.validate());
+  cc.observation = "heading";
+  cc.obs_dim = kCompensatorObsDim;
+  try {
+    cc.validate();
+    ADD_FAILURE() << "a course weight with the heading observation was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("course_weight"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CompensatorObserver, NamesAndSizesAreRefusedWhenUnknown) {
   EXPECT_EQ(observationDim("heading"), kCompensatorObsDim);
   EXPECT_EQ(observationDim("course"), kCourseObsDim);

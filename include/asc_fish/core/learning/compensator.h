@@ -37,7 +37,7 @@ struct CompensatorConfig {
   int act_dim = 1;
   std::vector<int> hidden_sizes{32, 32};  // the paper's 2 x 32, for actor and critics
   std::string activation = "tanh";  // of the hidden layers: "tanh" or "relu" (RLtools' benchmark)
-  // What the fish's compensator sees: "heading" (the paper's), "course" or "steer" (compensator_observation.h).
+  // What the fish's compensator sees: "heading" (the paper's), "course", "steer" or "track" (compensator_observation.h).
   // It sets obs_dim where the fish's observation is built; the learners themselves read only obs_dim.
   std::string observation = "heading";
   // The fish's learning reward: eq. 7 minus course_weight * |course error| (rad), course observation

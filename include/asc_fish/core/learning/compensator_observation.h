@@ -23,6 +23,11 @@
 // can close a loop through the servos, and with a servo delay of one or two ticks (20-40 ms) that
 // loop chatters at K_l = 0.1 (task 2's learnt controllers: 496 J/m in the grid's delay worlds against
 // 6.8 J/m nominal, docs/robustness.md); steering needs only the fish's motion over ground.
+// The "track" observation (kTrackObsDim = 3) is the distance and the course error's cos, sin
+// (entries 0, 18, 19 of the course observation): what the hand course law reads. Why: the heading
+// error, the lateral speed and the yaw rate swing with the tail beat, and a policy that follows them
+// adds their swing to the wave (steer finals: +7 to +45 % nominal energy) and passes their noise to
+// the servos; the filtered course does not swing.
 #include <Eigen/Core>
 #include <string>
 
@@ -37,6 +42,7 @@ constexpr double kObsYawRateScale = 2.0;         // rad/s
 constexpr double kObsJointVelocityScale = 10.0;  // rad/s
 constexpr int kCourseObsDim = kCompensatorObsDim + 2;
 constexpr int kSteerObsDim = 8;
+constexpr int kTrackObsDim = 3;
 constexpr double kCourseFilterTau = 2.5;         // s: longer than a tail beat (2-4.5 s here)
 
 // Heading error theta_e: the angle from the fish's heading to the direction of the target, in
@@ -54,12 +60,13 @@ std::string firstNonFiniteInput(const FishState& s, const Eigen::Vector2d& targe
 Eigen::VectorXd compensatorObservation(const FishState& s, const Eigen::Vector2d& target,
                                        const JointVector& cpg_command);
 
-// "heading" -> kCompensatorObsDim, "course" -> kCourseObsDim, "steer" -> kSteerObsDim; anything
+// "heading" -> kCompensatorObsDim, "course" -> kCourseObsDim, "steer" -> kSteerObsDim, "track" ->
+// kTrackObsDim; anything
 // else throws std::invalid_argument naming it. A policy file's obs_dim names its observation the
 // other way.
 int observationDim(const std::string& observation);
 std::string observationForDim(int obs_dim);
-// The observation of obs_dim entries (one of the three) taken from a course observation: what a
+// The observation of obs_dim entries (one of the four) taken from a course observation: what a
 // stream that builds the course observation once (the sac_compensator node, whose policies may
 // differ by path segment) hands each policy. Throws std::invalid_argument for other sizes.
 Eigen::VectorXd observationFromCourse(const Eigen::VectorXd& course_observation, int obs_dim);
@@ -86,7 +93,8 @@ class CompensatorObserver {
 };
 
 // The compensator's learning reward with the course term: `reward` (eq. 7) - weight * |course error|
-// of a course or steer observation (kCourseObsDim or kSteerObsDim entries, the error the last two). Why: eq. 7 pays cos(theta_e) * v, which is flat
+// of a course, steer or track observation (kCourseObsDim, kSteerObsDim or kTrackObsDim entries, the
+// error the last two). Why: eq. 7 pays cos(theta_e) * v, which is flat
 // at theta_e = 0, so a 5 deg error costs 0.4 % of it and the SAC never learns to steer it away
 // (docs/robustness.md); the absolute error is linear there. Throws std::invalid_argument for a
 // vector of another size or a negative weight.

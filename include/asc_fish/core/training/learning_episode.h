@@ -5,7 +5,7 @@
 // will observe as its next observation (as the node: the noisy one, not the true state), and updates
 // `updates_per_tick` times. Reaching the target or diverging ends the episode (a terminal
 // transition); the time limit only truncates it. The observation is the compensator's config's
-// (heading, course or steer) and the reward eq. 7 with its course term (courseShapedReward).
+// (heading, course, steer or track) and the reward eq. 7 with its course term (courseShapedReward).
 #include <Eigen/Core>
 #include <vector>
 
