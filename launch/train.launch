@@ -11,7 +11,11 @@
   <arg name="record" default="true" doc="rosbag of the graph's topics (launch/record.launch)"/>
   <arg name="results_dir" default="$(env HOME)/.ros/asc_fish_results/$(arg task)_seed$(arg seed)"/>
   <arg name="init" default="hand" doc="hand | random | random:N | a CPG parameter file"/>
-  <arg name="train_config" default="$(find asc_fish)/config/train.yaml"/>
+  <!-- task1 in process trains randomised by default: config/train_track.yaml costs the nominal result
+       -5.7 to +3.4 % energy per metre (docs/robustness.md). Task 2's track config costs more (K_l 0.1)
+       and the graph backend learns with the heading observation only, so they keep config/train.yaml. -->
+  <arg name="train_config" default="$(eval find('asc_fish') + '/config/' + ('train_track.yaml' if task == 'task1' and backend == 'inproc' else 'train.yaml'))"
+       doc="the training schedule; default config/train_track.yaml for task1 in process, else config/train.yaml"/>
   <arg name="threads" default="2"/>
   <arg name="demo" default="true" doc="inproc: a demonstration episode through the graph after each phase"/>
   <arg name="bag_dir" default="$(arg results_dir)"/>

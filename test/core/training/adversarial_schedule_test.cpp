@@ -2,6 +2,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "asc_fish/core/training/adversarial_schedule.h"
+
+#include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/sim/fish_sim.h"
 
 using namespace asc_fish;
@@ -34,7 +36,8 @@ TEST(AdversarialSchedule, CompensatorOnlyBaselineIsOneCompensatorPhase) {
 }
 
 TEST(AdversarialSchedule, ShippedConfigsStayWithinThePapersBudget) {
-  for (const char* name : {"train.yaml", "train_course.yaml", "train_steer.yaml", "train_steer_k01.yaml"}) {
+  for (const char* name : {"train.yaml", "train_course.yaml", "train_steer.yaml", "train_steer_k01.yaml", "train_track.yaml",
+                           "train_track_k01.yaml"}) {
     const TrainConfig c = loadTrainConfig(std::string(ASC_FISH_SOURCE_DIR) + "/config/" + name);
     const auto phases = buildSchedule(c);
     EXPECT_GE(c.rounds, 3) << name << ": the paper trains for at least three rounds";
@@ -47,6 +50,11 @@ TEST(AdversarialSchedule, ShippedConfigsStayWithinThePapersBudget) {
   EXPECT_EQ(steer.compensator.action_scale, 0.1);
   ASSERT_TRUE(steer.compensator.initial_log_std.has_value());
   EXPECT_EQ(*steer.compensator.initial_log_std, -3.0);
+  for (const char* name : {"train_track.yaml", "train_track_k01.yaml"}) {
+    const TrainConfig track = loadTrainConfig(std::string(ASC_FISH_SOURCE_DIR) + "/config/" + name);
+    EXPECT_EQ(track.compensator.observation, "track") << name;
+    EXPECT_EQ(track.compensator.obs_dim, kTrackObsDim) << name;
+  }
 }
 
 TEST(AdversarialSchedule, BadConfigsAreRefusedNamingTheField) {
