@@ -14,6 +14,8 @@
 
 #include "asc_fish/FilePath.h"
 #include "asc_fish/JointCommand.h"
+#include "asc_fish/core/learning/compensator.h"
+#include "asc_fish/core/learning/compensator_observation.h"
 
 #include "rostest_support.h"
 
@@ -221,6 +223,36 @@ TEST_F(SacCompensatorNodeTest, ServicesSaveLoadAndToggleLearning) {
   ASSERT_TRUE(ros::service::call("/sac_compensator/load_policy", missing));
   EXPECT_FALSE(missing.response.success);
   EXPECT_NE(missing.response.message.find("/tmp/asc_fish_no_such_policy.bin"), std::string::npos);
+
+  // A policy of another observation (the in-process trainer's "track" policies): acting, the node
+  // takes the file's observation; learning, it refuses to mix observations; the heading file then
+  // loads back to the output from before.
+  asc_fish::CompensatorConfig track;
+  track.observation = "track";
+  track.obs_dim = asc_fish::kTrackObsDim;
+  track.action_scale = kKl;
+  asc_fish::FilePath track_fp;
+  track_fp.request.path = "/tmp/asc_fish_sac_compensator_rostest_track.bin";
+  asc_fish::makeCompensator(track)->save(track_fp.request.path);
+  ASSERT_TRUE(ros::service::call("/sac_compensator/load_policy", track_fp));
+  EXPECT_TRUE(track_fp.response.success) << track_fp.response.message;
+  sendFresh(212.0);
+  const auto tracked = tick(212.0);
+  expectWellFormed(tracked);
+  EXPECT_FALSE(allZero(tracked));
+  sb.request.data = true;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/set_learning", sb));
+  ASSERT_TRUE(ros::service::call("/sac_compensator/load_policy", fp));
+  EXPECT_FALSE(fp.response.success);
+  EXPECT_NE(fp.response.message.find("heading observation; this node learns with track"), std::string::npos)
+      << fp.response.message;
+  sb.request.data = false;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/set_learning", sb));
+  ASSERT_TRUE(ros::service::call("/sac_compensator/load_policy", fp));
+  EXPECT_TRUE(fp.response.success) << fp.response.message;
+  sendFresh(213.0);
+  EXPECT_EQ(tick(213.0).position, before.position);
+  std::remove(track_fp.request.path.c_str());
   std::remove(path.c_str());
 }
 
