@@ -461,19 +461,21 @@ bool SacCompensatorNode::fileService(const char* what, const std::string& path, 
 
 bool SacCompensatorNode::onLoadPolicy(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res) {
   return fileService("loaded", req.path, res, [this](const std::string& p) {
-    adoptObservationOf(p);
-    compensator_->load(p);
+    loadPolicyOfItsObservation(p);
     have_previous_ = false;
   });
 }
 
-void SacCompensatorNode::adoptObservationOf(const std::string& path) {
+void SacCompensatorNode::loadPolicyOfItsObservation(const std::string& path) {
   // A policy file names its observation by its obs_dim, and a trainer in process may push one of
   // another observation than this node started with (train.launch task:=task1 trains "track"):
   // acting, the node takes the file's. Learning, it refuses: its buffer holds its own observation.
   const int obs_dim = readPolicyFile(path).obs_dim;
   CompensatorConfig& c = params_.compensator;
-  if (obs_dim == c.obs_dim) return;
+  if (obs_dim == c.obs_dim) {
+    compensator_->load(path);
+    return;
+  }
   const std::string observation = observationForDim(obs_dim);
   if (learning_) {
     throw std::runtime_error("policy file " + path + " has the " + observation + " observation; this node learns with " +
@@ -482,7 +484,9 @@ void SacCompensatorNode::adoptObservationOf(const std::string& path) {
   CompensatorConfig next = c;
   next.observation = observation;
   next.obs_dim = obs_dim;
-  compensator_ = makeCompensator(next);
+  std::unique_ptr<Compensator> other = makeCompensator(next);
+  other->load(path);  // a file that does not fit leaves the node as it was
+  compensator_ = std::move(other);
   c = next;
   ROS_INFO("sac_compensator: the %s observation of %s", observation.c_str(), path.c_str());
 }

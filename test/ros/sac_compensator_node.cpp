@@ -230,9 +230,19 @@ TEST_F(SacCompensatorNodeTest, ServicesSaveLoadAndToggleLearning) {
   asc_fish::CompensatorConfig track;
   track.observation = "track";
   track.obs_dim = asc_fish::kTrackObsDim;
+  track.act_dim = 4;
   track.action_scale = kKl;
   asc_fish::FilePath track_fp;
   track_fp.request.path = "/tmp/asc_fish_sac_compensator_rostest_track.bin";
+  // One that does not fit (one action instead of four) is refused and leaves the node as it was.
+  asc_fish::CompensatorConfig one_action = track;
+  one_action.act_dim = 1;
+  asc_fish::makeCompensator(one_action)->save(track_fp.request.path);
+  ASSERT_TRUE(ros::service::call("/sac_compensator/load_policy", track_fp));
+  EXPECT_FALSE(track_fp.response.success);
+  EXPECT_NE(track_fp.response.message.find("act_dim 1"), std::string::npos) << track_fp.response.message;
+  sendFresh(211.5);
+  EXPECT_EQ(tick(211.5).position, before.position) << "a refused file changed the policy";
   asc_fish::makeCompensator(track)->save(track_fp.request.path);
   ASSERT_TRUE(ros::service::call("/sac_compensator/load_policy", track_fp));
   EXPECT_TRUE(track_fp.response.success) << track_fp.response.message;

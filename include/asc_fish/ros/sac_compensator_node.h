@@ -76,8 +76,9 @@ class SacCompensatorNode {
   bool onSetLearning(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
   bool onSetActive(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
   bool onLoadPolicy(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res);
-  // Rebuilds the compensator for a policy file of another observation (not while learning).
-  void adoptObservationOf(const std::string& path);
+  // Loads a policy file, rebuilding the compensator for a file of another observation (not while
+  // learning); a file that does not fit leaves the compensator as it was.
+  void loadPolicyOfItsObservation(const std::string& path);
   bool onSavePolicy(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res);
   // The whole learner (networks, optimisers, replay buffer, random stream): the graph trainer's checkpoint.
   bool onLoadLearner(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res);
