@@ -17,6 +17,7 @@
 
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/learning/sac.h"
+#include "asc_fish/core/learning/small_gemm.h"
 
 namespace {
 
@@ -59,6 +60,7 @@ void BM_SacGradientStep(benchmark::State& state) {
     benchmark::DoNotOptimize(sac.update());
   }
   state.SetItemsProcessed(state.iterations());
+  state.SetLabel(asc_fish::gemmKernel() == asc_fish::GemmKernel::kAvx512 ? "avx512 kernel" : "portable kernel");
   const double flops = sacStepFlops(c.obs_dim, c.act_dim, c.hidden_sizes, c.batch_size);
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                                      benchmark::Counter::kIsRate);

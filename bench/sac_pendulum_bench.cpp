@@ -13,6 +13,7 @@
 #include <string>
 
 #include "asc_fish/core/learning/sac.h"
+#include "asc_fish/core/learning/small_gemm.h"
 #include "support/pendulum.h"
 
 namespace {
@@ -45,6 +46,7 @@ void BM_SacPendulumTraining(benchmark::State& state, const std::string& activati
     ++seed;
   }
   state.counters["return"] = last_return;
+  state.SetLabel(asc_fish::gemmKernel() == asc_fish::GemmKernel::kAvx512 ? "avx512 kernel" : "portable kernel");
   state.counters["env_steps_per_s"] = benchmark::Counter(
       static_cast<double>(steps) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }

@@ -1,5 +1,10 @@
 #include "asc_fish/core/learning/small_gemm.h"
 
+#include <stdexcept>
+#include <type_traits>
+
+#include "small_gemm_avx512.h"
+
 // Eigen's packet types carry alignment attributes that a template argument drops; harmless here,
 // the loads and stores are unaligned ones.
 #pragma GCC diagnostic ignored "-Wignored-attributes"
@@ -117,12 +122,10 @@ void tailRow(Index n, Index k, const S* a, Index lda, const S* b, Index b_rs, In
   }
 }
 
-}  // namespace
-
+// Rows [0, the last full packet) of the product, in register blocks; returns how many.
 template <typename S>
-void smallGemm(Index m, Index n, Index k, const S* a, Index lda, const S* b, Index b_rs,
-               Index b_cs, S* c, Index ldc, bool accumulate, const S* bias, GemmActivation act) {
-  const GemmActivation in_blocks = fusedActivation<S>(act) ? act : GemmActivation::kNone;
+Index portableRows(Index m, Index n, Index k, const S* a, Index lda, const S* b, Index b_rs,
+                   Index b_cs, S* c, Index ldc, bool accumulate, const S* bias, GemmActivation act) {
   using Packet = typename Eigen::internal::packet_traits<S>::type;
   constexpr int P = Eigen::internal::unpacket_traits<Packet>::size;
   // Two packets by six columns: 12 accumulators, 2 row loads and a broadcast fit the 16 vector
@@ -132,18 +135,38 @@ void smallGemm(Index m, Index n, Index k, const S* a, Index lda, const S* b, Ind
   Index done = 0;
 #if EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32
   const Index quads = m / (4 * P);
-  rowBlocks<S, 4, 6>(quads, n, k, a, lda, b, b_rs, b_cs, c, ldc, accumulate, bias, in_blocks);
+  rowBlocks<S, 4, 6>(quads, n, k, a, lda, b, b_rs, b_cs, c, ldc, accumulate, bias, act);
   done = quads * 4 * P;
 #endif
   const Index pairs = (m - done) / (2 * P);
   rowBlocks<S, 2, 6>(pairs, n, k, a + done, lda, b, b_rs, b_cs, c + done, ldc, accumulate,
-                     bias != nullptr ? bias + done : nullptr, in_blocks);
+                     bias != nullptr ? bias + done : nullptr, act);
   done += pairs * 2 * P;
   if (m - done >= P) {
     rowBlocks<S, 1, 6>(1, n, k, a + done, lda, b, b_rs, b_cs, c + done, ldc, accumulate,
-                       bias != nullptr ? bias + done : nullptr, in_blocks);
+                       bias != nullptr ? bias + done : nullptr, act);
     done += P;
   }
+  return done;
+}
+
+template <typename S>
+void gemm(bool avx512, Index m, Index n, Index k, const S* a, Index lda, const S* b, Index b_rs,
+          Index b_cs, S* c, Index ldc, bool accumulate, const S* bias, GemmActivation act) {
+  const GemmActivation in_blocks = fusedActivation<S>(act) ? act : GemmActivation::kNone;
+  Index done = 0;
+#if ASC_FISH_GEMM_AVX512_DISPATCH
+  if constexpr (std::is_same_v<S, float>) {
+    if (avx512) {
+      done = m / 8 * 8;  // the rows portableRows does in 8-float packets
+      detail::smallGemmAvx512Rows(done, n, k, a, lda, b, b_rs, b_cs, c, ldc, accumulate, bias, in_blocks);
+    }
+  }
+  if (!avx512) done = portableRows<S>(m, n, k, a, lda, b, b_rs, b_cs, c, ldc, accumulate, bias, in_blocks);
+#else
+  (void)avx512;
+  done = portableRows<S>(m, n, k, a, lda, b, b_rs, b_cs, c, ldc, accumulate, bias, in_blocks);
+#endif
   const Index blocked = done;
   for (; done < m; ++done) {
     tailRow<S>(n, k, a + done, lda, b, b_rs, b_cs, c + done, ldc, accumulate,
@@ -159,6 +182,52 @@ void smallGemm(Index m, Index n, Index k, const S* a, Index lda, const S* b, Ind
   } else {
     rest = rest.cwiseMax(S(0));
   }
+}
+
+}  // namespace
+
+bool gemmKernelAvailable(GemmKernel kernel) {
+#if ASC_FISH_GEMM_AVX512_DISPATCH
+  if (kernel == GemmKernel::kAvx512) return detail::avx512Available();
+#endif
+  return kernel == GemmKernel::kPortable;
+}
+
+GemmKernel gemmKernel() {
+#if ASC_FISH_GEMM_AVX512_DISPATCH
+  if (detail::avx512Chosen().load(std::memory_order_relaxed)) return GemmKernel::kAvx512;
+#endif
+  return GemmKernel::kPortable;
+}
+
+void setGemmKernel(GemmKernel kernel) {
+  if (!gemmKernelAvailable(kernel)) {
+    throw std::invalid_argument("setGemmKernel: the AVX-512 kernel is not available here (not built "
+                                "for this instruction set, or the CPU lacks AVX-512F)");
+  }
+#if ASC_FISH_GEMM_AVX512_DISPATCH
+  detail::avx512Chosen().store(kernel == GemmKernel::kAvx512, std::memory_order_relaxed);
+#endif
+}
+
+void smallGemmWith(GemmKernel kernel, Index m, Index n, Index k, const float* a, Index lda,
+                   const float* b, Index b_rs, Index b_cs, float* c, Index ldc, bool accumulate,
+                   const float* bias, GemmActivation act) {
+  if (!gemmKernelAvailable(kernel)) {
+    throw std::invalid_argument("smallGemmWith: the AVX-512 kernel is not available here (not built "
+                                "for this instruction set, or the CPU lacks AVX-512F)");
+  }
+  gemm<float>(kernel == GemmKernel::kAvx512, m, n, k, a, lda, b, b_rs, b_cs, c, ldc, accumulate, bias, act);
+}
+
+template <typename S>
+void smallGemm(Index m, Index n, Index k, const S* a, Index lda, const S* b, Index b_rs,
+               Index b_cs, S* c, Index ldc, bool accumulate, const S* bias, GemmActivation act) {
+  bool avx512 = false;
+#if ASC_FISH_GEMM_AVX512_DISPATCH
+  if constexpr (std::is_same_v<S, float>) avx512 = detail::avx512Chosen().load(std::memory_order_relaxed);
+#endif
+  gemm<S>(avx512, m, n, k, a, lda, b, b_rs, b_cs, c, ldc, accumulate, bias, act);
 }
 
 template <typename S>

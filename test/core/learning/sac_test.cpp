@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+
+#include "asc_fish/core/learning/small_gemm.h"
 
 #include "support/learner_fixture.h"
 #include "support/pendulum.h"
@@ -261,6 +264,64 @@ TEST(Sac, SameSeedSameRunOtherSeedOtherRun) {
   };
   EXPECT_EQ(run(5), run(5));
   EXPECT_NE(run(5), run(6));
+}
+
+// The layer products' AVX-512 kernel (picked at run time where the CPU has it) must not change a
+// seeded training: the same seed trains to the same bits with either kernel, at the fish's sizes
+// (18 observations, 4 actions, 2 x 32 tanh, as every seeded table in the docs) and at RLtools'
+// Pendulum sizes (2 x 64 ReLU, batch 100).
+TEST(Sac, SameSeedSameBitsWithEitherLayerProductKernel) {
+  if (!gemmKernelAvailable(GemmKernel::kAvx512)) {
+    GTEST_SKIP() << "no AVX-512 kernel here (another build than the default AVX2 + FMA one, or a CPU "
+                    "without AVX-512F): only the portable kernel runs";
+  }
+  const GemmKernel before = gemmKernel();
+  struct Shape {
+    int obs, act, hidden, batch;
+    const char* activation;
+  };
+  for (const Shape& shape : {Shape{18, 4, 32, 256, "tanh"}, Shape{3, 1, 64, 100, "relu"}}) {
+    const auto train = [&](GemmKernel kernel) {
+      setGemmKernel(kernel);
+      CompensatorConfig c = smallConfig();
+      c.obs_dim = shape.obs;
+      c.act_dim = shape.act;
+      c.hidden_sizes = {shape.hidden, shape.hidden};
+      c.activation = shape.activation;
+      c.batch_size = shape.batch;
+      c.update_after = shape.batch;
+      c.lr = 1e-3;
+      Sac sac(c);
+      Rng data(42);
+      Eigen::VectorXd o(shape.obs), o2(shape.obs);
+      for (int i = 0; i < shape.batch + 150; ++i) {
+        for (int k = 0; k < shape.obs; ++k) {
+          o[k] = data.normal();
+          o2[k] = data.normal();
+        }
+        sac.observe(o, sac.act(o, false), data.normal(), o2, i % 50 == 49);
+        sac.update();
+      }
+      Eigen::VectorXf all(sac.actorNet().numParams() + sac.q1Net().numParams() + sac.q2Net().numParams() + 1);
+      all << sac.actorNet().params(), sac.q1Net().params(), sac.q2Net().params(), static_cast<float>(sac.alpha());
+      return all;
+    };
+    const Eigen::VectorXf portable = train(GemmKernel::kPortable);
+    const Eigen::VectorXf wide = train(GemmKernel::kAvx512);
+    ASSERT_EQ(portable.size(), wide.size());
+    EXPECT_EQ(std::memcmp(portable.data(), wide.data(), sizeof(float) * portable.size()), 0)
+        << shape.activation << " " << shape.hidden << ": the kernels trained different parameters";
+    // It trained: 150 updates moved the parameters away from their seeded start.
+    setGemmKernel(GemmKernel::kPortable);
+    CompensatorConfig fresh = smallConfig();
+    fresh.obs_dim = shape.obs;
+    fresh.act_dim = shape.act;
+    fresh.hidden_sizes = {shape.hidden, shape.hidden};
+    fresh.activation = shape.activation;
+    Sac untrained(fresh);
+    EXPECT_GT((untrained.actorNet().params() - wide.head(untrained.actorNet().numParams())).norm(), 1e-3);
+  }
+  setGemmKernel(before);
 }
 
 TEST(Sac, SolvesPendulumSwingUp) {

@@ -6,6 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <random>
+#include <stdexcept>
+
 namespace asc_fish {
 namespace {
 
@@ -63,6 +67,71 @@ TEST(SmallGemm, TransposeIsExact) {
 
 TEST(SmallGemm, MatchesEigenInDouble) { checkShapes<double>(1e-12); }
 TEST(SmallGemm, MatchesEigenInFloat) { checkShapes<float>(2e-5f); }
+
+// The AVX-512 kernel must give the portable kernel's bits, not just close values: seeded results
+// (every byte-identical test, the docs' seeded tables) must not depend on the machine's CPU.
+// Random shapes over every block size of both kernels, the three layouts, bias, accumulate and
+// each activation; inputs with exact zeros and negative zeros (ReLU of -0, sums that cancel).
+TEST(SmallGemm, Avx512KernelGivesThePortableKernelsBits) {
+  if (!gemmKernelAvailable(GemmKernel::kAvx512)) {
+    GTEST_SKIP() << "the AVX-512 kernel is not available here (a build other than the default "
+                    "AVX2 + FMA one, or a CPU without AVX-512F): nothing to compare";
+  }
+  using M = Eigen::MatrixXf;
+  std::mt19937 gen(17);
+  std::uniform_int_distribution<int> size(1, 140), inner(1, 300), coin(0, 3);
+  std::uniform_real_distribution<float> value(-1.0f, 1.0f);
+  auto random = [&](Eigen::Index rows, Eigen::Index cols) {
+    M x(rows, cols);
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+      const int c = coin(gen);
+      x.data()[i] = c == 0 ? (value(gen) < 0 ? -0.0f : 0.0f) : value(gen) * (c == 1 ? 1e3f : 1.0f);
+    }
+    return x;
+  };
+  for (int trial = 0; trial < 400; ++trial) {
+    const int m = trial < 8 ? 8 * (trial + 1) : size(gen);
+    const int n = size(gen) * 2, k = trial % 3 == 0 ? inner(gen) : size(gen) / 4 + 1;
+    const bool transposed_b = coin(gen) == 0, accumulate = coin(gen) == 0;
+    const int lda = m + coin(gen), ldc = m + coin(gen);
+    const M a = random(lda, k), bias = random(m, 1);
+    const M b = transposed_b ? random(n, k) : random(k, n);  // B(p, j) = b(j, p) when transposed
+    const Eigen::Index b_rs = transposed_b ? n : 1, b_cs = transposed_b ? 1 : k;
+    const GemmActivation act = accumulate ? GemmActivation::kNone : static_cast<GemmActivation>(coin(gen) % 3);
+    const float* bias_p = !accumulate && coin(gen) != 0 ? bias.data() : nullptr;
+    const M start = random(ldc, n);
+    M portable = start, wide = start;
+    smallGemmWith(GemmKernel::kPortable, m, n, k, a.data(), lda, b.data(), b_rs, b_cs, portable.data(),
+                  ldc, accumulate, bias_p, act);
+    smallGemmWith(GemmKernel::kAvx512, m, n, k, a.data(), lda, b.data(), b_rs, b_cs, wide.data(), ldc,
+                  accumulate, bias_p, act);
+    ASSERT_EQ(std::memcmp(portable.data(), wide.data(), sizeof(float) * portable.size()), 0)
+        << "trial " << trial << ": " << m << "x" << k << " by " << k << "x" << n << (transposed_b ? " (B transposed)" : "")
+        << (accumulate ? " accumulate" : "") << " activation " << static_cast<int>(act);
+    // A sanity check that the comparison compares something: the product is right too.
+    const M bm = transposed_b ? M(b.transpose()) : b;
+    M ref = a.topRows(m) * bm;
+    if (accumulate) ref += start.topRows(m);
+    if (bias_p != nullptr) ref.colwise() += bias.col(0);
+    if (act == GemmActivation::kTanh) ref = ref.array().tanh();
+    if (act == GemmActivation::kRelu) ref = ref.cwiseMax(0.0f);
+    ASSERT_LE((wide.topRows(m) - ref).cwiseAbs().maxCoeff(), 2e-3f * (1.0f + ref.cwiseAbs().maxCoeff()));
+  }
+}
+
+TEST(SmallGemm, AnUnavailableKernelIsRefusedByName) {
+  if (gemmKernelAvailable(GemmKernel::kAvx512)) {
+    GTEST_SKIP() << "AVX-512 is available here, so nothing is refused";
+  }
+  float x = 1.0f, y = 0.0f;
+  EXPECT_EQ(gemmKernel(), GemmKernel::kPortable);
+  try {
+    smallGemmWith(GemmKernel::kAvx512, 1, 1, 1, &x, 1, &x, 1, 1, &y, 1, false, nullptr);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("AVX-512"), std::string::npos) << e.what();
+  }
+}
 
 }  // namespace
 }  // namespace asc_fish

@@ -1,6 +1,9 @@
 #pragma once
-// ReplayBuffer: a ring of transitions (s, a, r, s', done) stored column-major, so a sampled batch
-// is already in the layout the networks take. Sampling is uniform with replacement.
+// ReplayBuffer: a ring of transitions (s, a, r, s', done), sampled uniformly with replacement into
+// column-major batches (one sample per column, the layout the networks take). Each transition is
+// stored as one contiguous column [s | a | s' | r | done]: a sampled transition is then a few
+// adjacent cache lines on one page, where five separate arrays cost five cache and TLB misses
+// (the gather was 14 % of the fish's gradient step, most of it waiting on those misses).
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -37,7 +40,7 @@ class ReplayBuffer {
   void sample(Eigen::Index n, Rng& rng, Batch& batch) const;
 
   Eigen::Index size() const { return size_; }
-  Eigen::Index capacity() const { return obs_.cols(); }
+  Eigen::Index capacity() const { return data_.cols(); }
   void clear() { size_ = next_ = 0; }
   // The stored transitions and the ring's position (a checkpoint); load() throws on another
   // shape or capacity, unchanged.
@@ -45,8 +48,10 @@ class ReplayBuffer {
   void load(BinaryReader& r);
 
  private:
-  Matrix obs_, action_, next_obs_;
-  RowVector reward_, done_;
+  // Rows of a transition's column in data_: s at 0, a at act_row_, s' at next_row_, then r, done.
+  int obs_dim_ = 0, act_dim_ = 0;
+  Eigen::Index act_row_ = 0, next_row_ = 0, reward_row_ = 0, done_row_ = 0;
+  Matrix data_;
   Eigen::Index size_ = 0;
   Eigen::Index next_ = 0;
   mutable std::vector<Eigen::Index> indices_;  // sample()'s workspace

@@ -14,6 +14,14 @@
 //
 // Written with Eigen's packet primitives, so it is the same code in float and double (the double
 // build is the one the finite-difference tests check) on every instruction set Eigen supports.
+//
+// Run-time dispatch (float, in the default AVX2 + FMA build): on a CPU with AVX-512 the rows done in
+// packets go to a kernel of 16-float registers (32 of them, so larger blocks), chosen once at the
+// first call. It gives the same bits as the 8-float kernel: each element is still accumulated
+// from zero over k in the same order with the same fused multiply-adds, then the bias or old
+// value added and the activation applied by the same code; the vector width only changes how many
+// elements are done at once. The rows past the last packet stay on the portable code. Setting
+// ASC_FISH_NO_AVX512=1 in the environment keeps the portable kernel.
 #include <Eigen/Core>
 
 namespace asc_fish {
@@ -28,6 +36,22 @@ template <typename S>
 void smallGemm(Eigen::Index m, Eigen::Index n, Eigen::Index k, const S* a, Eigen::Index lda,
                const S* b, Eigen::Index b_rs, Eigen::Index b_cs, S* c, Eigen::Index ldc,
                bool accumulate, const S* bias, GemmActivation act = GemmActivation::kNone);
+
+// The kernel smallGemm<float> runs its packets of rows with.
+enum class GemmKernel { kPortable, kAvx512 };
+// kAvx512: built for (the default AVX2 + FMA x86-64 build) and the CPU has AVX-512F.
+bool gemmKernelAvailable(GemmKernel kernel);
+// The one smallGemm<float> uses now: AVX-512 where available unless ASC_FISH_NO_AVX512 is set.
+GemmKernel gemmKernel();
+// Makes smallGemm<float> use the given kernel from now on, in every thread (a benchmark or test
+// comparing the two; not while another thread is in the middle of a computation that must be
+// reproducible); throws std::invalid_argument for one not available.
+void setGemmKernel(GemmKernel kernel);
+// smallGemm<float> with the given kernel; throws std::invalid_argument for one not available.
+void smallGemmWith(GemmKernel kernel, Eigen::Index m, Eigen::Index n, Eigen::Index k, const float* a,
+                   Eigen::Index lda, const float* b, Eigen::Index b_rs, Eigen::Index b_cs, float* c,
+                   Eigen::Index ldc, bool accumulate, const float* bias,
+                   GemmActivation act = GemmActivation::kNone);
 
 // out (cols x rows, column-major, leading dimension cols) = the transpose of in (rows x cols,
 // column-major, leading dimension ldi), in register-sized square tiles.
