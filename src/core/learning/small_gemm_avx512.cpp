@@ -29,8 +29,8 @@ using Eigen::internal::Packet8f;
 
 // The element-wise steps of a register block, on 16 floats (zmm) or 8 (ymm). Each lane does what
 // the portable kernel does to it: acc = fma(a, b, acc) over k in order from zero, then base + acc,
-// then the activation. tanh is Eigen's own 8-float one on each half, and ReLU is Eigen's pmax
-// (max(0, v), which keeps -0 and NaN as the portable kernel does), so the bits are the same.
+// then the activation, Eigen's (the ymm registers call it; the zmm ones repeat its steps, checked
+// bit for bit against it by small_gemm_test), so the bits are the same.
 // Eight results stored, with the activation Eigen's portable kernel applies.
 ASC_FISH_AVX512 inline void storeEight(float* p, Packet8f v, GemmActivation act) {
   if (act == GemmActivation::kRelu) {
@@ -50,12 +50,34 @@ struct Zmm {
   ASC_FISH_AVX512 static V fma(V a, V b, V c) { return _mm512_fmadd_ps(a, b, c); }
   ASC_FISH_AVX512 static V add(V a, V b) { return _mm512_add_ps(a, b); }
   ASC_FISH_AVX512 static void store(float* p, V v, GemmActivation act) {
-    if (act == GemmActivation::kNone) {
-      _mm512_storeu_ps(p, v);
-      return;
+    if (act == GemmActivation::kRelu) {
+      v = _mm512_max_ps(_mm512_setzero_ps(), v);  // Eigen's pmax(v, 0): max_ps(0, v), -0 and NaN kept
+    } else if (act == GemmActivation::kTanh) {
+      v = tanh(v);
     }
-    storeEight(p, _mm512_castps512_ps256(v), act);
-    storeEight(p + 8, _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(v), 1)), act);
+    _mm512_storeu_ps(p, v);
+  }
+  // Eigen's generic_fast_tanh_float (its ptanh of 8 floats in an FMA build), step by step on 16:
+  // the same clamp (min then max, Eigen's operand order), the same multiply-adds in the same order,
+  // the same division and the same small-argument select, so each lane gets the same bits.
+  ASC_FISH_AVX512 static V tanh(V a) {
+    const V x = _mm512_max_ps(_mm512_set1_ps(-7.99881172180175781f),
+                              _mm512_min_ps(_mm512_set1_ps(7.99881172180175781f), a));
+    const V abs = _mm512_castsi512_ps(
+        _mm512_and_si512(_mm512_castps_si512(a), _mm512_set1_epi32(0x7fffffff)));
+    const __mmask16 tiny = _mm512_cmp_ps_mask(abs, _mm512_set1_ps(0.0004f), _CMP_LT_OQ);
+    const V x2 = _mm512_mul_ps(x, x);
+    V p = _mm512_fmadd_ps(x2, _mm512_set1_ps(-2.76076847742355e-16f), _mm512_set1_ps(2.00018790482477e-13f));
+    p = _mm512_fmadd_ps(x2, p, _mm512_set1_ps(-8.60467152213735e-11f));
+    p = _mm512_fmadd_ps(x2, p, _mm512_set1_ps(5.12229709037114e-08f));
+    p = _mm512_fmadd_ps(x2, p, _mm512_set1_ps(1.48572235717979e-05f));
+    p = _mm512_fmadd_ps(x2, p, _mm512_set1_ps(6.37261928875436e-04f));
+    p = _mm512_fmadd_ps(x2, p, _mm512_set1_ps(4.89352455891786e-03f));
+    p = _mm512_mul_ps(x, p);
+    V q = _mm512_fmadd_ps(x2, _mm512_set1_ps(1.19825839466702e-06f), _mm512_set1_ps(1.18534705686654e-04f));
+    q = _mm512_fmadd_ps(x2, q, _mm512_set1_ps(2.26843463243900e-03f));
+    q = _mm512_fmadd_ps(x2, q, _mm512_set1_ps(4.89352518554385e-03f));
+    return _mm512_mask_blend_ps(tiny, _mm512_div_ps(p, q), x);
   }
 };
 

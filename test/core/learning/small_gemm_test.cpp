@@ -6,7 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <limits>
+#include <vector>
 #include <random>
 #include <stdexcept>
 
@@ -116,6 +119,39 @@ TEST(SmallGemm, Avx512KernelGivesThePortableKernelsBits) {
     if (act == GemmActivation::kTanh) ref = ref.array().tanh();
     if (act == GemmActivation::kRelu) ref = ref.cwiseMax(0.0f);
     ASSERT_LE((wide.topRows(m) - ref).cwiseAbs().maxCoeff(), 2e-3f * (1.0f + ref.cwiseAbs().maxCoeff()));
+  }
+}
+
+// The fused activations over their whole range, not only where random products land: tanh's small
+// arguments (|x| < 0.0004 returns x), its polynomial, its clamp near +-8 and beyond, infinities,
+// NaN and signed zeros; C = act(1 * x + 0), so each result is act(x) (or act(+0) for x = -0).
+TEST(SmallGemm, Avx512KernelActivationsGiveThePortableBitsOverTheirRange) {
+  if (!gemmKernelAvailable(GemmKernel::kAvx512)) {
+    GTEST_SKIP() << "the AVX-512 kernel is not available here: nothing to compare";
+  }
+  std::vector<float> x = {0.0f, -0.0f, 0.0004f, -0.0004f, 7.99881172180175781f, -7.99881172180175781f,
+                          std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+                          std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::denorm_min()};
+  for (float e = -8.0f; e < 2.0f; e += 0.0007f) {
+    x.push_back(std::pow(10.0f, e));
+    x.push_back(-std::pow(10.0f, e));
+  }
+  const Eigen::Index n = static_cast<Eigen::Index>(x.size());
+  // C = ones(rows x 1) * x(1 x n): every row of column j is act(x[j]), in every zmm and ymm block.
+  const Eigen::VectorXf ones = Eigen::VectorXf::Ones(64);
+  for (const Eigen::Index rows : {Eigen::Index{64}, Eigen::Index{32}, Eigen::Index{16}, Eigen::Index{8}}) {
+    for (GemmActivation act : {GemmActivation::kTanh, GemmActivation::kRelu}) {
+      Eigen::MatrixXf portable(rows, n), wide(rows, n);
+      smallGemmWith(GemmKernel::kPortable, rows, n, 1, ones.data(), rows, x.data(), 1, 1, portable.data(), rows,
+                    false, nullptr, act);
+      smallGemmWith(GemmKernel::kAvx512, rows, n, 1, ones.data(), rows, x.data(), 1, 1, wide.data(), rows, false,
+                    nullptr, act);
+      ASSERT_EQ(std::memcmp(portable.data(), wide.data(), sizeof(float) * portable.size()), 0)
+          << rows << " rows, activation " << static_cast<int>(act);
+      if (act == GemmActivation::kTanh) {
+        EXPECT_NEAR(wide(rows - 1, 20), std::tanh(x[20]), 1e-6f);
+      }
+    }
   }
 }
 
