@@ -82,26 +82,36 @@ const typename Mlp<S>::Matrix& Mlp<S>::forward(const Eigen::Ref<const Matrix>& x
 }
 
 namespace {
-// out = w^T * cache.delta. The product wants its left operand's rows contiguous, so w is transposed
-// once into the cache (a few thousand copies against the product's hundreds of thousands of
-// multiply-adds).
+// out = rows [from, w.cols()) of w^T * cache.delta. The product wants its left operand's rows
+// contiguous, so w is transposed once into the cache (a few thousand copies against the product's
+// hundreds of thousands of multiply-adds). Rows past smallGemm's last full packet are each computed
+// on their own (smallGemmPacketRows), so when every row asked for is one of them they are computed
+// alone, with the same arithmetic; otherwise all rows are, and the ones asked for copied.
 template <typename S, typename W, typename Cache, typename Out>
-void inputGradient(const W& w, Cache& cache, Out& out) {
+void inputGradient(const W& w, Cache& cache, Out& out, Eigen::Index from = 0) {
   cache.wt.resize(w.cols(), w.rows());
   smallTranspose<S>(w.rows(), w.cols(), w.data(), w.rows(), cache.wt.data());
-  smallGemm<S>(cache.wt.rows(), cache.delta.cols(), cache.wt.cols(), cache.wt.data(),
-               cache.wt.rows(), cache.delta.data(), 1, cache.delta.rows(), out.data(), out.rows(),
-               false, nullptr);
+  const Eigen::Index m = cache.wt.rows(), n = cache.delta.cols();
+  const Eigen::Index first = from == 0 || from >= smallGemmPacketRows<S>(m) ? from : 0;
+  auto& dst = first == from ? out : cache.delta_next;
+  dst.resize(m - first, n);
+  smallGemm<S>(m - first, n, cache.wt.cols(), cache.wt.data() + first, m, cache.delta.data(), 1,
+               cache.delta.rows(), dst.data(), dst.rows(), false, nullptr);
+  if (first != from) out = cache.delta_next.bottomRows(m - from);
 }
 }  // namespace
 
 template <typename S>
 void Mlp<S>::backward(Cache& cache, const Eigen::Ref<const Matrix>& d_out, Vector* grad,
-                      Matrix* d_input) const {
+                      Matrix* d_input, Eigen::Index input_from) const {
   const int layers = numLayers();
   if (static_cast<int>(cache.a.size()) != layers + 1 || d_out.rows() != outputSize() ||
       d_out.cols() != cache.a[0].cols()) {
     throw std::invalid_argument("Mlp::backward: d_out does not match the cached forward");
+  }
+  if (input_from < 0 || input_from >= inputSize()) {
+    throw std::invalid_argument("Mlp::backward: input_from " + std::to_string(input_from) + " is not in [0, " +
+                                std::to_string(inputSize()) + ")");
   }
   cache.delta = d_out;
   for (int l = layers - 1; l >= 0; --l) {
@@ -115,7 +125,6 @@ void Mlp<S>::backward(Cache& cache, const Eigen::Ref<const Matrix>& d_out, Vecto
       gb += cache.delta.rowwise().sum();
     }
     if (l > 0) {
-      cache.delta_next.resize(sizes_[l], cache.delta.cols());
       inputGradient<S>(w, cache, cache.delta_next);
       // From the activation kept by forward: tanh' = 1 - tanh^2; relu' = 1 where the output is > 0.
       if (activation_ == Activation::kRelu) {
@@ -125,8 +134,7 @@ void Mlp<S>::backward(Cache& cache, const Eigen::Ref<const Matrix>& d_out, Vecto
       }
       cache.delta.swap(cache.delta_next);
     } else if (d_input != nullptr) {
-      d_input->resize(sizes_[0], cache.delta.cols());
-      inputGradient<S>(w, cache, *d_input);
+      inputGradient<S>(w, cache, *d_input, input_from);
     }
   }
 }

@@ -167,14 +167,16 @@ void SacT<S>::minCriticActionGradient(const Mlp<S>& net, const typename Mlp<S>::
                                       const std::vector<Eigen::Index>& cols, S d_q) {
   if (cols.empty()) return;
   const Eigen::Index k = static_cast<Eigen::Index>(cols.size());
+  // The input (l = 0) is read only for a parameter gradient, not asked for here: sized, not copied.
   c_sub_.a.resize(full.a.size());
   for (std::size_t l = 0; l < full.a.size(); ++l) {
     c_sub_.a[l].resize(full.a[l].rows(), k);
+    if (l == 0) continue;
     for (Eigen::Index j = 0; j < k; ++j) c_sub_.a[l].col(j) = full.a[l].col(cols[j]);
   }
   d_q_.setConstant(1, k, d_q);
-  net.backward(c_sub_, d_q_, nullptr, &d_in1_);
-  for (Eigen::Index j = 0; j < k; ++j) d_action_.col(cols[j]) = d_in1_.col(j).bottomRows(act_dim_);
+  net.backward(c_sub_, d_q_, nullptr, &d_in1_, obs_dim_);  // the action's rows only
+  for (Eigen::Index j = 0; j < k; ++j) d_action_.col(cols[j]) = d_in1_.col(j);
 }
 
 template <typename S>

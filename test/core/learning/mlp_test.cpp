@@ -156,6 +156,37 @@ TEST(Mlp, FloatAgreesWithDouble) {
   EXPECT_LT((od - of.cast<double>()).cwiseAbs().maxCoeff(), 1e-5);
 }
 
+// A critic's gradient to its action alone (input rows from obs_dim): the same bits as those rows of
+// the whole input gradient, whether the rows are computed alone (all past the product's last full
+// packet, as the fish's 18 + 4 inputs in float) or with the rest and copied (3 + 2 in double), and
+// with the input activations not even copied into the cache (they only feed the parameter gradient).
+template <typename S>
+void checkInputRows(int obs, int act) {
+  using M = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  Mlp<S> net(obs + act, {32, 32}, 1);
+  Rng rng(3);
+  net.initialise(rng);
+  const M x = M::Random(obs + act, 37), d = M::Random(1, 37);
+  typename Mlp<S>::Cache c;
+  net.forward(x, c);
+  M whole, part;
+  typename Mlp<S>::Cache c2 = c;
+  net.backward(c, d, nullptr, &whole);
+  c2.a[0].setConstant(S(1e30));  // must not be read
+  net.backward(c2, d, nullptr, &part, obs);
+  ASSERT_EQ(part.rows(), act);
+  EXPECT_TRUE(part == whole.bottomRows(act)) << obs << " + " << act;
+  EXPECT_GT(part.norm(), 0.0);
+  EXPECT_THROW(net.backward(c, d, nullptr, &part, obs + act), std::invalid_argument);
+  EXPECT_THROW(net.backward(c, d, nullptr, &part, -1), std::invalid_argument);
+}
+
+TEST(Mlp, InputGradientOfTheLastRowsAloneIsTheSame) {
+  checkInputRows<float>(18, 4);
+  checkInputRows<double>(3, 2);
+  checkInputRows<float>(3, 14);
+}
+
 TEST(Mlp, RefusesBadSizes) {
   EXPECT_THROW(MlpD(0, {32}, 1), std::invalid_argument);
   EXPECT_THROW(MlpD(3, {32, 0}, 1), std::invalid_argument);

@@ -69,8 +69,12 @@ class Mlp {
   // Backward of the forward held in cache, for the loss gradient d_out (outputSize x n) w.r.t. the
   // output. Adds the parameter gradient to *grad (numParams; skipped when null) and writes the
   // gradient w.r.t. the input to *d_input (skipped when null).
+  // With input_from > 0, *d_input holds the input rows [input_from, inputSize) only (a critic's
+  // gradient to its action): the same values as those rows of the whole gradient, to the bit.
+  // cache.a[0] (the input) is read only for the parameter gradient, so with grad null it need only
+  // have the batch's number of columns.
   void backward(Cache& cache, const Eigen::Ref<const Matrix>& d_out, Vector* grad,
-                Matrix* d_input) const;
+                Matrix* d_input, Eigen::Index input_from = 0) const;
 
   // FLOPs of one forward / one backward of n samples, counting a multiply-add as two.
   double forwardFlops(int n) const;

@@ -37,6 +37,14 @@ void smallGemm(Eigen::Index m, Eigen::Index n, Eigen::Index k, const S* a, Eigen
                const S* b, Eigen::Index b_rs, Eigen::Index b_cs, S* c, Eigen::Index ldc,
                bool accumulate, const S* bias, GemmActivation act = GemmActivation::kNone);
 
+// How many of an m-row product's rows smallGemm<S> does in packets (the rest, each on its own, as
+// a dot product or a row sum): m rounded down to the portable packet's size.
+template <typename S>
+Eigen::Index smallGemmPacketRows(Eigen::Index m) {
+  constexpr Eigen::Index kPacket = Eigen::internal::packet_traits<S>::size;
+  return m / kPacket * kPacket;
+}
+
 // The kernel smallGemm<float> runs its packets of rows with.
 enum class GemmKernel { kPortable, kAvx512 };
 // kAvx512: built for (the default AVX2 + FMA x86-64 build) and the CPU has AVX-512F.
