@@ -87,6 +87,24 @@ void BM_EigenMatmul(benchmark::State& state) {
 BENCHMARK_TEMPLATE(BM_EigenMatmul, float)->Name("BM_EigenMatmul_32x32_by_32x256_float");
 BENCHMARK_TEMPLATE(BM_EigenMatmul, double)->Name("BM_EigenMatmul_32x32_by_32x256_double");
 
+// The same product through smallGemm (the layers' kernel: AVX-512 where the CPU has it, unless
+// ASC_FISH_NO_AVX512 is set; the label says which), so the step is also compared with what its own
+// kernel reaches on that shape.
+void BM_SmallGemm(benchmark::State& state) {
+  const Eigen::MatrixXf w = Eigen::MatrixXf::Random(32, 32);
+  const Eigen::MatrixXf x = Eigen::MatrixXf::Random(32, 256);
+  Eigen::MatrixXf y(32, 256);
+  for (auto _ : state) {
+    asc_fish::smallGemm<float>(32, 256, 32, w.data(), 32, x.data(), 1, 32, y.data(), 32, false, nullptr);
+    benchmark::DoNotOptimize(y.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetLabel(asc_fish::gemmKernel() == asc_fish::GemmKernel::kAvx512 ? "avx512 kernel" : "portable kernel");
+  state.counters["FLOP_per_s"] = benchmark::Counter(
+      2.0 * 32 * 32 * 256 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SmallGemm)->Name("BM_SmallGemm_32x32_by_32x256_float");
+
 }  // namespace
 
 BENCHMARK_MAIN();
