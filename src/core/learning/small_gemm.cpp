@@ -132,12 +132,13 @@ Index portableRows(Index m, Index n, Index k, const S* a, Index lda, const S* b,
   // registers of AVX2; one packet by six for a last odd packet of rows. With AVX-512's 32
   // registers, four packets by six (24 + 4 + 1) first: a 64-unit layer's rows in one block, so
   // each element of B is broadcast once instead of twice.
+  // (if constexpr, not #if: SSE's register count is written with sizeof, which #if cannot read.)
   Index done = 0;
-#if EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32
-  const Index quads = m / (4 * P);
-  rowBlocks<S, 4, 6>(quads, n, k, a, lda, b, b_rs, b_cs, c, ldc, accumulate, bias, act);
-  done = quads * 4 * P;
-#endif
+  if constexpr (EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32) {
+    const Index quads = m / (4 * P);
+    rowBlocks<S, 4, 6>(quads, n, k, a, lda, b, b_rs, b_cs, c, ldc, accumulate, bias, act);
+    done = quads * 4 * P;
+  }
   const Index pairs = (m - done) / (2 * P);
   rowBlocks<S, 2, 6>(pairs, n, k, a + done, lda, b, b_rs, b_cs, c + done, ldc, accumulate,
                      bias != nullptr ? bias + done : nullptr, act);
