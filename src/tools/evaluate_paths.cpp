@@ -18,6 +18,7 @@
 #include "asc_fish/core/cpg/random_gait.h"
 #include "asc_fish/core/episode/path.h"
 #include "asc_fish/core/training/path_trainer.h"
+#include "asc_fish/core/training/train_tool.h"
 #include "asc_fish/core/training/results_io.h"
 #include "asc_fish/core/util/spread.h"
 #include "asc_fish/core/util/tool_args.h"
@@ -97,7 +98,7 @@ int main(int argc, char** argv) {
       rows.push_back(r);
     } else {
       TrainConfig config = loadTrainConfig(config_path);
-      if (threads > 0) config.setThreads(static_cast<int>(threads));
+      overrideSeedAndThreads(config, -1, threads);  // --seed is the paths' seed, not the training's
       config.validate();
       const CpgParams initial = initialGait(init, config.seed);
       for (long k = 0; k < random_n; ++k) {

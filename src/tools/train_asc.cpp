@@ -4,12 +4,12 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "asc_fish/core/training/asc_trainer.h"
+#include "asc_fish/core/training/train_tool.h"
 #include "asc_fish/core/cpg/random_gait.h"
 #include "asc_fish/core/util/tool_args.h"
 #ifdef ASC_FISH_HAVE_MPI
@@ -63,19 +63,16 @@ std::string fmtTime(double s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string src = ASC_FISH_SOURCE_DIR;
-  std::string task_path = src + "/config/task1.yaml", config_path = src + "/config/train.yaml";
-  std::string init = "hand", results, model = defaultModelPath(), algorithm, baseline, search, randomisation;
-  long seed = -1, threads = -1, rounds = -1;
-  bool quiet = false;
+  std::string task_path = std::string(ASC_FISH_SOURCE_DIR) + "/config/task1.yaml";
+  std::string algorithm, baseline, search, randomisation;
+  long rounds = -1;
+  TrainToolFlags f;
   ToolArgs args("train_asc", kUsage);
-  args.texts({{"--task", &task_path}, {"--config", &config_path}, {"--init", &init}, {"--results", &results},
-              {"--model", &model}, {"--algorithm", &algorithm}, {"--baseline", &baseline}, {"--search", &search},
+  f.addTo(args);
+  args.texts({{"--task", &task_path}, {"--algorithm", &algorithm}, {"--baseline", &baseline}, {"--search", &search},
               {"--randomisation", &randomisation}});
-  args.integers({{"--seed", &seed, 0}, {"--threads", &threads, 1}, {"--rounds", &rounds, 0}});
-  args.switches({{"--quiet", &quiet}});
-  args.parse(argc, argv);
-  if (results.empty()) args.fail("--results DIR is required");
+  args.integers({{"--rounds", &rounds, 0}});
+  f.parse(args, argc, argv);
   if (!baseline.empty() && baseline != "es" && baseline != "sac") {
     args.fail("--baseline must be es or sac, got '" + baseline + "'");
   }
@@ -88,7 +85,7 @@ int main(int argc, char** argv) {
     g_under_mpi = true;
     split = mpi.get();
     stop = mpi->stopFlag();
-    if (mpi->rank() != 0) quiet = true;
+    if (mpi->rank() != 0) f.quiet = true;
   }
 #else
   if (std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr) {
@@ -100,15 +97,13 @@ int main(int argc, char** argv) {
   const bool rank0 = split == nullptr || split->rank() == 0;
   try {
     const TaskSpec task = loadTaskSpec(task_path);
-    TrainConfig config = loadTrainConfig(config_path);
-    if (seed >= 0) config.setSeed(static_cast<std::uint64_t>(seed));
-    if (threads > 0) config.setThreads(static_cast<int>(threads));
+    TrainConfig config = f.loadConfig();
     if (rounds >= 0) config.rounds = static_cast<int>(rounds);
     if (!algorithm.empty()) config.compensator.algorithm = algorithm;
     if (!search.empty()) config.es0_search = search;
     if (!randomisation.empty()) config.randomisation = randomisation;
     config.validate();
-    CpgParams initial = initialGait(init, config.seed);
+    CpgParams initial = initialGait(f.init, config.seed);
     // Baselines get the episode budget of the ASC schedule they are compared with.
     const long budget = plannedEpisodes(buildSchedule(config));
     if (baseline == "es") {
@@ -123,8 +118,8 @@ int main(int argc, char** argv) {
       initial.offset.setZero();
     }
     config.validate();
-    FishSim sim(model);
-    AscTrainer trainer(sim, task, config, initial, results);
+    FishSim sim(f.model);
+    AscTrainer trainer(sim, task, config, initial, f.results);
 #ifdef ASC_FISH_HAVE_MPI
     if (mpi) {
       // Every rank read the same checkpoint (or none) before any can write the next one.
@@ -139,7 +134,7 @@ int main(int argc, char** argv) {
     }
     if (rank0) std::printf("train_asc: task %s, %zu phases, %ld training episodes planned, %d threads, seed %lu -> %s\n",
                 task.name.c_str(), trainer.phases().size(), total, config.threads,
-                static_cast<unsigned long>(config.seed), results.c_str());
+                static_cast<unsigned long>(config.seed), f.results.c_str());
     if (rank0 && trainer.resumed()) {
       std::printf("train_asc: resuming after phase %d of %zu (%ld episodes done)\n", trainer.completedPhases(),
                   trainer.phases().size(), trainer.episodes());
@@ -148,7 +143,7 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     auto progress = [&](const TrainerProgress& p) {
-      if (quiet) return;
+      if (f.quiet) return;
       std::printf("[%s] phase %d/%d %-6s round %d  episode %4ld/%ld  score %+.4f  speed %.3f m/s  energy %6.2f J"
                   "  elapsed %s  ETA %s\n",
                   toString(p.phase->module), p.phase_index + 1, p.num_phases, p.phase->name.c_str(), p.phase->round,
@@ -178,9 +173,8 @@ int main(int argc, char** argv) {
       return 3;
     }
     std::printf("train_asc: done: %ld episodes; results in %s (summary.json, episodes.csv, cpg_params.yaml)\n",
-                trainer.episodes(), results.c_str());
-    std::ifstream summary(results + "/summary.json");
-    std::cout << summary.rdbuf();
+                trainer.episodes(), f.results.c_str());
+    printSummary(f.results);
   } catch (const std::exception& e) {
 #ifdef ASC_FISH_HAVE_MPI
     // The other ranks would wait for this one at the next exchange: end them all.

@@ -2,23 +2,18 @@
 // trained from the state in which the previous segment's controller reached its waypoint, then the
 // whole path run as the graph runs it. Ctrl-C stops at the next generation or episode; running the
 // same command again resumes (finished segments are kept).
-#include <atomic>
-#include <csignal>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <string>
 
 #include "asc_fish/core/cpg/random_gait.h"
 #include "asc_fish/core/training/path_trainer.h"
+#include "asc_fish/core/training/train_tool.h"
 #include "asc_fish/core/util/tool_args.h"
 
 using namespace asc_fish;
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-void onSignal(int) { g_stop = true; }
 
 const char* kUsage =
     "usage: train_path --results DIR [--task config/task_waypoints.yaml] [--config config/train.yaml]\n"
@@ -35,50 +30,31 @@ const char* kUsage =
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string src = ASC_FISH_SOURCE_DIR;
-  std::string task_path = src + "/config/task_waypoints.yaml", config_path = src + "/config/train.yaml";
-  std::string init = "hand", results, model = defaultModelPath();
-  long seed = -1, threads = -1, retries = 2;
-  bool quiet = false;
+  std::string task_path = std::string(ASC_FISH_SOURCE_DIR) + "/config/task_waypoints.yaml";
+  long retries = 2;
+  TrainToolFlags f;
   ToolArgs args("train_path", kUsage);
-  args.texts({{"--task", &task_path}, {"--config", &config_path}, {"--init", &init}, {"--results", &results},
-              {"--model", &model}});
-  args.integers({{"--seed", &seed, 0}, {"--threads", &threads, 1}, {"--retries", &retries, 0, 20}});
-  args.switches({{"--quiet", &quiet}});
-  args.parse(argc, argv);
-  if (results.empty()) args.fail("--results DIR is required");
+  f.addTo(args);
+  args.texts({{"--task", &task_path}});
+  args.integers({{"--retries", &retries, 0, 20}});
+  f.parse(args, argc, argv);
   try {
     const TaskSpec path = loadTaskSpec(task_path);
-    TrainConfig config = loadTrainConfig(config_path);
-    if (seed >= 0) config.setSeed(static_cast<std::uint64_t>(seed));
-    if (threads > 0) config.setThreads(static_cast<int>(threads));
+    TrainConfig config = f.loadConfig();
     config.validate();
-    const CpgParams initial = initialGait(init, config.seed);
-    FishSim sim(model);
-    PathTrainer trainer(sim, path, config, initial, results, static_cast<int>(retries));
+    const CpgParams initial = initialGait(f.init, config.seed);
+    FishSim sim(f.model);
+    PathTrainer trainer(sim, path, config, initial, f.results, static_cast<int>(retries));
     std::printf("train_path: path %s, %zu waypoints (one segment each), %ld training episodes per segment, "
                 "%d threads, seed %lu -> %s\n",
                 path.name.c_str(), path.targets.size(), plannedEpisodes(buildSchedule(config)), config.threads,
-                static_cast<unsigned long>(config.seed), results.c_str());
+                static_cast<unsigned long>(config.seed), f.results.c_str());
     std::fflush(stdout);
-    std::signal(SIGINT, onSignal);
-    std::signal(SIGTERM, onSignal);
-    auto progress = [&](int segment, int segments, const TrainerProgress& p) {
-      if (quiet) return;
-      std::printf("[segment %d/%d] [%s] phase %d/%d %-6s episode %4ld/%ld  score %+.4f  speed %.3f m/s  energy %6.2f J\n",
-                  segment + 1, segments, toString(p.phase->module), p.phase_index + 1, p.num_phases,
-                  p.phase->name.c_str(), p.episode, p.total_episodes, p.score, p.speed_mps, p.energy_j);
-      std::fflush(stdout);
-    };
-    const PathTrainResult r = trainer.run(progress, &g_stop);
-    if (!r.complete) {
-      std::printf("train_path: stopped; run the same command again to resume\n");
-      return 3;
-    }
+    const PathTrainResult r = runPartTrainer(trainer, "segment", f.quiet);
+    if (!r.complete) return reportStopped("train_path");
     std::printf("train_path: done: %ld episodes; results in %s (summary.json, segments.yaml, segment_<i>/)\n",
-                r.episodes, results.c_str());
-    std::ifstream summary(results + "/summary.json");
-    std::cout << summary.rdbuf();
+                r.episodes, f.results.c_str());
+    printSummary(f.results);
     return r.run.success ? 0 : 4;
   } catch (const std::exception& e) {
     std::cerr << "train_path: " << e.what() << "\n";

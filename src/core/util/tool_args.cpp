@@ -63,6 +63,7 @@ void ToolArgs::parse(int argc, const char* const* argv) const {
       std::cout << usage_;
       std::exit(0);
     }
+    if (skip_ros_remappings_ && flag.rfind("__", 0) == 0 && flag.find(":=") != std::string::npos) continue;
     if (const Switch* s = find(switches_, flag)) {
       *s->out = true;
       continue;

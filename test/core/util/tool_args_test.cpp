@@ -21,10 +21,11 @@ struct Parsed {
 };
 
 // The table a tool declares, read from `words` (argv[0] is the tool).
-Parsed parse(std::vector<const char*> words) {
+Parsed parse(std::vector<const char*> words, bool skip_ros_remappings = false) {
   words.insert(words.begin(), "tool");
   Parsed p;
   ToolArgs args("tool", kUsage);
+  if (skip_ros_remappings) args.skipRosRemappings();
   args.texts({{"--name", &p.name}});
   args.integers({{"--count", &p.count, 1, 64}});
   args.numbers({{"--gain", &p.gain, 0.0}});
@@ -58,6 +59,14 @@ TEST(ToolArgs, AValueMayLookLikeAFlagAndALaterFlagOverrides) {
   EXPECT_EQ(parse({"--name", "--quiet"}).name, "--quiet");
   EXPECT_FALSE(parse({"--name", "--quiet"}).quiet);
   EXPECT_EQ(parse({"--count", "2", "--count", "3"}).count, 3);
+}
+
+TEST(ToolArgsDeathTest, RoslaunchsOwnArgumentsArePassedOverOnlyWhenTheToolOptsIn) {
+  const Parsed p = parse({"__name:=train_family", "--count", "4", "__log:=/tmp/x.log", "--name", "__a:=b"}, true);
+  EXPECT_EQ(p.count, 4);
+  EXPECT_EQ(p.name, "__a:=b");  // a flag's value stays its value
+  EXPECT_EXIT(parse({"__name:=train_family"}), ::testing::ExitedWithCode(2), "unknown argument '__name:=train_family'");
+  EXPECT_EXIT(parse({"__name"}, true), ::testing::ExitedWithCode(2), "unknown argument '__name'");
 }
 
 TEST(ToolArgsDeathTest, AToolsOwnCheckIsRefusedTheSameWay) {

@@ -56,6 +56,9 @@ class ToolArgs {
   void numbers(std::initializer_list<Number> flags);
   void ranges(std::initializer_list<Range> flags);
   void switches(std::initializer_list<Switch> flags);
+  // For a tool roslaunch may start: parse() passes over roslaunch's own `__name:=` / `__log:=`
+  // (any `__key:=value`) instead of refusing them as unknown.
+  void skipRosRemappings() { skip_ros_remappings_ = true; }
 
   // Reads argv[1..argc-1] into the flags' outputs; refuses (fail) a flag not in the table, a
   // missing value ("<flag> needs a value") and a value out of its bounds.
@@ -73,6 +76,7 @@ class ToolArgs {
   std::vector<Number> numbers_;
   std::vector<Range> ranges_;
   std::vector<Switch> switches_;
+  bool skip_ros_remappings_ = false;
 };
 
 // The whole of s as a finite number / a whole number (strtod alone accepts "7x" as 7), for a tool

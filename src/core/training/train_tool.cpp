@@ -1,0 +1,65 @@
+#include "asc_fish/core/training/train_tool.h"
+
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "asc_fish/core/sim/fish_sim.h"
+
+namespace asc_fish {
+namespace {
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop = true; }
+
+}  // namespace
+
+void overrideSeedAndThreads(TrainConfig& config, long seed, long threads) {
+  if (seed >= 0) config.setSeed(static_cast<std::uint64_t>(seed));
+  if (threads > 0) config.setThreads(static_cast<int>(threads));
+}
+
+TrainToolFlags::TrainToolFlags() : model(defaultModelPath()) {}
+
+void TrainToolFlags::addTo(ToolArgs& args) {
+  args.texts({{"--config", &config}, {"--init", &init}, {"--results", &results}, {"--model", &model}});
+  args.integers({{"--seed", &seed, 0}, {"--threads", &threads, 1}});
+  args.switches({{"--quiet", &quiet}});
+}
+
+void TrainToolFlags::parse(const ToolArgs& args, int argc, const char* const* argv) {
+  args.parse(argc, argv);
+  if (results.empty()) args.fail("--results DIR is required");
+}
+
+TrainConfig TrainToolFlags::loadConfig() const {
+  TrainConfig c = loadTrainConfig(config);
+  overrideSeedAndThreads(c, seed, threads);
+  return c;
+}
+
+const std::atomic<bool>* stopOnSignals() {
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  return &g_stop;
+}
+
+void printPartProgress(const char* part, int index, int count, const TrainerProgress& p) {
+  std::printf("[%s %d/%d] [%s] phase %d/%d %-6s episode %4ld/%ld  score %+.4f  speed %.3f m/s  energy %6.2f J\n", part,
+              index + 1, count, toString(p.phase->module), p.phase_index + 1, p.num_phases, p.phase->name.c_str(),
+              p.episode, p.total_episodes, p.score, p.speed_mps, p.energy_j);
+  std::fflush(stdout);
+}
+
+int reportStopped(const char* tool) {
+  std::printf("%s: stopped; run the same command again to resume\n", tool);
+  return 3;
+}
+
+void printSummary(const std::string& results) {
+  std::ifstream summary(results + "/summary.json");
+  std::cout << summary.rdbuf();
+}
+
+}  // namespace asc_fish
