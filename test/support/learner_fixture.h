@@ -1,16 +1,18 @@
 #pragma once
-// The learner tests' fixture (sac_test, ddpg_test): a small config, a random replay batch and the
-// finite-difference check of a loss gradient.
+// The learner tests' fixture (sac_test, ddpg_test): a small config, a random replay batch, the
+// finite-difference check of a loss gradient and the pendulum swing-up every learner must solve.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "asc_fish/core/learning/compensator.h"
 #include "asc_fish/core/learning/replay_buffer.h"
 #include "asc_fish/core/util/random.h"
+#include "support/pendulum.h"
 
 namespace asc_fish {
 
@@ -65,6 +67,31 @@ void expectGradientMatches(Eigen::VectorXd& params, const Eigen::VectorXd& grad,
     const double fd = (up - down) / (2 * h);
     EXPECT_NEAR(grad[i], fd, 1e-6 * std::max(1.0, std::abs(fd))) << what << " parameter " << i;
   }
+}
+
+// The pendulum for `algorithm`: its observation, one torque scaled to kMaxTorque (the scale is a
+// parameter: 2 N m here, K_l on the fish), 1000 random steps before the first update, seed 1.
+inline CompensatorConfig pendulumLearnerConfig(const std::string& algorithm) {
+  CompensatorConfig c;
+  c.algorithm = algorithm;
+  c.obs_dim = Pendulum::kObsDim;
+  c.act_dim = 1;
+  c.action_scale = Pendulum::kMaxTorque;
+  c.update_after = 1000;
+  c.random_steps = 1000;
+  c.seed = 1;
+  return c;
+}
+
+// Random torques score about -1200 per episode; a swing-up that holds the top scores > -400: the
+// mean deployed return over 10 episodes below -700 before 12000 training steps, above -400 after.
+inline void expectSolvesPendulumSwingUp(Compensator& learner, const char* name) {
+  const double before = evaluateOnPendulum(learner, 10, 99);
+  trainOnPendulum(learner, 12000, 1);
+  const double after = evaluateOnPendulum(learner, 10, 99);
+  std::printf("%s pendulum: mean return over 10 episodes %.1f before, %.1f after 12000 steps\n", name, before, after);
+  EXPECT_LT(before, -700.0);
+  EXPECT_GT(after, -400.0);
 }
 
 }  // namespace asc_fish

@@ -18,6 +18,24 @@ ActorCriticT<S>::ActorCriticT(const CompensatorConfig& config, const std::string
       class_name_(class_name) {}
 
 template <typename S>
+Mlp<S> ActorCriticT<S>::network(int inputs, int outputs) const {
+  return Mlp<S>(inputs, config_.hidden_sizes, outputs, activationFromName(config_.activation));
+}
+
+template <typename S>
+void ActorCriticT<S>::initialiseWithTarget(Mlp<S>& net, Mlp<S>& target) {
+  net.initialise(rng_);
+  target = net;
+}
+
+template <typename S>
+Adam<S> ActorCriticT<S>::optimiser(Eigen::Index n) const {
+  AdamOptions adam;
+  adam.lr = config_.lr;
+  return Adam<S>(n, adam);
+}
+
+template <typename S>
 void ActorCriticT<S>::setFileContents(std::vector<Mlp<S>*> networks, std::vector<S*> extra_values,
                                       std::vector<Adam<S>*> optimisers) {
   networks_ = std::move(networks);

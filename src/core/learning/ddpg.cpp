@@ -9,16 +9,12 @@ namespace asc_fish {
 template <typename S>
 DdpgT<S>::DdpgT(const CompensatorConfig& config)
     : Base(config, "ddpg", "Ddpg"),
-      actor_(config.obs_dim, config.hidden_sizes, config.act_dim, activationFromName(config.activation)),
-      q_(config.obs_dim + config.act_dim, config.hidden_sizes, 1, activationFromName(config.activation)) {
-  actor_.initialise(rng_);
-  q_.initialise(rng_);
-  actor_target_ = actor_;
-  q_target_ = q_;
-  AdamOptions adam;
-  adam.lr = config.lr;
-  actor_opt_ = Adam<S>(actor_.numParams(), adam);
-  q_opt_ = Adam<S>(q_.numParams(), adam);
+      actor_(this->network(config.obs_dim, config.act_dim)),
+      q_(this->network(config.obs_dim + config.act_dim, 1)) {
+  this->initialiseWithTarget(actor_, actor_target_);
+  this->initialiseWithTarget(q_, q_target_);
+  actor_opt_ = this->optimiser(actor_.numParams());
+  q_opt_ = this->optimiser(q_.numParams());
   this->setFileContents({&actor_, &q_, &actor_target_, &q_target_}, {}, {&actor_opt_, &q_opt_});
 }
 

@@ -58,6 +58,16 @@ typename Mlp<S>::ConstMatrixMap Mlp<S>::weights(int l, const Vector& flat) const
 }
 
 template <typename S>
+typename Mlp<S>::VectorMap Mlp<S>::biases(int l, Vector& flat) const {
+  return VectorMap(flat.data() + offsets_[l] + sizes_[l + 1] * sizes_[l], sizes_[l + 1]);
+}
+
+template <typename S>
+typename Mlp<S>::ConstVectorMap Mlp<S>::biases(int l, const Vector& flat) const {
+  return ConstVectorMap(flat.data() + offsets_[l] + sizes_[l + 1] * sizes_[l], sizes_[l + 1]);
+}
+
+template <typename S>
 const typename Mlp<S>::Matrix& Mlp<S>::forward(const Eigen::Ref<const Matrix>& x,
                                                Cache& cache) const {
   if (x.rows() != inputSize()) {

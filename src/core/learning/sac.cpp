@@ -18,29 +18,23 @@ SacT<S>::SacT(const CompensatorConfig& config)
     : Base(config, "sac", "Sac"),
       target_entropy_(config.target_entropy == 0.0 ? -static_cast<double>(config.act_dim)
                                                    : config.target_entropy),
-      actor_(config.obs_dim, config.hidden_sizes, 2 * config.act_dim, activationFromName(config.activation)),
-      q1_(config.obs_dim + config.act_dim, config.hidden_sizes, 1, activationFromName(config.activation)),
-      q2_(config.obs_dim + config.act_dim, config.hidden_sizes, 1, activationFromName(config.activation)) {
+      actor_(this->network(config.obs_dim, 2 * config.act_dim)),
+      q1_(this->network(config.obs_dim + config.act_dim, 1)),
+      q2_(this->network(config.obs_dim + config.act_dim, 1)) {
   actor_.initialise(rng_);
   if (config.initial_log_std) {
     // The last layer's log-sigma rows: no weights, the bias the given value (before the critics
     // are drawn, so the random stream and everything else stay as without it).
     const int last = actor_.numLayers() - 1;
-    auto w = actor_.weights(last, actor_.params());
-    w.bottomRows(act_dim_).setZero();
-    const Eigen::Index bias = (w.data() - actor_.params().data()) + w.size();
-    actor_.params().segment(bias + act_dim_, act_dim_).setConstant(static_cast<S>(*config.initial_log_std));
+    actor_.weights(last, actor_.params()).bottomRows(act_dim_).setZero();
+    actor_.biases(last, actor_.params()).tail(act_dim_).setConstant(static_cast<S>(*config.initial_log_std));
   }
-  q1_.initialise(rng_);
-  q2_.initialise(rng_);
-  q1_target_ = q1_;
-  q2_target_ = q2_;
-  AdamOptions adam;
-  adam.lr = config.lr;
-  actor_opt_ = Adam<S>(actor_.numParams(), adam);
-  q1_opt_ = Adam<S>(q1_.numParams(), adam);
-  q2_opt_ = Adam<S>(q2_.numParams(), adam);
-  alpha_opt_ = Adam<S>(1, adam);
+  this->initialiseWithTarget(q1_, q1_target_);
+  this->initialiseWithTarget(q2_, q2_target_);
+  actor_opt_ = this->optimiser(actor_.numParams());
+  q1_opt_ = this->optimiser(q1_.numParams());
+  q2_opt_ = this->optimiser(q2_.numParams());
+  alpha_opt_ = this->optimiser(1);
   log_alpha_ = Vector::Constant(1, static_cast<S>(std::log(config.initial_alpha)));
   grad_alpha_ = Vector::Zero(1);
   this->setFileContents({&actor_, &q1_, &q2_, &q1_target_, &q2_target_}, {&log_alpha_[0]},

@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "support/learner_fixture.h"
-#include "support/pendulum.h"
 
 namespace asc_fish {
 namespace {
@@ -53,26 +52,12 @@ TEST(Ddpg, ActionsAreBoundedAndExplorationIsNoisy) {
 }
 
 TEST(Ddpg, SolvesPendulumSwingUp) {
-  // Random torques score about -1200 per episode; a swing-up that holds the top scores > -400.
-  CompensatorConfig c;
-  c.algorithm = "ddpg";
-  c.obs_dim = Pendulum::kObsDim;
-  c.act_dim = 1;
-  c.action_scale = Pendulum::kMaxTorque;
-  c.update_after = 1000;
-  c.random_steps = 1000;
+  CompensatorConfig c = pendulumLearnerConfig("ddpg");
   // DDPG needs the larger step and more exploration here (tried: lr 3e-4, noise 0.1 failed seeds).
   c.lr = 1e-3;
   c.exploration_noise = 0.2;
-  c.seed = 1;
   Ddpg ddpg(c);
-  const double before = evaluateOnPendulum(ddpg, 10, 99);
-  trainOnPendulum(ddpg, 12000, 1);
-  const double after = evaluateOnPendulum(ddpg, 10, 99);
-  std::printf("DDPG pendulum: mean return over 10 episodes %.1f before, %.1f after 12000 steps\n",
-              before, after);
-  EXPECT_LT(before, -700.0);
-  EXPECT_GT(after, -400.0);
+  expectSolvesPendulumSwingUp(ddpg, "DDPG");
 }
 
 }  // namespace

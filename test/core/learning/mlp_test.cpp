@@ -41,6 +41,21 @@ TEST(Mlp, ForwardMatchesHandComputation) {
   EXPECT_EQ(net.numParams(), 2 * 3 + 3 + 3 * 1 + 1);
 }
 
+TEST(Mlp, BiasesAreTheViewAfterEachLayersWeights) {
+  // The layout the hand computations above read: W0 (3 x 2), b0, W1 (1 x 3), b1.
+  MlpD net(2, {3}, 1);
+  EXPECT_EQ(net.biases(0, net.params()).data(), net.params().data() + 6);
+  EXPECT_EQ(net.biases(0, net.params()).size(), 3);
+  const Eigen::VectorXd grad = Eigen::VectorXd::Zero(net.numParams());
+  EXPECT_EQ(net.biases(1, grad).data(), grad.data() + 12);
+  EXPECT_EQ(net.biases(1, grad).size(), 1);
+  // Written through the view, a bias is what forward adds.
+  net.params().setZero();
+  net.biases(1, net.params())[0] = 0.75;
+  MlpD::Cache c;
+  EXPECT_EQ(net.forward(Eigen::MatrixXd::Ones(2, 1), c)(0, 0), 0.75);
+}
+
 TEST(Mlp, DefaultInitialisationIsBoundedByFanIn) {
   MlpD net(16, {32, 32}, 4);
   Rng rng(1);

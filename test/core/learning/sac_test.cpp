@@ -6,7 +6,6 @@
 #include <cmath>
 
 #include "support/learner_fixture.h"
-#include "support/pendulum.h"
 
 namespace asc_fish {
 namespace {
@@ -15,13 +14,31 @@ CompensatorConfig smallConfig() { return smallLearnerConfig("sac"); }
 
 SacD::Batch randomBatch(int obs_dim, int act_dim, int n, Rng& rng) { return randomLearnerBatch(obs_dim, act_dim, n, rng, 3); }
 
-TEST(Sac, CriticLossGradientMatchesFiniteDifferences) {
-  SacD sac(smallConfig());
-  sac.setLogAlpha(std::log(0.3));
-  Rng rng(7);
-  const auto batch = randomBatch(3, 2, 7, rng);
-  Eigen::MatrixXd eps(2, 7);
-  rng.fillNormal(eps);
+// rows x cols standard normals drawn from rng: observations, or the policy's reparameterisation noise.
+Eigen::MatrixXd normals(int rows, int cols, Rng& rng) {
+  Eigen::MatrixXd m(rows, cols);
+  rng.fillNormal(m);
+  return m;
+}
+
+// The finite-difference checks of the SAC losses: a small SAC at alpha 0.3, a batch of 7
+// transitions and its reparameterisation noise, drawn from rng (seeded by the test).
+class SacLossGradient : public ::testing::Test {
+ protected:
+  void draw(std::uint64_t seed) {
+    sac.setLogAlpha(std::log(0.3));
+    rng = Rng(seed);
+    batch = randomBatch(3, 2, 7, rng);
+    eps = normals(2, 7, rng);
+  }
+  SacD sac{smallConfig()};
+  Rng rng{0};
+  SacD::Batch batch;
+  Eigen::MatrixXd eps;
+};
+
+TEST_F(SacLossGradient, CriticLossGradientMatchesFiniteDifferences) {
+  draw(7);
   // Targets different from the critics, so the bootstrap term is not a copy of Q.
   rng.fillNormal(sac.q1Target().params());
   sac.q2Target().params() *= 0.5;
@@ -33,13 +50,8 @@ TEST(Sac, CriticLossGradientMatchesFiniteDifferences) {
   expectGradientMatches(sac.q2Net().params(), g2, loss, "Q2");
 }
 
-TEST(Sac, ActorLossGradientThroughQAndLogProbMatchesFiniteDifferences) {
-  SacD sac(smallConfig());
-  sac.setLogAlpha(std::log(0.3));
-  Rng rng(8);
-  const auto batch = randomBatch(3, 2, 7, rng);
-  Eigen::MatrixXd eps(2, 7);
-  rng.fillNormal(eps);
+TEST_F(SacLossGradient, ActorLossGradientThroughQAndLogProbMatchesFiniteDifferences) {
+  draw(8);
   // Critics that care about the action, so the gradient through Q is not negligible.
   sac.q1Net().params() *= 3.0;
   sac.q2Net().params() *= 2.0;
@@ -83,9 +95,7 @@ TEST(Sac, TemperatureLossGradientMatchesFiniteDifferences) {
 TEST(Sac, LogProbabilityIsTheSquashedGaussianAndStableWhenSaturated) {
   SacD sac(smallConfig());
   Rng rng(9);
-  Eigen::MatrixXd obs(3, 4), eps(2, 4);
-  rng.fillNormal(obs);
-  rng.fillNormal(eps);
+  const Eigen::MatrixXd obs = normals(3, 4, rng), eps = normals(2, 4, rng);
   Eigen::MatrixXd y;
   SacD::RowVector lp;
   sac.samplePolicy(obs, eps, &y, &lp);
@@ -264,26 +274,12 @@ TEST(Sac, SameSeedSameRunOtherSeedOtherRun) {
 }
 
 TEST(Sac, SolvesPendulumSwingUp) {
-  // Random torques score about -1200 per episode; a swing-up that holds the top scores > -400.
-  CompensatorConfig c;
-  c.algorithm = "sac";
-  c.obs_dim = Pendulum::kObsDim;
-  c.act_dim = 1;
-  c.action_scale = Pendulum::kMaxTorque;  // the scale is a parameter: 2 N m here, K_l on the fish
-  c.update_after = 1000;
-  c.random_steps = 1000;
+  CompensatorConfig c = pendulumLearnerConfig("sac");
   // lr 1e-3 rather than the default 3e-4: measured over seeds 1-3 at this budget, -122..-124
   // against -238..-403 (3e-4 needs about 16000 steps).
   c.lr = 1e-3;
-  c.seed = 1;
   Sac sac(c);
-  const double before = evaluateOnPendulum(sac, 10, 99);
-  trainOnPendulum(sac, 12000, 1);
-  const double after = evaluateOnPendulum(sac, 10, 99);
-  std::printf("SAC pendulum: mean return over 10 episodes %.1f before, %.1f after 12000 steps\n",
-              before, after);
-  EXPECT_LT(before, -700.0);
-  EXPECT_GT(after, -400.0);
+  expectSolvesPendulumSwingUp(sac, "SAC");
 }
 
 }  // namespace

@@ -49,6 +49,12 @@ class ActorCriticT : public Compensator {
   // The policy's action in tanh space ([-1, 1] per joint) for obs_one_, the observation act() was
   // given; deterministic: the deployed action, else an exploring one.
   virtual Eigen::VectorXd policyAction(bool deterministic) = 0;
+  // A network of the config's hidden sizes and activation.
+  Mlp<S> network(int inputs, int outputs) const;
+  // net drawn from the random stream, target a copy of it.
+  void initialiseWithTarget(Mlp<S>& net, Mlp<S>& target);
+  // Adam for n parameters at the config's learning rate.
+  Adam<S> optimiser(Eigen::Index n) const;
   // What the files hold, in their order: the networks' parameters, then the extra values (Sac's
   // log alpha); the learner file also the optimisers' moments.
   void setFileContents(std::vector<Mlp<S>*> networks, std::vector<S*> extra_values, std::vector<Adam<S>*> optimisers);

@@ -30,6 +30,8 @@ class Mlp {
   using Vector = Eigen::Matrix<S, Eigen::Dynamic, 1>;
   using MatrixMap = Eigen::Map<Matrix>;
   using ConstMatrixMap = Eigen::Map<const Matrix>;
+  using VectorMap = Eigen::Map<Vector>;
+  using ConstVectorMap = Eigen::Map<const Vector>;
 
   // Activations of one forward pass: a[0] the input, a[l] the tanh output of hidden layer l,
   // a.back() the (linear) network output. delta is backward's workspace.
@@ -62,6 +64,8 @@ class Mlp {
   // Layer l's weights (sizes[l+1] x sizes[l]) and biases, as views of params (or of a gradient).
   MatrixMap weights(int l, Vector& flat) const;
   ConstMatrixMap weights(int l, const Vector& flat) const;
+  VectorMap biases(int l, Vector& flat) const;
+  ConstVectorMap biases(int l, const Vector& flat) const;
 
   // Forward of a batch x (inputSize x n); returns cache.output() (outputSize x n).
   const Matrix& forward(const Eigen::Ref<const Matrix>& x, Cache& cache) const;
