@@ -3,7 +3,6 @@
 #include <asc_fish/JointCommand.h>
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -11,18 +10,13 @@
 #include "asc_fish/core/episode/path.h"
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/training/path_controller.h"
+#include "asc_fish/core/util/to_text.h"
 #include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/file_wait.h"
 #include "asc_fish/ros/param_reader.h"
 
 namespace asc_fish {
 namespace {
-
-std::string str(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 CpgParams paramsFromServer(const ros::NodeHandle& pnh) {
   CpgParams p;
@@ -90,7 +84,7 @@ CpgGlobalNode::Config CpgGlobalNode::readParameters(const ros::NodeHandle& pnh) 
 
   c.control_rate = r.get<double>("control_rate", 50.0);
   if (!std::isfinite(c.control_rate) || c.control_rate <= 0.0 || c.control_rate > 1000.0) {
-    r.fail("control_rate", "= " + str(c.control_rate) + " must be in (0, 1000] Hz");
+    r.fail("control_rate", "= " + toText(c.control_rate) + " must be in (0, 1000] Hz");
   }
   const std::string trigger = r.get<std::string>("trigger", "state");
   if (trigger == "state") c.trigger = Trigger::kState;
@@ -297,7 +291,7 @@ bool CpgGlobalNode::onSetExploration(std_srvs::SetBool::Request& req, std_srvs::
   exploring_ = req.data;
   applyActive();
   res.success = true;
-  res.message = exploring_ ? "exploration on: sigma " + str(config_.exploration_sigma) + ", draw " +
+  res.message = exploring_ ? "exploration on: sigma " + toText(config_.exploration_sigma) + ", draw " +
                                  std::to_string(explorations_ - 1)
                            : "exploration off";
   return true;

@@ -2,35 +2,21 @@
 
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/episode/reward.h"
 #include "asc_fish/core/episode/path.h"
 #include "asc_fish/core/training/path_controller.h"
+#include "asc_fish/core/util/to_text.h"
 #include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/file_wait.h"
+#include "asc_fish/ros/observation_noise_msg.h"
 #include "asc_fish/ros/param_reader.h"
 
 namespace asc_fish {
 
 namespace {
-
-template <typename T>
-std::string show(const T& v) {
-  std::ostringstream o;
-  o << v;
-  return o.str();
-}
-template <typename T>
-std::string show(const std::vector<T>& v) {
-  std::ostringstream o;
-  o << "[";
-  for (std::size_t i = 0; i < v.size(); ++i) o << (i ? ", " : "") << v[i];
-  o << "]";
-  return o.str();
-}
 
 bool finite(double v) { return std::isfinite(v); }
 
@@ -82,7 +68,7 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
   // The node's own rule beyond the core's: the paper's range is 0.01-0.03 rad; beyond 0.1 rad the
   // compensation is no longer small next to the CPG and the servos' rate budget (the reason for
   // K_l) is gone. (The core allows more, for the SAC-alone baseline in process.)
-  if (c.action_scale > 0.1) r.reject("k_l", "= " + show(c.action_scale) + " is invalid: must be in (0, 0.1] rad");
+  if (c.action_scale > 0.1) r.reject("k_l", "= " + toText(c.action_scale) + " is invalid: must be in (0, 0.1] rad");
 
   p.policy_file = r.get<std::string>("policy_file", p.policy_file);
   p.path_dir = r.get<std::string>("path_dir", p.path_dir);
@@ -159,7 +145,7 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   set_noise_srv_ = pnh.advertiseService("set_observation_noise", &SacCompensatorNode::onSetObservationNoise, this);
   ROS_INFO("sac_compensator: %s, %s observation, k_l %.4f rad, hidden %s, learning %s, %s",
            params_.compensator.algorithm.c_str(), params_.compensator.observation.c_str(), params_.compensator.action_scale,
-           show(params_.compensator.hidden_sizes).c_str(), learning_ ? "on" : "off",
+           toText(params_.compensator.hidden_sizes).c_str(), learning_ ? "on" : "off",
            active_ ? "active" : "inactive (zero output)");
 }
 
@@ -374,13 +360,7 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
 
 bool SacCompensatorNode::onSetObservationNoise(asc_fish::SetObservationNoise::Request& req,
                                                asc_fish::SetObservationNoise::Response& res) {
-  ObservationNoise n;
-  n.position = req.position;
-  n.heading = req.heading;
-  n.speed = req.speed;
-  n.yaw_rate = req.yaw_rate;
-  n.joint_angle = req.joint_angle;
-  n.joint_velocity = req.joint_velocity;
+  const ObservationNoise n = fromRequest(req);
   try {
     n.validate();
   } catch (const std::invalid_argument& e) {

@@ -4,7 +4,6 @@
 #include <asc_fish/FishEnergy.h>
 #include <asc_fish/ResetSim.h>
 #include <asc_fish/SetCpgParams.h>
-#include <asc_fish/SetObservationNoise.h>
 #include <asc_fish/SetWorld.h>
 #include <asc_fish/TrainerStatus.h>
 #include <std_srvs/SetBool.h>
@@ -20,6 +19,7 @@
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/cpg/random_gait.h"
 #include "asc_fish/core/training/checkpoint.h"
+#include "asc_fish/ros/observation_noise_msg.h"
 #include "asc_fish/ros/param_reader.h"
 
 namespace asc_fish {
@@ -471,13 +471,7 @@ void TrainerNode::applyWorld(const EpisodeWorld* world) {
       w.request.values.push_back(worldParam(world->params, key));
     }
     w.request.command_delay_ticks = world->params.command_delay_ticks;
-    n.request.position = world->noise.position;
-    n.request.heading = world->noise.heading;
-    n.request.speed = world->noise.speed;
-    n.request.yaw_rate = world->noise.yaw_rate;
-    n.request.joint_angle = world->noise.joint_angle;
-    n.request.joint_velocity = world->noise.joint_velocity;
-    n.request.seed = world->noise_seed;
+    toRequest(world->noise, world->noise_seed, &n.request);
   }
   call(kSimSetWorld, w, true);
   if (!w.response.success) throw std::runtime_error(std::string(kSimSetWorld) + " refused the world: " + w.response.message);

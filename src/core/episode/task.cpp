@@ -9,15 +9,10 @@
 #include <sstream>
 
 #include "asc_fish/core/util/yaml_file.h"
+#include "asc_fish/core/util/to_text.h"
 
 namespace asc_fish {
 namespace {
-
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 
 double readNumber(const YAML::Node& map, const std::string& key, const std::string& origin,
@@ -30,7 +25,7 @@ double readNumber(const YAML::Node& map, const std::string& key, const std::stri
   } catch (const YAML::Exception&) {
     throw TaskError(origin + ": key '" + prefix + key + "' is not a number");
   }
-  if (!std::isfinite(d)) throw TaskError(origin + ": key '" + prefix + key + "' = " + num(d) + " is not finite");
+  if (!std::isfinite(d)) throw TaskError(origin + ": key '" + prefix + key + "' = " + toText(d) + " is not finite");
   return d;
 }
 
@@ -52,7 +47,7 @@ bool finitePose(const FishState& s) {
 void TaskSpec::validate() const {
   const std::string who = "task '" + name + "': ";
   if (!std::isfinite(start.x) || !std::isfinite(start.y) || !std::isfinite(start.yaw)) {
-    throw TaskError(who + "start pose (" + num(start.x) + ", " + num(start.y) + ", " + num(start.yaw) +
+    throw TaskError(who + "start pose (" + toText(start.x) + ", " + toText(start.y) + ", " + toText(start.yaw) +
                     ") is not finite");
   }
   if (targets.empty()) throw TaskError(who + "targets is empty");
@@ -60,10 +55,10 @@ void TaskSpec::validate() const {
     if (!targets[i].allFinite()) throw TaskError(who + "targets[" + std::to_string(i) + "] is not finite");
   }
   if (!std::isfinite(reach_radius) || reach_radius <= 0.0) {
-    throw TaskError(who + "reach_radius = " + num(reach_radius) + " must be > 0");
+    throw TaskError(who + "reach_radius = " + toText(reach_radius) + " must be > 0");
   }
   if (!std::isfinite(time_limit) || time_limit <= 0.0) {
-    throw TaskError(who + "time_limit = " + num(time_limit) + " must be > 0");
+    throw TaskError(who + "time_limit = " + toText(time_limit) + " must be > 0");
   }
   const Eigen::Vector2d s(start.x, start.y);
   // The deviation is relative to the start-goal distance, and a goal already reached is no task.
@@ -118,15 +113,15 @@ TaskSpec taskSpecFromYaml(const YAML::Node& node, const std::string& origin) {
     t.targets.push_back(v);
   }
   t.reach_radius = readNumber(node, "reach_radius", origin, "");
-  if (t.reach_radius <= 0.0) throw TaskError(origin + ": key 'reach_radius' = " + num(t.reach_radius) + " must be > 0");
+  if (t.reach_radius <= 0.0) throw TaskError(origin + ": key 'reach_radius' = " + toText(t.reach_radius) + " must be > 0");
   t.time_limit = readNumber(node, "time_limit", origin, "");
-  if (t.time_limit <= 0.0) throw TaskError(origin + ": key 'time_limit' = " + num(t.time_limit) + " must be > 0");
+  if (t.time_limit <= 0.0) throw TaskError(origin + ": key 'time_limit' = " + toText(t.time_limit) + " must be > 0");
   const YAML::Node reward = readMap(node, "reward", origin);
   refuseUnknownKeys<TaskError>(reward, {"v_cap", "beta"}, origin, "reward.");
   t.reward.v_cap = readNumber(reward, "v_cap", origin, "reward.");
-  if (t.reward.v_cap <= 0.0) throw TaskError(origin + ": key 'reward.v_cap' = " + num(t.reward.v_cap) + " must be > 0");
+  if (t.reward.v_cap <= 0.0) throw TaskError(origin + ": key 'reward.v_cap' = " + toText(t.reward.v_cap) + " must be > 0");
   t.reward.beta = readNumber(reward, "beta", origin, "reward.");
-  if (t.reward.beta < 0.0) throw TaskError(origin + ": key 'reward.beta' = " + num(t.reward.beta) + " must be >= 0");
+  if (t.reward.beta < 0.0) throw TaskError(origin + ": key 'reward.beta' = " + toText(t.reward.beta) + " must be >= 0");
   validateFrom<TaskError>(t, origin);
   return t;
 }
@@ -181,7 +176,7 @@ TaskStep Task::diverge() {
 
 TaskStep Task::update(const FishState& state, double dt) {
   if (!std::isfinite(dt) || dt <= 0.0) {
-    throw std::invalid_argument("Task::update: dt = " + num(dt) + " must be finite and > 0");
+    throw std::invalid_argument("Task::update: dt = " + toText(dt) + " must be finite and > 0");
   }
   if (done()) throw std::logic_error("Task::update after the episode ended (" + std::string(toString(reason_)) + ")");
   if (!finitePose(state)) return diverge();

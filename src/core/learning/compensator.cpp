@@ -3,24 +3,17 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
-#include <sstream>
 #include <stdexcept>
 
 #include "asc_fish/core/util/atomic_file.h"
 #include "asc_fish/core/util/binary_io.h"
+#include "asc_fish/core/util/to_text.h"
 #include "asc_fish/core/learning/ddpg.h"
 #include "asc_fish/core/learning/sac.h"
 
 namespace asc_fish {
 
 namespace {
-
-template <typename T>
-std::string str(const T& v) {
-  std::ostringstream o;
-  o << v;
-  return o.str();
-}
 
 void require(bool ok, const std::string& field, const std::string& value, const std::string& rule) {
   if (!ok) {
@@ -36,37 +29,37 @@ constexpr char kLearnerMagic[8] = {'A', 'S', 'C', 'F', 'L', 'R', 'N', '\0'};
 void CompensatorConfig::validate() const {
   require(algorithm == "sac" || algorithm == "ddpg", "algorithm", "'" + algorithm + "'",
           "one of sac, ddpg");
-  require(obs_dim >= 1, "obs_dim", str(obs_dim), ">= 1");
-  require(act_dim >= 1, "act_dim", str(act_dim), ">= 1");
+  require(obs_dim >= 1, "obs_dim", toText(obs_dim), ">= 1");
+  require(act_dim >= 1, "act_dim", toText(act_dim), ">= 1");
   require(!hidden_sizes.empty() && hidden_sizes.size() <= 8, "hidden_sizes",
-          str(hidden_sizes.size()) + " layers", "1 to 8 layers");
-  for (int h : hidden_sizes) require(h >= 1 && h <= 1024, "hidden_sizes", str(h), "1 to 1024 units");
+          toText(hidden_sizes.size()) + " layers", "1 to 8 layers");
+  for (int h : hidden_sizes) require(h >= 1 && h <= 1024, "hidden_sizes", toText(h), "1 to 1024 units");
   require(activation == "tanh" || activation == "relu", "activation", activation, "tanh or relu");
   require(observation == "heading" || observation == "course" || observation == "steer", "observation",
           "'" + observation + "'", "heading, course or steer");
-  require(std::isfinite(course_weight) && course_weight >= 0.0, "course_weight", str(course_weight), "finite and >= 0");
+  require(std::isfinite(course_weight) && course_weight >= 0.0, "course_weight", toText(course_weight), "finite and >= 0");
   require(course_weight == 0.0 || observation == "course" || observation == "steer", "course_weight",
-          str(course_weight), "0 unless observation is course or steer");
-  require(std::isfinite(action_scale) && action_scale > 0.0, "action_scale", str(action_scale),
+          toText(course_weight), "0 unless observation is course or steer");
+  require(std::isfinite(action_scale) && action_scale > 0.0, "action_scale", toText(action_scale),
           "finite and > 0");
-  require(std::isfinite(lr) && lr > 0.0 && lr < 1.0, "lr", str(lr), "in (0, 1)");
-  require(batch_size >= 1 && batch_size <= 65536, "batch_size", str(batch_size), "1 to 65536");
-  require(gamma >= 0.0 && gamma < 1.0, "gamma", str(gamma), "in [0, 1)");
-  require(tau > 0.0 && tau <= 1.0, "tau", str(tau), "in (0, 1]");
-  require(buffer_capacity >= 1, "buffer_capacity", str(buffer_capacity), ">= 1");
-  require(update_after >= 0, "update_after", str(update_after), ">= 0");
-  require(random_steps >= 0, "random_steps", str(random_steps), ">= 0");
+  require(std::isfinite(lr) && lr > 0.0 && lr < 1.0, "lr", toText(lr), "in (0, 1)");
+  require(batch_size >= 1 && batch_size <= 65536, "batch_size", toText(batch_size), "1 to 65536");
+  require(gamma >= 0.0 && gamma < 1.0, "gamma", toText(gamma), "in [0, 1)");
+  require(tau > 0.0 && tau <= 1.0, "tau", toText(tau), "in (0, 1]");
+  require(buffer_capacity >= 1, "buffer_capacity", toText(buffer_capacity), ">= 1");
+  require(update_after >= 0, "update_after", toText(update_after), ">= 0");
+  require(random_steps >= 0, "random_steps", toText(random_steps), ">= 0");
   require(std::isfinite(initial_alpha) && initial_alpha > 0.0, "initial_alpha",
-          str(initial_alpha), "finite and > 0");
-  require(std::isfinite(target_entropy), "target_entropy", str(target_entropy), "finite");
+          toText(initial_alpha), "finite and > 0");
+  require(std::isfinite(target_entropy), "target_entropy", toText(target_entropy), "finite");
   if (initial_log_std) {
     require(std::isfinite(*initial_log_std) && *initial_log_std >= Sac::kLogStdMin &&
                 *initial_log_std <= Sac::kLogStdMax,
-            "initial_log_std", str(*initial_log_std), "in [-5, 2], the range log sigma is clamped to");
-    require(algorithm == "sac", "initial_log_std", str(*initial_log_std), "unset unless algorithm is sac");
+            "initial_log_std", toText(*initial_log_std), "in [-5, 2], the range log sigma is clamped to");
+    require(algorithm == "sac", "initial_log_std", toText(*initial_log_std), "unset unless algorithm is sac");
   }
   require(std::isfinite(exploration_noise) && exploration_noise >= 0.0, "exploration_noise",
-          str(exploration_noise), "finite and >= 0");
+          toText(exploration_noise), "finite and >= 0");
 }
 
 CompensatorConfig checkedCompensatorConfig(const CompensatorConfig& config, const std::string& algorithm,
@@ -129,7 +122,7 @@ PolicyFileContents parsePolicyFile(const std::string& bytes, const std::string& 
   }
   const auto version = r.get<std::uint32_t>("the version");
   if (version != 1 && version != kPolicyFileVersion) {
-    r.fail("has format version " + str(version) + "; this build reads versions 1 and " + str(kPolicyFileVersion));
+    r.fail("has format version " + toText(version) + "; this build reads versions 1 and " + toText(kPolicyFileVersion));
   }
   PolicyFileContents c;
   const auto name_len = r.get<std::uint32_t>("the algorithm name");
@@ -162,8 +155,8 @@ PolicyFileContents readPolicyFile(const std::string& path) {
 void checkPolicyMatches(const PolicyFileContents& c, const CompensatorConfig& config,
                         std::size_t expected_values, const std::string& path) {
   const auto sizes = [](int obs, int act, const std::vector<int>& hidden) {
-    std::string s = "obs_dim " + str(obs) + ", act_dim " + str(act) + ", hidden [";
-    for (std::size_t i = 0; i < hidden.size(); ++i) s += (i ? "," : "") + str(hidden[i]);
+    std::string s = "obs_dim " + toText(obs) + ", act_dim " + toText(act) + ", hidden [";
+    for (std::size_t i = 0; i < hidden.size(); ++i) s += (i ? "," : "") + toText(hidden[i]);
     return s + "]";
   };
   if (c.algorithm != config.algorithm) {
@@ -183,12 +176,12 @@ void checkPolicyMatches(const PolicyFileContents& c, const CompensatorConfig& co
   }
   if (std::abs(c.action_scale - config.action_scale) > 1e-12 * config.action_scale) {
     throw std::runtime_error("policy file " + path + " was trained with action scale " +
-                             str(c.action_scale) + "; this compensator uses " +
-                             str(config.action_scale));
+                             toText(c.action_scale) + "; this compensator uses " +
+                             toText(config.action_scale));
   }
   if (c.values.size() != expected_values) {
-    throw std::runtime_error("policy file " + path + " holds " + str(c.values.size()) +
-                             " parameters; expected " + str(expected_values));
+    throw std::runtime_error("policy file " + path + " holds " + toText(c.values.size()) +
+                             " parameters; expected " + toText(expected_values));
   }
 }
 
@@ -245,7 +238,7 @@ BinaryReader openLearnerFile(const std::string& path, const CompensatorConfig& c
   }
   const auto version = r.get<std::uint32_t>("the version");
   if (version != kLearnerFileVersion) {
-    r.fail("has format version " + str(version) + "; this build reads version " + str(kLearnerFileVersion));
+    r.fail("has format version " + toText(version) + "; this build reads version " + toText(kLearnerFileVersion));
   }
   PolicyFileContents c = parsePolicyFile(r.getString("the policy"), path);
   checkPolicyMatches(c, config, expected_values, path);
