@@ -80,6 +80,16 @@ def scanned_files():
     return sorted(f for f in set(files) if os.path.realpath(f) != me)
 
 
+def first_places(regex, files):
+    """{group 1 of each match of regex in files: the first file (relative to ROOT) that has it}."""
+    found = {}
+    for f in files:
+        with open(f, errors="replace") as fh:
+            for m in regex.finditer(fh.read()):
+                found.setdefault(m.group(1), os.path.relpath(f, ROOT))
+    return found
+
+
 def is_python(path):
     if path.endswith(".py"):
         return True
@@ -118,11 +128,7 @@ class InstallList(unittest.TestCase):
         return pkg
 
     def test_every_command_comes_from_the_install_list(self):
-        found = {}
-        for f in scanned_files():
-            with open(f, errors="replace") as fh:
-                for m in TOOL_RE.finditer(fh.read()):
-                    found.setdefault(m.group(1), os.path.relpath(f, ROOT))
+        found = first_places(TOOL_RE, scanned_files())
         self.assertIn("roslaunch", found, "the scan found no roslaunch call: the scan itself is broken")
         checked = []
         for tool, where in sorted(found.items()):
@@ -153,14 +159,8 @@ class InstallList(unittest.TestCase):
             self.assertInstalledBy("%s/%s (in %s)" % (pkg, typ, where), paths[0], self.closure, "install_deps")
 
     def test_every_imported_module_comes_from_the_install_list(self):
-        modules = {}
         local = {os.path.splitext(os.path.basename(f))[0] for f in glob.glob(os.path.join(ROOT, "test", "**", "*.py"), recursive=True)}
-        for f in scanned_files():
-            if not is_python(f) or not f.startswith(os.path.join(ROOT, "")):
-                continue
-            with open(f, errors="replace") as fh:
-                for m in IMPORT_RE.finditer(fh.read()):
-                    modules.setdefault(m.group(1), os.path.relpath(f, ROOT))
+        modules = first_places(IMPORT_RE, (f for f in scanned_files() if is_python(f) and f.startswith(os.path.join(ROOT, ""))))
         self.assertIn("rospy", modules, "the scan found no rospy import: the scan itself is broken")
         checked = []
         for mod, where in sorted(modules.items()):
