@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "asc_fish/core/learning/compensator_observation.h"
+#include "asc_fish/core/sim/episode_world.h"
 #include "asc_fish/core/training/checkpoint.h"
 #include "asc_fish/core/training/learning_episode.h"
 #include "asc_fish/core/util/thread_pool.h"
@@ -23,14 +24,10 @@ std::string compiledModelHash(const mjModel* m) {
   return contentHash(bytes);
 }
 
-// The exploration stream of collector episode `episode` (splitmix64 of the learner's seed and the
-// index): the same whichever thread or process runs it.
-std::uint64_t collectorSeed(std::uint64_t seed, long episode) {
-  std::uint64_t z = seed ^ (0x636f6c6c6563746fULL + static_cast<std::uint64_t>(episode) * 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
+// The exploration stream of collector episode `episode`: a stream of episode_world's seed chain
+// beside the world draw (1) and the observation noise (2), so the same whichever thread or process
+// runs it.
+constexpr std::uint64_t kCollectorStream = 3;
 
 }  // namespace
 
@@ -146,7 +143,7 @@ std::vector<EpisodeMetrics> InprocBackend::collectCompensatorEpisodes(const CpgP
   pool.parallelFor(count, [&](int j, int worker) {
     const long episode = first_episode + j;
     CompensatorConfig own = acting;
-    own.seed = collectorSeed(config_.compensator.seed, episode);
+    own.seed = episodeSeed(config_.compensator.seed, static_cast<std::uint64_t>(episode), kCollectorStream);
     const std::unique_ptr<Compensator> collector = makeCompensator(own);
     collector->load(snapshot);
     const std::unique_ptr<EpisodeWorld> world = worlds_.compensatorEpisode(episode);
