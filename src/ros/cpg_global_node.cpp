@@ -93,6 +93,7 @@ CpgGlobalNode::Config CpgGlobalNode::readParameters(const ros::NodeHandle& pnh) 
 
   c.exploration_sigma = r.inRange("exploration_sigma", 0.05, 0.0, 1.0);
   c.exploration_seed = static_cast<std::uint64_t>(r.intInRange("exploration_seed", 1, 0, 2147483647));
+  r.refuseIfAny();
   return c;
 }
 

@@ -90,6 +90,7 @@ FishGoalConfig FishGoalNode::readConfig(const ros::NodeHandle& pnh) {
   }
   c.frame_id = r.get<std::string>("frame_id", c.frame_id);
   if (c.frame_id.empty()) r.fail("frame_id", "is empty");
+  r.refuseIfAny();
   return c;
 }
 
