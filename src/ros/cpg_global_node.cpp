@@ -13,6 +13,7 @@
 #include "asc_fish/core/util/to_text.h"
 #include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/file_wait.h"
+#include "asc_fish/ros/fish_state_msgs.h"
 #include "asc_fish/ros/param_reader.h"
 
 namespace asc_fish {
@@ -184,7 +185,7 @@ void CpgGlobalNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
     ROS_WARN_THROTTLE(1.0, "cpg_global: non-finite /fish/odom dropped");
     return;
   }
-  pose_ = {p.x, p.y, std::atan2(2.0 * (o.w * o.z + o.x * o.y), 1.0 - 2.0 * (o.y * o.y + o.z * o.z))};
+  pose_ = {p.x, p.y, yawOf(o)};
   odom_stamp_ = msg->header.stamp;
   have_odom_ = true;
   if (pending_ && odomFor(pending_->first)) {

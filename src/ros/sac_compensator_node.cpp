@@ -11,6 +11,7 @@
 #include "asc_fish/core/util/to_text.h"
 #include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/file_wait.h"
+#include "asc_fish/ros/fish_state_msgs.h"
 #include "asc_fish/ros/observation_noise_msg.h"
 #include "asc_fish/ros/param_reader.h"
 
@@ -159,51 +160,26 @@ void SacCompensatorNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
     ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite /fish/odom dropped");
     return;
   }
-  const double yaw = std::atan2(2.0 * (o.w * o.z + o.x * o.y), 1.0 - 2.0 * (o.y * o.y + o.z * o.z));
-  state_.pose = {p.x, p.y, yaw};
-  // The twist of nav_msgs/Odometry is in the child frame (fish/head): x forward, y left.
-  state_.v_forward = v.x;
-  state_.v_lateral = v.y;
-  state_.yaw_rate = wz;
-  state_.vx_world = std::cos(yaw) * v.x - std::sin(yaw) * v.y;
-  state_.vy_world = std::sin(yaw) * v.x + std::cos(yaw) * v.y;
+  readOdometry(*msg, &state_);
   odom_stamp_ = msg->header.stamp;
   have_odom_ = true;
   answerPendingIfStateArrived();
 }
 
 void SacCompensatorNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg) {
-  const std::size_t n = msg->name.size();
-  if (msg->position.size() != n || msg->velocity.size() != n ||
-      (!msg->effort.empty() && msg->effort.size() != n)) {
-    ROS_WARN_THROTTLE(1.0, "sac_compensator: /fish/joint_states with mismatched array sizes dropped");
+  FishState read = state_;
+  const std::string problem = readJointState(*msg, &read);
+  if (!problem.empty()) {
+    ROS_WARN_THROTTLE(1.0, "sac_compensator: /fish/joint_states %s; dropped", problem.c_str());
     return;
   }
-  JointVector q, dq, tau = JointVector::Zero();
-  std::array<bool, kNumJoints> seen{};
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int j = 0; j < kNumJoints; ++j) {
-      if (msg->name[i] != jointNames()[j]) continue;
-      q[j] = msg->position[i];
-      dq[j] = msg->velocity[i];
-      if (!msg->effort.empty()) tau[j] = msg->effort[i];
-      seen[j] = true;
-    }
-  }
-  for (int j = 0; j < kNumJoints; ++j) {
-    if (!seen[j]) {
-      ROS_WARN_THROTTLE(1.0, "sac_compensator: /fish/joint_states lacks %s; dropped",
-                        jointNames()[j].c_str());
-      return;
-    }
-  }
-  if (!q.allFinite() || !dq.allFinite() || !tau.allFinite()) {
+  if (!read.q.allFinite() || !read.dq.allFinite() || !read.tau.allFinite()) {
     ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite /fish/joint_states dropped");
     return;
   }
-  state_.q = q;
-  state_.dq = dq;
-  state_.tau = tau;
+  state_.q = read.q;
+  state_.dq = read.dq;
+  state_.tau = read.tau;
   joints_stamp_ = msg->header.stamp;
   have_joints_ = true;
   answerPendingIfStateArrived();

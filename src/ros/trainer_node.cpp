@@ -19,6 +19,7 @@
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/cpg/random_gait.h"
 #include "asc_fish/core/training/checkpoint.h"
+#include "asc_fish/ros/fish_state_msgs.h"
 #include "asc_fish/ros/observation_noise_msg.h"
 #include "asc_fish/ros/param_reader.h"
 
@@ -548,42 +549,15 @@ void TrainerNode::handOnTicks() {
 
 void TrainerNode::pair(const nav_msgs::Odometry& odom, const sensor_msgs::JointState& js, double energy) {
   if (!collecting_) return;
-  const std::size_t n = js.name.size();
-  if (js.position.size() != n || js.velocity.size() != n || (!js.effort.empty() && js.effort.size() != n)) {
-    ROS_WARN_THROTTLE(5.0, "trainer: /fish/joint_states with mismatched array sizes: skipped");
-    return;
-  }
   Received r;
   r.stamp = js.header.stamp;
-  FishState& s = r.state;
-  std::array<bool, kNumJoints> seen{};
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int j = 0; j < kNumJoints; ++j) {
-      if (js.name[i] != jointNames()[j]) continue;
-      s.q[j] = js.position[i];
-      s.dq[j] = js.velocity[i];
-      s.tau[j] = js.effort.empty() ? 0.0 : js.effort[i];
-      seen[j] = true;
-    }
+  const std::string problem = readJointState(js, &r.state);
+  if (!problem.empty()) {
+    ROS_WARN_THROTTLE(5.0, "trainer: /fish/joint_states %s: skipped", problem.c_str());
+    return;
   }
-  for (int j = 0; j < kNumJoints; ++j) {
-    if (!seen[j]) {
-      ROS_WARN_THROTTLE(5.0, "trainer: /fish/joint_states without %s: skipped", jointNames()[j].c_str());
-      return;
-    }
-  }
-  s.energy = energy;
-  const auto& p = odom.pose.pose.position;
-  const auto& o = odom.pose.pose.orientation;
-  const auto& v = odom.twist.twist.linear;
-  const double yaw = std::atan2(2.0 * (o.w * o.z + o.x * o.y), 1.0 - 2.0 * (o.y * o.y + o.z * o.z));
-  s.pose = {p.x, p.y, yaw};
-  // nav_msgs/Odometry's twist is in the child frame (fish/head): x forward, y left.
-  s.v_forward = v.x;
-  s.v_lateral = v.y;
-  s.yaw_rate = odom.twist.twist.angular.z;
-  s.vx_world = std::cos(yaw) * v.x - std::sin(yaw) * v.y;
-  s.vy_world = std::sin(yaw) * v.x + std::cos(yaw) * v.y;
+  r.state.energy = energy;
+  readOdometry(odom, &r.state);
   // Non-finite values pass on: the core Task ends the episode as diverged on them.
   received_.push_back(r);
   state_cv_.notify_all();

@@ -14,6 +14,7 @@
 
 #include "asc_fish/FilePath.h"
 #include "asc_fish/JointCommand.h"
+#include "asc_fish/ros/fish_state_msgs.h"
 
 #include "rostest_support.h"
 
@@ -257,5 +258,50 @@ TEST_F(SacCompensatorNodeTest, SwitchedOffItCompensatesWithZeroAndLearnsNothing)
 }
 
 }  // namespace
+
+// The translation every listening node uses (fish_state_msgs.h): no node needed.
+TEST(FishStateMsgs, OdometryGivesPoseBodyAndWorldVelocities) {
+  nav_msgs::Odometry odom;
+  odom.pose.pose.position.x = 1.5;
+  odom.pose.pose.position.y = -0.5;
+  odom.pose.pose.orientation.z = std::sin(M_PI / 4);  // yaw pi/2: facing +y
+  odom.pose.pose.orientation.w = std::cos(M_PI / 4);
+  odom.twist.twist.linear.x = 0.2;   // forward
+  odom.twist.twist.linear.y = 0.05;  // left
+  odom.twist.twist.angular.z = 0.3;
+  asc_fish::FishState s;
+  s.energy = 7.0;
+  asc_fish::readOdometry(odom, &s);
+  EXPECT_DOUBLE_EQ(s.pose.x, 1.5);
+  EXPECT_DOUBLE_EQ(s.pose.y, -0.5);
+  EXPECT_NEAR(s.pose.yaw, M_PI / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(s.v_forward, 0.2);
+  EXPECT_DOUBLE_EQ(s.v_lateral, 0.05);
+  EXPECT_DOUBLE_EQ(s.yaw_rate, 0.3);
+  EXPECT_NEAR(s.vx_world, -0.05, 1e-12);  // facing +y, left is -x
+  EXPECT_NEAR(s.vy_world, 0.2, 1e-12);
+  EXPECT_EQ(s.energy, 7.0) << "the rest of the state is kept";
+}
+
+TEST(FishStateMsgs, JointStatesAreReadByNameOrRefusedNamingWhatIsWrong) {
+  sensor_msgs::JointState js;
+  js.name = {"joint4", "joint2", "joint3", "joint1", "other"};
+  js.position = {0.4, 0.2, 0.3, 0.1, 9.0};
+  js.velocity = {4, 2, 3, 1, 9};
+  asc_fish::FishState s;
+  EXPECT_EQ(asc_fish::readJointState(js, &s), "");
+  for (int j = 0; j < asc_fish::kNumJoints; ++j) {
+    EXPECT_DOUBLE_EQ(s.q[j], 0.1 * (j + 1));
+    EXPECT_DOUBLE_EQ(s.dq[j], j + 1.0);
+    EXPECT_EQ(s.tau[j], 0.0) << "no efforts: zero torque";
+  }
+  js.effort = {1, 2};
+  EXPECT_EQ(asc_fish::readJointState(js, &s), "has mismatched array sizes");
+  js.effort.clear();
+  js.name[2] = "joint9";
+  s.q.setConstant(-1.0);
+  EXPECT_EQ(asc_fish::readJointState(js, &s), "lacks joint3");
+  EXPECT_EQ(s.q[0], -1.0) << "a refused message leaves the state as it was";
+}
 
 int main(int argc, char** argv) { return asc_fish::test::rostestMain(argc, argv, "sac_compensator_node_test"); }

@@ -1,0 +1,26 @@
+#pragma once
+// The fish's state as fish/odom and fish/joint_states carry it, read into the core's FishState:
+// one translation for the nodes that listen to the fish (sac_compensator, trainer, cpg_global).
+// What to do with a bad message (drop it, pass non-finite values on) stays the node's choice.
+#include <geometry_msgs/Quaternion.h>
+#include <nav_msgs/Odometry.h>
+#include <sensor_msgs/JointState.h>
+
+#include <string>
+
+#include "asc_fish/core/sim/fish_types.h"
+
+namespace asc_fish {
+
+// The yaw (rad) of an orientation whose roll and pitch are zero, as the fish's always are.
+double yawOf(const geometry_msgs::Quaternion& q);
+
+// s's pose, its body-frame velocities and yaw rate (nav_msgs/Odometry's twist is in the child frame
+// fish/head: x forward, y left) and the world-frame velocity from them. The rest of s is kept.
+void readOdometry(const nav_msgs::Odometry& odom, FishState* s);
+
+// s's q, dq and tau (0 when the message has no efforts), each joint found by its name. Returns ""
+// or, leaving s as it was, what is wrong: "has mismatched array sizes" or "lacks joint3".
+std::string readJointState(const sensor_msgs::JointState& js, FishState* s);
+
+}  // namespace asc_fish
