@@ -15,6 +15,7 @@
 #include "asc_fish/FilePath.h"
 #include "asc_fish/JointCommand.h"
 #include "asc_fish/ros/fish_state_msgs.h"
+#include "asc_fish/ros/observation_noise_msg.h"
 
 #include "rostest_support.h"
 
@@ -302,6 +303,27 @@ TEST(FishStateMsgs, JointStatesAreReadByNameOrRefusedNamingWhatIsWrong) {
   s.q.setConstant(-1.0);
   EXPECT_EQ(asc_fish::readJointState(js, &s), "lacks joint3");
   EXPECT_EQ(s.q[0], -1.0) << "a refused message leaves the state as it was";
+}
+
+TEST(ObservationNoiseMsg, EveryFieldAndTheSeedCrossTheServiceUnchanged) {
+  asc_fish::ObservationNoise n;
+  n.position = 0.01;
+  n.heading = 0.02;
+  n.speed = 0.03;
+  n.yaw_rate = 0.04;
+  n.joint_angle = 0.05;
+  n.joint_velocity = 0.06;
+  asc_fish::SetObservationNoise::Request req;
+  asc_fish::toRequest(n, 42, &req);
+  EXPECT_EQ(req.seed, 42u);
+  EXPECT_EQ(req.joint_velocity, 0.06);
+  const asc_fish::ObservationNoise back = asc_fish::fromRequest(req);
+  EXPECT_EQ(back.position, 0.01);
+  EXPECT_EQ(back.heading, 0.02);
+  EXPECT_EQ(back.speed, 0.03);
+  EXPECT_EQ(back.yaw_rate, 0.04);
+  EXPECT_EQ(back.joint_angle, 0.05);
+  EXPECT_EQ(back.joint_velocity, 0.06);
 }
 
 int main(int argc, char** argv) { return asc_fish::test::rostestMain(argc, argv, "sac_compensator_node_test"); }

@@ -6,26 +6,32 @@
 #include "asc_fish/core/sim/episode_world.h"
 
 namespace asc_fish {
+namespace noise_msg {
+
+// f(&ObservationNoise::field, &Request::field) for every field the two share: one table that
+// both directions read, so a new field is added once.
+template <typename F>
+void forEachField(F&& f) {
+  using Request = SetObservationNoise::Request;
+  f(&ObservationNoise::position, &Request::position);
+  f(&ObservationNoise::heading, &Request::heading);
+  f(&ObservationNoise::speed, &Request::speed);
+  f(&ObservationNoise::yaw_rate, &Request::yaw_rate);
+  f(&ObservationNoise::joint_angle, &Request::joint_angle);
+  f(&ObservationNoise::joint_velocity, &Request::joint_velocity);
+}
+
+}  // namespace noise_msg
 
 inline void toRequest(const ObservationNoise& n, std::uint64_t seed, SetObservationNoise::Request* req) {
-  req->position = n.position;
-  req->heading = n.heading;
-  req->speed = n.speed;
-  req->yaw_rate = n.yaw_rate;
-  req->joint_angle = n.joint_angle;
-  req->joint_velocity = n.joint_velocity;
+  noise_msg::forEachField([&](auto mine, auto theirs) { (*req).*theirs = n.*mine; });
   req->seed = seed;
 }
 
 // Not validated: the receiver checks (ObservationNoise::validate) and answers with the refusal.
 inline ObservationNoise fromRequest(const SetObservationNoise::Request& req) {
   ObservationNoise n;
-  n.position = req.position;
-  n.heading = req.heading;
-  n.speed = req.speed;
-  n.yaw_rate = req.yaw_rate;
-  n.joint_angle = req.joint_angle;
-  n.joint_velocity = req.joint_velocity;
+  noise_msg::forEachField([&](auto mine, auto theirs) { n.*mine = req.*theirs; });
   return n;
 }
 
