@@ -19,6 +19,7 @@
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/cpg/random_gait.h"
 #include "asc_fish/core/training/checkpoint.h"
+#include "asc_fish/core/training/train_tool.h"
 #include "asc_fish/ros/fish_state_msgs.h"
 #include "asc_fish/ros/observation_noise_msg.h"
 #include "asc_fish/ros/param_reader.h"
@@ -38,12 +39,6 @@ const char* kSetLearning = "sac_compensator/set_learning";
 const char* kSetActive = "sac_compensator/set_active";
 const char* kSaveLearner = "sac_compensator/save_learner";
 const char* kLoadLearner = "sac_compensator/load_learner";
-
-std::string fmtTime(double s) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%d:%02d", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
-  return buf;
-}
 
 }  // namespace
 
@@ -236,11 +231,7 @@ void TrainerNode::onProgress(const TrainerProgress& p) {
     last_round_ = p.phase->round;
   }
   publishStatus("running");
-  ROS_INFO("trainer: [%s] phase %d/%d %-6s round %d  episode %4ld/%ld  score %+.4f  speed %.3f m/s  energy %6.2f J"
-           "  elapsed %s  ETA %s",
-           toString(p.phase->module), p.phase_index + 1, p.num_phases, p.phase->name.c_str(), p.phase->round,
-           p.episode, p.total_episodes, p.score, p.speed_mps, p.energy_j, fmtTime(p.elapsed_s).c_str(),
-           fmtTime(p.eta_s).c_str());
+  ROS_INFO("trainer: %s", progressLine(p).c_str());
 }
 
 void TrainerNode::onPhaseDone(const Phase& phase, const CpgParams& params, const std::string& policy_path) {

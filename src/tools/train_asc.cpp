@@ -54,12 +54,6 @@ const char* kUsage =
     "  --randomisation: train in randomised worlds drawn from this file (overrides the config's\n"
     "            randomisation; docs/robustness.md); verification and the results stay nominal\n";
 
-std::string fmtTime(double s) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%d:%02d", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
-  return buf;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -144,11 +138,7 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, onSignal);
     auto progress = [&](const TrainerProgress& p) {
       if (f.quiet) return;
-      std::printf("[%s] phase %d/%d %-6s round %d  episode %4ld/%ld  score %+.4f  speed %.3f m/s  energy %6.2f J"
-                  "  elapsed %s  ETA %s\n",
-                  toString(p.phase->module), p.phase_index + 1, p.num_phases, p.phase->name.c_str(), p.phase->round,
-                  p.episode, p.total_episodes, p.score, p.speed_mps, p.energy_j, fmtTime(p.elapsed_s).c_str(),
-                  fmtTime(p.eta_s).c_str());
+      std::printf("%s\n", progressLine(p).c_str());
       std::fflush(stdout);
     };
     const bool done = trainer.run(progress, stop);

@@ -10,10 +10,27 @@
 namespace asc_fish {
 namespace {
 
+std::string minutesAndSeconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%d:%02d", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  return buf;
+}
+
 std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop = true; }
 
 }  // namespace
+
+std::string progressLine(const TrainerProgress& p) {
+  char buf[256];
+  std::snprintf(buf, sizeof(buf),
+                "[%s] phase %d/%d %-6s round %d  episode %4ld/%ld  score %+.4f  speed %.3f m/s  energy %6.2f J"
+                "  elapsed %s  ETA %s",
+                toString(p.phase->module), p.phase_index + 1, p.num_phases, p.phase->name.c_str(), p.phase->round,
+                p.episode, p.total_episodes, p.score, p.speed_mps, p.energy_j, minutesAndSeconds(p.elapsed_s).c_str(),
+                minutesAndSeconds(p.eta_s).c_str());
+  return buf;
+}
 
 void overrideSeedAndThreads(TrainConfig& config, long seed, long threads) {
   if (seed >= 0) config.setSeed(static_cast<std::uint64_t>(seed));

@@ -1,5 +1,6 @@
 // What the training tools share: the --seed / --threads overrides reach every part of the config,
-// -1 keeps the file's; a part trainer's progress line names the part and counts from 1.
+// -1 keeps the file's; a part trainer's progress line names the part and counts from 1, the
+// trainer's gives elapsed and ETA in minutes.
 #include "asc_fish/core/training/train_tool.h"
 
 #include <gtest/gtest.h>
@@ -41,4 +42,19 @@ TEST(TrainTool, PartProgressNamesThePartCountingFromOne) {
   const std::string line = testing::internal::GetCapturedStdout();
   EXPECT_EQ(line.rfind("[segment 1/3] [compensator] phase 2/" + std::to_string(phases.size()), 0), 0u) << line;
   EXPECT_NE(line.find("episode   12/40  score -0.5000"), std::string::npos) << line;
+}
+
+TEST(TrainTool, ProgressLineNamesThePhaseAndGivesTimesInMinutes) {
+  const auto phases = buildSchedule(trainConfigFromYaml(YAML::Load("{rounds: 1}"), "test"));
+  TrainerProgress p;
+  p.phase = &phases[0];
+  p.num_phases = static_cast<int>(phases.size());
+  p.episode = 3;
+  p.total_episodes = 90;
+  p.elapsed_s = 65.9;
+  p.eta_s = 7.0;
+  const std::string line = progressLine(p);
+  EXPECT_EQ(line.rfind("[cpg] phase 1/" + std::to_string(phases.size()) + " es0    round 0  episode    3/90", 0), 0u)
+      << line;
+  EXPECT_NE(line.find("elapsed 1:05  ETA 0:07"), std::string::npos) << line;
 }

@@ -1,6 +1,6 @@
 #pragma once
-// What the training command-line tools (train_asc, train_path, train_family, evaluate_paths) do
-// alike around their trainer: the flags they all take, the --seed / --threads overrides of the
+// What the training command-line tools (train_asc, train_path, train_family, evaluate_paths) and the
+// trainer node do alike around their trainer: the progress line; the flags they all take, the --seed / --threads overrides of the
 // training config, the stop flag Ctrl-C sets, the progress line of a trainer that trains parts in
 // turn and the closing summary.
 #include <atomic>
@@ -11,6 +11,10 @@
 #include "asc_fish/core/util/tool_args.h"
 
 namespace asc_fish {
+
+// "[cpg] phase 1/3 es0    round 0  episode   18/90  score ... elapsed 0:12  ETA 1:00": one progress
+// line of a trainer (train_asc prints it, the trainer node logs it).
+std::string progressLine(const TrainerProgress& p);
 
 // A given --seed (>= 0) / --threads (>= 1) replaces the config's everywhere it is used (setSeed,
 // setThreads); -1 keeps the config's. Not validated here: the caller validates after all overrides.
