@@ -37,7 +37,8 @@ void overrideSeedAndThreads(TrainConfig& config, long seed, long threads) {
   if (threads > 0) config.setThreads(static_cast<int>(threads));
 }
 
-TrainToolFlags::TrainToolFlags() : model(defaultModelPath()) {}
+TrainToolFlags::TrainToolFlags()
+    : config(std::string(ASC_FISH_SOURCE_DIR) + "/config/train.yaml"), model(defaultModelPath()) {}
 
 void TrainToolFlags::addTo(ToolArgs& args) {
   args.texts({{"--config", &config}, {"--init", &init}, {"--results", &results}, {"--model", &model}});

@@ -23,12 +23,11 @@ void overrideSeedAndThreads(TrainConfig& config, long seed, long threads);
 // The flags train_asc, train_path and train_family take alike, with their defaults: --config
 // (config/train.yaml), --init (hand), --results (required), --model, --seed, --threads and --quiet.
 struct TrainToolFlags {
-  std::string config = std::string(ASC_FISH_SOURCE_DIR) + "/config/train.yaml";
-  std::string init = "hand", results, model;
+  std::string config, init = "hand", results, model;
   long seed = -1, threads = -1;
   bool quiet = false;
 
-  TrainToolFlags();
+  TrainToolFlags();  // the defaults (config and model in the source tree)
   // Adds them to args, beside the tool's own flags; parse reads argv with args and refuses a
   // missing --results.
   void addTo(ToolArgs& args);
