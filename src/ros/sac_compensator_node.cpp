@@ -2,35 +2,22 @@
 
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/episode/reward.h"
 #include "asc_fish/core/episode/path.h"
 #include "asc_fish/core/training/path_controller.h"
+#include "asc_fish/core/util/to_text.h"
 #include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/file_wait.h"
+#include "asc_fish/ros/fish_state_msgs.h"
+#include "asc_fish/ros/observation_noise_msg.h"
 #include "asc_fish/ros/param_reader.h"
 
 namespace asc_fish {
 
 namespace {
-
-template <typename T>
-std::string show(const T& v) {
-  std::ostringstream o;
-  o << v;
-  return o.str();
-}
-template <typename T>
-std::string show(const std::vector<T>& v) {
-  std::ostringstream o;
-  o << "[";
-  for (std::size_t i = 0; i < v.size(); ++i) o << (i ? ", " : "") << v[i];
-  o << "]";
-  return o.str();
-}
 
 bool finite(double v) { return std::isfinite(v); }
 
@@ -82,7 +69,7 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
   // The node's own rule beyond the core's: the paper's range is 0.01-0.03 rad; beyond 0.1 rad the
   // compensation is no longer small next to the CPG and the servos' rate budget (the reason for
   // K_l) is gone. (The core allows more, for the SAC-alone baseline in process.)
-  if (c.action_scale > 0.1) r.reject("k_l", "= " + show(c.action_scale) + " is invalid: must be in (0, 0.1] rad");
+  if (c.action_scale > 0.1) r.reject("k_l", "= " + toText(c.action_scale) + " is invalid: must be in (0, 0.1] rad");
 
   p.policy_file = r.get<std::string>("policy_file", p.policy_file);
   p.path_dir = r.get<std::string>("path_dir", p.path_dir);
@@ -159,7 +146,7 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   set_noise_srv_ = pnh.advertiseService("set_observation_noise", &SacCompensatorNode::onSetObservationNoise, this);
   ROS_INFO("sac_compensator: %s, %s observation, k_l %.4f rad, hidden %s, learning %s, %s",
            params_.compensator.algorithm.c_str(), params_.compensator.observation.c_str(), params_.compensator.action_scale,
-           show(params_.compensator.hidden_sizes).c_str(), learning_ ? "on" : "off",
+           toText(params_.compensator.hidden_sizes).c_str(), learning_ ? "on" : "off",
            active_ ? "active" : "inactive (zero output)");
 }
 
@@ -173,51 +160,26 @@ void SacCompensatorNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
     ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite /fish/odom dropped");
     return;
   }
-  const double yaw = std::atan2(2.0 * (o.w * o.z + o.x * o.y), 1.0 - 2.0 * (o.y * o.y + o.z * o.z));
-  state_.pose = {p.x, p.y, yaw};
-  // The twist of nav_msgs/Odometry is in the child frame (fish/head): x forward, y left.
-  state_.v_forward = v.x;
-  state_.v_lateral = v.y;
-  state_.yaw_rate = wz;
-  state_.vx_world = std::cos(yaw) * v.x - std::sin(yaw) * v.y;
-  state_.vy_world = std::sin(yaw) * v.x + std::cos(yaw) * v.y;
+  readOdometry(*msg, &state_);
   odom_stamp_ = msg->header.stamp;
   have_odom_ = true;
   answerPendingIfStateArrived();
 }
 
 void SacCompensatorNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg) {
-  const std::size_t n = msg->name.size();
-  if (msg->position.size() != n || msg->velocity.size() != n ||
-      (!msg->effort.empty() && msg->effort.size() != n)) {
-    ROS_WARN_THROTTLE(1.0, "sac_compensator: /fish/joint_states with mismatched array sizes dropped");
+  FishState read = state_;
+  const std::string problem = readJointState(*msg, &read);
+  if (!problem.empty()) {
+    ROS_WARN_THROTTLE(1.0, "sac_compensator: /fish/joint_states %s; dropped", problem.c_str());
     return;
   }
-  JointVector q, dq, tau = JointVector::Zero();
-  std::array<bool, kNumJoints> seen{};
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int j = 0; j < kNumJoints; ++j) {
-      if (msg->name[i] != jointNames()[j]) continue;
-      q[j] = msg->position[i];
-      dq[j] = msg->velocity[i];
-      if (!msg->effort.empty()) tau[j] = msg->effort[i];
-      seen[j] = true;
-    }
-  }
-  for (int j = 0; j < kNumJoints; ++j) {
-    if (!seen[j]) {
-      ROS_WARN_THROTTLE(1.0, "sac_compensator: /fish/joint_states lacks %s; dropped",
-                        jointNames()[j].c_str());
-      return;
-    }
-  }
-  if (!q.allFinite() || !dq.allFinite() || !tau.allFinite()) {
+  if (!read.q.allFinite() || !read.dq.allFinite() || !read.tau.allFinite()) {
     ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite /fish/joint_states dropped");
     return;
   }
-  state_.q = q;
-  state_.dq = dq;
-  state_.tau = tau;
+  state_.q = read.q;
+  state_.dq = read.dq;
+  state_.tau = read.tau;
   joints_stamp_ = msg->header.stamp;
   have_joints_ = true;
   answerPendingIfStateArrived();
@@ -374,13 +336,7 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
 
 bool SacCompensatorNode::onSetObservationNoise(asc_fish::SetObservationNoise::Request& req,
                                                asc_fish::SetObservationNoise::Response& res) {
-  ObservationNoise n;
-  n.position = req.position;
-  n.heading = req.heading;
-  n.speed = req.speed;
-  n.yaw_rate = req.yaw_rate;
-  n.joint_angle = req.joint_angle;
-  n.joint_velocity = req.joint_velocity;
+  const ObservationNoise n = fromRequest(req);
   try {
     n.validate();
   } catch (const std::invalid_argument& e) {

@@ -4,7 +4,6 @@
 #include <asc_fish/FishEnergy.h>
 #include <asc_fish/ResetSim.h>
 #include <asc_fish/SetCpgParams.h>
-#include <asc_fish/SetObservationNoise.h>
 #include <asc_fish/SetWorld.h>
 #include <asc_fish/TrainerStatus.h>
 #include <std_srvs/SetBool.h>
@@ -20,6 +19,9 @@
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/cpg/random_gait.h"
 #include "asc_fish/core/training/checkpoint.h"
+#include "asc_fish/core/training/train_tool.h"
+#include "asc_fish/ros/fish_state_msgs.h"
+#include "asc_fish/ros/observation_noise_msg.h"
 #include "asc_fish/ros/param_reader.h"
 
 namespace asc_fish {
@@ -37,12 +39,6 @@ const char* kSetLearning = "sac_compensator/set_learning";
 const char* kSetActive = "sac_compensator/set_active";
 const char* kSaveLearner = "sac_compensator/save_learner";
 const char* kLoadLearner = "sac_compensator/load_learner";
-
-std::string fmtTime(double s) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%d:%02d", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
-  return buf;
-}
 
 }  // namespace
 
@@ -235,11 +231,7 @@ void TrainerNode::onProgress(const TrainerProgress& p) {
     last_round_ = p.phase->round;
   }
   publishStatus("running");
-  ROS_INFO("trainer: [%s] phase %d/%d %-6s round %d  episode %4ld/%ld  score %+.4f  speed %.3f m/s  energy %6.2f J"
-           "  elapsed %s  ETA %s",
-           toString(p.phase->module), p.phase_index + 1, p.num_phases, p.phase->name.c_str(), p.phase->round,
-           p.episode, p.total_episodes, p.score, p.speed_mps, p.energy_j, fmtTime(p.elapsed_s).c_str(),
-           fmtTime(p.eta_s).c_str());
+  ROS_INFO("trainer: %s", progressLine(p).c_str());
 }
 
 void TrainerNode::onPhaseDone(const Phase& phase, const CpgParams& params, const std::string& policy_path) {
@@ -471,13 +463,7 @@ void TrainerNode::applyWorld(const EpisodeWorld* world) {
       w.request.values.push_back(worldParam(world->params, key));
     }
     w.request.command_delay_ticks = world->params.command_delay_ticks;
-    n.request.position = world->noise.position;
-    n.request.heading = world->noise.heading;
-    n.request.speed = world->noise.speed;
-    n.request.yaw_rate = world->noise.yaw_rate;
-    n.request.joint_angle = world->noise.joint_angle;
-    n.request.joint_velocity = world->noise.joint_velocity;
-    n.request.seed = world->noise_seed;
+    toRequest(world->noise, world->noise_seed, &n.request);
   }
   call(kSimSetWorld, w, true);
   if (!w.response.success) throw std::runtime_error(std::string(kSimSetWorld) + " refused the world: " + w.response.message);
@@ -554,42 +540,15 @@ void TrainerNode::handOnTicks() {
 
 void TrainerNode::pair(const nav_msgs::Odometry& odom, const sensor_msgs::JointState& js, double energy) {
   if (!collecting_) return;
-  const std::size_t n = js.name.size();
-  if (js.position.size() != n || js.velocity.size() != n || (!js.effort.empty() && js.effort.size() != n)) {
-    ROS_WARN_THROTTLE(5.0, "trainer: /fish/joint_states with mismatched array sizes: skipped");
-    return;
-  }
   Received r;
   r.stamp = js.header.stamp;
-  FishState& s = r.state;
-  std::array<bool, kNumJoints> seen{};
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int j = 0; j < kNumJoints; ++j) {
-      if (js.name[i] != jointNames()[j]) continue;
-      s.q[j] = js.position[i];
-      s.dq[j] = js.velocity[i];
-      s.tau[j] = js.effort.empty() ? 0.0 : js.effort[i];
-      seen[j] = true;
-    }
+  const std::string problem = readJointState(js, &r.state);
+  if (!problem.empty()) {
+    ROS_WARN_THROTTLE(5.0, "trainer: /fish/joint_states %s: skipped", problem.c_str());
+    return;
   }
-  for (int j = 0; j < kNumJoints; ++j) {
-    if (!seen[j]) {
-      ROS_WARN_THROTTLE(5.0, "trainer: /fish/joint_states without %s: skipped", jointNames()[j].c_str());
-      return;
-    }
-  }
-  s.energy = energy;
-  const auto& p = odom.pose.pose.position;
-  const auto& o = odom.pose.pose.orientation;
-  const auto& v = odom.twist.twist.linear;
-  const double yaw = std::atan2(2.0 * (o.w * o.z + o.x * o.y), 1.0 - 2.0 * (o.y * o.y + o.z * o.z));
-  s.pose = {p.x, p.y, yaw};
-  // nav_msgs/Odometry's twist is in the child frame (fish/head): x forward, y left.
-  s.v_forward = v.x;
-  s.v_lateral = v.y;
-  s.yaw_rate = odom.twist.twist.angular.z;
-  s.vx_world = std::cos(yaw) * v.x - std::sin(yaw) * v.y;
-  s.vy_world = std::sin(yaw) * v.x + std::cos(yaw) * v.y;
+  r.state.energy = energy;
+  readOdometry(odom, &r.state);
   // Non-finite values pass on: the core Task ends the episode as diverged on them.
   received_.push_back(r);
   state_cv_.notify_all();
