@@ -159,16 +159,16 @@ int main(int argc, char** argv) {
     const bool done = trainer.run(progress, stop);
 #ifdef ASC_FISH_HAVE_MPI
     if (mpi && std::getenv("ASC_FISH_MPI_TIMING") != nullptr) {
-      // For docs/mpi.md's model: the exchanges as they ran (communication plus waiting for the
-      // slowest rank), then the communication alone.
-      const double in_run = mpi->exchangeSeconds();
-      const long generations = mpi->exchanges();
-      const double alone = mpi->timeExchange(episodesPerGeneration(config.es), 2000);
-      if (rank0) {
-        std::printf("train_asc: MPI timing: %ld exchanges took %.4f s in the run (%.1f us each); "
-                    "one exchange alone %.1f us\n",
-                    generations, in_run, generations > 0 ? 1e6 * in_run / generations : 0.0, 1e6 * alone);
-      }
+      // For docs/mpi.md's model: the claims and exchanges as they ran (communication plus waiting
+      // for the slowest rank), this rank's share of the candidates, then the communication alone.
+      const double in_run = mpi->exchangeSeconds(), claiming = mpi->claimSeconds();
+      const long generations = mpi->exchanges(), claims = mpi->claims(), mine = mpi->claimedInRun();
+      const double alone = mpi->timeGeneration(episodesPerGeneration(config.es), 2000);
+      std::printf("train_asc: MPI timing: rank %d evaluated %ld candidates; %ld exchanges took %.4f s in the run "
+                  "(%.1f us each), %ld claims %.4f s (%.1f us each); one generation's communication alone %.1f us\n",
+                  mpi->rank(), mine, generations, in_run, generations > 0 ? 1e6 * in_run / generations : 0.0, claims,
+                  claiming, claims > 0 ? 1e6 * claiming / claims : 0.0, 1e6 * alone);
+      std::fflush(stdout);
     }
 #endif
     if (!rank0) return done ? 0 : 3;

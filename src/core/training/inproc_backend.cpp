@@ -90,21 +90,26 @@ std::vector<EpisodeMetrics> InprocBackend::evaluateCandidates(const std::vector<
   if (compensating) refreshWorkerCopies();
   std::vector<EpisodeMetrics> out(candidates.size());
   const std::unique_ptr<EpisodeWorld> world = worlds_.esGeneration(first_episode);
-  std::vector<int> mine;  // this process's candidates: all of them without a split
-  for (int i = 0; i < static_cast<int>(candidates.size()); ++i) {
-    if (!split_ || split_->owns(i)) mine.push_back(i);
-  }
-  ThreadPool pool(config_.threads);
-  pool.parallelFor(static_cast<int>(mine.size()), [&](int j, int worker) {
-    const int i = mine[j];
+  auto run = [&](int i, int worker) {
     Rollout::Options ro;
     ro.world = world.get();
     ro.start = config_.start.get();
     if (compensating) ro.compensator = actingOnMean(worker_compensators_[worker].get());
     out[i] = rollouts_[worker]->run(candidates[i], ro).metrics;
+  };
+  ThreadPool pool(config_.threads);
+  if (!split_) {
+    pool.parallelFor(static_cast<int>(candidates.size()), run);
+    return out;
+  }
+  // Each thread of each process takes the next unclaimed candidate as it frees up, so a process
+  // whose core is slower or busier takes fewer. Every process, stopping or not, takes part in every
+  // exchange: the split agrees the stop there.
+  split_->beginGeneration(static_cast<int>(candidates.size()));
+  pool.parallelFor(config_.threads, [&](int, int worker) {
+    for (int i = split_->claim(); i >= 0; i = split_->claim()) run(i, worker);
   });
-  // Every process, stopping or not, takes part in every exchange: the split agrees the stop there.
-  if (split_) split_->exchange(out);
+  split_->exchange(out);
   return out;
 }
 

@@ -8,12 +8,19 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
+
+#ifdef ASC_FISH_HAVE_MPI
+#include "asc_fish/core/training/mpi_evaluator.h"
+#endif
 
 namespace fs = std::filesystem;
 
@@ -163,3 +170,75 @@ TEST_F(MpiTrainAsc, CompensatorCollectorsGiveTheThreadedRunForAnyNumberOfRanks) 
   expectSameResults(threaded, ranks);
   EXPECT_FALSE(slurp(threaded + "/episodes.csv") == slurp(reference_ + "/episodes.csv")) << "the collectors did nothing";
 }
+
+#ifdef ASC_FISH_HAVE_MPI
+namespace {
+
+// The metrics a fake episode of candidate i in generation g gives: awkward values included (a
+// negative zero, a NaN, a denormal), which an exchange through arithmetic would not keep.
+asc_fish::EpisodeMetrics fakeEpisode(int i, int g) {
+  asc_fish::EpisodeMetrics m;
+  m.score = i == 0 ? -0.0 : std::ldexp(1.0 + i, -g) / 3.0;
+  m.total_reward = i == 1 ? std::nan("") : -1.0 / (i + 1);
+  m.speed_mps = 4.9e-324 * i;
+  m.energy_j = 1e300 * g;
+  m.success = i % 2 == 0;
+  m.steps = 1000 * g + i;
+  m.waypoints_reached = i % 3;
+  m.reason = asc_fish::DoneReason::kTimeLimit;
+  return m;
+}
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(a)) == 0; }
+
+std::string selfPath() { return fs::read_symlink("/proc/self/exe").string(); }
+
+}  // namespace
+
+// Dynamic assignment, through MpiEvaluator itself: rank 1 takes 20 ms per candidate, rank 0 none,
+// each with 2 threads claiming at once. Rank 0 must end up with most of the candidates (a static
+// split would give each rank half), and every rank must hold every candidate's metrics bit for bit
+// after each exchange (the exchange refuses a generation with a candidate missing or taken twice).
+// ctest starts this test on its own; it reruns itself under mpirun, where it does the work.
+TEST(MpiClaims, ASlowRankTakesFewerCandidatesAndEveryRankGetsEveryResultBitForBit) {
+  if (kMpiexec.empty()) GTEST_SKIP() << "built without MPI (libopenmpi-dev)";
+  if (!asc_fish::MpiEvaluator::launchedByMpi()) {
+    const std::string log = ::testing::TempDir() + "mpi_claims.log";
+    const int rc = std::system((mpirun(2) + selfPath() + " --gtest_filter=MpiClaims.* > " + log + " 2>&1").c_str());
+    EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << slurp(log);
+    return;
+  }
+  asc_fish::MpiEvaluator mpi(nullptr, nullptr, nullptr);
+  constexpr int kCandidates = 12, kGenerations = 3;
+  for (int g = 0; g < kGenerations; ++g) {
+    std::vector<asc_fish::EpisodeMetrics> metrics(kCandidates);
+    mpi.beginGeneration(kCandidates);
+    auto work = [&] {
+      for (int i = mpi.claim(); i >= 0; i = mpi.claim()) {
+        metrics[i] = fakeEpisode(i, g);
+        if (mpi.rank() == 1) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    };
+    std::thread other(work);
+    work();
+    other.join();
+    ASSERT_NO_THROW(mpi.exchange(metrics)) << "rank " << mpi.rank();
+    for (int i = 0; i < kCandidates; ++i) {
+      const asc_fish::EpisodeMetrics want = fakeEpisode(i, g);
+      EXPECT_TRUE(sameBits(metrics[i].score, want.score) && sameBits(metrics[i].total_reward, want.total_reward) &&
+                  sameBits(metrics[i].speed_mps, want.speed_mps) && sameBits(metrics[i].energy_j, want.energy_j))
+          << "rank " << mpi.rank() << ", generation " << g << ", candidate " << i;
+      EXPECT_EQ(metrics[i].success, want.success);
+      EXPECT_EQ(metrics[i].steps, want.steps);
+      EXPECT_EQ(metrics[i].waypoints_reached, want.waypoints_reached);
+      EXPECT_EQ(metrics[i].reason, want.reason);
+    }
+  }
+  const long half = kCandidates * kGenerations / 2;
+  if (mpi.rank() == 0) {
+    EXPECT_GT(mpi.claimedInRun(), half) << "the fast rank took no more than a static share";
+  } else {
+    EXPECT_LT(mpi.claimedInRun(), half) << "the slow rank took no less than a static share";
+  }
+}
+#endif

@@ -47,8 +47,8 @@ class InprocBackend : public EpisodeBackend {
   RolloutResult rollout(const CpgParams& params, Compensator* comp, bool record_trajectory);
   Compensator* compensator() { return compensator_.get(); }
   const CompensatorConfig& compensatorConfig() const { return config_.compensator; }
-  // With a split, evaluateCandidates runs only this process's candidates and exchange() fills in
-  // the rest (candidate_split.h). Null: every candidate here.
+  // With a split, evaluateCandidates runs the candidates this process's threads claim and
+  // exchange() fills in the rest (candidate_split.h). Null: every candidate here.
   void setCandidateSplit(CandidateSplit* split) { split_ = split; }
 
  private:
