@@ -80,5 +80,5 @@ for r in $(seq "$REPS"); do
     line="$line; baseline mpirun $b episodes/s, ratio $(ratio "$b" "$t"); episodes.csv $(same "$r" "$WORK/base_$r")"
   fi
   echo "$line"
-  grep -h "MPI timing" "$WORK/mpi_$r.log" || true
+  grep -oh "train_asc: MPI timing.*" "$WORK/mpi_$r.log" || true
 done

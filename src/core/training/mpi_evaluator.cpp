@@ -93,10 +93,23 @@ MpiEvaluator::MpiEvaluator(int* argc, char*** argv, const std::atomic<bool>* loc
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
   // The counter lives on rank 0; every rank (rank 0 too) reaches it by MPI_Fetch_and_op inside one
-  // passive-target epoch that lasts the whole run.
+  // passive-target epoch that lasts the whole run. When every rank is on one node the window is
+  // shared memory (OpenMPI's osc/sm: a claim is an atomic operation in place, 9-13 us here, where
+  // its general window took 20-1800 us under load).
+  MPI_Comm node = MPI_COMM_NULL;
+  check(MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node), "MPI_Comm_split_type");
+  int node_size = 0;
+  MPI_Comm_size(node, &node_size);
+  MPI_Comm_free(&node);
   const MPI_Aint bytes = rank_ == 0 ? static_cast<MPI_Aint>(sizeof(long)) : 0;
-  check(MPI_Win_allocate(bytes, sizeof(long), MPI_INFO_NULL, MPI_COMM_WORLD, &window_->counter, &window_->win),
-        "MPI_Win_allocate");
+  if (node_size == size_) {
+    check(MPI_Win_allocate_shared(bytes, sizeof(long), MPI_INFO_NULL, MPI_COMM_WORLD, &window_->counter,
+                                  &window_->win),
+          "MPI_Win_allocate_shared");
+  } else {
+    check(MPI_Win_allocate(bytes, sizeof(long), MPI_INFO_NULL, MPI_COMM_WORLD, &window_->counter, &window_->win),
+          "MPI_Win_allocate");
+  }
   MPI_Win_set_errhandler(window_->win, MPI_ERRORS_RETURN);
   check(MPI_Win_lock_all(MPI_MODE_NOCHECK, window_->win), "MPI_Win_lock_all");
   if (rank_ == 0) {
