@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "asc_fish/core/util/random.h"
 
@@ -78,13 +79,24 @@ TaskSpec segmentTask(const TaskSpec& path, int i, const Pose2D& start) {
   return t;
 }
 
-TaskSpec randomPath(const RandomPathOptions& o, std::uint64_t seed, int k) {
+void validateRandomPathOptions(const RandomPathOptions& o) {
+  const auto refuse = [](const std::string& why) { throw std::invalid_argument("random paths: " + why); };
   if (o.waypoints_min < 1 || o.waypoints_max < o.waypoints_min) {
-    throw std::invalid_argument("randomPath: waypoints must be 1 <= min <= max");
+    refuse("waypoints (--waypoints MIN,MAX) = " + std::to_string(o.waypoints_min) + "," +
+           std::to_string(o.waypoints_max) + ": need 1 <= MIN <= MAX");
   }
-  if (!(o.leg_min > o.reach_radius) || o.leg_max < o.leg_min) {
-    throw std::invalid_argument("randomPath: legs must be reach_radius < min <= max");
+  if (!std::isfinite(o.reach_radius) || o.reach_radius <= 0.0) refuse("reach radius (--reach) must be finite and > 0");
+  if (!std::isfinite(o.leg_max) || !(o.leg_min > o.reach_radius) || o.leg_max < o.leg_min) {
+    refuse("legs (--legs MIN,MAX) = " + point(Eigen::Vector2d(o.leg_min, o.leg_max)) +
+           " m: need reach radius " + std::to_string(o.reach_radius) + " < MIN <= MAX, finite");
   }
+  if (!(o.first_bearing >= 0.0 && o.first_bearing <= M_PI)) refuse("first bearing (--bearing) must be in 0..180 deg");
+  if (!(o.max_turn >= 0.0 && o.max_turn <= M_PI)) refuse("turn (--turn) must be in 0..180 deg");
+  if (!std::isfinite(o.time_limit) || o.time_limit <= 0.0) refuse("time limit (--time-limit) must be finite and > 0");
+}
+
+TaskSpec randomPath(const RandomPathOptions& o, std::uint64_t seed, int k) {
+  validateRandomPathOptions(o);
   Rng rng(seed * 1000003ULL + static_cast<std::uint64_t>(k) + 17);
   for (;;) {
     TaskSpec t;

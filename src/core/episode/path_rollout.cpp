@@ -27,6 +27,7 @@ PathRunResult runPath(const FishSim& sim, const TaskSpec& path, const std::vecto
     o.start = start.get();
     o.capture_end = true;
     o.record_trajectory = record_trajectory;
+    o.cpg_params = policies[i].cpg_params;
     if (Compensator* c = policies[i].compensator) {
       o.compensator = actingOnMean(c);
     }

@@ -53,6 +53,10 @@ struct RandomPathOptions {
   double time_limit = 40.0;             // s per segment
   RewardParams reward;
 };
+// Throws std::invalid_argument naming the option (and the tools' flag for it): waypoints not
+// 1 <= min <= max, a reach radius not > 0, legs not reach_radius < min <= max, a first bearing or
+// turn outside 0..pi, a time limit not > 0. randomPath checks it first.
+void validateRandomPathOptions(const RandomPathOptions& options);
 TaskSpec randomPath(const RandomPathOptions& options, std::uint64_t seed, int k);
 
 // At a switch of segment the new compensator's output fades in from the compensation in force:

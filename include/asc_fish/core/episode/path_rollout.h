@@ -4,6 +4,9 @@
 // simulator, the CPG's oscillators and the mux carry on; the CPG only gets new parameters, the
 // compensator a new policy). A missed waypoint (finish line crossed outside the reach radius) hands
 // over too, as the graph's WaypointFollower does; a time limit or a divergence ends the path.
+#include <functional>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "asc_fish/core/episode/rollout.h"
@@ -12,8 +15,15 @@
 namespace asc_fish {
 
 struct SegmentPolicy {
+  using CpgParamsFn = std::function<std::optional<CpgParams>(const FishState&, const Eigen::Vector2d&)>;
+  SegmentPolicy() = default;
+  SegmentPolicy(const CpgParams& p, Compensator* c, CpgParamsFn hook = {})
+      : params(p), compensator(c), cpg_params(std::move(hook)) {}
   CpgParams params;
   Compensator* compensator = nullptr;  // not owned; null: the CPG alone
+  // Rollout::Options::cpg_params for this segment (e.g. a controller family following the bearing
+  // to the waypoint, family_path.h); empty: `params` throughout.
+  CpgParamsFn cpg_params;
 };
 
 struct PathRunResult {

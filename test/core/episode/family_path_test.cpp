@@ -1,0 +1,148 @@
+// The controller family on paths: a family path run switches to the next waypoint and follows its
+// bearing; the family's random paths are seeded, valid and within their distribution; bad options
+// are refused naming them.
+#include "asc_fish/core/episode/family_path.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+namespace asc_fish {
+namespace {
+
+const std::string kConfig = std::string(ASC_FISH_SOURCE_DIR) + "/config/";
+
+CpgParams straightGait() { return loadCpgParams(kConfig + "cpg_hand_gait.yaml"); }
+
+// The hand gait, and a left turn of it (bearing_family_test's), alone from 0.5 rad.
+BearingFamily family() {
+  CpgParams left = straightGait();
+  left.offset = JointVector::Constant(-0.1);
+  left.frequency = JointVector::Constant(1.3);
+  return twoSetFamily(straightGait(), left, 0.5);
+}
+
+TaskSpec path(std::vector<Eigen::Vector2d> waypoints) {
+  TaskSpec t = loadTaskSpec(kConfig + "task1.yaml");
+  t.name = "family_path";
+  t.targets = std::move(waypoints);
+  t.reach_radius = 0.2;
+  t.time_limit = 30.0;
+  return t;
+}
+
+class FamilyPathTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { sim_ = new FishSim(defaultModelPath()); }
+  static void TearDownTestSuite() { delete sim_; }
+  static FishSim* sim_;
+};
+FishSim* FamilyPathTest::sim_ = nullptr;
+
+// After waypoint 0 the family follows the bearing to waypoint 1, to the left or (mirrored) to the
+// right; the straight gait alone reaches waypoint 0 and misses either.
+TEST_F(FamilyPathTest, SwitchesToTheNextWaypointAndFollowsItsBearing) {
+  const BearingFamily f = family();
+  for (const double side : {1.0, -1.0}) {
+    const TaskSpec p = path({{1.0, 0.0}, {1.6, side * 1.0}});
+    const PathRunResult r = runFamilyPath(*sim_, f, p, true);
+    ASSERT_EQ(r.segments.size(), 2u) << "side " << side;
+    EXPECT_EQ(r.segments[0].reason, DoneReason::kReachedTarget);
+    EXPECT_TRUE(r.success) << "side " << side << ": " << toString(r.segments[1].reason);
+    EXPECT_EQ(r.reached, 2);
+    const Pose2D& end = r.trajectory.back().state.pose;
+    EXPECT_GT(side * end.y, 0.7) << "it turned towards waypoint 1";
+    const PathRunResult fixed = runPath(*sim_, p, {{straightGait(), nullptr}, {straightGait(), nullptr}}, false);
+    EXPECT_EQ(fixed.segments.at(0).reason, DoneReason::kReachedTarget);
+    EXPECT_FALSE(fixed.success) << "side " << side;
+  }
+}
+
+// A family of one set is its gait: the run equals runPath with that gait fixed, to the bit.
+TEST_F(FamilyPathTest, OneSetFamilyIsTheFixedGait) {
+  BearingFamily one;
+  one.sets = {{0.0, straightGait()}};
+  const TaskSpec p = path({{1.0, 0.0}, {2.0, 0.1}});
+  const PathRunResult a = runFamilyPath(*sim_, one, p, false);
+  const PathRunResult b = runPath(*sim_, p, {{straightGait(), nullptr}, {straightGait(), nullptr}}, false);
+  ASSERT_EQ(a.segments.size(), b.segments.size());
+  EXPECT_EQ(a.energy_j, b.energy_j);
+  EXPECT_EQ(a.reached, b.reached);
+}
+
+TEST_F(FamilyPathTest, BadPathsAndFamiliesAreRefused) {
+  EXPECT_THROW(runFamilyPath(*sim_, family(), path({}), false), TaskError);
+  EXPECT_THROW(runFamilyPath(*sim_, family(), path({{1.0, 0.0}, {1.05, 0.0}}), false), TaskError);
+  EXPECT_THROW(runFamilyPath(*sim_, BearingFamily{}, path({{1.0, 0.0}}), false), std::invalid_argument);
+}
+
+TEST(FamilyRandomPaths, SeededValidAndTurningAnywhere) {
+  const RandomPathOptions o = familyRandomPathOptions();
+  std::set<std::size_t> counts;
+  int sharp_left = 0, sharp_right = 0;
+  for (int k = 0; k < 100; ++k) {
+    const TaskSpec t = randomPath(o, 3, k);
+    EXPECT_NO_THROW(validatePath(t));
+    EXPECT_EQ(t.reach_radius, 0.1);
+    EXPECT_EQ(t.time_limit, 60.0);
+    counts.insert(t.targets.size());
+    Eigen::Vector2d prev(0, 0), dir(1, 0);
+    for (const Eigen::Vector2d& w : t.targets) {
+      const double leg = (w - prev).norm();
+      EXPECT_GE(leg, 1.5 - 1e-12);
+      EXPECT_LE(leg, 4.0 + 1e-12);
+      const Eigen::Vector2d d = (w - prev) / leg;
+      // A turn beyond 90 deg (the first one from the start heading +x) either way.
+      if (dir.dot(d) < 0.0) (dir.x() * d.y() - dir.y() * d.x() > 0 ? sharp_left : sharp_right)++;
+      dir = d;
+      prev = w;
+    }
+    EXPECT_EQ(randomPath(o, 3, k).targets, t.targets);
+    EXPECT_NE(randomPath(o, 4, k).targets, t.targets);
+  }
+  EXPECT_EQ(counts, (std::set<std::size_t>{3, 4, 5}));
+  EXPECT_GT(sharp_left, 30);
+  EXPECT_GT(sharp_right, 30);
+}
+
+TEST(FamilyRandomPaths, BadOptionsAreRefusedNamingThem) {
+  const auto refused = [](RandomPathOptions o, const std::string& names) {
+    try {
+      validateRandomPathOptions(o);
+      ADD_FAILURE() << "accepted; expected a message naming " << names;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(names), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(randomPath(o, 1, 0), std::invalid_argument);
+  };
+  const RandomPathOptions good = familyRandomPathOptions();
+  EXPECT_NO_THROW(validateRandomPathOptions(good));
+  RandomPathOptions o = good;
+  o.waypoints_min = 0;
+  refused(o, "--waypoints");
+  o = good;
+  o.waypoints_max = 2;
+  refused(o, "--waypoints");
+  o = good;
+  o.leg_min = 0.05;  // within the reach radius
+  refused(o, "--legs");
+  o = good;
+  o.leg_max = NAN;
+  refused(o, "--legs");
+  o = good;
+  o.max_turn = 4.0;
+  refused(o, "--turn");
+  o = good;
+  o.first_bearing = -0.1;
+  refused(o, "--bearing");
+  o = good;
+  o.reach_radius = 0.0;
+  refused(o, "--reach");
+  o = good;
+  o.time_limit = -1.0;
+  refused(o, "--time-limit");
+}
+
+}  // namespace
+}  // namespace asc_fish
