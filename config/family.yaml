@@ -9,6 +9,7 @@ sets:
   - {bearing_deg: 0, target: [2.5, 0.0]}        # straight
   - {bearing_deg: 5, target: [1.4142, 1.4142]}  # 45 deg at 2 m: radius about 1.4 m
   - {bearing_deg: 15, target: [0.4446, 1.2216]}  # 70 deg at 1.3 m: radius about 0.69 m
+  - {bearing_deg: 30, target: [0.0, 1.2]}         # 90 deg at 1.2 m: radius about 0.6 m
 reach_radius: 0.1                   # m
 time_limit: 40.0                    # s
 reward: {v_cap: 0.22, beta: 0.05}   # eq. 7-8, as config/task1.yaml

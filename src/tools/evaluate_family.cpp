@@ -28,13 +28,16 @@ const char* kUsage =
     "usage: evaluate_family (--family FAMILY.yaml | --straight CPG.yaml --left CPG.yaml [--saturation DEG])\n"
     "                       [--random N | --paths N] [--seed S] [--reach M] [--time-limit S]\n"
     "                       [--distance MIN,MAX] [--bearing DEG]                     (targets)\n"
-    "                       [--waypoints MIN,MAX] [--legs MIN,MAX] [--turn DEG] [--trajectories DIR]  (paths)\n"
+    "                       [--waypoints MIN,MAX] [--legs MIN,MAX] [--turn DEG] [--retries K]\n"
+    "                       [--trajectories DIR]                                     (paths)\n"
     "                       [--csv FILE] [--json FILE]\n"
     "  --random N: target k of seed S: distance uniform in MIN,MAX (default 1.5,4 m), bearing uniform in\n"
     "  +-DEG (default 180) from the start heading; success = reached before its finish line or --time-limit\n"
     "  --paths N: path k of seed S from rest at the origin heading +x: --waypoints (default 3,5), each\n"
     "  leg --legs m long (default 1.5,4), the first leg's bearing and every turn uniform in +-DEG\n"
     "  (--bearing, --turn, default 180); success = every waypoint reached; --time-limit per waypoint;\n"
+    "  --retries K: a missed waypoint (finish line crossed outside --reach) is swum for again up to K\n"
+    "  times from where it was missed (default 0: the graph's rule, fish_goal hands over at once)\n"
     "  --trajectories DIR writes DIR/path_<k>/path.yaml and trajectory.csv (scripts/analyze --results)\n"
     "  defaults: --random 100 --seed 1 --reach 0.1 --time-limit 60\n"
     "  --family: a family file (docs/formats.md, train_family writes it); or two gaits, --saturation\n"
@@ -53,12 +56,20 @@ std::string spreadJson(const Spread& s) {
          ", \"min\": " + jsonNumberOrNull(s.min) + ", \"max\": " + jsonNumberOrNull(s.max) + "}";
 }
 
-// Where a path stopped counting: the first waypoint not reached and why (its segment's reason).
-std::string failure(const PathRunResult& r) {
+// The segments that did not reach their waypoint and why (with --retries, a miss swum for again is
+// listed too), and the waypoints never started.
+std::string misses(const PathRunResult& r, std::size_t waypoints) {
+  std::string s;
   for (std::size_t i = 0; i < r.segments.size(); ++i) {
-    if (!r.segments[i].success) return "waypoint " + std::to_string(i) + " " + toString(r.segments[i].reason);
+    if (r.segments[i].success) continue;
+    s += (s.empty() ? "" : " + ") + std::string("waypoint ") + std::to_string(r.segment_waypoint[i]) + " " +
+         toString(r.segments[i].reason);
   }
-  return r.success ? "" : "waypoint " + std::to_string(r.segments.size()) + " not started";
+  const std::size_t started = r.segment_waypoint.empty() ? 0 : r.segment_waypoint.back() + 1;
+  if (!r.success && started < waypoints && r.reached < static_cast<int>(waypoints)) {
+    s += (s.empty() ? "" : " + ") + std::string("waypoints from ") + std::to_string(started) + " not started";
+  }
+  return s;
 }
 
 struct Totals {
@@ -100,14 +111,14 @@ void targets(const FishSim& sim, const BearingFamily& family, long n, long seed,
 }
 
 void paths(const FishSim& sim, const BearingFamily& family, long n, long seed, const RandomPathOptions& ro,
-           const std::string& trajectories, std::ostringstream& csv, std::ostringstream& json, Totals& t) {
+           int retries, const std::string& trajectories, std::ostringstream& csv, std::ostringstream& json, Totals& t) {
   std::printf("%-12s %9s %7s %7s %10s %10s %10s  %s\n", "path", "waypoints", "reached", "success", "max_dev_%",
-              "energy_J/m", "duration_s", "first miss");
-  csv << "k,waypoints,reached,success,first_miss,max_deviation_pct,energy_j,energy_per_m,duration_s,points\n";
+              "energy_J/m", "duration_s", "misses");
+  csv << "k,waypoints,reached,success,misses,max_deviation_pct,energy_j,energy_per_m,duration_s,points\n";
   for (long k = 0; k < n; ++k) {
     const TaskSpec path = randomPath(ro, static_cast<std::uint64_t>(seed), static_cast<int>(k));
-    const PathRunResult r = runFamilyPath(sim, family, path, !trajectories.empty());
-    const std::string miss = failure(r);
+    const PathRunResult r = runFamilyPath(sim, family, path, !trajectories.empty(), retries);
+    const std::string miss = misses(r, path.targets.size());
     std::ostringstream points;
     for (std::size_t i = 0; i < path.targets.size(); ++i) {
       points << (i ? " " : "") << path.targets[i].x() << ";" << path.targets[i].y();
@@ -119,7 +130,7 @@ void paths(const FishSim& sim, const BearingFamily& family, long n, long seed, c
         << points.str() << "\n";
     json << (k ? ", " : "") << "{\"k\": " << k << ", \"waypoints\": " << path.targets.size()
          << ", \"reached\": " << r.reached << ", \"success\": " << (r.success ? "true" : "false")
-         << ", \"first_miss\": \"" << miss << "\", \"max_deviation_pct\": " << jsonNumberOrNull(r.max_deviation_pct)
+         << ", \"misses\": \"" << miss << "\", \"max_deviation_pct\": " << jsonNumberOrNull(r.max_deviation_pct)
          << ", \"energy_per_m\": " << jsonNumberOrNull(r.energy_per_m) << ", \"duration_s\": "
          << jsonNumber(r.duration_s) << "}";
     t.dev.push_back(r.max_deviation_pct);
@@ -141,13 +152,14 @@ void paths(const FishSim& sim, const BearingFamily& family, long n, long seed, c
 
 int main(int argc, char** argv) {
   std::string family_file, straight, left, csv_file, json_file, trajectories;
-  long n = 100, n_paths = -1, seed = 1;
+  long n = 100, n_paths = -1, seed = 1, retries = 0;
   double sat_deg = 30.0, bearing_deg = 180.0, reach = 0.1, time_limit = 60.0, turn_deg = 180.0;
   std::pair<double, double> distance{1.5, 4.0}, waypoints{3, 5}, legs{1.5, 4.0};
   ToolArgs args("evaluate_family", kUsage);
   args.texts({{"--family", &family_file}, {"--straight", &straight}, {"--left", &left}, {"--csv", &csv_file},
               {"--json", &json_file}, {"--trajectories", &trajectories}});
-  args.integers({{"--random", &n, 1}, {"--paths", &n_paths, 1}, {"--seed", &seed, 0}});
+  args.integers({{"--random", &n, 1}, {"--paths", &n_paths, 1}, {"--seed", &seed, 0},
+                 {"--retries", &retries, 0, 10}});
   args.numbers({{"--saturation", &sat_deg}, {"--bearing", &bearing_deg}, {"--reach", &reach},
                 {"--time-limit", &time_limit}, {"--turn", &turn_deg}});
   args.ranges({{"--distance", &distance}, {"--waypoints", &waypoints}, {"--legs", &legs}});
@@ -157,7 +169,7 @@ int main(int argc, char** argv) {
   }
   const bool path_mode = n_paths > 0;
   for (const char* f : path_mode ? std::vector<const char*>{"--random", "--distance"}
-                                 : std::vector<const char*>{"--waypoints", "--legs", "--turn", "--trajectories"}) {
+                                 : std::vector<const char*>{"--waypoints", "--legs", "--turn", "--retries", "--trajectories"}) {
     if (given(argc, argv, f)) args.fail(std::string(f) + (path_mode ? " is for targets (--random), not --paths" : " is for --paths"));
   }
   RandomPathOptions ro = familyRandomPathOptions();
@@ -189,11 +201,11 @@ int main(int argc, char** argv) {
     Totals t;
     const long count = path_mode ? n_paths : n;
     if (path_mode) {
-      paths(sim, family, count, seed, ro, trajectories, csv, rows, t);
+      paths(sim, family, count, seed, ro, static_cast<int>(retries), trajectories, csv, rows, t);
       std::printf("evaluate_family: %ld random paths (seed %ld, %d-%d waypoints, legs %.2f-%.2f m, bearing +-%.0f deg, "
-                  "turn +-%.0f deg, reach %.2f m): success (every waypoint reached) %d/%ld (%.0f %%)\n  max deviation "
+                  "turn +-%.0f deg, reach %.2f m, retries %ld): success (every waypoint reached) %d/%ld (%.0f %%)\n  max deviation "
                   "(all) %s %%; over the successes: energy per metre %s J/m, speed %s m/s\n",
-                  count, seed, ro.waypoints_min, ro.waypoints_max, ro.leg_min, ro.leg_max, bearing_deg, turn_deg, reach,
+                  count, seed, ro.waypoints_min, ro.waypoints_max, ro.leg_min, ro.leg_max, bearing_deg, turn_deg, reach, retries,
                   t.ok, count, 100.0 * t.ok / count, formatSpread(spreadOf(t.dev)).c_str(),
                   formatSpread(spreadOf(t.epm)).c_str(), formatSpread(spreadOf(t.speed)).c_str());
     } else {

@@ -14,10 +14,11 @@ std::function<std::optional<CpgParams>(const FishState&, const Eigen::Vector2d&)
 }
 
 PathRunResult runFamilyPath(const FishSim& sim, const BearingFamily& family, const TaskSpec& path,
-                            bool record_trajectory) {
+                            bool record_trajectory, int retries_after_miss) {
   family.validate();
   const SegmentPolicy p(family.sets[0].params, nullptr, familyCpgHook(family));
-  return runPath(sim, path, std::vector<SegmentPolicy>(path.targets.size(), p), record_trajectory);
+  return runPath(sim, path, std::vector<SegmentPolicy>(path.targets.size(), p), record_trajectory,
+                 ServoMuxConfig{}, retries_after_miss);
 }
 
 RandomPathOptions familyRandomPathOptions() {

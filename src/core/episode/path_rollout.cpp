@@ -11,7 +11,8 @@
 namespace asc_fish {
 
 PathRunResult runPath(const FishSim& sim, const TaskSpec& path, const std::vector<SegmentPolicy>& policies,
-                      bool record_trajectory, const ServoMuxConfig& mux) {
+                      bool record_trajectory, const ServoMuxConfig& mux, int retries_after_miss) {
+  if (retries_after_miss < 0) throw std::invalid_argument("runPath: retries_after_miss must be >= 0");
   validatePath(path);
   if (policies.size() != path.targets.size()) {
     throw std::invalid_argument("runPath: " + std::to_string(policies.size()) + " segment policies for " +
@@ -21,7 +22,12 @@ PathRunResult runPath(const FishSim& sim, const TaskSpec& path, const std::vecto
   std::shared_ptr<const RolloutStart> start;
   Pose2D pose = path.start;
   double t_offset = 0.0, e_offset = 0.0;
-  for (std::size_t i = 0; i < path.targets.size(); ++i) {
+  int retries = 0;        // of waypoint i
+  double first_leg = 0.0;  // m, from where waypoint i's first attempt started
+  bool first = true;
+  for (std::size_t i = 0; i < path.targets.size();) {
+    const double leg = (path.targets[i] - Eigen::Vector2d(pose.x, pose.y)).norm();
+    if (retries == 0) first_leg = leg;
     Rollout rollout(sim, segmentTask(path, static_cast<int>(i), pose), HopfCpg::Options{}, mux);
     Rollout::Options o;
     o.start = start.get();
@@ -33,26 +39,26 @@ PathRunResult runPath(const FishSim& sim, const TaskSpec& path, const std::vecto
     }
     const ServoMuxConfig& mc = rollout.mux().config();
     o.on_tick = [&](const RolloutTick& tick) {
-      if (i == 0 && tick.step == 0) return;  // the mux's start from its safe pose
+      if (first && tick.step == 0) return;  // the mux's start from its safe pose
       const double k_l = mc.compensation_limit;
       const JointVector sum = tick.cpg_command + tick.compensation.cwiseMax(-k_l).cwiseMin(k_l);
       const JointVector want = sum.cwiseMax(mc.limits.lower).cwiseMin(mc.limits.upper);
       if ((want - tick.applied).cwiseAbs().maxCoeff() > 1e-12) {
         ++out.rate_limited_ticks;
-        if (i > 0 && tick.step * rollout.sim().controlPeriod() < 0.5) ++out.rate_limited_after_switch;
+        if (!first && tick.step * rollout.sim().controlPeriod() < 0.5) ++out.rate_limited_after_switch;
       }
     };
     RolloutResult r = rollout.run(policies[i].params, o);
     const EpisodeMetrics& m = r.metrics;
     out.segments.push_back(m);
+    out.segment_waypoint.push_back(static_cast<int>(i));
     if (m.success) ++out.reached;
-    out.max_deviation_pct = std::max(out.max_deviation_pct, m.deviation_pct);
     out.energy_j += m.energy_j;
     out.progress_m += m.progress_m;
     out.duration_s += m.duration_s;
     if (record_trajectory) {
       // A segment's first row is the previous one's last: keep it once.
-      for (std::size_t k = (i == 0 ? 0 : 1); k < r.trajectory.size(); ++k) {
+      for (std::size_t k = (first ? 0 : 1); k < r.trajectory.size(); ++k) {
         TrajectoryRow row = r.trajectory[k];
         row.state.time += t_offset;
         row.state.energy += e_offset;
@@ -61,10 +67,21 @@ PathRunResult runPath(const FishSim& sim, const TaskSpec& path, const std::vecto
     }
     t_offset += m.duration_s;
     e_offset += m.energy_j;
+    first = false;
     const bool handed_over = m.reason == DoneReason::kReachedTarget || m.reason == DoneReason::kPassedTarget;
+    const bool retry = handed_over && r.end && m.reason == DoneReason::kPassedTarget && retries < retries_after_miss;
+    // A waypoint's deviation is that of its last attempt, its end distance over the first attempt's
+    // leg (a retry's own leg is short).
+    if (!retry) out.max_deviation_pct = std::max(out.max_deviation_pct, m.deviation_pct * leg / first_leg);
     if (!handed_over || !r.end) break;
     start = r.end;
     pose = start->pose;
+    if (retry) {
+      ++retries;  // the same waypoint again, from where its finish line was crossed
+      ++out.retries;
+      continue;
+    }
+    retries = 0;
     // The next waypoint must not be within reach of where this one ended (segmentTask refuses it).
     if (i + 1 < path.targets.size()) {
       const Eigen::Vector2d p(pose.x, pose.y);
@@ -73,6 +90,7 @@ PathRunResult runPath(const FishSim& sim, const TaskSpec& path, const std::vecto
         break;
       }
     }
+    ++i;
   }
   out.success = out.reached == static_cast<int>(path.targets.size());
   out.energy_per_m = out.progress_m > 0.0 ? out.energy_j / out.progress_m : std::numeric_limits<double>::infinity();

@@ -71,6 +71,28 @@ TEST_F(FamilyPathTest, OneSetFamilyIsTheFixedGait) {
   EXPECT_EQ(a.reached, b.reached);
 }
 
+// With retries a missed waypoint is swum for again from where its finish line was crossed, and only
+// then does the path hand over; without, it hands over at once (the graph's rule).
+TEST_F(FamilyPathTest, AMissedWaypointIsRetriedWhenAsked) {
+  const TaskSpec p = path({{1.0, 0.0}, {1.6, 1.0}});
+  const std::vector<SegmentPolicy> fixed(2, SegmentPolicy(straightGait(), nullptr));
+  const PathRunResult strict = runPath(*sim_, p, fixed, false);
+  ASSERT_EQ(strict.segments.size(), 2u);
+  ASSERT_EQ(strict.segments[1].reason, DoneReason::kPassedTarget);
+  EXPECT_EQ(strict.retries, 0);
+  const PathRunResult again = runPath(*sim_, p, fixed, true, ServoMuxConfig{}, 2);
+  // The straight gait swims on away from waypoint 1: the retry ends at the time limit, the path with it.
+  ASSERT_EQ(again.segment_waypoint, (std::vector<int>{0, 1, 1}));
+  EXPECT_EQ(again.retries, 1);
+  EXPECT_EQ(again.segments[1].reason, DoneReason::kPassedTarget);
+  EXPECT_EQ(again.segments[2].reason, DoneReason::kTimeLimit);
+  EXPECT_EQ(again.segments[1].energy_j, strict.segments[1].energy_j);  // the same swim up to the miss
+  EXPECT_GT(again.duration_s, strict.duration_s);
+  EXPECT_FALSE(again.success);
+  EXPECT_EQ(again.reached, 1);
+  EXPECT_THROW(runPath(*sim_, p, fixed, false, ServoMuxConfig{}, -1), std::invalid_argument);
+}
+
 TEST_F(FamilyPathTest, BadPathsAndFamiliesAreRefused) {
   EXPECT_THROW(runFamilyPath(*sim_, family(), path({}), false), TaskError);
   EXPECT_THROW(runFamilyPath(*sim_, family(), path({{1.0, 0.0}, {1.05, 0.0}}), false), TaskError);

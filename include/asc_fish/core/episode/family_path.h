@@ -17,9 +17,10 @@ namespace asc_fish {
 std::function<std::optional<CpgParams>(const FishState&, const Eigen::Vector2d&)> familyCpgHook(
     const BearingFamily& family);
 
-// `path` as for runPath (validated; TaskError naming what is wrong); one waypoint is a single target.
+// `path` and retries_after_miss as for runPath (validated; TaskError naming what is wrong); one
+// waypoint is a single target.
 PathRunResult runFamilyPath(const FishSim& sim, const BearingFamily& family, const TaskSpec& path,
-                            bool record_trajectory);
+                            bool record_trajectory, int retries_after_miss = 0);
 
 // The family's random paths (docs/family.md): 3-5 waypoints from rest at the origin heading +x,
 // legs 1.5-4 m (the random targets' distances), the first leg's bearing and every turn uniform in

@@ -27,10 +27,15 @@ struct SegmentPolicy {
 };
 
 struct PathRunResult {
-  std::vector<EpisodeMetrics> segments;  // one per segment run (fewer than the waypoints if it ended early)
+  // One per segment run (fewer than the waypoints if it ended early; a retried waypoint has one per attempt).
+  std::vector<EpisodeMetrics> segments;
+  std::vector<int> segment_waypoint;     // the waypoint each segment swam for
+  int retries = 0;                       // segments that swam again for a missed waypoint
   int reached = 0;                       // waypoints reached within the reach radius
   bool success = false;                  // every waypoint reached
-  double max_deviation_pct = 0.0;        // the worst segment's final deviation (its own leg)
+  // The worst waypoint's final deviation: its end distance to the waypoint over its leg (for a
+  // retried waypoint, its last attempt's end over its first attempt's leg).
+  double max_deviation_pct = 0.0;
   double energy_j = 0.0;
   double progress_m = 0.0;               // summed over segments
   double energy_per_m = 0.0;             // energy_j / progress_m (+inf when no progress)
@@ -46,8 +51,13 @@ struct PathRunResult {
 
 // `path` is the path task (start, waypoints, reach radius, time limit per segment, reward); one
 // policy per waypoint. Throws TaskError for a bad path, std::invalid_argument for a policy count
-// that is not the waypoints'.
+// that is not the waypoints' or retries_after_miss < 0.
+// retries_after_miss: how often a missed waypoint (its finish line crossed outside the reach radius)
+// is swum for again, a new segment for the same waypoint from where the line was crossed (its leg
+// and finish line from there), before the path hands over to the next; 0 is the graph's rule
+// (fish_goal's WaypointFollower hands over at once). Each attempt has the path's time limit.
 PathRunResult runPath(const FishSim& sim, const TaskSpec& path, const std::vector<SegmentPolicy>& policies,
-                      bool record_trajectory, const ServoMuxConfig& mux = ServoMuxConfig{});
+                      bool record_trajectory, const ServoMuxConfig& mux = ServoMuxConfig{},
+                      int retries_after_miss = 0);
 
 }  // namespace asc_fish
