@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <set>
+#include <utility>
 
 namespace asc_fish {
 namespace {
@@ -15,12 +17,13 @@ const std::string kConfig = std::string(ASC_FISH_SOURCE_DIR) + "/config/";
 
 CpgParams straightGait() { return loadCpgParams(kConfig + "cpg_hand_gait.yaml"); }
 
-// The hand gait, and a left turn of it (bearing_family_test's), alone from 0.5 rad.
+// Straight, and alone from 0.5 rad a left turn: the hand gait slower with its offsets at -0.1 rad.
 BearingFamily family() {
-  CpgParams left = straightGait();
-  left.offset = JointVector::Constant(-0.1);
-  left.frequency = JointVector::Constant(1.3);
-  return twoSetFamily(straightGait(), left, 0.5);
+  BearingFamily f;
+  f.sets = {{0.0, straightGait()}, {0.5, straightGait()}};
+  f.sets[1].params.offset.setConstant(-0.1);
+  f.sets[1].params.frequency.setConstant(1.3);
+  return f;
 }
 
 TaskSpec path(std::vector<Eigen::Vector2d> waypoints) {
@@ -140,30 +143,21 @@ TEST(FamilyRandomPaths, BadOptionsAreRefusedNamingThem) {
   };
   const RandomPathOptions good = familyRandomPathOptions();
   EXPECT_NO_THROW(validateRandomPathOptions(good));
-  RandomPathOptions o = good;
-  o.waypoints_min = 0;
-  refused(o, "--waypoints");
-  o = good;
-  o.waypoints_max = 2;
-  refused(o, "--waypoints");
-  o = good;
-  o.leg_min = 0.05;  // within the reach radius
-  refused(o, "--legs");
-  o = good;
-  o.leg_max = NAN;
-  refused(o, "--legs");
-  o = good;
-  o.max_turn = 4.0;
-  refused(o, "--turn");
-  o = good;
-  o.first_bearing = -0.1;
-  refused(o, "--bearing");
-  o = good;
-  o.reach_radius = 0.0;
-  refused(o, "--reach");
-  o = good;
-  o.time_limit = -1.0;
-  refused(o, "--time-limit");
+  const std::vector<std::pair<std::function<void(RandomPathOptions&)>, std::string>> bad = {
+      {[](RandomPathOptions& o) { o.waypoints_min = 0; }, "--waypoints"},
+      {[](RandomPathOptions& o) { o.waypoints_max = 2; }, "--waypoints"},
+      {[](RandomPathOptions& o) { o.leg_min = 0.05; }, "--legs"},  // within the reach radius
+      {[](RandomPathOptions& o) { o.leg_max = NAN; }, "--legs"},
+      {[](RandomPathOptions& o) { o.max_turn = 4.0; }, "--turn"},
+      {[](RandomPathOptions& o) { o.first_bearing = -0.1; }, "--bearing"},
+      {[](RandomPathOptions& o) { o.reach_radius = 0.0; }, "--reach"},
+      {[](RandomPathOptions& o) { o.time_limit = -1.0; }, "--time-limit"},
+  };
+  for (const auto& [spoil, name] : bad) {
+    RandomPathOptions o = good;
+    spoil(o);
+    refused(o, name);
+  }
 }
 
 }  // namespace
