@@ -72,7 +72,10 @@ PathRunResult runPath(const FishSim& sim, const TaskSpec& path, const std::vecto
     const bool retry = handed_over && r.end && m.reason == DoneReason::kPassedTarget && retries < retries_after_miss;
     // A waypoint's deviation is that of its last attempt, its end distance over the first attempt's
     // leg (a retry's own leg is short).
-    if (!retry) out.max_deviation_pct = std::max(out.max_deviation_pct, m.deviation_pct * leg / first_leg);
+    if (!retry) {
+      const double dev = retries == 0 ? m.deviation_pct : m.deviation_pct * leg / first_leg;
+      out.max_deviation_pct = std::max(out.max_deviation_pct, dev);
+    }
     if (!handed_over || !r.end) break;
     start = r.end;
     pose = start->pose;
