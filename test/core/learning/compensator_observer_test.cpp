@@ -32,6 +32,33 @@ FishState swimming(double t) {
   return s;
 }
 
+// Swimming with a steady sideways drift of the head over ground, and a CPG command that is not zero.
+FishState drifting(double t) {
+  FishState s = swimming(t);
+  s.vy_world = 0.05;
+  return s;
+}
+
+JointVector someCommand() {
+  JointVector cmd;
+  cmd << 0.1, -0.2, 0.3, -0.4;
+  return cmd;
+}
+
+// The course term is paid on the last two entries of a `dim`-entry observation, and a config with
+// that observation and a course weight is valid.
+void expectCourseTermPaid(const std::string& observation, int dim, double error) {
+  Eigen::VectorXd o = Eigen::VectorXd::Zero(dim);
+  o[dim - 2] = std::cos(error);
+  o[dim - 1] = std::sin(error);
+  EXPECT_NEAR(courseShapedReward(0.1, o, 0.5), 0.1 - 0.5 * std::abs(error), 1e-12) << observation;
+  CompensatorConfig cc;
+  cc.observation = observation;
+  cc.obs_dim = dim;
+  cc.course_weight = 0.5;
+  EXPECT_NO_THROW(cc.validate()) << observation;
+}
+
 TEST(CompensatorObserver, HeadingIsTheStatelessObservation) {
   CompensatorObserver o("heading");
   EXPECT_EQ(o.dim(), kCompensatorObsDim);
@@ -93,11 +120,9 @@ TEST(CompensatorObserver, SteerIsTheCourseObservationWithoutJointsOrCpgCommand) 
   CompensatorObserver course("course"), steer("steer");
   EXPECT_EQ(steer.dim(), kSteerObsDim);
   const Eigen::Vector2d target(3.0, 1.0);
-  JointVector cmd;
-  cmd << 0.1, -0.2, 0.3, -0.4;
+  const JointVector cmd = someCommand();
   for (int i = 0; i < 50; ++i) {
-    FishState s = swimming(0.02 * i);
-    s.vy_world = 0.05;
+    FishState s = drifting(0.02 * i);
     s.q << 0.1 * i, 0.2, -0.3, 0.01 * i;
     s.dq << 1.0, -2.0, 3.0, 0.5 * i;
     const Eigen::VectorXd c = course(s, target, cmd);
@@ -114,9 +139,7 @@ TEST(CompensatorObserver, SteerIsTheCourseObservationWithoutJointsOrCpgCommand) 
     still.dq.setZero();
     CompensatorObserver other("steer");
     for (int k = 0; k <= i; ++k) {
-      FishState t = swimming(0.02 * k);
-      t.vy_world = 0.05;
-      if (k == i) t = still;
+      const FishState t = k == i ? still : drifting(0.02 * k);
       const Eigen::VectorXd v = other(t, target, JointVector::Zero());
       if (k == i) {
         EXPECT_EQ(v, o);
@@ -125,15 +148,7 @@ TEST(CompensatorObserver, SteerIsTheCourseObservationWithoutJointsOrCpgCommand) 
   }
   EXPECT_THROW(observationFromCourse(Eigen::VectorXd::Zero(kSteerObsDim), kSteerObsDim), std::invalid_argument);
   EXPECT_THROW(observationFromCourse(Eigen::VectorXd::Zero(kCourseObsDim), 5), std::invalid_argument);
-  Eigen::VectorXd so = Eigen::VectorXd::Zero(kSteerObsDim);
-  so[kSteerObsDim - 2] = std::cos(0.4);
-  so[kSteerObsDim - 1] = std::sin(0.4);
-  EXPECT_NEAR(courseShapedReward(0.1, so, 0.5), 0.1 - 0.2, 1e-12);
-  CompensatorConfig cc;
-  cc.observation = "steer";
-  cc.obs_dim = kSteerObsDim;
-  cc.course_weight = 0.5;
-  EXPECT_NO_THROW(cc.validate());
+  expectCourseTermPaid("steer", kSteerObsDim, 0.4);
 }
 
 // The track observation is what the hand course law reads: the distance and the course error. The
@@ -144,11 +159,9 @@ TEST(CompensatorObserver, TrackIsTheDistanceAndTheCourseErrorOnly) {
   CompensatorObserver course("course"), track("track"), swung("track");
   EXPECT_EQ(track.dim(), kTrackObsDim);
   const Eigen::Vector2d target(3.0, 1.0);
-  JointVector cmd;
-  cmd << 0.1, -0.2, 0.3, -0.4;
+  const JointVector cmd = someCommand();
   for (int i = 0; i < 50; ++i) {
-    FishState s = swimming(0.02 * i);
-    s.vy_world = 0.05;
+    const FishState s = drifting(0.02 * i);
     const Eigen::VectorXd c = course(s, target, cmd);
     const Eigen::VectorXd o = track(s, target, cmd);
     ASSERT_EQ(o.size(), kTrackObsDim);
@@ -166,15 +179,9 @@ TEST(CompensatorObserver, TrackIsTheDistanceAndTheCourseErrorOnly) {
     t.dq << 1.0, -2.0, 3.0, 0.5 * i;
     EXPECT_EQ(swung(t, target, JointVector::Constant(0.3 * i)), o) << "tick " << i;
   }
-  Eigen::VectorXd to = Eigen::VectorXd::Zero(kTrackObsDim);
-  to[kTrackObsDim - 2] = std::cos(-0.4);
-  to[kTrackObsDim - 1] = std::sin(-0.4);
-  EXPECT_NEAR(courseShapedReward(0.1, to, 0.5), 0.1 - 0.2, 1e-12);
+  expectCourseTermPaid("track", kTrackObsDim, -0.4);
   CompensatorConfig cc;
-  cc.observation = "track";
-  cc.obs_dim = kTrackObsDim;
   cc.course_weight = 0.5;
-  EXPECT_NO_THROW(cc.validate());
   cc.observation = "heading";
   cc.obs_dim = kCompensatorObsDim;
   try {
