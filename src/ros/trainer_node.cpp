@@ -67,6 +67,7 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
   else if (energy == "efforts") p.measured_energy = false;
   else r.reject("energy_source", "= '" + energy + "' must be 'measured' (/fish/energy) or 'efforts' (from /fish/joint_states)");
   p.episode_timeout = r.inRange("episode_timeout", 300.0, 1e-3, 86400.0);
+  p.service_wait = r.inRange("service_wait", p.service_wait, 1e-3, 3600.0);
   p.start_tolerance = r.inRange("start_tolerance", p.start_tolerance, 1e-6, 100.0);
   p.tracker_timeout = r.inRange("tracker_timeout", p.tracker_timeout, 1e-6, 10.0);
   if (p.real_fish && p.backend != Backend::kGraph) r.reject("real_fish", "= true needs ~backend graph");
@@ -294,9 +295,16 @@ void TrainerNode::publishTarget(const Eigen::Vector2d& target) {
 template <class Srv>
 bool TrainerNode::call(const std::string& name, Srv& srv, bool required) {
   if (!ros::service::exists(name, false)) {
-    if (required) throw std::runtime_error("service " + name + " is not available");
-    ROS_WARN_THROTTLE(60.0, "trainer: no %s (is the graph running?): skipped", name.c_str());
-    return false;
+    if (!required) {
+      ROS_WARN_THROTTLE(60.0, "trainer: no %s (is the graph running?): skipped", name.c_str());
+      return false;
+    }
+    // roslaunch starts the nodes in no defined order, and a respawned node takes a moment to come back.
+    ROS_WARN("trainer: waiting up to %.0f s (~service_wait) for %s", params_.service_wait, name.c_str());
+    if (!ros::service::waitForService(name, ros::Duration(params_.service_wait))) {
+      throw std::runtime_error("service " + name + " is not available after " + std::to_string(params_.service_wait) +
+                               " s (~service_wait): is the graph running?");
+    }
   }
   if (!ros::service::call(name, srv)) {
     if (required) throw std::runtime_error("call to " + name + " failed");

@@ -69,6 +69,17 @@ class TrainerBadParams(unittest.TestCase):
         self.assert_refused(["train_config", "compensator.observation course", "inproc"], backend="graph",
                             train_config=f.name)
 
+    def test_service_wait_out_of_range(self):
+        self.assert_refused(["service_wait", "0"], service_wait="0.0")
+
+    def test_a_graph_without_its_nodes_is_named_after_the_service_wait(self):
+        # The graph backend waits ~service_wait for a node that is not up yet, then names what is missing.
+        rc, out = trainer_proc.run(30, **self.good(backend="graph", service_wait="1.0"))
+        self.assertEqual(rc, 1, out)
+        # The first service the run needs is sac_compensator's (es0 runs with the compensator off).
+        self.assertIn("waiting up to 1 s (~service_wait) for sac_compensator/set_learning", out)
+        self.assertIn("service sac_compensator/set_learning is not available after 1", out)
+
     def test_threads_out_of_range(self):
         self.assert_refused(["threads", "0"], threads=0)
 

@@ -76,15 +76,22 @@ class TrainerNodeTest(unittest.TestCase):
         self.assertFalse(again.success, "a second start while training must be refused")
 
     def test_trains_publishes_and_writes_results(self):
-        self.start()
+        # ~autostarted: the trainer started on its own before the graph's nodes were up
+        # (trainer_graph_late.test); it waited for them and trained as if they had been first.
+        if not rospy.get_param("~autostarted", False):
+            self.start()
         last = self.wait_done(240.0)  # wall s: CI may share the two cores
         self.assertIsNotNone(last, "no final /trainer/status")
         self.assertEqual(last.state, "done")
         self.assertEqual(last.backend, rospy.get_param("~backend"))
+        self.assertEqual(last.episode, PLANNED)
+        self.assert_statuses_and_target()
+        self.assert_results()
+
+    def assert_statuses_and_target(self):
         with self.lock:
             running = [s for s in self.statuses if s.state == "running"]
             targets = list(self.targets)
-            max_x = self.max_x
         # One status per ES generation (3) and per compensator episode (2).
         self.assertGreaterEqual(len(running), 5, [s.episode for s in running])
         episodes = [s.episode for s in running]
@@ -94,13 +101,13 @@ class TrainerNodeTest(unittest.TestCase):
         self.assertEqual({s.module for s in running}, {"cpg", "compensator"})
         self.assertEqual([s.phase for s in running][0], "es0")
         self.assertIn("sac1", [s.phase for s in running])
-        self.assertEqual(last.episode, PLANNED)
 
         self.assertTrue(targets, "no /fish/target")
         self.assertEqual(targets[-1].header.frame_id, "world")
         self.assertAlmostEqual(targets[-1].point.x, 0.5)
         self.assertAlmostEqual(targets[-1].point.y, 0.0)
 
+    def assert_results(self):
         with open(os.path.join(self.dir, "summary.json")) as f:
             summary = json.load(f)
         self.assertEqual(summary["episodes"], PLANNED)
@@ -114,7 +121,8 @@ class TrainerNodeTest(unittest.TestCase):
         self.assertEqual(rows[0]["phase"], "es0")
         self.assertEqual(rows[-1]["phase"], "es1")
         # Episodes ran through the graph (inproc: the demonstrations): the simulated fish swam.
-        self.assertGreater(max_x, 0.2)
+        with self.lock:
+            self.assertGreater(self.max_x, 0.2)
         if rospy.get_param("~backend") == "graph":
             # Each episode's energy is the simulator's own integral at the episode's last tick (the
             # sim resets it to 0), not the 50 Hz estimate from the joint states (about 25 % low).

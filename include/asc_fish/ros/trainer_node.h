@@ -64,6 +64,7 @@ class TrainerNode : public SerialBackend {
     // efforts (integrated from /fish/joint_states at the tick rate; default with real_fish)
     bool measured_energy = true;
     double episode_timeout = 300.0; // ~episode_timeout: wall s for one graph episode, (0, 86400]
+    double service_wait = 30.0;     // ~service_wait: wall s a needed graph service may take to appear, (0, 3600]
     // What the files above hold, loaded and validated.
     TaskSpec task;
     TrainConfig config;
