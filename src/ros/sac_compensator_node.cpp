@@ -94,16 +94,18 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : params_(readParams(pnh)) {
   if (!params_.policy_file.empty()) waitForFile(params_.policy_file, params_.file_wait);
   CompensatorConfig& c = params_.compensator;
-  if (c.observation.empty()) {
-    c.observation = "heading";
-    if (!params_.policy_file.empty()) {
-      try {
-        c.observation = observationForDim(readPolicyFile(params_.policy_file).obs_dim);
-      } catch (const std::exception& e) {
-        throw std::invalid_argument("parameter ~policy_file = " + params_.policy_file + " cannot be loaded: " + e.what());
-      }
+  if (!params_.policy_file.empty()) {
+    // The mirror is the policy's own (its file holds it), never a parameter of the node.
+    try {
+      const PolicyFileContents f = readPolicyFile(params_.policy_file);
+      if (c.observation.empty()) c.observation = observationForDim(f.obs_dim);
+      // (A file of another observation is refused by load() below, naming the sizes.)
+      if (f.obs_dim == observationDim(c.observation)) c.mirror = f.mirror;
+    } catch (const std::exception& e) {
+      throw std::invalid_argument("parameter ~policy_file = " + params_.policy_file + " cannot be loaded: " + e.what());
     }
   }
+  if (c.observation.empty()) c.observation = "heading";
   c.obs_dim = observationDim(c.observation);
   compensator_ = makeCompensator(c);
   observer_ = CompensatorObserver("course");
@@ -426,20 +428,23 @@ void SacCompensatorNode::loadPolicyOfItsObservation(const std::string& path) {
   // A policy file names its observation by its obs_dim, and a trainer in process may push one of
   // another observation than this node started with (train.launch task:=task1 trains "track"):
   // acting, the node takes the file's. Learning, it refuses: its buffer holds its own observation.
-  const int obs_dim = readPolicyFile(path).obs_dim;
+  // The same for the file's mirror (CompensatorConfig::mirror).
+  const PolicyFileContents f = readPolicyFile(path);
   CompensatorConfig& c = params_.compensator;
-  if (obs_dim == c.obs_dim) {
+  if (f.obs_dim == c.obs_dim && f.mirror == c.mirror) {
     compensator_->load(path);
     return;
   }
-  const std::string observation = observationForDim(obs_dim);
+  const std::string observation = observationForDim(f.obs_dim);
   if (learning_) {
-    throw std::runtime_error("policy file " + path + " has the " + observation + " observation; this node learns with " +
-                             c.observation);
+    throw std::runtime_error("policy file " + path + " has the " + observation + " observation" +
+                             (f.mirror.empty() ? "" : " and a mirror") + "; this node learns with " + c.observation +
+                             (c.mirror.empty() ? "" : " and a mirror"));
   }
   CompensatorConfig next = c;
   next.observation = observation;
-  next.obs_dim = obs_dim;
+  next.obs_dim = f.obs_dim;
+  next.mirror = f.mirror;
   std::unique_ptr<Compensator> other = makeCompensator(next);
   other->load(path);  // a file that does not fit leaves the node as it was
   compensator_ = std::move(other);

@@ -252,6 +252,19 @@ TEST_F(SacCompensatorNodeTest, ServicesSaveLoadAndToggleLearning) {
   const auto tracked = tick(212.0);
   expectWellFormed(tracked);
   EXPECT_FALSE(allZero(tracked));
+  // The same network odd under the mirror (CompensatorConfig::mirror; the file holds it): the node
+  // acts with the file's mirror, so the same input gives another output than the plain network's.
+  sendFresh(212.25);
+  ASSERT_EQ(tick(212.25).position, tracked.position) << "the track input is not steady";
+  asc_fish::CompensatorConfig odd = track;
+  odd.mirror = asc_fish::mirrorSigns("track");
+  asc_fish::makeCompensator(odd)->save(track_fp.request.path);
+  ASSERT_TRUE(ros::service::call("/sac_compensator/load_policy", track_fp));
+  EXPECT_TRUE(track_fp.response.success) << track_fp.response.message;
+  sendFresh(212.5);
+  const auto mirrored = tick(212.5);
+  expectWellFormed(mirrored);
+  EXPECT_NE(mirrored.position, tracked.position) << "the policy's mirror was not applied";
   sb.request.data = true;
   ASSERT_TRUE(ros::service::call("/sac_compensator/set_learning", sb));
   ASSERT_TRUE(ros::service::call("/sac_compensator/load_policy", fp));

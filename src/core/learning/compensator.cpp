@@ -58,6 +58,12 @@ void CompensatorConfig::validate() const {
             "initial_log_std", toText(*initial_log_std), "in [-5, 2], the range log sigma is clamped to");
     require(algorithm == "sac", "initial_log_std", toText(*initial_log_std), "unset unless algorithm is sac");
   }
+  if (!mirror.empty()) {
+    require(static_cast<int>(mirror.size()) == obs_dim, "mirror", toText(mirror.size()) + " signs",
+            "one sign per observation entry (obs_dim " + toText(obs_dim) + ")");
+    for (double m : mirror) require(m == 1.0 || m == -1.0, "mirror", toText(m), "+1 or -1");
+    require(algorithm == "sac", "mirror", toText(mirror.size()) + " signs", "unset unless algorithm is sac");
+  }
   require(std::isfinite(exploration_noise) && exploration_noise >= 0.0, "exploration_noise",
           toText(exploration_noise), "finite and >= 0");
 }
@@ -88,19 +94,22 @@ std::unique_ptr<Compensator> makeCompensator(const CompensatorConfig& config) {
 std::string policyFileBytes(const PolicyFileContents& c) {
   BinaryWriter w;
   w.putBytes(std::string(kMagic, sizeof(kMagic)));
-  // A tanh policy is written as version 1, byte for byte what earlier builds wrote and read.
+  // A policy is written in the lowest version that holds it: a tanh one without a mirror is version
+  // 1, byte for byte what earlier builds wrote and read.
   const bool tanh = c.activation == "tanh";
-  w.put(tanh ? std::uint32_t{1} : kPolicyFileVersion);
+  const std::uint32_t version = !c.mirror.empty() ? 3 : tanh ? 1 : 2;
+  w.put(version);
   w.put(static_cast<std::uint32_t>(c.algorithm.size()));
   w.putBytes(c.algorithm);
   w.put(static_cast<std::uint32_t>(c.obs_dim));
   w.put(static_cast<std::uint32_t>(c.act_dim));
   w.put(static_cast<std::uint32_t>(c.hidden_sizes.size()));
   for (int h : c.hidden_sizes) w.put(static_cast<std::uint32_t>(h));
-  if (!tanh) {
+  if (version >= 2) {
     w.put(static_cast<std::uint32_t>(c.activation.size()));
     w.putBytes(c.activation);
   }
+  if (version >= 3) w.putArray(c.mirror.data(), c.mirror.size());
   w.put(c.action_scale);
   w.putArray(c.values.data(), c.values.size());
   return w.finish();
@@ -121,8 +130,8 @@ PolicyFileContents parsePolicyFile(const std::string& bytes, const std::string& 
     r.fail("is not an asc_fish policy (bad magic)");
   }
   const auto version = r.get<std::uint32_t>("the version");
-  if (version != 1 && version != kPolicyFileVersion) {
-    r.fail("has format version " + toText(version) + "; this build reads versions 1 and " + toText(kPolicyFileVersion));
+  if (version < 1 || version > kPolicyFileVersion) {
+    r.fail("has format version " + toText(version) + "; this build reads versions 1 to " + toText(kPolicyFileVersion));
   }
   PolicyFileContents c;
   const auto name_len = r.get<std::uint32_t>("the algorithm name");
@@ -140,6 +149,7 @@ PolicyFileContents parsePolicyFile(const std::string& bytes, const std::string& 
     if (act_len > 16) r.fail("is corrupted (activation)");
     c.activation = r.bytes(act_len, "the activation");
   }
+  if (version >= 3) c.mirror = r.getArray<double>("the mirror");
   c.action_scale = r.get<double>("action_scale");
   c.values = r.getArray<double>("the values");
   r.verifyChecksum();
@@ -174,6 +184,14 @@ void checkPolicyMatches(const PolicyFileContents& c, const CompensatorConfig& co
     throw std::runtime_error("policy file " + path + " holds " + c.activation + " networks; this compensator's are " +
                              config.activation);
   }
+  if (c.mirror != config.mirror) {
+    const auto odd = [](const std::vector<double>& m) {
+      std::string s = m.empty() ? "no mirror" : "mirror [";
+      for (std::size_t i = 0; i < m.size(); ++i) s += (i ? "," : "") + toText(m[i]) + (i + 1 == m.size() ? "]" : "");
+      return s;
+    };
+    throw std::runtime_error("policy file " + path + " has " + odd(c.mirror) + "; this compensator has " + odd(config.mirror));
+  }
   if (std::abs(c.action_scale - config.action_scale) > 1e-12 * config.action_scale) {
     throw std::runtime_error("policy file " + path + " was trained with action scale " +
                              toText(c.action_scale) + "; this compensator uses " +
@@ -193,6 +211,7 @@ PolicyFileContents policyContents(const std::string& algorithm, const Compensato
   c.act_dim = config.act_dim;
   c.hidden_sizes = config.hidden_sizes;
   c.activation = config.activation;
+  c.mirror = config.mirror;
   c.action_scale = config.action_scale;
   c.values = std::move(values);
   return c;

@@ -106,6 +106,13 @@ Eigen::VectorXd observationFromCourse(const Eigen::VectorXd& course_observation,
   return {};
 }
 
+std::vector<double> mirrorSigns(const std::string& observation) {
+  Eigen::VectorXd course = -Eigen::VectorXd::Ones(kCourseObsDim);
+  for (int i : {0, 1, 3, 18}) course(i) = 1.0;  // distance, cos of the heading error, forward speed, cos of the course error
+  const Eigen::VectorXd s = observationFromCourse(course, observationDim(observation));
+  return std::vector<double>(s.data(), s.data() + s.size());
+}
+
 CompensatorObserver::CompensatorObserver(const std::string& observation)
     : dim_(observationDim(observation)), course_(dim_ != kCompensatorObsDim) {}
 

@@ -21,6 +21,8 @@ SacT<S>::SacT(const CompensatorConfig& config)
       actor_(this->network(config.obs_dim, 2 * config.act_dim)),
       q1_(this->network(config.obs_dim + config.act_dim, 1)),
       q2_(this->network(config.obs_dim + config.act_dim, 1)) {
+  mirror_ = Eigen::Map<const Eigen::VectorXd>(config.mirror.data(), static_cast<Eigen::Index>(config.mirror.size()))
+                .template cast<S>();
   actor_.initialise(rng_);
   if (config.initial_log_std) {
     // The last layer's log-sigma rows: no weights, the bias the given value (before the critics
@@ -47,9 +49,27 @@ double SacT<S>::alpha() const {
 }
 
 template <typename S>
-void SacT<S>::policyForward(const Matrix& obs, const Matrix& eps, PolicyWork& w) {
-  const Matrix& out = actor_.forward(obs, w.cache);
+const typename SacT<S>::Matrix& SacT<S>::actorOutput(const Matrix& obs, PolicyWork& w) {
+  if (mirror_.size() == 0) return actor_.forward(obs, w.cache);
+  // The network sees o and its mirror M o side by side; the mean is the odd part of its mean
+  // output, the log sigma the even part of its log sigma output.
+  const Eigen::Index n = obs.cols();
   const int a = act_dim_;
+  w.both.resize(obs.rows(), 2 * n);
+  w.both.leftCols(n) = obs;
+  w.both.rightCols(n) = mirror_.asDiagonal() * obs;
+  const Matrix& out = actor_.forward(w.both, w.cache);
+  w.odd.resize(2 * a, n);
+  w.odd.topRows(a) = S(0.5) * (out.topLeftCorner(a, n) - out.topRightCorner(a, n));
+  w.odd.bottomRows(a) = S(0.5) * (out.bottomLeftCorner(a, n) + out.bottomRightCorner(a, n));
+  return w.odd;
+}
+
+template <typename S>
+void SacT<S>::policyForward(const Matrix& obs, const Matrix& eps, PolicyWork& w) {
+  const Matrix& out = actorOutput(obs, w);
+  const int a = act_dim_;
+  w.raw = &out;
   w.log_std = out.bottomRows(a).cwiseMax(S(kLogStdMin)).cwiseMin(S(kLogStdMax));
   w.std = w.log_std.array().exp();
   w.u = out.topRows(a).array() + w.std.array() * eps.array();
@@ -147,12 +167,22 @@ double SacT<S>::actorLoss(const Matrix& obs, const Matrix& eps, Vector* grad_act
   auto du = d_actor_.topRows(a);
   du = (S(2) * alpha_now * inv_n) * w.y.array() +
        d_action_.array() * (S(1) - w.y.array().square());
-  const auto raw_log_std = w.cache.output().bottomRows(a).array();
+  const auto raw_log_std = w.raw->bottomRows(a).array();
   const auto inside = (raw_log_std >= S(kLogStdMin)) && (raw_log_std <= S(kLogStdMax));
   d_actor_.bottomRows(a) =
       inside.select(du.array() * w.std.array() * eps.array() - alpha_now * inv_n, S(0));
   grad_actor->setZero(actor_.numParams());
-  actor_.backward(w.cache, d_actor_, grad_actor, nullptr);
+  if (mirror_.size() == 0) {
+    actor_.backward(w.cache, d_actor_, grad_actor, nullptr);
+    return loss;
+  }
+  // Through the odd and even parts (actorOutput) back to the two halves of the network's batch.
+  d_both_.resize(2 * a, 2 * n);
+  d_both_.topLeftCorner(a, n) = S(0.5) * d_actor_.topRows(a);
+  d_both_.topRightCorner(a, n) = S(-0.5) * d_actor_.topRows(a);
+  d_both_.bottomLeftCorner(a, n) = S(0.5) * d_actor_.bottomRows(a);
+  d_both_.bottomRightCorner(a, n) = S(0.5) * d_actor_.bottomRows(a);
+  actor_.backward(w.cache, d_both_, grad_actor, nullptr);
   return loss;
 }
 

@@ -57,6 +57,7 @@ void TrainConfig::validate() const {
 
 TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origin) {
   TrainConfig c;
+  bool mirror = false;  // compensator.mirror: the signs follow from the observation, read below
   c.compensator.obs_dim = kCompensatorObsDim;
   c.compensator.act_dim = kNumJoints;
   if (!node || !node.IsMap()) throw std::invalid_argument(origin + ": a training config must be a YAML map");
@@ -98,7 +99,7 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
     const std::string where = origin + ": compensator";
     refuseUnknownKeys<std::invalid_argument>(k, {"algorithm", "k_l", "hidden", "lr", "batch_size", "gamma", "tau", "update_after",
                       "random_steps", "initial_alpha", "auto_alpha", "target_entropy", "initial_log_std", "exploration_noise",
-                      "buffer_capacity", "observation", "course_weight"},
+                      "buffer_capacity", "observation", "course_weight", "mirror"},
                   where);
     read(k, "algorithm", &c.compensator.algorithm, where);
     read(k, "k_l", &c.compensator.action_scale, where);
@@ -121,11 +122,20 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
     read(k, "buffer_capacity", &c.compensator.buffer_capacity, where);
     read(k, "observation", &c.compensator.observation, where);
     read(k, "course_weight", &c.compensator.course_weight, where);
+    read(k, "mirror", &mirror, where);
   }
   c.setSeed(c.seed);
   c.setThreads(c.threads);
   c.validate();
   c.compensator.obs_dim = observationDim(c.compensator.observation);
+  if (mirror) {
+    c.compensator.mirror = mirrorSigns(c.compensator.observation);
+    try {
+      c.compensator.validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(origin + ": compensator.mirror: " + e.what());
+    }
+  }
   return c;
 }
 
@@ -188,6 +198,7 @@ YAML::Node trainConfigToYaml(const TrainConfig& c) {
   comp["target_entropy"] = k.target_entropy;
   // Only when set, as verify_worlds: earlier runs' fingerprints stay as they were.
   if (k.initial_log_std) comp["initial_log_std"] = *k.initial_log_std;
+  if (!k.mirror.empty()) comp["mirror"] = k.mirror;
   comp["exploration_noise"] = k.exploration_noise;
   comp["seed"] = k.seed;
   n["compensator"] = comp;

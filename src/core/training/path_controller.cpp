@@ -100,6 +100,7 @@ std::unique_ptr<Compensator> loadPolicyCompensator(const std::string& path) {
   cc.act_dim = kNumJoints;
   cc.hidden_sizes = f.hidden_sizes;
   cc.activation = f.activation;
+  cc.mirror = f.mirror;
   cc.action_scale = f.action_scale;
   std::unique_ptr<Compensator> p = makeCompensator(cc);
   p->load(path);

@@ -270,3 +270,50 @@ TEST(CourseFeedback, SteersTowardsTheTargetOnTheCourseWithinItsLimit) {
 
 }  // namespace
 }  // namespace asc_fish
+
+namespace asc_fish {
+namespace {
+
+// The fish's left-right mirror (y -> -y): a state and its command mirrored.
+FishState mirrored(FishState s) {
+  s.pose = {s.pose.x, -s.pose.y, -s.pose.yaw};
+  s.vy_world = -s.vy_world;
+  s.yaw_rate = -s.yaw_rate;
+  s.v_lateral = -s.v_lateral;
+  s.q = -s.q;
+  s.dq = -s.dq;
+  s.tau = -s.tau;
+  return s;
+}
+
+// mirrorSigns is the mirror of what each observation is built from: a stream of states and its
+// mirror image give observations that differ by exactly those signs, tick by tick (the course
+// filter included), for every observation.
+TEST(MirrorSigns, AreTheSignsOfTheMirroredFishsObservation) {
+  for (const std::string observation : {"heading", "course", "steer", "track"}) {
+    const std::vector<double> signs = mirrorSigns(observation);
+    ASSERT_EQ(static_cast<int>(signs.size()), observationDim(observation)) << observation;
+    const Eigen::Map<const Eigen::VectorXd> m(signs.data(), static_cast<Eigen::Index>(signs.size()));
+    CompensatorObserver plain(observation), mirror(observation);
+    const Eigen::Vector2d target(3.0, 1.0), target_m(3.0, -1.0);
+    int flips = 0;
+    for (int k = 0; k < 100; ++k) {
+      FishState s = drifting(0.02 * k);
+      s.yaw_rate = 0.3 * std::cos(0.1 * k);
+      s.v_lateral = 0.02;
+      s.q << 0.1, -0.05, 0.2, 0.01 * k;
+      s.dq << 1.0, 2.0, -3.0, 0.5;
+      const JointVector cmd = someCommand();
+      const Eigen::VectorXd o = plain(s, target, cmd);
+      const Eigen::VectorXd om = mirror(mirrored(s), target_m, -cmd);
+      ASSERT_TRUE(om.isApprox(m.cwiseProduct(o), 1e-12)) << observation << " tick " << k << "\n"
+                                                          << o.transpose() << "\n" << om.transpose();
+      for (Eigen::Index i = 0; i < o.size(); ++i) flips += m[i] < 0 && std::abs(o[i]) > 1e-3;
+    }
+    EXPECT_GT(flips, 0) << observation << ": no flipped entry was ever non-zero";
+  }
+  EXPECT_THROW(mirrorSigns("sonar"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace asc_fish

@@ -121,9 +121,9 @@ TEST_P(PolicyFileTest, RefusesWrongVersionTruncatedAndCorruptedFiles) {
   ASSERT_GT(bytes.size(), 100u);
 
   std::string v = bytes;
-  v[8] = 3;  // the version field follows the 8-byte magic
+  v[8] = 4;  // the version field follows the 8-byte magic
   writeBytes(bad, v);
-  expectRefused(*c, bad, "format version 3");
+  expectRefused(*c, bad, "format version 4");
 
   std::string magic = bytes;
   magic[0] = 'X';
@@ -253,6 +253,37 @@ TEST_P(PolicyFileTest, TheActivationIsRecordedAndChecked) {
   EXPECT_THROW(makeCompensator(relu), std::invalid_argument);
   std::remove(path.c_str());
   std::remove(tanh_path.c_str());
+}
+
+}  // namespace
+}  // namespace asc_fish
+
+namespace asc_fish {
+namespace {
+
+// A mirrored actor's policy is version 3, holds its mirror, and loads only into a compensator with
+// the same mirror: a plain policy would act differently on the same observation.
+TEST(PolicyFile, TheMirrorIsRecordedAndChecked) {
+  CompensatorConfig odd = fishConfig("sac");
+  odd.mirror = std::vector<double>(static_cast<std::size_t>(odd.obs_dim), 1.0);
+  odd.mirror[2] = -1.0;
+  auto trained = makeCompensator(odd);
+  trainABit(*trained);
+  const std::string path = tempPath("sac_mirror");
+  trained->save(path);
+  EXPECT_EQ(readBytes(path)[8], 3);
+  EXPECT_EQ(readPolicyFile(path).mirror, odd.mirror);
+  auto loaded = makeCompensator(odd);
+  loaded->load(path);
+  EXPECT_TRUE(loaded->act(probe(), true).isApprox(trained->act(probe(), true), 1e-12));
+  auto plain = makeCompensator(fishConfig("sac"));
+  expectRefused(*plain, path, "has mirror [");
+  const std::string plain_path = tempPath("sac_plain");
+  plain->save(plain_path);
+  EXPECT_EQ(readBytes(plain_path)[8], 1);
+  expectRefused(*loaded, plain_path, "has no mirror");
+  std::remove(path.c_str());
+  std::remove(plain_path.c_str());
 }
 
 }  // namespace

@@ -78,6 +78,25 @@ TEST_F(SacLossGradient, ActorLossGradientThroughQAndLogProbMatchesFiniteDifferen
   EXPECT_GT((g - g_q_only).norm(), 1e-3);
 }
 
+// The mirrored actor's gradient runs through its odd mean and even log sigma to both halves of the
+// network's batch [o, M o]: checked the same way, with a mirror that flips one entry.
+TEST(Sac, ActorLossGradientOfAMirroredActorMatchesFiniteDifferences) {
+  CompensatorConfig c = smallConfig();
+  c.mirror = {1.0, -1.0, 1.0};
+  SacD sac(c);
+  sac.setLogAlpha(std::log(0.3));
+  Rng rng(9);
+  const SacD::Batch batch = randomBatch(3, 2, 7, rng);
+  const Eigen::MatrixXd eps = normals(2, 7, rng);
+  sac.q1Net().params() *= 3.0;
+  sac.q2Net().params() *= 2.0;
+  Eigen::VectorXd g;
+  sac.actorLoss(batch.obs, eps, &g, nullptr);
+  EXPECT_GT(g.norm(), 1e-3);
+  expectGradientMatches(sac.actorNet().params(), g,
+                        [&] { return sac.actorLoss(batch.obs, eps, nullptr, nullptr); }, "mirrored actor");
+}
+
 TEST(Sac, TemperatureLossGradientMatchesFiniteDifferences) {
   SacD sac(smallConfig());
   SacD::RowVector log_prob(5);
@@ -200,6 +219,73 @@ TEST(Sac, InitialLogStdSetsTheFirstSpreadAndNothingElse) {
   }
   // The critics are drawn as without it: the same random stream after the actor.
   EXPECT_EQ(narrow.q1Net().params(), wide.q1Net().params());
+}
+
+// Odd under the mirror: the mirrored observation's action is the action negated, for the mean and
+// for a sample with the noise negated, with the same log-probability; on the mirror's fixed points
+// (the entry it flips at 0) the mean is 0. Learning keeps it so. Without a mirror it is not odd.
+TEST(Sac, AMirroredActorIsOddAndStaysOddWhileLearning) {
+  CompensatorConfig c = smallConfig();
+  c.mirror = {1.0, -1.0, 1.0};
+  c.initial_log_std = -1.0;  // not the clamp's edge, so the spread is the network's
+  Sac sac(c);
+  Rng rng(11);
+  const auto expectOdd = [&](const char* when) {
+    for (int trial = 0; trial < 20; ++trial) {
+      Eigen::Matrix<float, 3, 1> o;
+      for (int k = 0; k < 3; ++k) o[k] = static_cast<float>(2.0 * rng.normal());
+      const Eigen::Matrix<float, 3, 1> m(o[0], -o[1], o[2]);
+      Eigen::MatrixXf eps(2, 1);
+      rng.fillNormal(eps);
+      Eigen::MatrixXf y, ym;
+      Sac::RowVector lp, lpm;
+      sac.samplePolicy(o, eps, &y, &lp);
+      sac.samplePolicy(m, -eps, &ym, &lpm);
+      EXPECT_LT((y + ym).cwiseAbs().maxCoeff(), 1e-6) << when;
+      EXPECT_NEAR(lp[0], lpm[0], 1e-4) << when;
+      const Eigen::Vector3d on_course(o[0], 0.0, o[2]);
+      EXPECT_LT(sac.act(on_course, true).cwiseAbs().maxCoeff(), 1e-8) << when;
+      EXPECT_GT(sac.act(o.cast<double>(), true).cwiseAbs().maxCoeff(), 1e-6) << when << ": the mean is not all zero";
+    }
+  };
+  expectOdd("untrained");
+  for (int i = 0; i < 60; ++i) {
+    Eigen::VectorXd o(3), next(3);
+    for (int k = 0; k < 3; ++k) {
+      o[k] = rng.normal();
+      next[k] = rng.normal();
+    }
+    sac.observe(o, sac.act(o, false), o[1], next, false);
+    sac.update();
+  }
+  ASSERT_GT(sac.updates(), 0);
+  expectOdd("after learning");
+
+  Sac plain(smallConfig());
+  const Eigen::Vector3d o(0.3, 0.7, -0.4), m(0.3, -0.7, -0.4);
+  EXPECT_GT((plain.act(o, true) + plain.act(m, true)).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST(Sac, RefusesABadMirrorNamingIt) {
+  for (const std::vector<double>& bad : {std::vector<double>{1.0, -1.0}, std::vector<double>{1.0, 0.5, -1.0}}) {
+    CompensatorConfig c = smallConfig();
+    c.mirror = bad;
+    try {
+      Sac s(c);
+      FAIL() << "a mirror of " << bad.size() << " signs was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), testing::HasSubstr("mirror"));
+    }
+  }
+  CompensatorConfig c = smallLearnerConfig("ddpg");
+  c.mirror = {1.0, -1.0, 1.0};
+  try {
+    makeCompensator(c);
+    FAIL() << "a mirror was accepted for ddpg";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("mirror"));
+    EXPECT_THAT(e.what(), testing::HasSubstr("unset unless algorithm is sac"));
+  }
 }
 
 TEST(Sac, RefusesAnInitialLogStdOutsideItsClampOrForDdpg) {

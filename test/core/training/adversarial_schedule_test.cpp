@@ -78,6 +78,11 @@ TEST(AdversarialSchedule, BadConfigsAreRefusedNamingTheField) {
   refused("{es0_search: cma}", "es0_search = 'cma'");
   refused("{es: {optimizer: cma}}", "unknown key 'optimizer'");
   refused("{es0_search: scan, es0_generations: 3}", "es0_generations");
+  refused("{compensator: {algorithm: ddpg, mirror: true}}", "compensator.mirror");
+  refused("{compensator: {mirror: maybe}}", "mirror");
+  EXPECT_EQ(trainConfigFromYaml(YAML::Load("{compensator: {observation: track, mirror: true}}"), "cfg.yaml").compensator.mirror,
+            mirrorSigns("track"));
+  EXPECT_TRUE(trainConfigFromYaml(YAML::Load("{compensator: {mirror: false}}"), "cfg.yaml").compensator.mirror.empty());
   EXPECT_EQ(trainConfigFromYaml(YAML::Load("{es0_search: es}"), "cfg.yaml").es0_search, "es");
   EXPECT_EQ(trainConfigFromYaml(YAML::Load("{}"), "cfg.yaml").es0_search, "es");
 }
@@ -103,12 +108,14 @@ TEST(TrainConfig, EveryKeyOfTheYamlIsInItsSerialisation) {
         "{compensator: {random_steps: 5}}", "{compensator: {initial_alpha: 0.5}}",
         "{compensator: {auto_alpha: false}}", "{compensator: {exploration_noise: 0.2}}",
         "{compensator: {buffer_capacity: 1000}}", "{compensator: {target_entropy: -8}}",
-        "{compensator: {initial_log_std: -3}}"}) {
+        "{compensator: {initial_log_std: -3}}", "{compensator: {observation: track, mirror: true}}"}) {
     EXPECT_NE(text(change), base) << change << " is not in the serialisation";
   }
   EXPECT_EQ(text("{threads: 3}"), base);
-  // An unset initial_log_std is not written: the runs before the key resume as they did.
+  // An unset initial_log_std or mirror is not written: the runs before the keys resume as they did.
   EXPECT_EQ(base.find("initial_log_std"), std::string::npos);
+  EXPECT_EQ(base.find("mirror:"), std::string::npos);
+  EXPECT_NE(text("{compensator: {observation: track, mirror: true}}"), text("{compensator: {observation: track}}"));
 }
 
 TEST(TrainConfig, ASeedOrThreadCountSetsEveryCopyOfIt) {

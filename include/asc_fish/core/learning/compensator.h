@@ -60,6 +60,12 @@ struct CompensatorConfig {
   // exploring action that spans +-K_l every 20 ms dithers the servos at 50 Hz, and the learning
   // episodes cost 40-80 times the gait's energy (docs/robustness.md, task 2).
   std::optional<double> initial_log_std;
+  // The fish's left-right mirror as the signs of the observation's entries under it (empty: off;
+  // mirrorSigns() in compensator_observation.h gives them for the fish's observations). Set, the SAC
+  // actor is odd under it: mean(diag(mirror) o) = -mean(o), the same spread; so the policy's mean is
+  // 0 where the observation is its own mirror (on course), and the compensator cannot act as a
+  // constant offset that the ES rounds then tune the CPG around (docs/robustness.md). SAC only.
+  std::vector<double> mirror;
   // DDPG
   double exploration_noise = 0.1;  // Gaussian std, in units of action_scale
   std::uint64_t seed = 1;
@@ -128,7 +134,7 @@ std::unique_ptr<Compensator> makeCompensator(const CompensatorConfig& config);
 // Little-endian binary: "ASCFPOL\0", uint32 version, uint32 length + algorithm name, uint32
 // obs_dim, act_dim, number of hidden layers, each hidden size, float64 action_scale, uint64 count
 // of float64 values, the values, uint64 FNV-1a hash of everything before it.
-constexpr std::uint32_t kPolicyFileVersion = 2;  // 2 adds the activation (1: tanh)
+constexpr std::uint32_t kPolicyFileVersion = 3;  // 2 adds the activation (1: tanh), 3 the mirror
 
 struct PolicyFileContents {
   std::string algorithm;
@@ -137,6 +143,7 @@ struct PolicyFileContents {
   std::vector<int> hidden_sizes;
   std::string activation = "tanh";  // version 1 files are tanh; version 2 names it
   double action_scale = 0.0;
+  std::vector<double> mirror;  // CompensatorConfig::mirror; version 3 files hold it, earlier ones have none
   std::vector<double> values;  // the networks' parameters, in the algorithm's own order
 };
 

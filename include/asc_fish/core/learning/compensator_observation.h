@@ -30,6 +30,7 @@
 // the servos; the filtered course does not swing.
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "asc_fish/core/sim/fish_types.h"
 
@@ -70,6 +71,12 @@ std::string observationForDim(int obs_dim);
 // stream that builds the course observation once (the sac_compensator node, whose policies may
 // differ by path segment) hands each policy. Throws std::invalid_argument for other sizes.
 Eigen::VectorXd observationFromCourse(const Eigen::VectorXd& course_observation, int obs_dim);
+
+// The signs of `observation`'s entries under the fish's left-right mirror (y -> -y: headings,
+// lateral speed, yaw rate, joint angles, velocities and commands change sign, distances, forward
+// speed and cosines do not), for CompensatorConfig::mirror. The fish's actions, joint offsets, all
+// change sign. Throws std::invalid_argument for an unknown observation, naming it.
+std::vector<double> mirrorSigns(const std::string& observation);
 
 // Builds one episode stream's observations ("heading": compensatorObservation(); "course": the same
 // plus the filtered course error). It has state (the course filter): one observer per stream of

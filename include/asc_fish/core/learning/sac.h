@@ -67,9 +67,13 @@ class SacT : public ActorCriticT<S> {
  private:
   struct PolicyWork {
     typename Mlp<S>::Cache cache;
+    Matrix both, odd;        // with a mirror: [o, M o], and the mean's odd and log sigma's even part
+    const Matrix* raw = nullptr;  // mean and unclamped log sigma: the network's output, or odd
     Matrix log_std, std, u, y;
     RowVector log_prob;
   };
+  // The actor's mean and unclamped log sigma rows for obs (config.mirror: odd under it, see there).
+  const Matrix& actorOutput(const Matrix& obs, PolicyWork& w);
   // Forward of the actor on obs with noise eps into w (y, log_prob, and what backward needs).
   void policyForward(const Matrix& obs, const Matrix& eps, PolicyWork& w);
   // d min(Q1, Q2) / d action for the samples cols of the forward in full, for which net is the
@@ -89,7 +93,8 @@ class SacT : public ActorCriticT<S> {
 
   // Workspaces, reused every update so the hot loop does not allocate.
   Batch batch_;
-  Matrix eps_, eps_next_, sa_, d_q_, d_in1_, d_action_, d_actor_;
+  Matrix eps_, eps_next_, sa_, d_q_, d_in1_, d_action_, d_actor_, d_both_;
+  Vector mirror_;  // CompensatorConfig::mirror; empty: off
   std::vector<Eigen::Index> cols1_, cols2_;
   typename Mlp<S>::Cache c_sub_;
   Vector grad_q1_, grad_q2_, grad_actor_, grad_alpha_;
