@@ -1,3 +1,8 @@
+# config/train_track_k01.yaml (task 2, K_l 0.1) with an actor odd under the fish's mirror
+# (docs/robustness.md, "An actor odd under the mirror"). Measured, seeds 1-3: grid success 38.9
+# [25.0, 94.4] % (track: 58.3 [22.2, 91.7] %), nominal energy +9 to +76 % against es0: task 2's arc
+# is held by a steady course error, which an odd actor still answers. Kept for the comparison.
+#   train_asc --task config/task2.yaml --config config/train_track_k01_mirror.yaml --results results/task2_mirror
 rounds: 3
 es0_generations: 30        # 30 x 17 = 510 episodes
 es0_search: scan

@@ -1,3 +1,10 @@
+# config/train_track.yaml with an actor odd under the fish's left-right mirror (docs/robustness.md,
+# "An actor odd under the mirror"; docs/sac.md): the compensator's mean action is 0 on course, so
+# the ES rounds cannot tune the CPG around a constant offset. Task 1, seeds 1-5: the final's CPG
+# alone goes straight in every run (2.4-2.5 % nominal deviation; track: 13-16 % in 3 of 5), nominal
+# 4.91 [4.69, 5.04] J/m (track: 5.05 [4.60, 5.26]); grid success 94.4 [61.1, 100] % (track: 97.2
+# [66.7, 97.2] %), seed 5 reaching all 36 worlds. Not the default: the success spread is as wide.
+#   train_asc --task config/task1.yaml --config config/train_track_mirror.yaml --results results/task1_mirror
 rounds: 3
 es0_generations: 30        # 30 x 17 = 510 episodes
 es0_search: scan
