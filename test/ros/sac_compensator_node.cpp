@@ -245,12 +245,17 @@ TEST_F(SacCompensatorNodeTest, ServicesSaveLoadAndToggleLearning) {
   EXPECT_NE(track_fp.response.message.find("act_dim 1"), std::string::npos) << track_fp.response.message;
   sendFresh(211.5);
   EXPECT_EQ(tick(211.5).position, before.position) << "a refused file changed the policy";
-  asc_fish::makeCompensator(track)->save(track_fp.request.path);
-  ASSERT_TRUE(ros::service::call("/sac_compensator/load_policy", track_fp));
-  EXPECT_TRUE(track_fp.response.success) << track_fp.response.message;
-  sendFresh(212.0);
-  const auto tracked = tick(212.0);
-  expectWellFormed(tracked);
+  // Saves a policy of `config` to track_fp, has the node load it and returns its output at time t.
+  const auto loadedOutput = [&](const asc_fish::CompensatorConfig& config, double t) {
+    asc_fish::makeCompensator(config)->save(track_fp.request.path);
+    EXPECT_TRUE(ros::service::call("/sac_compensator/load_policy", track_fp));
+    EXPECT_TRUE(track_fp.response.success) << track_fp.response.message;
+    sendFresh(t);
+    const auto out = tick(t);
+    expectWellFormed(out);
+    return out;
+  };
+  const auto tracked = loadedOutput(track, 212.0);
   EXPECT_FALSE(allZero(tracked));
   // The same network odd under the mirror (CompensatorConfig::mirror; the file holds it): the node
   // acts with the file's mirror, so the same input gives another output than the plain network's.
@@ -258,13 +263,7 @@ TEST_F(SacCompensatorNodeTest, ServicesSaveLoadAndToggleLearning) {
   ASSERT_EQ(tick(212.25).position, tracked.position) << "the track input is not steady";
   asc_fish::CompensatorConfig odd = track;
   odd.mirror = asc_fish::mirrorSigns("track");
-  asc_fish::makeCompensator(odd)->save(track_fp.request.path);
-  ASSERT_TRUE(ros::service::call("/sac_compensator/load_policy", track_fp));
-  EXPECT_TRUE(track_fp.response.success) << track_fp.response.message;
-  sendFresh(212.5);
-  const auto mirrored = tick(212.5);
-  expectWellFormed(mirrored);
-  EXPECT_NE(mirrored.position, tracked.position) << "the policy's mirror was not applied";
+  EXPECT_NE(loadedOutput(odd, 212.5).position, tracked.position) << "the policy's mirror was not applied";
   sb.request.data = true;
   ASSERT_TRUE(ros::service::call("/sac_compensator/set_learning", sb));
   ASSERT_TRUE(ros::service::call("/sac_compensator/load_policy", fp));
