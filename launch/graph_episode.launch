@@ -59,5 +59,7 @@
 
   <node if="$(eval task != 'none')" pkg="asc_fish" type="fish_goal" name="fish_goal" output="screen" required="true">
     <param name="task" value="$(find asc_fish)/config/$(arg task).yaml"/>
+    <!-- The episode is the trainer's Task, which hands over at a miss. -->
+    <param name="retries" value="0"/>
   </node>
 </launch>

@@ -40,6 +40,7 @@
        cpg_global and sac_compensator switch to the segment of the waypoint in force. -->
   <arg name="path_dir" default="" doc="a path results folder (train_path --results DIR): one controller per waypoint; replaces task, results_dir, params_file and policy"/>
   <arg name="on_path" value="$(eval path_dir != '')"/>
+  <arg name="retries" default="1" doc="how often fish_goal swims again for a missed waypoint (finish line crossed outside the reach radius) before the next one; 0: hand over at once"/>
 
   <!-- Refuse a misspelt driver or controller instead of silently starting neither. -->
   <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
@@ -59,6 +60,7 @@
        the user reads. -->
   <node pkg="asc_fish" type="fish_goal" name="fish_goal" output="screen" required="true" unless="$(arg on_path)">
     <param name="task" value="$(find asc_fish)/config/$(arg task).yaml"/>
+    <param name="retries" value="$(arg retries)"/>
     <!-- Always set (an empty list for the hand gait): a private parameter of an earlier run stays on
          the parameter server. -->
     <rosparam param="required_files" subst_value="true">$(eval str([params_file] + ([policy] if policy not in ('', 'none') else [])) if controller == 'trained' else '[]')</rosparam>
@@ -66,6 +68,7 @@
   </node>
   <node pkg="asc_fish" type="fish_goal" name="fish_goal" output="screen" required="true" if="$(arg on_path)">
     <param name="path_dir" value="$(arg path_dir)"/>
+    <param name="retries" value="$(arg retries)"/>
     <rosparam param="required_files" subst_value="true">$(eval str([path_dir + '/segments.yaml']))</rosparam>
     <param name="missing_hint" value="no path controller in $(arg path_dir). Train one with `train_path --task config/task_waypoints.yaml --results $(arg path_dir)`"/>
   </node>

@@ -88,6 +88,7 @@ FishGoalConfig FishGoalNode::readConfig(const ros::NodeHandle& pnh) {
       r.fail(has_path ? "path" : (task.empty() ? "path_dir" : "task"), e.what());
     }
   }
+  c.retries = r.intInRange("retries", c.retries, 0, 10);
   c.frame_id = r.get<std::string>("frame_id", c.frame_id);
   if (c.frame_id.empty()) r.fail("frame_id", "is empty");
   r.refuseIfAny();
@@ -125,7 +126,7 @@ void FishGoalNode::publishGoal(double x, double y, int index) {
 }
 
 void FishGoalNode::follow(const Eigen::Vector2d& start, const std::vector<Eigen::Vector2d>& waypoints) {
-  follower_ = std::make_unique<WaypointFollower>(start, waypoints, config_.reach_radius);
+  follower_ = std::make_unique<WaypointFollower>(start, waypoints, config_.reach_radius, config_.retries);
   route_start_ = start;
   route_ = waypoints;
   publishGoal(route_[0].x(), route_[0].y(), 0);
@@ -144,16 +145,29 @@ void FishGoalNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
   last_odom_ = msg->header.stamp;
   nose_ = p;
   have_nose_ = true;
-  const int before = follower_->index();
-  const WaypointEvent e = follower_->update(p);
-  if (e == WaypointEvent::kNone) return;
-  ROS_INFO("fish_goal: waypoint %d (%.3f, %.3f) %s at (%.3f, %.3f)", before, route_[before].x(), route_[before].y(),
-           e == WaypointEvent::kReached ? "reached" : "missed", p.x(), p.y());
-  if (follower_->done()) {
-    ROS_INFO("fish_goal: route done: %d of %zu waypoints reached", follower_->reached(), route_.size());
-    return;
+  // Asked again with the same position until nothing happens, as runPath does: a waypoint within
+  // reach of where the previous one was handed over is reached there.
+  bool moved_on = false;
+  for (;;) {
+    const int before = follower_->index();
+    const WaypointEvent e = follower_->update(p);
+    if (e == WaypointEvent::kNone) break;
+    const Eigen::Vector2d& w = route_[before];
+    if (e == WaypointEvent::kRetry) {
+      ROS_INFO("fish_goal: waypoint %d (%.3f, %.3f) missed at (%.3f, %.3f): swimming for it again (retry %d of %d)",
+               before, w.x(), w.y(), p.x(), p.y(), follower_->retries(), follower_->retriesAfterMiss());
+      continue;
+    }
+    ROS_INFO("fish_goal: waypoint %d (%.3f, %.3f) %s at (%.3f, %.3f)", before, w.x(), w.y(),
+             e == WaypointEvent::kReached ? "reached" : "missed", p.x(), p.y());
+    if (follower_->done()) {
+      ROS_INFO("fish_goal: route done: %d of %zu waypoints reached (%d retries)", follower_->reached(), route_.size(),
+               follower_->totalRetries());
+      return;
+    }
+    moved_on = true;
   }
-  publishGoal(follower_->current().x(), follower_->current().y(), follower_->index());
+  if (moved_on) publishGoal(follower_->current().x(), follower_->current().y(), follower_->index());
 }
 
 void FishGoalNode::onPath(const nav_msgs::Path::ConstPtr& msg) {

@@ -37,7 +37,7 @@ const char* kUsage =
     "  leg --legs m long (default 1.5,4), the first leg's bearing and every turn uniform in +-DEG\n"
     "  (--bearing, --turn, default 180); success = every waypoint reached; --time-limit per waypoint;\n"
     "  --retries K: a missed waypoint (finish line crossed outside --reach) is swum for again up to K\n"
-    "  times from where it was missed (default 0: the graph's rule, fish_goal hands over at once)\n"
+    "  times from where it was missed (default 1, as fish_goal ~retries; 0: hand over at once)\n"
     "  --trajectories DIR writes DIR/path_<k>/path.yaml and trajectory.csv (scripts/analyze --results)\n"
     "  defaults: --random 100 --seed 1 --reach 0.1 --time-limit 60\n"
     "  --family: a family file (docs/formats.md, train_family writes it); or two gaits, --saturation\n"
@@ -152,7 +152,7 @@ void paths(const FishSim& sim, const BearingFamily& family, long n, long seed, c
 
 int main(int argc, char** argv) {
   std::string family_file, straight, left, csv_file, json_file, trajectories;
-  long n = 100, n_paths = -1, seed = 1, retries = 0;
+  long n = 100, n_paths = -1, seed = 1, retries = 1;  // fish_goal's ~retries default
   double sat_deg = 30.0, bearing_deg = 180.0, reach = 0.1, time_limit = 60.0, turn_deg = 180.0;
   std::pair<double, double> distance{1.5, 4.0}, waypoints{3, 5}, legs{1.5, 4.0};
   ToolArgs args("evaluate_family", kUsage);

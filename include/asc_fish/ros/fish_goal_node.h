@@ -2,9 +2,11 @@
 // fish_goal: publishes the goal of a run, latched, on fish/target (geometry_msgs/PointStamped). It is
 // C++ so that no node of run.launch or train.launch depends on which python3 comes first on PATH (a
 // conda or pyenv shell).
-// The goal is a route of waypoints reached in turn, followed on fish/odom with the Task's rule (core
-// WaypointFollower: reached within the reach radius, or missed past the waypoint's finish line): the
-// waypoint in force is fish/target, and its index is fish/waypoint_index (std_msgs/Int32, latched).
+// The goal is a route of waypoints reached in turn, followed on fish/odom with the path's rule (core
+// WaypointFollower, the one runPath hands over with: reached within the reach radius, or missed past
+// the waypoint's finish line; a missed waypoint is swum for again up to ~retries times from where it
+// was missed, then the next one is in force): the waypoint in force is fish/target, and its index is
+// fish/waypoint_index (std_msgs/Int32, latched). A retry publishes nothing (the waypoint stays).
 // The route comes from ~task (its targets, start and reach radius), ~path_dir (a path results folder's
 // path.yaml), ~path (a list of [x, y] with ~reach_radius, from ~start_x/~start_y), or a
 // nav_msgs/Path on fish/path (from the fish's current position; a bad one is refused naming the
@@ -31,6 +33,9 @@ struct FishGoalConfig {
   double x = 0.0, y = 0.0;  // m, world frame: the goal of ~x/~y, or the route's start
   std::vector<Eigen::Vector2d> waypoints;  // empty: the one goal (x, y)
   double reach_radius = 0.2;               // m
+  // A missed waypoint's retries (~retries): evaluate_family --retries' default, with which the
+  // shipped family reaches every random path.
+  int retries = 1;
   std::string frame_id = "world";
   std::vector<std::string> required_files;
   std::string missing_hint;

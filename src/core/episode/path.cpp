@@ -127,21 +127,30 @@ JointVector switchFade(const JointVector& u_new, const JointVector& d, double si
 }
 
 WaypointFollower::WaypointFollower(const Eigen::Vector2d& start, const std::vector<Eigen::Vector2d>& waypoints,
-                                   double reach_radius)
-    : start_(start), waypoints_(waypoints), reach_radius_(reach_radius) {
+                                   double reach_radius, int retries_after_miss)
+    : waypoints_(waypoints), reach_radius_(reach_radius), retries_after_miss_(retries_after_miss), leg_start_(start) {
   validateWaypoints(start, waypoints, reach_radius, "");
+  if (retries_after_miss < 0) {
+    throw std::invalid_argument("retries_after_miss = " + std::to_string(retries_after_miss) + " must be >= 0");
+  }
 }
 
 WaypointEvent WaypointFollower::update(const Eigen::Vector2d& nose) {
   if (done_ || !nose.allFinite()) return WaypointEvent::kNone;
-  const Eigen::Vector2d leg_start = index_ == 0 ? start_ : waypoints_[index_ - 1];
-  const WaypointEvent e = waypointEvent(nose, waypoints_[index_], leg_start, reach_radius_);
+  const WaypointEvent e = waypointEvent(nose, waypoints_[index_], leg_start_, reach_radius_);
   if (e == WaypointEvent::kNone) return e;
+  leg_start_ = nose;
+  if (e == WaypointEvent::kMissed && retries_ < retries_after_miss_) {
+    ++retries_;
+    ++total_retries_;
+    return WaypointEvent::kRetry;
+  }
   if (e == WaypointEvent::kReached) ++reached_;
   if (index_ + 1 == static_cast<int>(waypoints_.size())) {
     done_ = true;
   } else {
     ++index_;
+    retries_ = 0;
   }
   return e;
 }

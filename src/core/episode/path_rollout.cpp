@@ -21,13 +21,17 @@ PathRunResult runPath(const FishSim& sim, const TaskSpec& path, const std::vecto
   PathRunResult out;
   std::shared_ptr<const RolloutStart> start;
   Pose2D pose = path.start;
+  // What follows a reach or a miss is the follower's, as in fish_goal; each segment's Task sees the
+  // same leg (segmentTask from where the follower's leg starts), so it ends on the follower's tick.
+  WaypointFollower follower(Eigen::Vector2d(pose.x, pose.y), path.targets, path.reach_radius, retries_after_miss);
   double t_offset = 0.0, e_offset = 0.0;
-  int retries = 0;        // of waypoint i
-  double first_leg = 0.0;  // m, from where waypoint i's first attempt started
+  double first_leg = 0.0;  // m, from where the waypoint's first attempt started
   bool first = true;
-  for (std::size_t i = 0; i < path.targets.size();) {
+  while (!follower.done()) {
+    const std::size_t i = static_cast<std::size_t>(follower.index());
+    const int attempt = follower.retries();  // 0: the waypoint's first
     const double leg = (path.targets[i] - Eigen::Vector2d(pose.x, pose.y)).norm();
-    if (retries == 0) first_leg = leg;
+    if (attempt == 0) first_leg = leg;
     Rollout rollout(sim, segmentTask(path, static_cast<int>(i), pose), HopfCpg::Options{}, mux);
     Rollout::Options o;
     o.start = start.get();
@@ -52,7 +56,6 @@ PathRunResult runPath(const FishSim& sim, const TaskSpec& path, const std::vecto
     const EpisodeMetrics& m = r.metrics;
     out.segments.push_back(m);
     out.segment_waypoint.push_back(static_cast<int>(i));
-    if (m.success) ++out.reached;
     out.energy_j += m.energy_j;
     out.progress_m += m.progress_m;
     out.duration_s += m.duration_s;
@@ -69,32 +72,30 @@ PathRunResult runPath(const FishSim& sim, const TaskSpec& path, const std::vecto
     e_offset += m.energy_j;
     first = false;
     const bool handed_over = m.reason == DoneReason::kReachedTarget || m.reason == DoneReason::kPassedTarget;
-    const bool retry = handed_over && r.end && m.reason == DoneReason::kPassedTarget && retries < retries_after_miss;
+    WaypointEvent event = WaypointEvent::kNone;
+    if (handed_over && r.end) {
+      start = r.end;
+      pose = start->pose;
+      event = follower.update(Eigen::Vector2d(pose.x, pose.y));
+      const bool agree = m.reason == DoneReason::kReachedTarget ? event == WaypointEvent::kReached
+                                                                : event == WaypointEvent::kMissed || event == WaypointEvent::kRetry;
+      if (!agree) throw std::logic_error("runPath: segment " + std::to_string(i) + " ended " + toString(m.reason) +
+                                         " where the waypoint follower saw no such event");
+    }
     // A waypoint's deviation is that of its last attempt, its end distance over the first attempt's
     // leg (a retry's own leg is short).
-    if (!retry) {
-      const double dev = retries == 0 ? m.deviation_pct : m.deviation_pct * leg / first_leg;
+    if (event != WaypointEvent::kRetry) {
+      const double dev = attempt == 0 ? m.deviation_pct : m.deviation_pct * leg / first_leg;
       out.max_deviation_pct = std::max(out.max_deviation_pct, dev);
     }
-    if (!handed_over || !r.end) break;
-    start = r.end;
-    pose = start->pose;
-    if (retry) {
-      ++retries;  // the same waypoint again, from where its finish line was crossed
-      ++out.retries;
-      continue;
+    if (event == WaypointEvent::kNone) break;  // a time limit or a divergence ends the path
+    // A next waypoint already within reach of where this one ended is reached there, as fish_goal
+    // counts it: it asks the follower again with the same position until nothing happens.
+    while (!follower.done() && follower.update(Eigen::Vector2d(pose.x, pose.y)) != WaypointEvent::kNone) {
     }
-    retries = 0;
-    // The next waypoint must not be within reach of where this one ended (segmentTask refuses it).
-    if (i + 1 < path.targets.size()) {
-      const Eigen::Vector2d p(pose.x, pose.y);
-      if ((path.targets[i + 1] - p).norm() <= path.reach_radius) {
-        ++out.reached;  // reached on arrival: the graph's follower would count it on the same tick
-        break;
-      }
-    }
-    ++i;
   }
+  out.retries = follower.totalRetries();
+  out.reached = follower.reached();
   out.success = out.reached == static_cast<int>(path.targets.size());
   out.energy_per_m = out.progress_m > 0.0 ? out.energy_j / out.progress_m : std::numeric_limits<double>::infinity();
   return out;

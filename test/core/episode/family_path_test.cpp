@@ -96,6 +96,61 @@ TEST_F(FamilyPathTest, AMissedWaypointIsRetriedWhenAsked) {
   EXPECT_THROW(runPath(*sim_, p, fixed, false, ServoMuxConfig{}, -1), std::invalid_argument);
 }
 
+// The graph's follower (fish_goal) fed with the nose of a runPath trajectory, one position a tick:
+// it hands over or retries on the ticks where runPath's segments ended, holds the waypoint each
+// segment swam for, and counts what runPath counts.
+void expectFollowerAgrees(const TaskSpec& p, const PathRunResult& r, int retries) {
+  ASSERT_FALSE(r.trajectory.empty());
+  WaypointFollower f(Eigen::Vector2d(p.start.x, p.start.y), p.targets, p.reach_radius, retries);
+  using Event = std::pair<std::size_t, WaypointEvent>;
+  std::vector<Event> expected, seen;
+  std::vector<std::size_t> end_row;  // trajectory row of each segment's last tick (row 0: the start)
+  std::size_t row = 0;
+  for (std::size_t j = 0; j < r.segments.size(); ++j) {
+    row += static_cast<std::size_t>(r.segments[j].steps);
+    end_row.push_back(row);
+    const DoneReason why = r.segments[j].reason;
+    const bool again = j + 1 < r.segments.size() && r.segment_waypoint[j + 1] == r.segment_waypoint[j];
+    if (why == DoneReason::kReachedTarget) expected.emplace_back(row, WaypointEvent::kReached);
+    if (why == DoneReason::kPassedTarget) expected.emplace_back(row, again ? WaypointEvent::kRetry : WaypointEvent::kMissed);
+  }
+  ASSERT_EQ(row + 1, r.trajectory.size());
+  std::size_t segment = 0;
+  for (std::size_t k = 1; k < r.trajectory.size(); ++k) {
+    while (segment + 1 < end_row.size() && k > end_row[segment]) ++segment;
+    ASSERT_EQ(f.index(), r.segment_waypoint[segment]) << "row " << k;
+    const Eigen::Vector2d nose(r.trajectory[k].state.pose.x, r.trajectory[k].state.pose.y);
+    for (WaypointEvent e; (e = f.update(nose)) != WaypointEvent::kNone;) seen.emplace_back(k, e);
+  }
+  EXPECT_EQ(seen, expected);
+  EXPECT_EQ(f.reached(), r.reached);
+  EXPECT_EQ(f.totalRetries(), r.retries);
+}
+
+TEST_F(FamilyPathTest, TheGraphsFollowerSwitchesWhereRunPathDoes) {
+  const std::vector<SegmentPolicy> fixed(2, SegmentPolicy(straightGait(), nullptr));
+  // The straight gait misses waypoint 1 to its left, and every retry of it (time limit).
+  const TaskSpec beside = path({{1.0, 0.0}, {1.6, 1.0}});
+  // The family after a turn of 150 deg: it comes in beside waypoint 1 and reaches it on the retry.
+  TaskSpec back = path({{1.0, 0.0}, {-0.39, 0.8}});
+  back.reach_radius = 0.1;
+  // After a turn of about 115 deg and another one back: misses, retries and hand-overs.
+  const TaskSpec sharp = path({{1.0, 0.0}, {0.6, 0.8}, {-0.6, 0.6}});
+  int retried = 0;
+  for (const int retries : {0, 1, 2}) {
+    SCOPED_TRACE("retries " + std::to_string(retries));
+    const PathRunResult a = runPath(*sim_, beside, fixed, true, ServoMuxConfig{}, retries);
+    expectFollowerAgrees(beside, a, retries);
+    const PathRunResult b = runFamilyPath(*sim_, family(), back, true, retries);
+    expectFollowerAgrees(back, b, retries);
+    EXPECT_EQ(b.success, retries > 0);
+    const PathRunResult c = runFamilyPath(*sim_, family(), sharp, true, retries);
+    expectFollowerAgrees(sharp, c, retries);
+    retried += a.retries + b.retries + c.retries;
+  }
+  EXPECT_GE(retried, 6);
+}
+
 TEST_F(FamilyPathTest, BadPathsAndFamiliesAreRefused) {
   EXPECT_THROW(runFamilyPath(*sim_, family(), path({}), false), TaskError);
   EXPECT_THROW(runFamilyPath(*sim_, family(), path({{1.0, 0.0}, {1.05, 0.0}}), false), TaskError);

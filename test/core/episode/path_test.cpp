@@ -52,33 +52,108 @@ TEST(PathCheck, TaskFileAsPath) {
   EXPECT_THROW(segmentTask(t, 1, Pose2D{2.45, 0.95, 0.0}), TaskError);
 }
 
-TEST(WaypointFollower, AdvancesAsTheTaskDoes) {
-  TaskSpec spec = loadTaskSpec(kConfig + "task_waypoints.yaml");
-  Task task(spec);
+// The follower against the Tasks runPath runs: segment i's (segmentTask) from where the previous
+// waypoint was reached or missed. (A Task of several targets starts each leg at the previous target
+// instead, so its finish line for waypoint 2 here is crossed a few ticks apart.)
+TEST(WaypointFollower, AdvancesAsSegmentTasksDo) {
+  const TaskSpec spec = loadTaskSpec(kConfig + "task_waypoints.yaml");
   WaypointFollower f(Eigen::Vector2d(spec.start.x, spec.start.y), spec.targets, spec.reach_radius);
+  int i = 0;
+  Task segment(segmentTask(spec, i, spec.start));
   // A nose that walks the route, with a miss of waypoint 2 (it passes beside it).
   std::vector<Eigen::Vector2d> route = {{0, 0}, {1.5, 0}, {2.5, 1}, {2.9, 2.6}, {1.5, 3.5}};
   FishState s;
-  int steps = 0;
-  for (std::size_t leg = 1; leg < route.size() && !task.done(); ++leg) {
-    for (int k = 1; k <= 200 && !task.done(); ++k) {
+  int steps = 0, missed = 0;
+  bool done = false;
+  for (std::size_t leg = 1; leg < route.size() && !done; ++leg) {
+    for (int k = 1; k <= 200 && !done; ++k) {
       const Eigen::Vector2d p = route[leg - 1] + (route[leg] - route[leg - 1]) * (k / 200.0);
       s.pose.x = p.x();
       s.pose.y = p.y();
       s.time += 0.02;
-      const TaskStep ts = task.update(s, 0.02);
+      const TaskStep ts = segment.update(s, 0.02);
       const WaypointEvent e = f.update(p);
       EXPECT_EQ(ts.waypoint_reached, e == WaypointEvent::kReached) << "step " << steps;
       EXPECT_EQ(ts.waypoint_missed, e == WaypointEvent::kMissed) << "step " << steps;
-      if (!task.done()) {
-        EXPECT_EQ(task.currentIndex(), f.index());
+      missed += ts.waypoint_missed;
+      if (ts.done) {
+        done = ++i == static_cast<int>(spec.targets.size());
+        if (!done) segment = Task(segmentTask(spec, i, Pose2D{p.x(), p.y(), 0.0}));
+        s.time = 0.0;
+      }
+      if (!done) {
+        EXPECT_EQ(f.index(), i) << "step " << steps;
       }
       ++steps;
     }
   }
-  EXPECT_TRUE(task.done());
+  EXPECT_TRUE(done);
   EXPECT_TRUE(f.done());
+  EXPECT_EQ(missed, 1);
   EXPECT_EQ(f.reached(), 3);  // waypoint 2 missed
+}
+
+// A walk along x that crosses waypoint 0's finish line 0.5 m beside it, then (after the retry) comes
+// back to it: with one retry the waypoint stays in force and its line is then taken from where it
+// was missed; without, or once the retries are used, the miss hands over to the next waypoint.
+std::vector<WaypointEvent> walk(WaypointFollower& f, const std::vector<Eigen::Vector2d>& corners) {
+  std::vector<WaypointEvent> events;
+  for (std::size_t leg = 1; leg < corners.size(); ++leg) {
+    for (int k = 1; k <= 100; ++k) {
+      const WaypointEvent e = f.update(corners[leg - 1] + (corners[leg] - corners[leg - 1]) * (k / 100.0));
+      if (e != WaypointEvent::kNone) events.push_back(e);
+    }
+  }
+  return events;
+}
+
+TEST(WaypointFollower, RetriesAMissedWaypointFromWhereItWasMissed) {
+  const std::vector<Eigen::Vector2d> w = {{2, 0}, {2, 2}};
+  const Eigen::Vector2d o(0, 0);
+  // Beside waypoint 0, then past the line x = 2; back down to it; then up to waypoint 1.
+  const std::vector<Eigen::Vector2d> there = {{0, 0.5}, {2.2, 0.5}};
+  const std::vector<Eigen::Vector2d> back = {{2.2, 0.5}, {2.0, 0.05}, {2.0, 1.9}};
+  using E = WaypointEvent;
+
+  WaypointFollower once(o, w, 0.2, 1);
+  EXPECT_EQ(walk(once, there), (std::vector<E>{E::kRetry}));
+  EXPECT_EQ(once.index(), 0);
+  EXPECT_EQ(once.retries(), 1);
+  EXPECT_GT(once.legStart().x(), 2.0);  // where the line x = 2 was crossed
+  EXPECT_NEAR(once.legStart().y(), 0.5, 1e-12);
+  EXPECT_EQ(walk(once, back), (std::vector<E>{E::kReached, E::kReached}));
+  EXPECT_TRUE(once.done());
+  EXPECT_EQ(once.reached(), 2);
+  EXPECT_EQ(once.totalRetries(), 1);
+
+  WaypointFollower never(o, w, 0.2);
+  EXPECT_EQ(walk(never, there), (std::vector<E>{E::kMissed}));
+  EXPECT_EQ(never.index(), 1);
+  EXPECT_EQ(never.retries(), 0);
+
+  // The retry's finish line is the line through waypoint 0 across the leg from the miss (about
+  // y = 0 here): swimming on past it beside the waypoint misses it again, and with no retry left the
+  // follower hands over.
+  WaypointFollower twice(o, w, 0.2, 1);
+  walk(twice, there);
+  EXPECT_EQ(walk(twice, {{2.2, 0.5}, {2.4, -0.5}}), (std::vector<E>{E::kMissed}));
+  EXPECT_EQ(twice.index(), 1);
+  EXPECT_EQ(twice.reached(), 0);
+  EXPECT_EQ(twice.totalRetries(), 1);
+
+  // The last waypoint missed with a retry left stays in force too; without, the route is done.
+  WaypointFollower last(o, {{2, 0}}, 0.2, 2);
+  EXPECT_EQ(walk(last, there), (std::vector<E>{E::kRetry}));
+  EXPECT_FALSE(last.done());
+}
+
+TEST(WaypointFollower, RefusesNegativeRetriesNamingThem) {
+  try {
+    WaypointFollower f(Eigen::Vector2d(0, 0), {{1, 0}}, 0.2, -1);
+    ADD_FAILURE() << "accepted retries_after_miss = -1";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("retries_after_miss = -1"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RandomPath, SeededValidAndWithinTheRanges) {

@@ -2,8 +2,9 @@
 // Path: a route of waypoints reached in turn, split into sub-goals as the paper does ("subtasks of
 // finite target points tracking ... the overall control law should be a combination"): segment i
 // is the task of reaching waypoint i from wherever the fish reached waypoint i - 1. The rule that
-// decides when a waypoint is reached or missed is the Task's (task.h), shared here with the
-// WaypointFollower the graph runs (fish_goal), so training and running switch on the same tick.
+// decides when a waypoint is reached or missed is the Task's (task.h, waypointEvent), and what
+// happens then (the next waypoint, or the same one again after a miss) is the WaypointFollower's:
+// runPath hands over with it and fish_goal runs it, so the core and the graph switch on the same tick.
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
@@ -14,10 +15,12 @@
 
 namespace asc_fish {
 
-enum class WaypointEvent { kNone, kReached, kMissed };
+// kRetry: a miss (WaypointFollower only) after which the same waypoint is swum for again.
+enum class WaypointEvent { kNone, kReached, kMissed, kRetry };
 
 // kReached when the nose is within reach_radius of the target; kMissed when it has crossed the
 // target's finish line (the line through it perpendicular to the leg from leg_start) outside it.
+// Never kRetry.
 WaypointEvent waypointEvent(const Eigen::Vector2d& nose, const Eigen::Vector2d& target,
                             const Eigen::Vector2d& leg_start, double reach_radius);
 
@@ -70,26 +73,45 @@ TaskSpec randomPath(const RandomPathOptions& options, std::uint64_t seed, int k)
 constexpr double kSwitchFadeSeconds = 0.2;
 JointVector switchFade(const JointVector& u_new, const JointVector& d, double since_switch);
 
-// The waypoint in force, advanced on the nose's positions as Task::update advances its targets.
+// The waypoint in force, advanced on the nose's positions: the path's rule, which runPath hands over
+// with and fish_goal runs. Each waypoint's leg, and so its finish line (waypointEvent), starts
+// where the nose was when the previous waypoint was reached or missed (the route's start for the
+// first), as segmentTask starts segment i there. A miss with retries left for that waypoint keeps
+// it in force (kRetry), its leg then starting where it was missed, as runPath's retry segment does;
+// a miss without, or a reach, hands over to the next waypoint. A Task of several targets (one
+// controller trained for a whole route) starts each leg at the previous target instead: the finish
+// line then turns by at most asin(reach_radius / leg) from the follower's after a reach.
 class WaypointFollower {
  public:
-  // Validates (validateWaypoints).
-  WaypointFollower(const Eigen::Vector2d& start, const std::vector<Eigen::Vector2d>& waypoints, double reach_radius);
+  // Validates (validateWaypoints); std::invalid_argument naming retries_after_miss when < 0.
+  WaypointFollower(const Eigen::Vector2d& start, const std::vector<Eigen::Vector2d>& waypoints, double reach_radius,
+                   int retries_after_miss = 0);
   // One position of the nose; returns what happened to the waypoint in force. After the last
-  // waypoint is reached or missed, done() and the index stays on the last one.
+  // waypoint is reached or missed (with no retry left), done() and the index stays on the last one.
+  // One event per call: a waypoint already within reach of where the previous one was handed over
+  // is reported by the next call, which the caller makes with the same position (runPath,
+  // fish_goal: until kNone).
   WaypointEvent update(const Eigen::Vector2d& nose);
   int index() const { return index_; }
   const Eigen::Vector2d& current() const { return waypoints_[index_]; }
   const std::vector<Eigen::Vector2d>& waypoints() const { return waypoints_; }
+  // Where the leg to the waypoint in force starts (its finish line is perpendicular to it).
+  const Eigen::Vector2d& legStart() const { return leg_start_; }
   bool done() const { return done_; }
   int reached() const { return reached_; }
+  int retriesAfterMiss() const { return retries_after_miss_; }
+  int retries() const { return retries_; }                 // of the waypoint in force, so far
+  int totalRetries() const { return total_retries_; }
 
  private:
-  Eigen::Vector2d start_;
   std::vector<Eigen::Vector2d> waypoints_;
   double reach_radius_;
+  int retries_after_miss_;
+  Eigen::Vector2d leg_start_;
   int index_ = 0;
   int reached_ = 0;
+  int retries_ = 0;
+  int total_retries_ = 0;
   bool done_ = false;
 };
 

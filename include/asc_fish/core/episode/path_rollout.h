@@ -2,8 +2,9 @@
 // runPath: a path controller run in process as the graph runs it: one segment controller per
 // waypoint, each segment a Rollout that goes on from the state the previous one ended in (the
 // simulator, the CPG's oscillators and the mux carry on; the CPG only gets new parameters, the
-// compensator a new policy). A missed waypoint (finish line crossed outside the reach radius) hands
-// over too, as the graph's WaypointFollower does; a time limit or a divergence ends the path.
+// compensator a new policy). What follows a reach or a miss (finish line crossed outside the reach
+// radius) is the graph's WaypointFollower's (path.h): the next waypoint, or after a miss with
+// retries left the same one again; a time limit or a divergence ends the path.
 #include <functional>
 #include <optional>
 #include <utility>
@@ -54,8 +55,10 @@ struct PathRunResult {
 // that is not the waypoints' or retries_after_miss < 0.
 // retries_after_miss: how often a missed waypoint (its finish line crossed outside the reach radius)
 // is swum for again, a new segment for the same waypoint from where the line was crossed (its leg
-// and finish line from there), before the path hands over to the next; 0 is the graph's rule
-// (fish_goal's WaypointFollower hands over at once). Each attempt has the path's time limit.
+// and finish line from there), before the path hands over to the next: the WaypointFollower's
+// rule, fish_goal's ~retries. Each attempt has the path's time limit. The default 0 (hand over at
+// once) is the trainers' (a segment is trained and verified on its first attempt);
+// evaluate_family --retries and fish_goal ~retries default to 1.
 PathRunResult runPath(const FishSim& sim, const TaskSpec& path, const std::vector<SegmentPolicy>& policies,
                       bool record_trajectory, const ServoMuxConfig& mux = ServoMuxConfig{},
                       int retries_after_miss = 0);
