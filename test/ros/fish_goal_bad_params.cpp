@@ -1,4 +1,5 @@
-// fish_goal refuses a bad ~retries (negative, or not an integer) naming it, before it publishes a goal.
+// fish_goal refuses a bad ~retries (negative, not a whole number, not a number) naming it, before it
+// publishes a goal.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
@@ -28,7 +29,7 @@ TEST(FishGoalBadParams, NegativeRetries) {
 }
 TEST(FishGoalBadParams, RetriesNotAnInteger) {
   setRoute("goal_b2");
-  expectRefused("goal_b2", "retries", 1.5, "has the wrong type");
+  expectRefused("goal_b2", "retries", 1.5, "retries = 1.5 is not a whole number");
   setRoute("goal_b3");
   expectRefused("goal_b3", "retries", std::string("once"), "has the wrong type");
 }
