@@ -4,23 +4,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
 #include "asc_fish/core/util/atomic_file.h"
+#include "asc_fish/core/util/to_text.h"
 #include "asc_fish/core/util/yaml_file.h"
 
 namespace asc_fish {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-
-std::string str(double v) {
-  std::ostringstream s;
-  s << std::setprecision(12) << v;
-  return s.str();
-}
 
 std::string setName(std::size_t i) { return "sets[" + std::to_string(i) + "]"; }
 
@@ -36,11 +30,11 @@ void BearingFamily::validate() const {
   if (sets.empty()) throw std::invalid_argument("BearingFamily: no sets (at least one, at bearing 0)");
   for (std::size_t i = 0; i < sets.size(); ++i) {
     const double b = sets[i].bearing;
-    if (!std::isfinite(b)) throw std::invalid_argument("BearingFamily: " + setName(i) + ".bearing = " + str(b) + " is not finite");
-    if (i == 0 && b != 0.0) throw std::invalid_argument("BearingFamily: sets[0].bearing = " + str(b) + " must be 0 (the straight set)");
+    if (!std::isfinite(b)) throw std::invalid_argument("BearingFamily: " + setName(i) + ".bearing = " + toText(b, 12) + " is not finite");
+    if (i == 0 && b != 0.0) throw std::invalid_argument("BearingFamily: sets[0].bearing = " + toText(b, 12) + " must be 0 (the straight set)");
     if (i > 0 && !(b > sets[i - 1].bearing)) {
-      throw std::invalid_argument("BearingFamily: " + setName(i) + ".bearing = " + str(b) +
-                                  " must be greater than the previous set's " + str(sets[i - 1].bearing));
+      throw std::invalid_argument("BearingFamily: " + setName(i) + ".bearing = " + toText(b, 12) +
+                                  " must be greater than the previous set's " + toText(sets[i - 1].bearing, 12));
     }
     try {
       sets[i].params.validate();
@@ -65,7 +59,7 @@ CpgParams BearingFamily::at(double bearing) const {
 
 BearingFamily twoSetFamily(const CpgParams& straight, const CpgParams& left, double saturation) {
   if (!std::isfinite(saturation) || saturation <= 0.0) {
-    throw std::invalid_argument("BearingFamily: saturation = " + str(saturation) + " must be finite and > 0");
+    throw std::invalid_argument("BearingFamily: saturation = " + toText(saturation, 12) + " must be finite and > 0");
   }
   BearingFamily f;
   f.sets = {{0.0, straight}, {saturation, left}};
@@ -138,8 +132,8 @@ std::string bearingFamilyToYaml(const BearingFamily& family, const std::string& 
          "# target; set i runs alone at bearing_deg, the right side is the left side mirrored.\n";
   out << "sets:\n";
   for (const FamilySet& s : family.sets) {
-    out << "  - bearing_deg: " << str(s.bearing / kDeg) << "\n";
-    if (s.has_target) out << "    trained_for: [" << str(s.trained_for.x()) << ", " << str(s.trained_for.y()) << "]\n";
+    out << "  - bearing_deg: " << toText(s.bearing / kDeg, 12) << "\n";
+    if (s.has_target) out << "    trained_for: [" << toText(s.trained_for.x(), 12) << ", " << toText(s.trained_for.y(), 12) << "]\n";
     out << "    cpg:\n";
     std::istringstream cpg(cpgParamsToYaml(s.params));
     for (std::string line; std::getline(cpg, line);) {

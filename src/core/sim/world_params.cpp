@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "asc_fish/core/sim/fish_sim.h"
+#include "asc_fish/core/util/to_text.h"
 
 namespace asc_fish {
 namespace {
@@ -27,26 +28,19 @@ GeomClass geomClass(const mjModel& m, int g) {
   return GeomClass::kBody;
 }
 
-std::string formatValue(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
 void requireFinite(const std::string& key, double v) {
-  if (!std::isfinite(v)) throw std::invalid_argument("world parameter " + key + " must be finite, got " + formatValue(v));
+  if (!std::isfinite(v)) throw std::invalid_argument("world parameter " + key + " must be finite, got " + toText(v, 10));
 }
 
 void requirePositive(const std::string& key, double v) {
   if (!(v > 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument("world parameter " + key + " must be a positive number, got " + formatValue(v));
+    throw std::invalid_argument("world parameter " + key + " must be a positive number, got " + toText(v, 10));
   }
 }
 
 std::string joined(const FluidCoefficients& c) {
   std::string out;
-  for (int i = 0; i < kNumFluidCoefficients; ++i) out += (i ? " " : "") + formatValue(c[i]);
+  for (int i = 0; i < kNumFluidCoefficients; ++i) out += (i ? " " : "") + toText(c[i], 10);
   return out;
 }
 
@@ -65,7 +59,7 @@ void WorldParams::validate() const {
       const std::string key = std::string(cls) + "." + fluidCoefficientNames()[i];
       requireFinite(key, (*c)[i]);
       // Negative drag pumps energy into the water's motion: the simulation blows up.
-      if ((*c)[i] < 0.0) throw std::invalid_argument("world parameter " + key + " must be >= 0, got " + formatValue((*c)[i]));
+      if ((*c)[i] < 0.0) throw std::invalid_argument("world parameter " + key + " must be >= 0, got " + toText((*c)[i], 10));
     }
   }
   requirePositive("kp", kp);
@@ -75,7 +69,7 @@ void WorldParams::validate() const {
   requireFinite("wind_y", wind[1]);
   requireFinite("wind_z", wind[2]);
   if (command_delay_ticks < 0 || command_delay_ticks > kMaxDelayTicks) {
-    throw std::invalid_argument("world parameter command_delay_ticks must be in [0, " + formatValue(kMaxDelayTicks) +
+    throw std::invalid_argument("world parameter command_delay_ticks must be in [0, " + toText(kMaxDelayTicks, 10) +
                                 "], got " + std::to_string(command_delay_ticks));
   }
 }
@@ -141,8 +135,8 @@ WorldParams worldParamsOf(const mjModel& m) {
   p.kp = m.actuator_gainprm[0];
   for (int a = 1; a < m.nu; ++a) {
     if (m.actuator_gainprm[mjNGAIN * a] != p.kp) {
-      throw ModelError("the servos have different K_p (" + formatValue(p.kp) + " and " +
-                       formatValue(m.actuator_gainprm[mjNGAIN * a]) + "): one value is expected");
+      throw ModelError("the servos have different K_p (" + toText(p.kp, 10) + " and " +
+                       toText(m.actuator_gainprm[mjNGAIN * a], 10) + "): one value is expected");
     }
   }
   for (int i = 0; i < 3; ++i) p.wind[i] = m.opt.wind[i];

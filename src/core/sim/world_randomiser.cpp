@@ -4,10 +4,10 @@
 
 #include <cmath>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include "asc_fish/core/util/random.h"
+#include "asc_fish/core/util/to_text.h"
 #include "asc_fish/core/util/yaml_file.h"
 
 namespace asc_fish {
@@ -23,25 +23,18 @@ constexpr std::uint64_t kNoiseStream = 2;
   throw std::invalid_argument("randomisation: " + key + " " + why);
 }
 
-std::string str(double v) {
-  std::ostringstream o;
-  o.precision(10);
-  o << v;
-  return o.str();
-}
-
 void requireOrdered(const std::string& key, const Range& r) {
-  if (!std::isfinite(r.lo) || !std::isfinite(r.hi)) refuse(key, "must be finite, got [" + str(r.lo) + ", " + str(r.hi) + "]");
-  if (r.lo > r.hi) refuse(key, "has lo " + str(r.lo) + " > hi " + str(r.hi));
+  if (!std::isfinite(r.lo) || !std::isfinite(r.hi)) refuse(key, "must be finite, got [" + toText(r.lo, 10) + ", " + toText(r.hi, 10) + "]");
+  if (r.lo > r.hi) refuse(key, "has lo " + toText(r.lo, 10) + " > hi " + toText(r.hi, 10));
 }
 // A scale that multiplies a quantity which must stay positive (a mass, a gain).
 void requirePositiveScale(const std::string& key, const Range& r) {
   requireOrdered(key, r);
-  if (!(r.lo > 0.0)) refuse(key, "must be > 0 (a scale of a positive quantity), got lo " + str(r.lo));
+  if (!(r.lo > 0.0)) refuse(key, "must be > 0 (a scale of a positive quantity), got lo " + toText(r.lo, 10));
 }
 void requireNonNegative(const std::string& key, const Range& r) {
   requireOrdered(key, r);
-  if (r.lo < 0.0) refuse(key, "must be >= 0, got lo " + str(r.lo));
+  if (r.lo < 0.0) refuse(key, "must be >= 0, got lo " + toText(r.lo, 10));
 }
 
 void requireOnlyKeys(const YAML::Node& node, const std::string& where, const std::set<std::string>& known) {

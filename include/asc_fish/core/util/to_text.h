@@ -15,6 +15,15 @@ std::string toText(const T& v) {
   return o.str();
 }
 
+// With `precision` significant digits: where close values must be told apart (a file that is read
+// back, a range's bounds).
+inline std::string toText(double v, int precision) {
+  std::ostringstream o;
+  o.precision(precision);
+  o << v;
+  return o.str();
+}
+
 template <typename T>
 std::string toText(const std::vector<T>& v) {
   std::ostringstream o;
