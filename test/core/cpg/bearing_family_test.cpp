@@ -1,6 +1,7 @@
 // BearingFamily: the mirror of a gait, the blend by bearing, and a family run through Rollout.
 #include "asc_fish/core/cpg/bearing_family.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -12,6 +13,9 @@
 
 namespace asc_fish {
 namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 const std::string kConfig = std::string(ASC_FISH_SOURCE_DIR) + "/config/";
 
@@ -71,12 +75,7 @@ TEST(BearingFamily, InterpolatesBetweenNeighbouringSets) {
 
 TEST(BearingFamily, BadFamiliesAreRefusedNamingTheSet) {
   const auto refused = [](BearingFamily f, const std::string& what) {
-    try {
-      f.validate();
-      ADD_FAILURE() << "accepted; expected: " << what;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
+    EXPECT_THAT([&] { f.validate(); }, ThrowsMessage<std::invalid_argument>(HasSubstr(what)));
   };
   refused(BearingFamily{}, "no sets");
   BearingFamily f = family();
@@ -105,12 +104,9 @@ TEST(BearingFamily, FileRoundTripsAndBadFilesAreRefusedNamingTheKey) {
   EXPECT_EQ(back.sets[1].trained_for, Eigen::Vector2d(1.5, 1.5));
   EXPECT_FALSE(back.sets[0].has_target);
   const auto refused = [](const std::string& text, const std::string& what) {
-    try {
-      bearingFamilyFromYaml(YAML::Load(text), "fam.yaml");
-      ADD_FAILURE() << "accepted: " << text;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
+    EXPECT_THAT([&] { bearingFamilyFromYaml(YAML::Load(text), "fam.yaml"); },
+                ThrowsMessage<std::invalid_argument>(HasSubstr(what)))
+        << text;
   };
   const std::string cpg = "cpg: {amplitude: [0.1, 0.1, 0.1, 0.1], frequency: [1, 1, 1, 1], phase: [0, 0, 0, 0], "
                           "offset: [0, 0, 0, 0]}";

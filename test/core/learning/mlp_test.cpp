@@ -17,27 +17,34 @@ double loss(const MlpD& net, const Eigen::MatrixXd& x, const Eigen::MatrixXd& r)
   return (net.forward(x, c).array() * r.array()).sum();
 }
 
-TEST(Mlp, ForwardMatchesHandComputation) {
-  MlpD net(2, {3}, 1);
-  Rng rng(3);
-  net.initialise(rng);
+// A 2-3-1 net's output for the columns of x, computed by hand from its parameters (the layout:
+// W0 (3 x 2), b0, W1 (1 x 3), b1) with `activation` applied to the hidden layer.
+template <typename Activate>
+Eigen::MatrixXd byHand(const MlpD& net, const Eigen::MatrixXd& x, Activate activation) {
   const auto w0 = net.weights(0, net.params());
   const auto w1 = net.weights(1, net.params());
   const Eigen::Map<const Eigen::VectorXd> b0(net.params().data() + 6, 3);
   const double b1 = net.params()[6 + 3 + 3];
+  Eigen::MatrixXd out(1, x.cols());
+  for (int j = 0; j < x.cols(); ++j) {
+    out(0, j) = b1;
+    for (int h = 0; h < 3; ++h) out(0, j) += w1(0, h) * activation(w0(h, 0) * x(0, j) + w0(h, 1) * x(1, j) + b0[h]);
+  }
+  return out;
+}
+
+TEST(Mlp, ForwardMatchesHandComputation) {
+  MlpD net(2, {3}, 1);
+  Rng rng(3);
+  net.initialise(rng);
   Eigen::MatrixXd x(2, 2);
   x << 0.3, -1.0, 0.7, 2.0;
   MlpD::Cache c;
   const Eigen::MatrixXd out = net.forward(x, c);
   ASSERT_EQ(out.rows(), 1);
   ASSERT_EQ(out.cols(), 2);
-  for (int j = 0; j < 2; ++j) {
-    double expected = b1;
-    for (int h = 0; h < 3; ++h) {
-      expected += w1(0, h) * std::tanh(w0(h, 0) * x(0, j) + w0(h, 1) * x(1, j) + b0[h]);
-    }
-    EXPECT_NEAR(out(0, j), expected, 1e-14);
-  }
+  const Eigen::MatrixXd expected = byHand(net, x, [](double v) { return std::tanh(v); });
+  for (int j = 0; j < 2; ++j) EXPECT_NEAR(out(0, j), expected(0, j), 1e-14);
   EXPECT_EQ(net.numParams(), 2 * 3 + 3 + 3 * 1 + 1);
 }
 
@@ -122,19 +129,12 @@ TEST(Mlp, ReluForwardMatchesHandComputation) {
   MlpD net(2, {3}, 1, Activation::kRelu);
   Rng rng(5);
   net.initialise(rng);
-  const auto w0 = net.weights(0, net.params());
-  const auto w1 = net.weights(1, net.params());
-  const Eigen::Map<const Eigen::VectorXd> b0(net.params().data() + 6, 3);
-  const double b1 = net.params()[6 + 3 + 3];
   Eigen::MatrixXd x(2, 3);
   x << 0.3, -1.0, 2.5, 0.7, 2.0, -1.5;
   MlpD::Cache c;
   const Eigen::MatrixXd out = net.forward(x, c);
-  for (int j = 0; j < 3; ++j) {
-    double expected = b1;
-    for (int h = 0; h < 3; ++h) expected += w1(0, h) * std::max(0.0, w0(h, 0) * x(0, j) + w0(h, 1) * x(1, j) + b0[h]);
-    EXPECT_NEAR(out(0, j), expected, 1e-14);
-  }
+  const Eigen::MatrixXd expected = byHand(net, x, [](double v) { return std::max(0.0, v); });
+  for (int j = 0; j < 3; ++j) EXPECT_NEAR(out(0, j), expected(0, j), 1e-14);
   EXPECT_STREQ(activationName(net.activation()), "relu");
   EXPECT_THROW(activationFromName("sigmoid"), std::invalid_argument);
 }

@@ -64,25 +64,19 @@ TEST(ServoCalibration, BadChannelsAreRefusedWithTheJointAndField) {
     EXPECT_NE(err.find(words), std::string::npos) << "'" << err << "' should contain " << words;
     EXPECT_THROW(ServoCalibration{c}, std::invalid_argument);
   };
+  // channels() with one field of joint i set to v.
+  const auto with = [](int i, auto ServoChannelCalibration::*field, auto v) {
+    auto c = channels();
+    c[i].*field = v;
+    return c;
+  };
   EXPECT_EQ(ServoCalibration::validate(channels()), "");
-  auto c = channels();
-  c[2].channel = 24;
-  refused(c, "channel of joint3");
-  c = channels();
-  c[3].channel = 0;
-  refused(c, "already used by joint1");
-  c = channels();
-  c[0].us_per_rad = -5.0;
-  refused(c, "us_per_rad of joint1");
-  c = channels();
-  c[1].direction = 0;
-  refused(c, "direction of joint2");
-  c = channels();
-  c[1].centre_us = 3000.0;
-  refused(c, "centre_us of joint2");
-  c = channels();
-  c[0].max_us = 5000.0;
-  refused(c, "pulse range of joint1");
+  refused(with(2, &ServoChannelCalibration::channel, 24), "channel of joint3");
+  refused(with(3, &ServoChannelCalibration::channel, 0), "already used by joint1");
+  refused(with(0, &ServoChannelCalibration::us_per_rad, -5.0), "us_per_rad of joint1");
+  refused(with(1, &ServoChannelCalibration::direction, 0), "direction of joint2");
+  refused(with(1, &ServoChannelCalibration::centre_us, 3000.0), "centre_us of joint2");
+  refused(with(0, &ServoChannelCalibration::max_us, 5000.0), "pulse range of joint1");
 }
 
 }  // namespace

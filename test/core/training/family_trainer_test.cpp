@@ -7,12 +7,15 @@
 
 #include <filesystem>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "support/test_files.h"
 #include "support/training_fixture.h"
 
 using namespace asc_fish;
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 namespace fs = std::filesystem;
 
 namespace {
@@ -48,12 +51,9 @@ TEST(FamilyTrainer, TrainsASetPerBearingAndWritesTheFamilyFile) {
 
 TEST(FamilyTrainer, BadSpecsAreRefusedNamingTheKey) {
   const auto refused = [](const std::string& text, const std::string& what) {
-    try {
-      familySpecFromYaml(YAML::Load(text), "fam.yaml");
-      ADD_FAILURE() << "accepted: " << text;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
+    EXPECT_THAT([&] { familySpecFromYaml(YAML::Load(text), "fam.yaml"); },
+                ThrowsMessage<std::invalid_argument>(HasSubstr(what)))
+        << text;
   };
   const std::string rest = ", reach_radius: 0.1, time_limit: 40, reward: {v_cap: 0.22, beta: 0.05}";
   refused("{sets: []" + rest + "}", "fam.yaml: 'sets' must be a non-empty list");
