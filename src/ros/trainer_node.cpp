@@ -8,10 +8,7 @@
 #include <asc_fish/TrainerStatus.h>
 #include <std_srvs/SetBool.h>
 
-#include <algorithm>
-#include <array>
-#include <chrono>
-#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -130,7 +127,22 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   } catch (const std::exception& e) {
     throw ParameterError("parameter " + pnh_.resolveName("results_dir") + " = '" + params_.results_dir + "': " + e.what());
   }
-  pairer_ = std::make_unique<Pairer>(params_.measured_energy, kPairWindow);
+  GraphEpisodeFeed::Config feed;
+  feed.real_fish = params_.real_fish;
+  feed.measured_energy = params_.measured_energy;
+  feed.start_tolerance = params_.start_tolerance;
+  feed.tracker_timeout = params_.tracker_timeout;
+  GraphEpisodeFeed::Hooks hooks;
+  hooks.skipped = [](const std::string& why) { ROS_WARN_THROTTLE(5.0, "trainer: %s", why.c_str()); };
+  hooks.refused = [](const std::string& why) { ROS_WARN("trainer: %s", why.c_str()); };
+  hooks.askOperator = [this] { askOperator(); };
+  hooks.operatorCame = [this] {
+    publishStatus("running");
+    hold(false);
+  };
+  hooks.newTarget = [this](const Eigen::Vector2d& target) { publishTarget(target); };
+  hooks.ok = [] { return ros::ok(); };
+  feed_ = std::make_unique<GraphEpisodeFeed>(feed, hooks, stop_);
   status_pub_ = nh_.advertise<TrainerStatus>("trainer/status", 100, true);
   target_pub_ = nh_.advertise<geometry_msgs::PointStamped>("fish/target", 1, true);
   odom_sub_ = nh_.subscribe("fish/odom", 1000, &TrainerNode::onOdom, this, ros::TransportHints().tcpNoDelay());
@@ -165,7 +177,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
 
 TrainerNode::~TrainerNode() {
   stop_ = true;
-  state_cv_.notify_all();
+  feed_->wake();
   if (worker_.joinable()) worker_.join();
 }
 
@@ -174,7 +186,7 @@ void TrainerNode::run() {
   else ROS_INFO("trainer: waiting for ~start");
   ros::spin();
   stop_ = true;
-  state_cv_.notify_all();
+  feed_->wake();
   if (worker_.joinable()) worker_.join();
   if (failed_) throw std::runtime_error("training failed (see the error above)");
 }
@@ -333,118 +345,60 @@ void TrainerNode::pauseSim(bool pause) {
 }
 
 EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
-  const bool required = params_.backend == Backend::kGraph;
-  setCpgParams(params, required);
+  setCpgParams(params, params_.backend == Backend::kGraph);
   GraphEpisode episode(params_.task, params_.measured_energy ? GraphEpisode::Energy::kMeasured
                                                              : GraphEpisode::Energy::kFromEfforts);
   publishTarget(episode.currentTarget());
-  {
-    std::lock_guard<std::mutex> lock(state_mutex_);
-    received_.clear();
-    pairer_->clear();
-    skipped_ticks_ = 0;
-    collecting_ = true;
-    operator_ready_ = false;
-  }
-  ros::Time start;
-  if (params_.real_fish) {
-    std::unique_lock<std::mutex> lock(state_mutex_);
-    waitForOperator(lock);
-  } else {
-    ResetSim srv;
-    srv.request.x = params_.task.start.x + start_offset_.x;
-    srv.request.y = params_.task.start.y + start_offset_.y;
-    srv.request.yaw = params_.task.start.yaw + start_offset_.yaw;
-    call(kSimReset, srv, true);
-    if (!srv.response.success) throw std::runtime_error(std::string(kSimReset) + " failed: " + srv.response.message);
-    start = srv.response.stamp;
-    pauseSim(false);
-  }
-  const auto timeout = std::chrono::duration<double>(params_.episode_timeout);
-  auto deadline = std::chrono::steady_clock::now() + timeout;
-  std::unique_lock<std::mutex> lock(state_mutex_);
-  while (!episode.done()) {
-    if (!state_cv_.wait_until(lock, deadline, [&] { return !received_.empty() || !ros::ok(); })) {
-      collecting_ = false;
-      lock.unlock();
-      pauseSim(true);
-      throw std::runtime_error("episode timed out after " + std::to_string(params_.episode_timeout) +
-                               " s (wall) at t = " + std::to_string(episode.ticks() * 0.02) + " s: is the fish reporting?");
+  feed_->begin();
+  try {
+    std::int64_t start = 0;
+    if (params_.real_fish) {
+      feed_->waitForOperator();
+    } else {
+      ResetSim srv;
+      srv.request.x = params_.task.start.x + start_offset_.x;
+      srv.request.y = params_.task.start.y + start_offset_.y;
+      srv.request.yaw = params_.task.start.yaw + start_offset_.yaw;
+      call(kSimReset, srv, true);
+      if (!srv.response.success) throw std::runtime_error(std::string(kSimReset) + " failed: " + srv.response.message);
+      start = static_cast<std::int64_t>(srv.response.stamp.toNSec());
+      pauseSim(false);
     }
-    if (!ros::ok()) break;
-    Received r = received_.front();
-    received_.pop_front();
-    if (!episode.started()) {
-      if (params_.real_fish) {
-        const double off = std::hypot(r.state.pose.x - params_.task.start.x, r.state.pose.y - params_.task.start.y);
-        if (off > params_.start_tolerance) {
-          ++refused_starts_;
-          ROS_WARN("trainer: episode not scored: the fish starts at (%.2f, %.2f), %.2f m from the task's start "
-                   "(start_tolerance %.2f m)", r.state.pose.x, r.state.pose.y, off, params_.start_tolerance);
-          waitForOperator(lock);
-          deadline = std::chrono::steady_clock::now() + timeout;
-          continue;
-        }
-        start = r.stamp;
-      }
-      if (r.stamp < start) continue;  // a state from before the reset
-      r.state.time = (r.stamp - start).toSec();
-      episode.begin(r.state);
-      continue;
-    }
-    r.state.time = (r.stamp - start).toSec();
-    const int target_before = episode.task().currentIndex();
-    if (episode.add(r.state) && episode.task().currentIndex() != target_before) {
-      publishTarget(episode.currentTarget());
-    }
+    feed_->run(&episode, params_.task, start, params_.episode_timeout);
+  } catch (...) {
+    pauseSim(true);
+    throw;
   }
-  collecting_ = false;
-  received_.clear();
-  lock.unlock();
   pauseSim(true);
-  if (params_.real_fish) {  // hold the fish while the trainer thinks and the operator resets it
-    std_msgs::Bool hold;
-    hold.data = true;
-    estop_pub_.publish(hold);
-  }
+  if (params_.real_fish) hold(true);  // while the trainer thinks and the operator resets the fish
   if (!episode.done()) throw std::runtime_error("shut down during an episode");
-  if (skipped_ticks_ > 0) {
-    ROS_WARN("trainer: %ld ticks of this episode were skipped (incomplete): its score is over %d ticks", skipped_ticks_,
-             episode.ticks());
+  if (feed_->skippedTicks() > 0) {
+    ROS_WARN("trainer: %ld ticks of this episode were skipped (incomplete): its score is over %d ticks",
+             feed_->skippedTicks(), episode.ticks());
   }
   return episode.metrics();
 }
 
-void TrainerNode::waitForOperator(std::unique_lock<std::mutex>& lock) {
-  std_msgs::Bool hold;
-  hold.data = true;
-  estop_pub_.publish(hold);
-  operator_ready_ = false;
+void TrainerNode::hold(bool on) {
+  std_msgs::Bool msg;
+  msg.data = on;
+  estop_pub_.publish(msg);
+}
+
+void TrainerNode::askOperator() {
+  hold(true);
   ROS_WARN("trainer: the fish is held at the safe pose. Place it at the start (%.2f, %.2f, heading %.2f rad) "
            "and call %s for the next episode", params_.task.start.x, params_.task.start.y, params_.task.start.yaw,
            pnh_.resolveName("next_episode").c_str());
   std::printf("\n>>> place the fish at the start (%.2f, %.2f), then: rosservice call %s\n", params_.task.start.x,
               params_.task.start.y, pnh_.resolveName("next_episode").c_str());
   std::fflush(stdout);
-  waiting_for_operator_ = true;
   publishStatus("waiting_for_operator");
-  state_cv_.wait(lock, [&] { return operator_ready_ || stop_ || !ros::ok(); });
-  waiting_for_operator_ = false;
-  if (!operator_ready_) throw std::runtime_error("stopped while waiting for the operator");
-  publishStatus("running");
-  received_.clear();
-  hold.data = false;
-  estop_pub_.publish(hold);
 }
 
 bool TrainerNode::onNextEpisode(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  res.success = waiting_for_operator_ && !operator_ready_;
+  res.success = feed_->operatorReady();
   res.message = res.success ? "operator ready: the episode starts" : "no episode is waiting for the operator";
-  if (res.success) {
-    operator_ready_ = true;
-    state_cv_.notify_all();
-  }
   return true;
 }
 
@@ -498,105 +452,44 @@ void TrainerNode::saveLearner(const std::string& path) { fileCall(kSaveLearner, 
 void TrainerNode::loadLearner(const std::string& path) { fileCall(kLoadLearner, path); }
 
 void TrainerNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  if (params_.real_fish) {
-    tracker_ = msg;
-    return;
-  }
-  pairer_->addOdom(static_cast<std::int64_t>(msg->header.stamp.toNSec()), msg);
-  handOnTicks();
+  FishState s;
+  readOdometry(*msg, &s);
+  feed_->addOdom(static_cast<std::int64_t>(msg->header.stamp.toNSec()), s);
 }
 
 void TrainerNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg) {
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  if (params_.real_fish) {
-    // The driver's joint states are the ticks; the tracker's pose is the newest one, if fresh.
-    if (tracker_ && std::abs((msg->header.stamp - tracker_->header.stamp).toSec()) <= params_.tracker_timeout) {
-      pair(*tracker_, *msg, 0.0);
-    } else if (collecting_) {
-      ++skipped_ticks_;
-      ROS_WARN_THROTTLE(5.0, "trainer: no fish/odom within %.2f s of the joint states at %.3f s: tick skipped",
-                        params_.tracker_timeout, msg->header.stamp.toSec());
-    }
-    return;
+  FishState s;
+  const std::string problem = readJointState(*msg, &s);
+  if (problem.empty()) {
+    feed_->addJoints(static_cast<std::int64_t>(msg->header.stamp.toNSec()), s);
+  } else if (feed_->collecting()) {
+    ROS_WARN_THROTTLE(5.0, "trainer: /fish/joint_states %s: skipped", problem.c_str());
   }
-  pairer_->addJoints(static_cast<std::int64_t>(msg->header.stamp.toNSec()), msg);
-  handOnTicks();
 }
 
 void TrainerNode::onEnergy(const FishEnergy::ConstPtr& msg) {
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  pairer_->addEnergy(static_cast<std::int64_t>(msg->header.stamp.toNSec()), msg->energy);
-  handOnTicks();
-}
-
-void TrainerNode::handOnTicks() {
-  // Paired by stamp and handed on in stamp order (GraphEpisode skips a tick older than the last it
-  // scored); core StampPairer says which ticks can no longer be complete.
-  std::vector<Pairer::Tick> ready;
-  std::vector<Pairer::Skipped> skipped;
-  pairer_->take(&ready, &skipped);
-  for (const Pairer::Skipped& k : skipped) {
-    if (!collecting_) continue;
-    ++skipped_ticks_;
-    ROS_WARN_THROTTLE(5.0, "trainer: the tick at %.3f s came without %s%s%s: skipped", k.stamp * 1e-9,
-                      k.odom ? "" : "fish/odom ", k.joints ? "" : "fish/joint_states ",
-                      k.energy || !params_.measured_energy ? "" : "fish/energy (no simulator? set energy_source:=efforts)");
-  }
-  for (const Pairer::Tick& t : ready) pair(*t.odom, *t.joints, t.energy);
-}
-
-void TrainerNode::pair(const nav_msgs::Odometry& odom, const sensor_msgs::JointState& js, double energy) {
-  if (!collecting_) return;
-  Received r;
-  r.stamp = js.header.stamp;
-  const std::string problem = readJointState(js, &r.state);
-  if (!problem.empty()) {
-    ROS_WARN_THROTTLE(5.0, "trainer: /fish/joint_states %s: skipped", problem.c_str());
-    return;
-  }
-  r.state.energy = energy;
-  readOdometry(odom, &r.state);
-  // Non-finite values pass on: the core Task ends the episode as diverged on them.
-  received_.push_back(r);
-  state_cv_.notify_all();
+  feed_->addEnergy(static_cast<std::int64_t>(msg->header.stamp.toNSec()), msg->energy);
 }
 
 bool TrainerNode::onStart(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
   if (running_) {
-    std::lock_guard<std::mutex> lock(state_mutex_);
-    if (params_.real_fish && collecting_) {
-      operator_ready_ = true;
-      state_cv_.notify_all();
-      res.success = true;
-      res.message = "operator ready: episode starts";
-      return true;
-    }
-    res.success = false;
-    res.message = "already training";
+    res.success = feed_->startWhileRunning();
+    res.message = res.success ? "operator ready: episode starts" : "already training";
     return true;
   }
-  if (done_) {
-    res.success = false;
-    res.message = "training is complete";
-    return true;
-  }
-  startWorker();
-  res.success = true;
-  res.message = "training started";
+  res.success = !done_;
+  res.message = done_ ? "training is complete" : "training started";
+  if (!done_) startWorker();
   return true;
 }
 
 bool TrainerNode::onStop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-  if (!running_) {
-    res.success = false;
-    res.message = "not training";
-    return true;
-  }
+  res.success = running_;
+  res.message = res.success ? "stopping after the current generation or episode; the checkpoint is the last finished phase"
+                            : "not training";
+  if (!res.success) return true;
   stop_ = true;
-  state_cv_.notify_all();
-  res.success = true;
-  res.message = "stopping after the current generation or episode; the checkpoint is the last finished phase";
+  feed_->wake();
   return true;
 }
 

@@ -7,7 +7,9 @@
 // services into what the core needs: cpg_global/set_params, sac_compensator/load_policy,
 // save_policy, set_learning, set_observation_noise, mujoco_fish_sim/reset, pause and set_world
 // (randomised training: each training episode's world, as in process), and the states on /fish/odom +
-// /fish/joint_states into a core GraphEpisode (demonstration episodes, and every graph episode).
+// /fish/joint_states (+ /fish/energy) into a core GraphEpisodeFeed, which pairs them into ticks of a
+// GraphEpisode and keeps a real fish's operator protocol (demonstration episodes, and every graph
+// episode).
 // Every parameter is read and checked in readParams() before anything is advertised.
 #include <geometry_msgs/PointStamped.h>
 #include <asc_fish/FishEnergy.h>
@@ -18,17 +20,13 @@
 #include <std_srvs/Trigger.h>
 
 #include <atomic>
-#include <condition_variable>
-#include <cstdint>
-#include <deque>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 
 #include "asc_fish/core/cpg/cpg_params.h"
-#include "asc_fish/core/episode/graph_episode.h"
-#include "asc_fish/core/episode/stamp_pairer.h"
+#include "asc_fish/core/episode/graph_episode_feed.h"
 #include "asc_fish/core/episode/task.h"
 #include "asc_fish/core/training/adversarial_schedule.h"
 #include "asc_fish/core/training/episode_backend.h"
@@ -53,10 +51,9 @@ class TrainerNode : public SerialBackend {
     bool autostart = true;
     bool shutdown_when_done = true;
     // ~real_fish: no sim reset. Before each graph episode the fish is held at the safe pose
-    // (fish/estop) until the operator calls ~next_episode; an episode whose tracked start is more
-    // than ~start_tolerance from the task's start is not scored and the operator is asked again.
-    // A tick is a joint-state message (the driver's) with the newest odometry (the tracker's, at
-    // most ~tracker_timeout old): a real tracker does not share the driver's stamps.
+    // (fish/estop) until the operator calls ~next_episode; ~start_tolerance and ~tracker_timeout
+    // are GraphEpisodeFeed's (a start farther from the task's is not scored; a tick is a joint-state
+    // message with the tracker's newest odometry, at most that old).
     bool real_fish = false;
     double start_tolerance = 0.2;   // m, (0, 100]
     double tracker_timeout = 0.1;   // s, (0, 10]
@@ -96,23 +93,16 @@ class TrainerNode : public SerialBackend {
   void loadLearner(const std::string& path) override;
 
  private:
-  struct Received {
-    ros::Time stamp;
-    FishState state;  // time not yet set (relative to the episode's start)
-  };
-
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
   void onJointStates(const sensor_msgs::JointState::ConstPtr& msg);
   void onEnergy(const FishEnergy::ConstPtr& msg);
-  // Hands the complete ticks on to the worker in stamp order (caller holds state_mutex_).
-  void handOnTicks();
-  // One tick's state from its odometry, joint states and energy (caller holds state_mutex_).
-  void pair(const nav_msgs::Odometry& odom, const sensor_msgs::JointState& js, double energy);
   bool onStart(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onStop(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onNextEpisode(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
-  // Real fish: holds the fish at the safe pose and waits for ~next_episode (caller holds `lock`).
-  void waitForOperator(std::unique_lock<std::mutex>& lock);
+  // Real fish: fish/estop.
+  void hold(bool on);
+  // Real fish: holds the fish at the safe pose, asks for ~next_episode (the feed's lock is held).
+  void askOperator();
 
   void startWorker();
   void work();
@@ -133,6 +123,7 @@ class TrainerNode : public SerialBackend {
   Params params_;
   std::unique_ptr<InprocBackend> inproc_;  // backend inproc; graph: null, this node is the backend
   std::unique_ptr<Trainer> trainer_;
+  std::unique_ptr<GraphEpisodeFeed> feed_;  // made before the subscriptions that fill it
 
   ros::Publisher status_pub_, target_pub_, estop_pub_;
   ros::Subscriber odom_sub_, joints_sub_, energy_sub_;
@@ -144,23 +135,7 @@ class TrainerNode : public SerialBackend {
   TrainerProgress last_progress_;
   std::string last_phase_, last_module_;
   int last_round_ = 0;
-
-  // States from the graph, handed to the worker while an episode is collecting them.
-  std::mutex state_mutex_;
-  std::condition_variable state_cv_;
-  bool collecting_ = false;
-  bool operator_ready_ = false;
-  bool waiting_for_operator_ = false;  // real fish: in waitForOperator()
-  std::deque<Received> received_;
-  // Ticks waiting for a message of a topic that has not sent a later stamp yet. Only a topic that
-  // stopped fills it: a connection that lags (a loaded machine) must not lose ticks, so it is wide.
-  static constexpr std::size_t kPairWindow = 3000;
-  long skipped_ticks_ = 0;  // in the current episode
-  using Pairer = StampPairer<nav_msgs::Odometry::ConstPtr, sensor_msgs::JointState::ConstPtr>;
-  std::unique_ptr<Pairer> pairer_;  // made once the energy source is known
-  nav_msgs::Odometry::ConstPtr tracker_;  // real fish: the newest odometry
-  long refused_starts_ = 0;               // real fish: episodes not scored for their start pose
-  Pose2D start_offset_;                   // of the world in force (applyWorld), added to the task's start
+  Pose2D start_offset_;  // of the world in force (applyWorld), added to the task's start
 };
 
 }  // namespace asc_fish

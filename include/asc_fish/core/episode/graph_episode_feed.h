@@ -1,0 +1,117 @@
+#pragma once
+// GraphEpisodeFeed: what happens between the fish's messages and a GraphEpisode when an episode runs
+// through the graph (the trainer node's backend graph and its demonstrations), ROS-free so that it is
+// tested without a graph. The node only turns each message into its part of a FishState and calls
+// the add* functions from its callbacks; its worker thread runs the episode here.
+//
+// - Ticks. In simulation a tick is the odometry, joint states (and measured energy) of one stamp,
+//   paired by StampPairer. On a real fish a tick is a joint-state message (the driver's) with the
+//   newest odometry (the tracker's, which does not share the driver's stamps), if it is at most
+//   tracker_timeout from it; otherwise the tick is skipped.
+// - Time. A state's time is its stamp less the start's, in seconds as ROS computes a Duration's.
+//   In simulation the start is the reset's stamp (earlier states are dropped); on a real fish the
+//   first tick after the operator is ready.
+// - The operator (real fish). Before each episode the fish is held (Hooks::askOperator) until the
+//   operator says it is at the start (operatorReady: ~next_episode). An episode whose first tick
+//   is more than start_tolerance from the task's start is not scored: the operator is asked again.
+#include <Eigen/Core>
+
+#include <atomic>
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "asc_fish/core/episode/graph_episode.h"
+#include "asc_fish/core/episode/stamp_pairer.h"
+#include "asc_fish/core/sim/fish_types.h"
+
+namespace asc_fish {
+
+// later - earlier (ns) in seconds, as ros::Duration::toSec gives it (whole seconds + 1e-9 * the rest).
+double secondsBetween(std::int64_t later_ns, std::int64_t earlier_ns);
+
+class GraphEpisodeFeed {
+ public:
+  struct Config {
+    bool real_fish = false;
+    bool measured_energy = true;   // simulation: a tick also waits for its energy
+    double start_tolerance = 0.2;  // m (real fish)
+    double tracker_timeout = 0.1;  // s (real fish)
+    // Ticks that may wait for a message of a topic that has not sent a later stamp yet. Only a topic
+    // that stopped fills it: a connection that lags (a loaded machine) must not lose ticks.
+    std::size_t pair_window = 3000;
+  };
+  // What the node does for the feed. Each is called with the feed's lock held: none may call the feed.
+  struct Hooks {
+    std::function<void(const std::string&)> skipped;     // a tick skipped (many may come: throttle)
+    std::function<void(const std::string&)> refused;     // a real fish's start not scored
+    std::function<void()> askOperator;                   // hold the fish, ask for ~next_episode
+    std::function<void()> operatorCame;                  // release the fish: the episode starts
+    std::function<void(const Eigen::Vector2d&)> newTarget;  // the task moved on to its next target
+    std::function<bool()> ok;                            // false: the process is shutting down (none: true)
+  };
+
+  // `stop` (the trainer's stop flag) ends a wait for the operator; ok() false ends any wait.
+  GraphEpisodeFeed(const Config& config, Hooks hooks, const std::atomic<bool>& stop);
+
+  // The graph's side (its callback threads). odom holds a state's pose and velocities (readOdometry),
+  // joints its q, dq and tau (readJointState); the rest of each is ignored. Stamps in ns.
+  void addOdom(std::int64_t stamp, const FishState& odom);
+  void addJoints(std::int64_t stamp, const FishState& joints);
+  void addEnergy(std::int64_t stamp, double energy);
+  // ~next_episode: true when an episode was waiting for the operator (it then starts).
+  bool operatorReady();
+  // ~start while training: on a real fish during an episode the operator is ready; false otherwise.
+  bool startWhileRunning();
+  // Wakes every wait to look at stop and ok() again.
+  void wake();
+
+  // The worker's side, one episode: begin(); then on a real fish waitForOperator(); then run().
+  void begin();
+  // Throws when stopped before the operator came.
+  void waitForOperator();
+  // Feeds the ticks to `episode` until it is done, or ok() is false. start_ns: the reset's stamp
+  // (simulation; ignored on a real fish). Throws when no tick comes for timeout_s (wall).
+  void run(GraphEpisode* episode, const TaskSpec& task, std::int64_t start_ns, double timeout_s);
+
+  bool collecting() const { return collecting_; }
+  long skippedTicks() const { return skipped_ticks_; }    // in the current episode
+  long refusedStarts() const { return refused_starts_; }  // in all episodes
+  bool waitingForOperator() const { return waiting_for_operator_; }
+
+ private:
+  struct Tick {
+    std::int64_t stamp;
+    FishState state;
+  };
+  using Pairer = StampPairer<FishState, FishState>;
+
+  void handOnPairs();      // caller holds mutex_
+  void push(std::int64_t stamp, const FishState& odom, const FishState& joints, double energy);  // ditto
+  void skip(const std::string& why);                                                      // ditto
+  void waitForOperatorLocked(std::unique_lock<std::mutex>& lock);
+  bool ok() const { return !hooks_.ok || hooks_.ok(); }
+
+  const Config config_;
+  const Hooks hooks_;
+  const std::atomic<bool>& stop_;
+
+  std::mutex mutex_;  // guards all below; the atomics are also read without it
+  std::condition_variable cv_;
+  std::atomic<bool> collecting_{false};
+  bool operator_ready_ = false;
+  std::atomic<bool> waiting_for_operator_{false};
+  std::deque<Tick> ticks_;
+  Pairer pairer_;
+  std::optional<std::pair<std::int64_t, FishState>> tracker_;  // real fish: the newest odometry
+  std::atomic<long> skipped_ticks_{0};
+  std::atomic<long> refused_starts_{0};
+};
+
+}  // namespace asc_fish

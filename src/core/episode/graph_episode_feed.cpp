@@ -1,0 +1,192 @@
+#include "asc_fish/core/episode/graph_episode_feed.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <utility>
+
+namespace asc_fish {
+namespace {
+
+constexpr std::int64_t kNsPerS = 1000000000;
+
+template <class... Numbers>
+std::string format(const char* fmt, Numbers... numbers) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, numbers...);
+  return buf;
+}
+
+}  // namespace
+
+double secondsBetween(std::int64_t later_ns, std::int64_t earlier_ns) {
+  const std::int64_t d = later_ns - earlier_ns;
+  std::int64_t sec = d / kNsPerS, nsec = d % kNsPerS;
+  if (nsec < 0) {  // ROS keeps the nanoseconds in [0, 1 s)
+    nsec += kNsPerS;
+    --sec;
+  }
+  return static_cast<double>(sec) + 1e-9 * static_cast<double>(nsec);
+}
+
+GraphEpisodeFeed::GraphEpisodeFeed(const Config& config, Hooks hooks, const std::atomic<bool>& stop)
+    : config_(config), hooks_(std::move(hooks)), stop_(stop), pairer_(config.measured_energy, config.pair_window) {}
+
+void GraphEpisodeFeed::addOdom(std::int64_t stamp, const FishState& odom) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (config_.real_fish) {
+    tracker_.emplace(stamp, odom);
+    return;
+  }
+  pairer_.addOdom(stamp, odom);
+  handOnPairs();
+}
+
+void GraphEpisodeFeed::addJoints(std::int64_t stamp, const FishState& joints) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!config_.real_fish) {
+    pairer_.addJoints(stamp, joints);
+    handOnPairs();
+    return;
+  }
+  if (tracker_ && std::abs(secondsBetween(stamp, tracker_->first)) <= config_.tracker_timeout) {
+    push(stamp, tracker_->second, joints, 0.0);
+  } else {
+    skip(format("no fish/odom within %.2f s of the joint states at %.3f s: tick skipped", config_.tracker_timeout,
+                secondsBetween(stamp, 0)));
+  }
+}
+
+void GraphEpisodeFeed::addEnergy(std::int64_t stamp, double energy) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  pairer_.addEnergy(stamp, energy);
+  handOnPairs();
+}
+
+void GraphEpisodeFeed::handOnPairs() {
+  std::vector<Pairer::Tick> ready;
+  std::vector<Pairer::Skipped> skipped;
+  pairer_.take(&ready, &skipped);
+  for (const Pairer::Skipped& k : skipped) {
+    skip(format("the tick at %.3f s came without ", k.stamp * 1e-9) + (k.odom ? "" : "fish/odom ") +
+         (k.joints ? "" : "fish/joint_states ") +
+         (k.energy || !config_.measured_energy ? "" : "fish/energy (no simulator? set energy_source:=efforts)") +
+         ": skipped");
+  }
+  for (const Pairer::Tick& t : ready) push(t.stamp, t.odom, t.joints, t.energy);
+}
+
+void GraphEpisodeFeed::push(std::int64_t stamp, const FishState& odom, const FishState& joints, double energy) {
+  if (!collecting_) return;
+  FishState s = odom;
+  s.q = joints.q;
+  s.dq = joints.dq;
+  s.tau = joints.tau;
+  s.energy = energy;
+  // Non-finite values pass on: the core Task ends the episode as diverged on them.
+  ticks_.push_back(Tick{stamp, s});
+  cv_.notify_all();
+}
+
+void GraphEpisodeFeed::skip(const std::string& why) {
+  if (!collecting_) return;
+  ++skipped_ticks_;
+  if (hooks_.skipped) hooks_.skipped(why);
+}
+
+bool GraphEpisodeFeed::operatorReady() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!waiting_for_operator_ || operator_ready_) return false;
+  operator_ready_ = true;
+  cv_.notify_all();
+  return true;
+}
+
+bool GraphEpisodeFeed::startWhileRunning() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!config_.real_fish || !collecting_) return false;
+  operator_ready_ = true;
+  cv_.notify_all();
+  return true;
+}
+
+void GraphEpisodeFeed::wake() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  cv_.notify_all();
+}
+
+void GraphEpisodeFeed::begin() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ticks_.clear();
+  pairer_.clear();
+  skipped_ticks_ = 0;
+  collecting_ = true;
+  operator_ready_ = false;
+}
+
+void GraphEpisodeFeed::waitForOperator() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  waitForOperatorLocked(lock);
+}
+
+void GraphEpisodeFeed::waitForOperatorLocked(std::unique_lock<std::mutex>& lock) {
+  operator_ready_ = false;
+  waiting_for_operator_ = true;
+  if (hooks_.askOperator) hooks_.askOperator();
+  cv_.wait(lock, [&] { return operator_ready_ || stop_ || !ok(); });
+  waiting_for_operator_ = false;
+  if (!operator_ready_) {
+    collecting_ = false;
+    throw std::runtime_error("stopped while waiting for the operator");
+  }
+  ticks_.clear();  // the states of while the fish was held and placed
+  if (hooks_.operatorCame) hooks_.operatorCame();
+}
+
+void GraphEpisodeFeed::run(GraphEpisode* episode, const TaskSpec& task, std::int64_t start_ns, double timeout_s) {
+  const auto timeout = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(timeout_s));
+  auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!episode->done()) {
+    if (!cv_.wait_until(lock, deadline, [&] { return !ticks_.empty() || !ok(); })) {
+      collecting_ = false;
+      throw std::runtime_error("episode timed out after " + std::to_string(timeout_s) + " s (wall) at t = " +
+                               std::to_string(episode->ticks() * 0.02) + " s: is the fish reporting?");
+    }
+    if (!ok()) break;
+    Tick t = std::move(ticks_.front());
+    ticks_.pop_front();
+    if (!episode->started()) {
+      if (config_.real_fish) {
+        const double off = std::hypot(t.state.pose.x - task.start.x, t.state.pose.y - task.start.y);
+        if (off > config_.start_tolerance) {
+          ++refused_starts_;
+          if (hooks_.refused) {
+            hooks_.refused(format("episode not scored: the fish starts at (%.2f, %.2f), %.2f m from the task's "
+                                  "start (start_tolerance %.2f m)",
+                                  t.state.pose.x, t.state.pose.y, off, config_.start_tolerance));
+          }
+          waitForOperatorLocked(lock);
+          deadline = std::chrono::steady_clock::now() + timeout;
+          continue;
+        }
+        start_ns = t.stamp;
+      }
+      if (t.stamp < start_ns) continue;  // a state from before the reset
+      t.state.time = secondsBetween(t.stamp, start_ns);
+      episode->begin(t.state);
+      continue;
+    }
+    t.state.time = secondsBetween(t.stamp, start_ns);
+    const int target_before = episode->task().currentIndex();
+    if (episode->add(t.state) && episode->task().currentIndex() != target_before && hooks_.newTarget) {
+      hooks_.newTarget(episode->currentTarget());
+    }
+  }
+  collecting_ = false;
+  ticks_.clear();
+}
+
+}  // namespace asc_fish

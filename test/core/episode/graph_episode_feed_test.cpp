@@ -1,0 +1,310 @@
+// GraphEpisodeFeed: the graph's messages become the ticks of a GraphEpisode as if the states had been
+// given to it directly: paired by stamp in simulation (pre-reset states dropped, time from the
+// reset), on a real fish the driver's joint states with a fresh tracker pose (a stale one skips the
+// tick), an episode held until the operator is ready and not scored when it starts away from the
+// task's start; a feed that gets nothing times out, and a stop ends the wait for the operator.
+#include "asc_fish/core/episode/graph_episode_feed.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "support/training_fixture.h"
+
+using namespace asc_fish;
+
+namespace {
+
+constexpr std::int64_t kTickNs = 20000000;  // 20 ms
+constexpr std::int64_t kResetNs = 5000000000;
+
+// Ends on its time limit after ten ticks of 20 ms.
+TaskSpec tenTickTask() { return shortTask1(4.0, 0.2); }
+
+FishState odomAt(double x) {
+  FishState s;
+  s.pose = {x, 0.0, 0.0};
+  s.v_forward = s.vx_world = 0.1;
+  return s;
+}
+
+FishState jointsMoving(double effort) {
+  FishState s;
+  s.q.setConstant(0.1);
+  s.dq.setConstant(1.0);
+  s.tau.setConstant(effort);
+  return s;
+}
+
+// What the feed should hand the episode: odom's pose and velocities, joints' q, dq, tau.
+FishState expected(double x, double effort, double time, double energy) {
+  FishState s = jointsMoving(effort);
+  const FishState o = odomAt(x);
+  s.pose = o.pose;
+  s.v_forward = o.v_forward;
+  s.vx_world = o.vx_world;
+  s.time = time;
+  s.energy = energy;
+  return s;
+}
+
+bool eventually(const std::function<bool()>& what) {
+  for (int i = 0; i < 1000; ++i) {
+    if (what()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+void expectSameMetrics(const EpisodeMetrics& got, const EpisodeMetrics& want) {
+  EXPECT_EQ(got.steps, want.steps);
+  EXPECT_EQ(got.reason, want.reason);
+  EXPECT_DOUBLE_EQ(got.duration_s, want.duration_s);
+  EXPECT_DOUBLE_EQ(got.energy_j, want.energy_j);
+  EXPECT_DOUBLE_EQ(got.score, want.score);
+}
+
+// The episode as it should be scored: the states given directly.
+void score(GraphEpisode* want, const FishState& s) {
+  if (!want->started()) want->begin(s);
+  else if (!want->done()) want->add(s);
+}
+
+struct Recorded {
+  std::vector<std::string> skipped, refused;
+  std::atomic<int> asked{0}, came{0};
+};
+
+GraphEpisodeFeed::Hooks recordingHooks(Recorded* r) {
+  GraphEpisodeFeed::Hooks h;
+  h.skipped = [r](const std::string& why) { r->skipped.push_back(why); };
+  h.refused = [r](const std::string& why) { r->refused.push_back(why); };
+  h.askOperator = [r] { ++r->asked; };
+  h.operatorCame = [r] { ++r->came; };
+  return h;
+}
+
+GraphEpisodeFeed::Config realFish() {
+  GraphEpisodeFeed::Config c;
+  c.real_fish = true;
+  c.measured_energy = false;
+  c.start_tolerance = 0.1;
+  c.tracker_timeout = 0.1;
+  return c;
+}
+
+// Runs one real-fish episode in a thread, as the trainer node's worker does.
+struct RealFishEpisode {
+  GraphEpisodeFeed& feed;
+  GraphEpisode episode{tenTickTask(), GraphEpisode::Energy::kFromEfforts};
+  std::string error;
+  std::thread worker;
+  explicit RealFishEpisode(GraphEpisodeFeed& f) : feed(f) {
+    feed.begin();
+    worker = std::thread([this] {
+      try {
+        feed.waitForOperator();
+        feed.run(&episode, tenTickTask(), 0, 10.0);
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+    });
+  }
+  void expectScoredAs(const GraphEpisode& want) {
+    ASSERT_TRUE(eventually([&] { return episode.done(); }));
+    worker.join();
+    EXPECT_EQ(error, "");
+    expectSameMetrics(episode.metrics(), want.metrics());
+  }
+  // The operator says the fish is at the start; returns once the episode takes ticks.
+  void operatorReady() {
+    ASSERT_TRUE(eventually([&] { return feed.waitingForOperator(); }));
+    EXPECT_TRUE(feed.operatorReady());
+    ASSERT_TRUE(eventually([&] { return !feed.waitingForOperator(); }));
+  }
+  ~RealFishEpisode() {
+    if (worker.joinable()) worker.join();
+  }
+};
+
+}  // namespace
+
+TEST(GraphEpisodeFeed, SecondsBetweenStampsAreRosDurations) {
+  EXPECT_EQ(secondsBetween(1500000000, 0), 1.0 + 1e-9 * 500000000.0);
+  EXPECT_EQ(secondsBetween(0, 300000000), -1.0 + 1e-9 * 700000000.0) << "whole seconds down, the rest in [0, 1 s)";
+  EXPECT_EQ(secondsBetween(kResetNs + 3 * kTickNs, kResetNs), 1e-9 * 60000000.0);
+}
+
+TEST(GraphEpisodeFeed, InSimulationPairsTheTopicsByStampAndTimesTheEpisodeFromTheReset) {
+  std::atomic<bool> stop{false};
+  Recorded rec;
+  GraphEpisodeFeed feed(GraphEpisodeFeed::Config{}, recordingHooks(&rec), stop);
+  GraphEpisode episode(tenTickTask(), GraphEpisode::Energy::kMeasured);
+  GraphEpisode want(tenTickTask(), GraphEpisode::Energy::kMeasured);
+
+  feed.addOdom(kResetNs - 2 * kTickNs, odomAt(0.0));  // before begin(): not an episode's
+  feed.addJoints(kResetNs - 2 * kTickNs, jointsMoving(1.0));
+  feed.addEnergy(kResetNs - 2 * kTickNs, 1.0);
+  feed.begin();
+  // A state from before the reset (the simulator's last of the previous episode) must not start it.
+  feed.addOdom(kResetNs - kTickNs, odomAt(3.0));
+  feed.addJoints(kResetNs - kTickNs, jointsMoving(1.0));
+  feed.addEnergy(kResetNs - kTickNs, 100.0);
+  for (int k = 0; k <= 12; ++k) {
+    const std::int64_t stamp = kResetNs + k * kTickNs;
+    const double x = 0.01 * k, energy = 7.0 + 0.5 * k;
+    // The topics in another order than they are paired in; tick 4 lost its odometry.
+    if (k != 4) feed.addOdom(stamp, odomAt(x));
+    feed.addEnergy(stamp, energy);
+    feed.addJoints(stamp, jointsMoving(2.0));
+    if (k == 4) continue;
+    score(&want, expected(x, 2.0, secondsBetween(stamp, kResetNs), energy));
+  }
+  feed.run(&episode, tenTickTask(), kResetNs, 10.0);
+  ASSERT_TRUE(episode.done());
+  ASSERT_TRUE(want.done());
+  expectSameMetrics(episode.metrics(), want.metrics());
+  EXPECT_FALSE(feed.collecting());
+  EXPECT_EQ(feed.skippedTicks(), 1);
+  ASSERT_EQ(rec.skipped.size(), 1u);
+  EXPECT_EQ(rec.skipped[0], "the tick at 5.080 s came without fish/odom : skipped");
+  EXPECT_EQ(rec.asked, 0) << "no operator in simulation";
+}
+
+TEST(GraphEpisodeFeed, InSimulationATickWithoutItsEnergyNamesTheMissingTopic) {
+  std::atomic<bool> stop{false};
+  Recorded rec;
+  GraphEpisodeFeed::Config c;
+  c.pair_window = 2;  // the energy never comes: the third waiting tick pushes the oldest out
+  GraphEpisodeFeed feed(c, recordingHooks(&rec), stop);
+  feed.begin();
+  for (int k = 0; k < 3; ++k) {
+    feed.addOdom(k * kTickNs, odomAt(0.0));
+    feed.addJoints(k * kTickNs, jointsMoving(1.0));
+  }
+  EXPECT_EQ(feed.skippedTicks(), 1);
+  ASSERT_EQ(rec.skipped.size(), 1u);
+  EXPECT_NE(rec.skipped[0].find("fish/energy (no simulator? set energy_source:=efforts)"), std::string::npos)
+      << rec.skipped[0];
+}
+
+TEST(GraphEpisodeFeed, OnARealFishAStaleTrackerPoseSkipsTheTick) {
+  std::atomic<bool> stop{false};
+  Recorded rec;
+  GraphEpisodeFeed feed(realFish(), recordingHooks(&rec), stop);
+  GraphEpisode want(tenTickTask(), GraphEpisode::Energy::kFromEfforts);
+  std::int64_t start = 0;
+  {
+    RealFishEpisode ep(feed);
+    ep.operatorReady();
+    EXPECT_EQ(rec.asked, 1);
+    EXPECT_EQ(rec.came, 1);
+    // The tracker reports at its own stamps, 7 ms off the driver's; it stalls around tick 3.
+    for (int k = 0; k <= 14; ++k) {
+      const std::int64_t stamp = 100 * kTickNs + k * kTickNs;
+      const bool tracked = k < 3 || k > 9;
+      if (tracked) feed.addOdom(stamp - 7000000, odomAt(0.01 * k));
+      feed.addJoints(stamp, jointsMoving(1.0));
+      if (!tracked && k > 6) continue;  // more than 0.1 s after the last pose (k = 2, 7 ms early)
+      const double x = 0.01 * (tracked ? k : 2);
+      if (k == 0) start = stamp;
+      score(&want, expected(x, 1.0, secondsBetween(stamp, start), 0.0));
+    }
+    ep.expectScoredAs(want);
+    EXPECT_GT(ep.episode.metrics().energy_j, 0.0) << "the energy from the joint states' efforts";
+  }
+  EXPECT_EQ(feed.skippedTicks(), 3);
+  ASSERT_EQ(rec.skipped.size(), 3u);
+  EXPECT_EQ(rec.skipped[0], "no fish/odom within 0.10 s of the joint states at 2.140 s: tick skipped");
+  EXPECT_EQ(feed.refusedStarts(), 0);
+}
+
+TEST(GraphEpisodeFeed, OnARealFishAStartFarFromTheTasksIsNotScoredAndTheOperatorIsAskedAgain) {
+  std::atomic<bool> stop{false};
+  Recorded rec;
+  GraphEpisodeFeed feed(realFish(), recordingHooks(&rec), stop);
+  GraphEpisode want(tenTickTask(), GraphEpisode::Energy::kFromEfforts);
+  {
+    RealFishEpisode ep(feed);
+    ep.operatorReady();
+    // The operator forgot to put the fish back: it is 0.5 m from the start (tolerance 0.1 m).
+    feed.addOdom(0, odomAt(0.5));
+    feed.addJoints(0, jointsMoving(1.0));
+    ASSERT_TRUE(eventually([&] { return rec.asked == 2; })) << "asked again";
+    EXPECT_EQ(feed.refusedStarts(), 1);
+    ASSERT_EQ(rec.refused.size(), 1u);
+    EXPECT_EQ(rec.refused[0],
+              "episode not scored: the fish starts at (0.50, 0.00), 0.50 m from the task's start (start_tolerance 0.10 m)");
+    EXPECT_FALSE(ep.episode.started());
+    ep.operatorReady();
+    for (int k = 0; k <= 12; ++k) {
+      const std::int64_t stamp = 50 * kTickNs + k * kTickNs;
+      feed.addOdom(stamp, odomAt(0.05 + 0.01 * k));  // within the tolerance
+      feed.addJoints(stamp, jointsMoving(1.0));
+      score(&want, expected(0.05 + 0.01 * k, 1.0, secondsBetween(stamp, 50 * kTickNs), 0.0));
+    }
+    ep.expectScoredAs(want);
+  }
+  EXPECT_EQ(rec.came, 2);
+  EXPECT_EQ(feed.skippedTicks(), 0);
+}
+
+TEST(GraphEpisodeFeed, TheOperatorIsReadyOnlyWhenAnEpisodeWaits) {
+  std::atomic<bool> stop{false};
+  Recorded rec;
+  GraphEpisodeFeed sim(GraphEpisodeFeed::Config{}, recordingHooks(&rec), stop);
+  sim.begin();
+  EXPECT_FALSE(sim.operatorReady()) << "~next_episode when nothing waits";
+  EXPECT_FALSE(sim.startWhileRunning()) << "~start in simulation does not start an episode";
+  GraphEpisodeFeed fish(realFish(), recordingHooks(&rec), stop);
+  EXPECT_FALSE(fish.operatorReady());
+  EXPECT_FALSE(fish.startWhileRunning()) << "no episode collecting";
+  fish.begin();
+  EXPECT_TRUE(fish.startWhileRunning()) << "~start during a real-fish episode: the operator is ready";
+}
+
+TEST(GraphEpisodeFeed, AStopEndsTheWaitForTheOperator) {
+  std::atomic<bool> stop{false};
+  Recorded rec;
+  GraphEpisodeFeed feed(realFish(), recordingHooks(&rec), stop);
+  RealFishEpisode ep(feed);
+  ASSERT_TRUE(eventually([&] { return feed.waitingForOperator(); }));
+  stop = true;
+  feed.wake();
+  ep.worker.join();
+  EXPECT_EQ(ep.error, "stopped while waiting for the operator");
+  EXPECT_FALSE(ep.episode.started());
+  EXPECT_FALSE(feed.collecting());
+}
+
+TEST(GraphEpisodeFeed, AFeedWithoutTicksTimesOut) {
+  std::atomic<bool> stop{false};
+  Recorded rec;
+  GraphEpisodeFeed feed(GraphEpisodeFeed::Config{}, recordingHooks(&rec), stop);
+  GraphEpisode episode(tenTickTask(), GraphEpisode::Energy::kMeasured);
+  feed.begin();
+  try {
+    feed.run(&episode, tenTickTask(), kResetNs, 0.05);
+    FAIL() << "no tick came";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("episode timed out after 0.050000 s (wall) at t = 0.000000 s"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(feed.collecting());
+}
+
+TEST(GraphEpisodeFeed, ShuttingDownEndsTheEpisodeUnfinished) {
+  std::atomic<bool> stop{false};
+  GraphEpisodeFeed::Hooks hooks;
+  hooks.ok = [] { return false; };
+  GraphEpisodeFeed feed(GraphEpisodeFeed::Config{}, hooks, stop);
+  GraphEpisode episode(tenTickTask(), GraphEpisode::Energy::kMeasured);
+  feed.begin();
+  feed.run(&episode, tenTickTask(), kResetNs, 10.0);
+  EXPECT_FALSE(episode.done());
+}
