@@ -12,16 +12,13 @@
 
 #include "asc_fish/JointCommand.h"
 #include "asc_fish/core/servo/joint_command_parser.h"
+#include "asc_fish/ros/fish_state_msgs.h"
 
 namespace asc_fish {
 namespace {
 
 double stampOf(const std_msgs::Header& header, const rosbag::MessageInstance& m) {
   return header.stamp.isZero() ? m.getTime().toSec() : header.stamp.toSec();
-}
-
-double yawOf(const geometry_msgs::Quaternion& q) {
-  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
 }
 
 std::string at(const std::string& path, const std::string& topic, double t) {

@@ -52,31 +52,25 @@ FishMarkersNode::FishMarkersNode(ros::NodeHandle nh, ros::NodeHandle pnh) : conf
   timer_ = nh.createTimer(ros::Duration(1.0 / config_.rate), &FishMarkersNode::onTimer, this);
 }
 
+bool FishMarkersNode::finite(const geometry_msgs::Point& p, const char* what) {
+  if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) return true;
+  ++rejected_;
+  ROS_WARN_THROTTLE(5.0, "fish_markers: %s with a non-finite position ignored (%lu so far)", what,
+                    static_cast<unsigned long>(rejected_));
+  return false;
+}
+
 void FishMarkersNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
   const auto& p = msg->pose.pose.position;
-  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-    std::lock_guard<std::mutex> l(mutex_);
-    ++rejected_;
-    ROS_WARN_THROTTLE(5.0, "fish_markers: odometry with a non-finite position ignored (%lu so far)",
-                      static_cast<unsigned long>(rejected_));
-    return;
-  }
   std::lock_guard<std::mutex> l(mutex_);
-  if (config_.trail_length == 0) return;
+  if (!finite(p, "odometry") || config_.trail_length == 0) return;
   trail_.push_back(p);
   while (static_cast<int>(trail_.size()) > config_.trail_length) trail_.pop_front();
 }
 
 void FishMarkersNode::onTarget(const geometry_msgs::PointStamped::ConstPtr& msg) {
-  const auto& p = msg->point;
-  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-    std::lock_guard<std::mutex> l(mutex_);
-    ++rejected_;
-    ROS_WARN_THROTTLE(5.0, "fish_markers: target with a non-finite position ignored (%lu so far)",
-                      static_cast<unsigned long>(rejected_));
-    return;
-  }
   std::lock_guard<std::mutex> l(mutex_);
+  if (!finite(msg->point, "target")) return;
   target_ = *msg;
   if (target_->header.frame_id.empty()) target_->header.frame_id = config_.world_frame;
 }

@@ -35,6 +35,8 @@ class FishMarkersNode {
  private:
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
   void onTarget(const geometry_msgs::PointStamped::ConstPtr& msg);
+  // False (counted in rejected_, warned) for a position with a NaN or inf; caller holds mutex_.
+  bool finite(const geometry_msgs::Point& p, const char* what);
   void onTimer(const ros::TimerEvent&);
 
   FishMarkersConfig config_;
