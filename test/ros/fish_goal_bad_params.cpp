@@ -38,9 +38,7 @@ TEST(FishGoalBadParams, GoodRetriesStart) {
   // The control case: the same runner with valid parameters sees the route come up (then stops it).
   setRoute("goal_good");
   ros::param::set("/goal_good/retries", 2);
-  const test::NodeRun run = test::runNode("fish_goal", "goal_good", 4);
-  EXPECT_EQ(run.exit_code, -1) << run.output;
-  EXPECT_NE(run.output.find("waypoint 0 of 2 in force"), std::string::npos) << run.output;
+  test::expectStarts("fish_goal", "goal_good", "waypoint 0 of 2 in force");
 }
 
 }  // namespace

@@ -36,6 +36,15 @@ inline NodeRun runNode(const std::string& type, const std::string& name, int sec
   return run;
 }
 
+// The control case of a bad-parameter test: the node, with the parameters set for `name`, comes up
+// (still running when stopped after 4 s) and prints `shown`; returns the run for further checks.
+inline NodeRun expectStarts(const std::string& type, const std::string& name, const std::string& shown) {
+  const NodeRun run = runNode(type, name, 4);
+  EXPECT_EQ(run.exit_code, -1) << run.output;
+  EXPECT_NE(run.output.find(shown), std::string::npos) << run.output;
+  return run;
+}
+
 // Sets one private parameter of a fresh node name, runs the node, and expects it to exit with 1
 // printing `shown` (the parameter and its value), before `started` (its start-up line) appears.
 template <typename T>

@@ -37,9 +37,7 @@ TEST(ServoDriverBadParams, ReconnectMaxBelowMin) {
 TEST(ServoDriverBadParams, GoodParametersStartEvenWithoutTheBoard) {
   // No board on this port: the driver must start and keep retrying, not exit.
   ros::param::set("/drv_good/port", std::string("/nonexistent/ttyACM9"));
-  const test::NodeRun run = test::runNode("servo_driver", "drv_good", 4);
-  EXPECT_EQ(run.exit_code, -1) << run.output;
-  EXPECT_NE(run.output.find("Maestro on /nonexistent/ttyACM9"), std::string::npos) << run.output;
+  const test::NodeRun run = test::expectStarts("servo_driver", "drv_good", "Maestro on /nonexistent/ttyACM9");
   EXPECT_NE(run.output.find("cannot open /nonexistent/ttyACM9"), std::string::npos) << run.output;
 }
 

@@ -39,9 +39,7 @@ TEST(ServoMuxBadParams, TwoBadParametersAreBothNamed) {
 TEST(ServoMuxBadParams, GoodParametersStart) {
   // The control case: the same runner with valid parameters sees the node come up (then kills it).
   ros::param::set("/mux_good/trigger", std::string("timer"));
-  const test::NodeRun run = test::runNode("servo_mux", "mux_good", 4);
-  EXPECT_EQ(run.exit_code, -1) << run.output;
-  EXPECT_NE(run.output.find("trigger timer"), std::string::npos) << run.output;
+  test::expectStarts("servo_mux", "mux_good", "trigger timer");
 }
 
 }  // namespace
