@@ -120,13 +120,13 @@ TEST_F(MpiTrainAsc, ARankThatDiesEndsTheRunAndTheCheckpointResumesIt) {
     execl("/bin/sh", "sh", "-c", ("exec " + command + " > /dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  // Kill rank 1 once the first phase's checkpoint exists: found among this test's own descendants
-  // by the rank MPI gave it.
+  // Kill rank 1 the moment the first phase's checkpoint exists. It is found first, among this test's
+  // own descendants by the rank MPI gave it: the rest of this tiny run takes a fraction of a second,
+  // less than one scan of /proc on a busy machine.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   pid_t victim = -1;
   while (victim < 0 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (!fs::exists(dir + "/checkpoint/state.yaml")) continue;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
     for (const auto& e : fs::directory_iterator("/proc")) {
       const std::string pid = e.path().filename().string();
       if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
@@ -138,8 +138,12 @@ TEST_F(MpiTrainAsc, ARankThatDiesEndsTheRunAndTheCheckpointResumesIt) {
       }
     }
   }
-  ASSERT_GT(victim, 0) << "rank 1 was not found running after the first checkpoint";
-  ASSERT_EQ(kill(victim, SIGKILL), 0);
+  ASSERT_GT(victim, 0) << "rank 1 was not found running";
+  while (!fs::exists(dir + "/checkpoint/state.yaml") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_TRUE(fs::exists(dir + "/checkpoint/state.yaml")) << "no checkpoint within 120 s";
+  ASSERT_EQ(kill(victim, SIGKILL), 0) << "rank 1 ended before it could be killed after the first checkpoint";
   // The job ends by itself, with an error, well before any run of this size would finish twice.
   int status = 0;
   pid_t done = 0;
