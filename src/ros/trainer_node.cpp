@@ -438,10 +438,7 @@ void TrainerNode::applyWorld(const EpisodeWorld* world) {
 void TrainerNode::fileCall(const char* service, const std::string& path) {
   FilePath srv;
   srv.request.path = path;
-  // On resume the node may be starting together with sac_compensator: give it time to appear.
-  if (!ros::service::waitForService(service, ros::Duration(30.0))) {
-    throw std::runtime_error(std::string("service ") + service + " is not available");
-  }
+  // On resume the node may be starting together with sac_compensator: call() waits ~service_wait for it.
   call(service, srv, true);
   if (!srv.response.success) throw std::runtime_error(std::string(service) + " failed: " + srv.response.message);
 }
