@@ -185,11 +185,7 @@ void checkPolicyMatches(const PolicyFileContents& c, const CompensatorConfig& co
                              config.activation);
   }
   if (c.mirror != config.mirror) {
-    const auto odd = [](const std::vector<double>& m) {
-      std::string s = m.empty() ? "no mirror" : "mirror [";
-      for (std::size_t i = 0; i < m.size(); ++i) s += (i ? "," : "") + toText(m[i]) + (i + 1 == m.size() ? "]" : "");
-      return s;
-    };
+    const auto odd = [](const std::vector<double>& m) { return m.empty() ? std::string("no mirror") : "mirror " + toText(m); };
     throw std::runtime_error("policy file " + path + " has " + odd(c.mirror) + "; this compensator has " + odd(config.mirror));
   }
   if (std::abs(c.action_scale - config.action_scale) > 1e-12 * config.action_scale) {
