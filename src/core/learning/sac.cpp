@@ -69,7 +69,6 @@ template <typename S>
 void SacT<S>::policyForward(const Matrix& obs, const Matrix& eps, PolicyWork& w) {
   const Matrix& out = actorOutput(obs, w);
   const int a = act_dim_;
-  w.raw = &out;
   w.log_std = out.bottomRows(a).cwiseMax(S(kLogStdMin)).cwiseMin(S(kLogStdMax));
   w.std = w.log_std.array().exp();
   w.u = out.topRows(a).array() + w.std.array() * eps.array();
@@ -167,7 +166,7 @@ double SacT<S>::actorLoss(const Matrix& obs, const Matrix& eps, Vector* grad_act
   auto du = d_actor_.topRows(a);
   du = (S(2) * alpha_now * inv_n) * w.y.array() +
        d_action_.array() * (S(1) - w.y.array().square());
-  const auto raw_log_std = w.raw->bottomRows(a).array();
+  const auto raw_log_std = (mirror_.size() == 0 ? w.cache.output() : w.odd).bottomRows(a).array();
   const auto inside = (raw_log_std >= S(kLogStdMin)) && (raw_log_std <= S(kLogStdMax));
   d_actor_.bottomRows(a) =
       inside.select(du.array() * w.std.array() * eps.array() - alpha_now * inv_n, S(0));

@@ -68,7 +68,6 @@ class SacT : public ActorCriticT<S> {
   struct PolicyWork {
     typename Mlp<S>::Cache cache;
     Matrix both, odd;        // with a mirror: [o, M o], and the mean's odd and log sigma's even part
-    const Matrix* raw = nullptr;  // mean and unclamped log sigma: the network's output, or odd
     Matrix log_std, std, u, y;
     RowVector log_prob;
   };
