@@ -11,11 +11,12 @@
   <arg name="record" default="true" doc="rosbag of the graph's topics (launch/record.launch)"/>
   <arg name="results_dir" default="$(env HOME)/.ros/asc_fish_results/$(arg task)_seed$(arg seed)"/>
   <arg name="init" default="hand" doc="hand | random | random:N | a CPG parameter file"/>
-  <!-- task1 in process trains randomised by default: config/train_track.yaml costs the nominal result
-       -5.7 to +3.4 % energy per metre (docs/robustness.md). Task 2's track config costs more (K_l 0.1)
-       and the graph backend learns with the heading observation only, so they keep config/train.yaml. -->
-  <arg name="train_config" default="$(eval find('asc_fish') + '/config/' + ('train_track.yaml' if task == 'task1' and backend == 'inproc' else 'train.yaml'))"
-       doc="the training schedule; default config/train_track.yaml for task1 in process, else config/train.yaml"/>
+  <!-- In process, both tasks train randomised by default, with the course law as the compensator's
+       prior (docs/robustness.md, "The course law as the actor's prior"): task 1 config/train_track_prior.yaml
+       (K_l 0.02), task 2 config/train_track_k01_prior.yaml (K_l 0.1). The graph backend learns with the
+       heading observation only, so it keeps config/train.yaml. -->
+  <arg name="train_config" default="$(eval find('asc_fish') + '/config/' + (('train_track_prior.yaml' if task == 'task1' else 'train_track_k01_prior.yaml' if task == 'task2' else 'train.yaml') if backend == 'inproc' else 'train.yaml'))"
+       doc="the training schedule; default in process config/train_track_prior.yaml for task1 and config/train_track_k01_prior.yaml for task2, else config/train.yaml"/>
   <arg name="threads" default="2"/>
   <arg name="demo" default="true" doc="inproc: a demonstration episode through the graph after each phase"/>
   <arg name="bag_dir" default="$(arg results_dir)"/>

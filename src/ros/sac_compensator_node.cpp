@@ -95,12 +95,15 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (!params_.policy_file.empty()) waitForFile(params_.policy_file, params_.file_wait);
   CompensatorConfig& c = params_.compensator;
   if (!params_.policy_file.empty()) {
-    // The mirror is the policy's own (its file holds it), never a parameter of the node.
+    // The mirror and prior are the policy's own (its file holds them), never parameters of the node.
     try {
       const PolicyFileContents f = readPolicyFile(params_.policy_file);
       if (c.observation.empty()) c.observation = observationForDim(f.obs_dim);
       // (A file of another observation is refused by load() below, naming the sizes.)
-      if (f.obs_dim == observationDim(c.observation)) c.mirror = f.mirror;
+      if (f.obs_dim == observationDim(c.observation)) {
+        c.mirror = f.mirror;
+        c.prior = f.prior;
+      }
     } catch (const std::exception& e) {
       throw std::invalid_argument("parameter ~policy_file = " + params_.policy_file + " cannot be loaded: " + e.what());
     }
@@ -428,23 +431,25 @@ void SacCompensatorNode::loadPolicyOfItsObservation(const std::string& path) {
   // A policy file names its observation by its obs_dim, and a trainer in process may push one of
   // another observation than this node started with (train.launch task:=task1 trains "track"):
   // acting, the node takes the file's. Learning, it refuses: its buffer holds its own observation.
-  // The same for the file's mirror (CompensatorConfig::mirror).
+  // The same for the file's mirror and prior (CompensatorConfig::mirror, ::prior).
   const PolicyFileContents f = readPolicyFile(path);
   CompensatorConfig& c = params_.compensator;
-  if (f.obs_dim == c.obs_dim && f.mirror == c.mirror) {
+  if (f.obs_dim == c.obs_dim && f.mirror == c.mirror && f.prior == c.prior) {
     compensator_->load(path);
     return;
   }
   const std::string observation = observationForDim(f.obs_dim);
   if (learning_) {
     throw std::runtime_error("policy file " + path + " has the " + observation + " observation" +
-                             (f.mirror.empty() ? "" : " and a mirror") + "; this node learns with " + c.observation +
-                             (c.mirror.empty() ? "" : " and a mirror"));
+                             (f.mirror.empty() ? "" : " and a mirror") + (f.prior.empty() ? "" : " and a prior") +
+                             "; this node learns with " + c.observation + (c.mirror.empty() ? "" : " and a mirror") +
+                             (c.prior.empty() ? "" : " and a prior"));
   }
   CompensatorConfig next = c;
   next.observation = observation;
   next.obs_dim = f.obs_dim;
   next.mirror = f.mirror;
+  next.prior = f.prior;
   std::unique_ptr<Compensator> other = makeCompensator(next);
   other->load(path);  // a file that does not fit leaves the node as it was
   compensator_ = std::move(other);

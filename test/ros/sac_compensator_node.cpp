@@ -263,7 +263,12 @@ TEST_F(SacCompensatorNodeTest, ServicesSaveLoadAndToggleLearning) {
   ASSERT_EQ(tick(212.25).position, tracked.position) << "the track input is not steady";
   asc_fish::CompensatorConfig odd = track;
   odd.mirror = asc_fish::mirrorSigns("track");
-  EXPECT_NE(loadedOutput(odd, 212.5).position, tracked.position) << "the policy's mirror was not applied";
+  const auto mirrored = loadedOutput(odd, 212.5);
+  EXPECT_NE(mirrored.position, tracked.position) << "the policy's mirror was not applied";
+  // The same again with the course law as its prior (CompensatorConfig::prior; the file holds it).
+  asc_fish::CompensatorConfig led = odd;
+  led.prior = asc_fish::coursePrior("track", 0.1, kKl);
+  EXPECT_NE(loadedOutput(led, 212.75).position, mirrored.position) << "the policy's prior was not applied";
   sb.request.data = true;
   ASSERT_TRUE(ros::service::call("/sac_compensator/set_learning", sb));
   ASSERT_TRUE(ros::service::call("/sac_compensator/load_policy", fp));

@@ -64,6 +64,18 @@ void CompensatorConfig::validate() const {
     for (double m : mirror) require(m == 1.0 || m == -1.0, "mirror", toText(m), "+1 or -1");
     require(algorithm == "sac", "mirror", toText(mirror.size()) + " signs", "unset unless algorithm is sac");
   }
+  if (!prior.empty()) {
+    require(static_cast<int>(prior.size()) == obs_dim, "prior", toText(prior.size()) + " weights",
+            "one weight per observation entry (obs_dim " + toText(obs_dim) + ")");
+    for (double w : prior) require(std::isfinite(w), "prior", toText(w), "finite");
+    require(algorithm == "sac", "prior", toText(prior), "unset unless algorithm is sac");
+    for (std::size_t i = 0; i < mirror.size(); ++i) {
+      require(prior[i] == 0.0 || mirror[i] == -1.0, "prior", toText(prior),
+              "0 on every entry the mirror keeps (entry " + toText(i) + "), so the mean stays odd");
+    }
+  }
+  require(std::isfinite(prior_weight) && prior_weight >= 0.0, "prior_weight", toText(prior_weight), "finite and >= 0");
+  require(prior_weight == 0.0 || !prior.empty(), "prior_weight", toText(prior_weight), "0 unless a prior is set");
   require(std::isfinite(exploration_noise) && exploration_noise >= 0.0, "exploration_noise",
           toText(exploration_noise), "finite and >= 0");
 }
@@ -94,10 +106,10 @@ std::unique_ptr<Compensator> makeCompensator(const CompensatorConfig& config) {
 std::string policyFileBytes(const PolicyFileContents& c) {
   BinaryWriter w;
   w.putBytes(std::string(kMagic, sizeof(kMagic)));
-  // A policy is written in the lowest version that holds it: a tanh one without a mirror is version
-  // 1, byte for byte what earlier builds wrote and read.
+  // A policy is written in the lowest version that holds it: a tanh one without a mirror or prior is
+  // version 1, byte for byte what earlier builds wrote and read.
   const bool tanh = c.activation == "tanh";
-  const std::uint32_t version = !c.mirror.empty() ? 3 : tanh ? 1 : 2;
+  const std::uint32_t version = !c.prior.empty() ? 4 : !c.mirror.empty() ? 3 : tanh ? 1 : 2;
   w.put(version);
   w.put(static_cast<std::uint32_t>(c.algorithm.size()));
   w.putBytes(c.algorithm);
@@ -110,6 +122,7 @@ std::string policyFileBytes(const PolicyFileContents& c) {
     w.putBytes(c.activation);
   }
   if (version >= 3) w.putArray(c.mirror.data(), c.mirror.size());
+  if (version >= 4) w.putArray(c.prior.data(), c.prior.size());
   w.put(c.action_scale);
   w.putArray(c.values.data(), c.values.size());
   return w.finish();
@@ -150,6 +163,7 @@ PolicyFileContents parsePolicyFile(const std::string& bytes, const std::string& 
     c.activation = r.bytes(act_len, "the activation");
   }
   if (version >= 3) c.mirror = r.getArray<double>("the mirror");
+  if (version >= 4) c.prior = r.getArray<double>("the prior");
   c.action_scale = r.get<double>("action_scale");
   c.values = r.getArray<double>("the values");
   r.verifyChecksum();
@@ -188,6 +202,10 @@ void checkPolicyMatches(const PolicyFileContents& c, const CompensatorConfig& co
     const auto odd = [](const std::vector<double>& m) { return m.empty() ? std::string("no mirror") : "mirror " + toText(m); };
     throw std::runtime_error("policy file " + path + " has " + odd(c.mirror) + "; this compensator has " + odd(config.mirror));
   }
+  if (c.prior != config.prior) {
+    const auto prior = [](const std::vector<double>& p) { return p.empty() ? std::string("no prior") : "prior " + toText(p); };
+    throw std::runtime_error("policy file " + path + " has " + prior(c.prior) + "; this compensator has " + prior(config.prior));
+  }
   if (std::abs(c.action_scale - config.action_scale) > 1e-12 * config.action_scale) {
     throw std::runtime_error("policy file " + path + " was trained with action scale " +
                              toText(c.action_scale) + "; this compensator uses " +
@@ -208,6 +226,7 @@ PolicyFileContents policyContents(const std::string& algorithm, const Compensato
   c.hidden_sizes = config.hidden_sizes;
   c.activation = config.activation;
   c.mirror = config.mirror;
+  c.prior = config.prior;
   c.action_scale = config.action_scale;
   c.values = std::move(values);
   return c;

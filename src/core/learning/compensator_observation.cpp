@@ -1,6 +1,7 @@
 #include "asc_fish/core/learning/compensator_observation.h"
 
 #include "asc_fish/core/episode/reward.h"
+#include "asc_fish/core/util/to_text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -111,6 +112,22 @@ std::vector<double> mirrorSigns(const std::string& observation) {
   for (int i : {0, 1, 3, 18}) course(i) = 1.0;  // distance, cos of the heading error, forward speed, cos of the course error
   const Eigen::VectorXd s = observationFromCourse(course, observationDim(observation));
   return std::vector<double>(s.data(), s.data() + s.size());
+}
+
+std::vector<double> coursePrior(const std::string& observation, double gain, double action_scale) {
+  const int dim = observationDim(observation);
+  if (dim == kCompensatorObsDim) {
+    throw std::invalid_argument("a course prior needs the course error, which observation '" + observation +
+                                "' does not hold (course, steer or track do)");
+  }
+  if (!std::isfinite(gain) || gain < 0.0) throw std::invalid_argument("course prior gain must be >= 0, got " + toText(gain));
+  if (!std::isfinite(action_scale) || action_scale <= 0.0) {
+    throw std::invalid_argument("course prior: the action scale must be > 0, got " + toText(action_scale));
+  }
+  Eigen::VectorXd course = Eigen::VectorXd::Zero(kCourseObsDim);
+  course(kCompensatorObsDim + 1) = -gain / action_scale;  // the sine of the course error
+  const Eigen::VectorXd p = observationFromCourse(course, dim);
+  return std::vector<double>(p.data(), p.data() + p.size());
 }
 
 CompensatorObserver::CompensatorObserver(const std::string& observation)

@@ -23,6 +23,8 @@ SacT<S>::SacT(const CompensatorConfig& config)
       q2_(this->network(config.obs_dim + config.act_dim, 1)) {
   mirror_ = Eigen::Map<const Eigen::VectorXd>(config.mirror.data(), static_cast<Eigen::Index>(config.mirror.size()))
                 .template cast<S>();
+  prior_ = Eigen::Map<const Eigen::VectorXd>(config.prior.data(), static_cast<Eigen::Index>(config.prior.size()))
+               .template cast<S>();
   actor_.initialise(rng_);
   if (config.initial_log_std) {
     // The last layer's log-sigma rows: no weights, the bias the given value (before the critics
@@ -50,19 +52,27 @@ double SacT<S>::alpha() const {
 
 template <typename S>
 const typename SacT<S>::Matrix& SacT<S>::actorOutput(const Matrix& obs, PolicyWork& w) {
-  if (mirror_.size() == 0) return actor_.forward(obs, w.cache);
-  // The network sees o and its mirror M o side by side; the mean is the odd part of its mean
-  // output, the log sigma the even part of its log sigma output.
+  if (mirror_.size() == 0 && prior_.size() == 0) return actor_.forward(obs, w.cache);
   const Eigen::Index n = obs.cols();
   const int a = act_dim_;
-  w.both.resize(obs.rows(), 2 * n);
-  w.both.leftCols(n) = obs;
-  w.both.rightCols(n) = mirror_.asDiagonal() * obs;
-  const Matrix& out = actor_.forward(w.both, w.cache);
-  w.odd.resize(2 * a, n);
-  w.odd.topRows(a) = S(0.5) * (out.topLeftCorner(a, n) - out.topRightCorner(a, n));
-  w.odd.bottomRows(a) = S(0.5) * (out.bottomLeftCorner(a, n) + out.bottomRightCorner(a, n));
-  return w.odd;
+  if (mirror_.size() == 0) {
+    w.shaped = actor_.forward(obs, w.cache);
+  } else {
+    // The network sees o and its mirror M o side by side; the mean is the odd part of its mean
+    // output, the log sigma the even part of its log sigma output.
+    w.both.resize(obs.rows(), 2 * n);
+    w.both.leftCols(n) = obs;
+    w.both.rightCols(n) = mirror_.asDiagonal() * obs;
+    const Matrix& out = actor_.forward(w.both, w.cache);
+    w.shaped.resize(2 * a, n);
+    w.shaped.topRows(a) = S(0.5) * (out.topLeftCorner(a, n) - out.topRightCorner(a, n));
+    w.shaped.bottomRows(a) = S(0.5) * (out.bottomLeftCorner(a, n) + out.bottomRightCorner(a, n));
+  }
+  if (prior_.size() != 0) {
+    w.prior_term.noalias() = prior_.transpose() * obs;
+    w.shaped.topRows(a).rowwise() += w.prior_term;
+  }
+  return w.shaped;
 }
 
 template <typename S>
@@ -145,8 +155,14 @@ double SacT<S>::actorLoss(const Matrix& obs, const Matrix& eps, Vector* grad_act
   sa_.bottomRows(a) = w.y;
   const Matrix& q1 = q1_.forward(sa_, c_q1_);
   const Matrix& q2 = q2_.forward(sa_, c_q2_);
-  const double loss = static_cast<double>(
+  double loss = static_cast<double>(
       (alpha_now * w.log_prob.array() - q1.array().min(q2.array())).sum() * inv_n);
+  const S prior_weight = static_cast<S>(config_.prior_weight);
+  if (prior_weight != S(0)) {
+    residual_ = w.shaped.topRows(a);
+    residual_.rowwise() -= w.prior_term;
+    loss += static_cast<double>(prior_weight * residual_.squaredNorm() * inv_n);
+  }
   if (log_prob != nullptr) *log_prob = w.log_prob;
   if (grad_actor == nullptr) return loss;
 
@@ -166,10 +182,12 @@ double SacT<S>::actorLoss(const Matrix& obs, const Matrix& eps, Vector* grad_act
   auto du = d_actor_.topRows(a);
   du = (S(2) * alpha_now * inv_n) * w.y.array() +
        d_action_.array() * (S(1) - w.y.array().square());
-  const auto raw_log_std = (mirror_.size() == 0 ? w.cache.output() : w.odd).bottomRows(a).array();
+  const auto raw_log_std = (mirror_.size() == 0 && prior_.size() == 0 ? w.cache.output() : w.shaped).bottomRows(a).array();
   const auto inside = (raw_log_std >= S(kLogStdMin)) && (raw_log_std <= S(kLogStdMax));
   d_actor_.bottomRows(a) =
       inside.select(du.array() * w.std.array() * eps.array() - alpha_now * inv_n, S(0));
+  // The pull towards the prior acts on the mean alone, not through the sample: after log sigma's rows.
+  if (prior_weight != S(0)) du += (S(2) * prior_weight * inv_n) * residual_;
   grad_actor->setZero(actor_.numParams());
   if (mirror_.size() == 0) {
     actor_.backward(w.cache, d_actor_, grad_actor, nullptr);

@@ -58,6 +58,8 @@ void TrainConfig::validate() const {
 TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origin) {
   TrainConfig c;
   bool mirror = false;  // compensator.mirror: the signs follow from the observation, read below
+  double course_prior = 0.0;  // compensator.course_prior: the weights follow from it, the observation and K_l
+  double prior_weight = 0.0;  // compensator.prior_weight: checked with the prior, below
   c.compensator.obs_dim = kCompensatorObsDim;
   c.compensator.act_dim = kNumJoints;
   if (!node || !node.IsMap()) throw std::invalid_argument(origin + ": a training config must be a YAML map");
@@ -99,7 +101,7 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
     const std::string where = origin + ": compensator";
     refuseUnknownKeys<std::invalid_argument>(k, {"algorithm", "k_l", "hidden", "lr", "batch_size", "gamma", "tau", "update_after",
                       "random_steps", "initial_alpha", "auto_alpha", "target_entropy", "initial_log_std", "exploration_noise",
-                      "buffer_capacity", "observation", "course_weight", "mirror"},
+                      "buffer_capacity", "observation", "course_weight", "mirror", "course_prior", "prior_weight"},
                   where);
     read(k, "algorithm", &c.compensator.algorithm, where);
     read(k, "k_l", &c.compensator.action_scale, where);
@@ -123,6 +125,8 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
     read(k, "observation", &c.compensator.observation, where);
     read(k, "course_weight", &c.compensator.course_weight, where);
     read(k, "mirror", &mirror, where);
+    read(k, "course_prior", &course_prior, where);
+    read(k, "prior_weight", &prior_weight, where);
   }
   c.setSeed(c.seed);
   c.setThreads(c.threads);
@@ -134,6 +138,22 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
       c.compensator.validate();
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(origin + ": compensator.mirror: " + e.what());
+    }
+  }
+  if (course_prior != 0.0) {
+    try {
+      c.compensator.prior = coursePrior(c.compensator.observation, course_prior, c.compensator.action_scale);
+      c.compensator.validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(origin + ": compensator.course_prior: " + e.what());
+    }
+  }
+  if (prior_weight != 0.0) {
+    c.compensator.prior_weight = prior_weight;
+    try {
+      c.compensator.validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(origin + ": compensator.prior_weight: " + e.what());
     }
   }
   return c;
@@ -199,6 +219,8 @@ YAML::Node trainConfigToYaml(const TrainConfig& c) {
   // Only when set, as verify_worlds: earlier runs' fingerprints stay as they were.
   if (k.initial_log_std) comp["initial_log_std"] = *k.initial_log_std;
   if (!k.mirror.empty()) comp["mirror"] = k.mirror;
+  if (!k.prior.empty()) comp["prior"] = k.prior;
+  if (k.prior_weight != 0.0) comp["prior_weight"] = k.prior_weight;
   comp["exploration_noise"] = k.exploration_noise;
   comp["seed"] = k.seed;
   n["compensator"] = comp;

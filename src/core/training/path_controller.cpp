@@ -101,6 +101,7 @@ std::unique_ptr<Compensator> loadPolicyCompensator(const std::string& path) {
   cc.hidden_sizes = f.hidden_sizes;
   cc.activation = f.activation;
   cc.mirror = f.mirror;
+  cc.prior = f.prior;
   cc.action_scale = f.action_scale;
   std::unique_ptr<Compensator> p = makeCompensator(cc);
   p->load(path);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
@@ -313,6 +314,48 @@ TEST(MirrorSigns, AreTheSignsOfTheMirroredFishsObservation) {
     EXPECT_GT(flips, 0) << observation << ": no flipped entry was ever non-zero";
   }
   EXPECT_THROW(mirrorSigns("sonar"), std::invalid_argument);
+}
+
+// coursePrior is the hand course law inside the actor: K_l tanh(prior . o) has CourseFeedback's
+// sign on every tick, equals it within 1 % of K_l where the law is far from its limit, and both
+// saturate at K_l; for every observation that holds the course error, one weight -G / K_l.
+TEST(CoursePrior, IsTheCourseLawBeforeTheSquash) {
+  const double gain = 0.1, k_l = 0.02;
+  for (const std::string observation : {"course", "steer", "track"}) {
+    const std::vector<double> prior = coursePrior(observation, gain, k_l);
+    ASSERT_EQ(static_cast<int>(prior.size()), observationDim(observation));
+    EXPECT_EQ(std::count(prior.begin(), prior.end(), 0.0), static_cast<long>(prior.size()) - 1) << observation;
+    EXPECT_DOUBLE_EQ(prior.back(), -gain / k_l) << observation;  // the sine of the course error is last
+    const Eigen::Map<const Eigen::VectorXd> w(prior.data(), static_cast<Eigen::Index>(prior.size()));
+    int linear = 0, saturated = 0;
+    for (int j = -100; j <= 100; ++j) {  // bearings 0 to +-45 deg off the drift's course, and near it
+      const double y = 0.03 * j;
+      CompensatorObserver observe(observation);
+      CourseFeedback law(gain, k_l);
+      const Eigen::Vector2d target(3.0, y);
+      for (int k = 0; k < 200; ++k) {
+        const FishState s = drifting(0.02 * k);
+        const double u_prior = k_l * std::tanh(w.dot(observe(s, target, someCommand())));
+        const double u_law = law(s, target, someCommand())[0];
+        if (std::abs(u_law) > 1e-9) {
+          EXPECT_EQ(u_prior > 0, u_law > 0) << observation << " y " << y << " tick " << k;
+        }
+        if (std::abs(u_law) < 0.1 * k_l) {
+          EXPECT_NEAR(u_prior, u_law, 0.01 * k_l) << observation << " y " << y << " tick " << k;
+          ++linear;
+        }
+        if (std::abs(u_law) >= k_l) {
+          EXPECT_GT(std::abs(u_prior), 0.75 * k_l) << observation << " y " << y << " tick " << k;  // about tanh(1)
+          ++saturated;
+        }
+      }
+    }
+    EXPECT_GT(linear, 0) << observation;
+    EXPECT_GT(saturated, 0) << observation;
+  }
+  EXPECT_THROW(coursePrior("heading", gain, k_l), std::invalid_argument);  // no course error in it
+  EXPECT_THROW(coursePrior("track", -0.1, k_l), std::invalid_argument);
+  EXPECT_THROW(coursePrior("track", gain, 0.0), std::invalid_argument);
 }
 
 }  // namespace

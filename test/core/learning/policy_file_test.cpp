@@ -121,9 +121,9 @@ TEST_P(PolicyFileTest, RefusesWrongVersionTruncatedAndCorruptedFiles) {
   ASSERT_GT(bytes.size(), 100u);
 
   std::string v = bytes;
-  v[8] = 4;  // the version field follows the 8-byte magic
+  v[8] = static_cast<char>(kPolicyFileVersion + 1);  // the version field follows the 8-byte magic
   writeBytes(bad, v);
-  expectRefused(*c, bad, "format version 4");
+  expectRefused(*c, bad, "format version " + std::to_string(kPolicyFileVersion + 1));
 
   std::string magic = bytes;
   magic[0] = 'X';
@@ -282,6 +282,36 @@ TEST(PolicyFile, TheMirrorIsRecordedAndChecked) {
   plain->save(plain_path);
   EXPECT_EQ(readBytes(plain_path)[8], 1);
   expectRefused(*loaded, plain_path, "has no mirror");
+  std::remove(path.c_str());
+  std::remove(plain_path.c_str());
+}
+
+// A policy with a prior is version 4, holds its prior (and its mirror), and loads only into a
+// compensator with the same prior: the same network acts differently with another one.
+TEST(PolicyFile, ThePriorIsRecordedAndChecked) {
+  CompensatorConfig led = fishConfig("sac");
+  led.prior = std::vector<double>(static_cast<std::size_t>(led.obs_dim), 0.0);
+  led.prior[2] = -5.0;
+  auto trained = makeCompensator(led);
+  trainABit(*trained);
+  const std::string path = tempPath("sac_prior");
+  trained->save(path);
+  EXPECT_EQ(readBytes(path)[8], 4);
+  EXPECT_EQ(readPolicyFile(path).prior, led.prior);
+  EXPECT_TRUE(readPolicyFile(path).mirror.empty());
+  auto loaded = makeCompensator(led);
+  loaded->load(path);
+  EXPECT_TRUE(loaded->act(probe(), true).isApprox(trained->act(probe(), true), 1e-12));
+  auto plain = makeCompensator(fishConfig("sac"));
+  expectRefused(*plain, path, "has prior [");
+  CompensatorConfig other = led;
+  other.prior[2] = -4.0;
+  auto different = makeCompensator(other);
+  expectRefused(*different, path, "has prior [");
+  const std::string plain_path = tempPath("sac_plain_prior");
+  plain->save(plain_path);
+  EXPECT_EQ(readBytes(plain_path)[8], 1);
+  expectRefused(*loaded, plain_path, "has no prior");
   std::remove(path.c_str());
   std::remove(plain_path.c_str());
 }

@@ -97,6 +97,51 @@ TEST(Sac, ActorLossGradientOfAMirroredActorMatchesFiniteDifferences) {
                         [&] { return sac.actorLoss(batch.obs, eps, nullptr, nullptr); }, "mirrored actor");
 }
 
+// With a prior the mean is net(o) + prior . o, a shift with no parameters: the gradient is the
+// network's, checked against finite differences alone and with a mirror (prior odd under it).
+TEST(Sac, ActorLossGradientWithAPriorMatchesFiniteDifferences) {
+  for (const bool with_mirror : {false, true}) {
+    CompensatorConfig c = smallConfig();
+    c.prior = with_mirror ? std::vector<double>{0.0, -2.0, 0.0} : std::vector<double>{0.5, 0.0, -2.0};
+    if (with_mirror) c.mirror = {1.0, -1.0, 1.0};
+    SacD sac(c);
+    sac.setLogAlpha(std::log(0.3));
+    Rng rng(10);
+    const SacD::Batch batch = randomBatch(3, 2, 7, rng);
+    const Eigen::MatrixXd eps = normals(2, 7, rng);
+    sac.q1Net().params() *= 3.0;
+    sac.q2Net().params() *= 2.0;
+    Eigen::VectorXd g, g_plain;
+    sac.actorLoss(batch.obs, eps, &g, nullptr);
+    EXPECT_GT(g.norm(), 1e-3);
+    expectGradientMatches(sac.actorNet().params(), g,
+                          [&] { return sac.actorLoss(batch.obs, eps, nullptr, nullptr); },
+                          with_mirror ? "actor with a mirror and a prior" : "actor with a prior");
+    // The pull towards the prior adds its own gradient, checked the same way.
+    CompensatorConfig pulled = c;
+    pulled.prior_weight = 0.7;
+    SacD pull(pulled);
+    pull.setLogAlpha(std::log(0.3));
+    pull.q1Net().params() = sac.q1Net().params();
+    pull.q2Net().params() = sac.q2Net().params();
+    Eigen::VectorXd g_pull;
+    const double l_pull = pull.actorLoss(batch.obs, eps, &g_pull, nullptr);
+    EXPECT_GT(l_pull, sac.actorLoss(batch.obs, eps, nullptr, nullptr));
+    EXPECT_GT((g_pull - g).norm(), 1e-6);
+    expectGradientMatches(pull.actorNet().params(), g_pull,
+                          [&] { return pull.actorLoss(batch.obs, eps, nullptr, nullptr); },
+                          with_mirror ? "actor pulled to its prior, with a mirror" : "actor pulled to its prior");
+    // The prior moves the samples, so the loss's gradient is not the plain actor's.
+    c.prior.clear();
+    SacD plain(c);
+    plain.setLogAlpha(std::log(0.3));
+    plain.q1Net().params() = sac.q1Net().params();
+    plain.q2Net().params() = sac.q2Net().params();
+    plain.actorLoss(batch.obs, eps, &g_plain, nullptr);
+    EXPECT_GT((g - g_plain).norm(), 1e-6);
+  }
+}
+
 TEST(Sac, TemperatureLossGradientMatchesFiniteDifferences) {
   SacD sac(smallConfig());
   SacD::RowVector log_prob(5);
@@ -286,6 +331,84 @@ TEST(Sac, RefusesABadMirrorNamingIt) {
     EXPECT_THAT(e.what(), testing::HasSubstr("mirror"));
     EXPECT_THAT(e.what(), testing::HasSubstr("unset unless algorithm is sac"));
   }
+}
+
+// The prior is a fixed shift of the mean before the squash: the action is K_l tanh(net(o) + prior . o)
+// with the same network as without it (the random stream is not touched), untrained and after
+// learning (the prior itself never moves); so a course prior is the hand course law where the
+// network is 0.
+TEST(Sac, APriorShiftsTheMeanBeforeTheSquashAndIsNotLearnt) {
+  CompensatorConfig c = smallConfig();
+  c.prior = {0.0, 0.0, -5.0};
+  c.initial_log_std = -1.0;
+  Sac sac(c);
+  CompensatorConfig p = c;
+  p.prior.clear();
+  Sac plain(p);
+  EXPECT_EQ(sac.actorNet().params(), plain.actorNet().params());
+  EXPECT_EQ(sac.q1Net().params(), plain.q1Net().params());
+  Rng rng(12);
+  const auto expectShifted = [&](const char* when) {
+    for (int trial = 0; trial < 20; ++trial) {
+      Eigen::VectorXd o(3);
+      for (int k = 0; k < 3; ++k) o[k] = rng.normal();
+      Mlp<float>::Cache cache;
+      const Eigen::MatrixXf out = sac.actorNet().forward(o.cast<float>(), cache);
+      const Eigen::VectorXd mean = out.col(0).head(2).cast<double>();
+      const Eigen::VectorXd expected = 0.02 * (mean.array() - 5.0 * o[2]).tanh().matrix();
+      EXPECT_LT((sac.act(o, true) - expected).cwiseAbs().maxCoeff(), 1e-6) << when;
+    }
+  };
+  expectShifted("untrained");
+  // Zero weights: the network's mean is its bias alone, and the action is the law around it.
+  const Eigen::VectorXd o(Eigen::Vector3d(0.4, -0.2, 0.1));
+  EXPECT_GT((sac.act(o, true) - plain.act(o, true)).cwiseAbs().minCoeff(), 1e-4);
+  for (int i = 0; i < 60; ++i) {
+    Eigen::VectorXd x(3), next(3);
+    for (int k = 0; k < 3; ++k) {
+      x[k] = rng.normal();
+      next[k] = rng.normal();
+    }
+    sac.observe(x, sac.act(x, false), x[1], next, false);
+    sac.update();
+  }
+  ASSERT_GT(sac.updates(), 0);
+  EXPECT_NE(sac.actorNet().params(), plain.actorNet().params());
+  expectShifted("after learning");
+}
+
+TEST(Sac, RefusesABadPriorNamingIt) {
+  const auto refused = [](CompensatorConfig c, const char* needle) {
+    try {
+      makeCompensator(c);
+      FAIL() << "accepted: " << needle;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), testing::HasSubstr("prior"));  // prior or prior_weight
+      EXPECT_THAT(e.what(), testing::HasSubstr(needle));
+    }
+  };
+  CompensatorConfig c = smallConfig();
+  c.prior = {1.0, 2.0};
+  refused(c, "one weight per observation entry");
+  c.prior = {0.0, std::nan(""), 0.0};
+  refused(c, "finite");
+  c.prior = {0.0, 1.0, 0.0};
+  c.mirror = {1.0, 1.0, -1.0};
+  refused(c, "0 on every entry the mirror keeps (entry 1)");
+  c.prior = {0.0, 0.0, 1.0};
+  c.mirror.clear();
+  c.prior_weight = -1.0;
+  refused(c, "finite and >= 0");
+  c.prior.clear();
+  c.prior_weight = 1.0;
+  refused(c, "0 unless a prior is set");
+  c.prior_weight = 0.0;
+  c.prior = {0.0, 1.0, 0.0};
+  c.mirror = {1.0, -1.0, 1.0};
+  EXPECT_NO_THROW(makeCompensator(c));
+  CompensatorConfig d = smallLearnerConfig("ddpg");
+  d.prior = {0.0, 1.0, 0.0};
+  refused(d, "unset unless algorithm is sac");
 }
 
 TEST(Sac, RefusesAnInitialLogStdOutsideItsClampOrForDdpg) {

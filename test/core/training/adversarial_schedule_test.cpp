@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <utility>
+
 #include "asc_fish/core/training/adversarial_schedule.h"
 
 #include "asc_fish/core/learning/compensator_observation.h"
@@ -37,7 +39,8 @@ TEST(AdversarialSchedule, CompensatorOnlyBaselineIsOneCompensatorPhase) {
 
 TEST(AdversarialSchedule, ShippedConfigsStayWithinThePapersBudget) {
   for (const char* name : {"train.yaml", "train_course.yaml", "train_steer.yaml", "train_steer_k01.yaml", "train_track.yaml",
-                           "train_track_k01.yaml"}) {
+                           "train_track_k01.yaml", "train_track_mirror.yaml", "train_track_k01_mirror.yaml",
+                           "train_track_prior.yaml", "train_track_k01_prior.yaml"}) {
     const TrainConfig c = loadTrainConfig(std::string(ASC_FISH_SOURCE_DIR) + "/config/" + name);
     const auto phases = buildSchedule(c);
     EXPECT_GE(c.rounds, 3) << name << ": the paper trains for at least three rounds";
@@ -54,6 +57,14 @@ TEST(AdversarialSchedule, ShippedConfigsStayWithinThePapersBudget) {
     const TrainConfig track = loadTrainConfig(std::string(ASC_FISH_SOURCE_DIR) + "/config/" + name);
     EXPECT_EQ(track.compensator.observation, "track") << name;
     EXPECT_EQ(track.compensator.obs_dim, kTrackObsDim) << name;
+  }
+  // The course-law configs: the law of the gain measured to reach every world (task 1: 0.1 at K_l
+  // 0.02; task 2: 1 at K_l 0.1), odd under the mirror, and pulled towards.
+  for (const auto& [name, gain] : {std::pair<const char*, double>{"train_track_prior.yaml", 0.1}, {"train_track_k01_prior.yaml", 1.0}}) {
+    const TrainConfig led = loadTrainConfig(std::string(ASC_FISH_SOURCE_DIR) + "/config/" + name);
+    EXPECT_EQ(led.compensator.prior, coursePrior("track", gain, led.compensator.action_scale)) << name;
+    EXPECT_EQ(led.compensator.mirror, mirrorSigns("track")) << name;
+    EXPECT_GT(led.compensator.prior_weight, 0.0) << name;
   }
 }
 
@@ -83,6 +94,19 @@ TEST(AdversarialSchedule, BadConfigsAreRefusedNamingTheField) {
   EXPECT_EQ(trainConfigFromYaml(YAML::Load("{compensator: {observation: track, mirror: true}}"), "cfg.yaml").compensator.mirror,
             mirrorSigns("track"));
   EXPECT_TRUE(trainConfigFromYaml(YAML::Load("{compensator: {mirror: false}}"), "cfg.yaml").compensator.mirror.empty());
+  refused("{compensator: {observation: track, course_prior: -0.1}}", "compensator.course_prior");
+  refused("{compensator: {course_prior: 0.1}}", "course_prior");  // the heading observation holds no course error
+  refused("{compensator: {algorithm: ddpg, observation: track, course_prior: 0.1}}", "compensator.course_prior");
+  EXPECT_EQ(trainConfigFromYaml(YAML::Load("{compensator: {observation: track, k_l: 0.1, course_prior: 1.0}}"), "cfg.yaml")
+                .compensator.prior,
+            coursePrior("track", 1.0, 0.1));
+  EXPECT_TRUE(trainConfigFromYaml(YAML::Load("{compensator: {observation: track, course_prior: 0}}"), "cfg.yaml")
+                  .compensator.prior.empty());
+  refused("{compensator: {observation: track, prior_weight: 1}}", "compensator.prior_weight");  // no prior to pull to
+  refused("{compensator: {observation: track, course_prior: 0.1, prior_weight: -1}}", "compensator.prior_weight");
+  EXPECT_EQ(trainConfigFromYaml(YAML::Load("{compensator: {observation: track, course_prior: 0.1, prior_weight: 3}}"), "cfg.yaml")
+                .compensator.prior_weight,
+            3.0);
   EXPECT_EQ(trainConfigFromYaml(YAML::Load("{es0_search: es}"), "cfg.yaml").es0_search, "es");
   EXPECT_EQ(trainConfigFromYaml(YAML::Load("{}"), "cfg.yaml").es0_search, "es");
 }
@@ -108,14 +132,19 @@ TEST(TrainConfig, EveryKeyOfTheYamlIsInItsSerialisation) {
         "{compensator: {random_steps: 5}}", "{compensator: {initial_alpha: 0.5}}",
         "{compensator: {auto_alpha: false}}", "{compensator: {exploration_noise: 0.2}}",
         "{compensator: {buffer_capacity: 1000}}", "{compensator: {target_entropy: -8}}",
-        "{compensator: {initial_log_std: -3}}", "{compensator: {observation: track, mirror: true}}"}) {
+        "{compensator: {initial_log_std: -3}}", "{compensator: {observation: track, mirror: true}}",
+        "{compensator: {observation: track, course_prior: 0.1}}"}) {
     EXPECT_NE(text(change), base) << change << " is not in the serialisation";
   }
   EXPECT_EQ(text("{threads: 3}"), base);
   // An unset initial_log_std or mirror is not written: the runs before the keys resume as they did.
   EXPECT_EQ(base.find("initial_log_std"), std::string::npos);
   EXPECT_EQ(base.find("mirror:"), std::string::npos);
+  EXPECT_EQ(base.find("prior:"), std::string::npos);
   EXPECT_NE(text("{compensator: {observation: track, mirror: true}}"), text("{compensator: {observation: track}}"));
+  EXPECT_NE(text("{compensator: {observation: track, course_prior: 0.1}}"), text("{compensator: {observation: track}}"));
+  EXPECT_NE(text("{compensator: {observation: track, course_prior: 0.1, prior_weight: 1}}"),
+            text("{compensator: {observation: track, course_prior: 0.1}}"));
 }
 
 TEST(TrainConfig, ASeedOrThreadCountSetsEveryCopyOfIt) {

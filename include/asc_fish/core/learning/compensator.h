@@ -66,6 +66,19 @@ struct CompensatorConfig {
   // 0 where the observation is its own mirror (on course), and the compensator cannot act as a
   // constant offset that the ES rounds then tune the CPG around (docs/robustness.md). SAC only.
   std::vector<double> mirror;
+  // A fixed linear term added to the SAC actor's mean before the squash, one weight per observation
+  // entry and the same for every joint (empty: off): mean(o) = net(o) + prior . o. coursePrior() in
+  // compensator_observation.h makes it the hand course law u = -G * course error (small errors;
+  // K_l * tanh(...) saturates it at K_l), so the learner starts from feedback that steers and
+  // learns a residual on top (residual policy learning, Silver et al. 2018). Not learnt, no
+  // gradient: the losses and their gradients are those of the shifted mean. With a mirror, it must
+  // be odd too (no weight on an entry the mirror keeps). SAC only.
+  std::vector<double> prior;
+  // With a prior, the actor loss gains prior_weight * mean ||net(o)||^2 (the mean's distance from the
+  // prior, before the squash): a pull towards the prior that the critics must outweigh. Why:
+  // eq. 7 pays a steering action's power at once and its course only through cos(heading error),
+  // flat on course, so unregularised the SAC learns to cancel the law (docs/robustness.md). 0: off.
+  double prior_weight = 0.0;
   // DDPG
   double exploration_noise = 0.1;  // Gaussian std, in units of action_scale
   std::uint64_t seed = 1;
@@ -134,7 +147,7 @@ std::unique_ptr<Compensator> makeCompensator(const CompensatorConfig& config);
 // Little-endian binary: "ASCFPOL\0", uint32 version, uint32 length + algorithm name, uint32
 // obs_dim, act_dim, number of hidden layers, each hidden size, float64 action_scale, uint64 count
 // of float64 values, the values, uint64 FNV-1a hash of everything before it.
-constexpr std::uint32_t kPolicyFileVersion = 3;  // 2 adds the activation (1: tanh), 3 the mirror
+constexpr std::uint32_t kPolicyFileVersion = 4;  // 2 adds the activation (1: tanh), 3 the mirror, 4 the prior
 
 struct PolicyFileContents {
   std::string algorithm;
@@ -144,6 +157,7 @@ struct PolicyFileContents {
   std::string activation = "tanh";  // version 1 files are tanh; version 2 names it
   double action_scale = 0.0;
   std::vector<double> mirror;  // CompensatorConfig::mirror; version 3 files hold it, earlier ones have none
+  std::vector<double> prior;   // CompensatorConfig::prior; version 4 files hold it, earlier ones have none
   std::vector<double> values;  // the networks' parameters, in the algorithm's own order
 };
 

@@ -78,6 +78,13 @@ Eigen::VectorXd observationFromCourse(const Eigen::VectorXd& course_observation,
 // change sign. Throws std::invalid_argument for an unknown observation, naming it.
 std::vector<double> mirrorSigns(const std::string& observation);
 
+// CompensatorConfig::prior for the hand course law u = -gain * course error (rad of joint offset
+// per rad of error, CourseFeedback in heading_feedback.h) under K_l = action_scale: the weight
+// -gain / action_scale on the sine of the course error, 0 elsewhere, so K_l * tanh(prior . o) is
+// the law for small errors and saturates at K_l. Throws std::invalid_argument for an observation
+// without the course error ("heading"), a gain that is negative or not finite, or a scale not > 0.
+std::vector<double> coursePrior(const std::string& observation, double gain, double action_scale);
+
 // Builds one episode stream's observations ("heading": compensatorObservation(); "course": the same
 // plus the filtered course error). It has state (the course filter): one observer per stream of
 // ticks. A state whose time is not after the last one's does not move the filter (so asking twice

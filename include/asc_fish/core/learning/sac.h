@@ -44,7 +44,8 @@ class SacT : public ActorCriticT<S> {
   // (min(Q1', Q2')(s', a') - alpha log pi(a'|s')), a' drawn with the noise eps_next
   // (act_dim x n). Writes d loss / d params of Q1 and Q2 when the pointers are not null.
   double criticLoss(const Batch& batch, const Matrix& eps_next, Vector* grad_q1, Vector* grad_q2);
-  // Actor loss mean(alpha log pi(a|s) - min(Q1, Q2)(s, a)), a = tanh(mu + sigma eps)
+  // Actor loss mean(alpha log pi(a|s) - min(Q1, Q2)(s, a)), a = tanh(mu + sigma eps), plus
+  // prior_weight * mean ||mu - prior . s||^2 with a prior (CompensatorConfig::prior_weight),
   // reparameterised with the noise eps. Writes the actor's parameter gradient and the batch's
   // tanh-space log-probabilities (for the temperature) when the pointers are not null.
   double actorLoss(const Matrix& obs, const Matrix& eps, Vector* grad_actor, RowVector* log_prob);
@@ -67,11 +68,15 @@ class SacT : public ActorCriticT<S> {
  private:
   struct PolicyWork {
     typename Mlp<S>::Cache cache;
-    Matrix both, odd;        // with a mirror: [o, M o], and the mean's odd and log sigma's even part
+    // With a mirror or prior: [o, M o] (mirror), and the output as the policy uses it: the mean
+    // (its odd part with a mirror, plus prior . o) over log sigma (its even part with a mirror).
+    Matrix both, shaped;
+    RowVector prior_term;
     Matrix log_std, std, u, y;
     RowVector log_prob;
   };
-  // The actor's mean and unclamped log sigma rows for obs (config.mirror: odd under it, see there).
+  // The actor's mean and unclamped log sigma rows for obs (config.mirror: odd under it, config.prior:
+  // the mean shifted by prior . o; see there).
   const Matrix& actorOutput(const Matrix& obs, PolicyWork& w);
   // Forward of the actor on obs with noise eps into w (y, log_prob, and what backward needs).
   void policyForward(const Matrix& obs, const Matrix& eps, PolicyWork& w);
@@ -92,8 +97,9 @@ class SacT : public ActorCriticT<S> {
 
   // Workspaces, reused every update so the hot loop does not allocate.
   Batch batch_;
-  Matrix eps_, eps_next_, sa_, d_q_, d_in1_, d_action_, d_actor_, d_both_;
+  Matrix eps_, eps_next_, sa_, d_q_, d_in1_, d_action_, d_actor_, d_both_, residual_;
   Vector mirror_;  // CompensatorConfig::mirror; empty: off
+  Vector prior_;   // CompensatorConfig::prior; empty: off
   std::vector<Eigen::Index> cols1_, cols2_;
   typename Mlp<S>::Cache c_sub_;
   Vector grad_q1_, grad_q2_, grad_actor_, grad_alpha_;
