@@ -26,6 +26,7 @@
 #include "asc_fish/core/episode/heading_feedback.h"
 #include "asc_fish/core/learning/compensator.h"
 #include "asc_fish/core/learning/compensator_observation.h"
+#include "asc_fish/core/learning/sac.h"
 #include "asc_fish/core/cpg/cpg_params.h"
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/episode/robustness_grid.h"
@@ -45,7 +46,7 @@ namespace {
 
 const char* kUsage =
     "usage: evaluate_robustness --task TASK.yaml --results DIR (--grid | --sample N [--seed S])\n"
-    "                           [--cpg-only] [--feedback GAIN [--feedback-law heading|course]\n"
+    "                           [--cpg-only] [--prior-only] [--feedback GAIN [--feedback-law heading|course]\n"
     "                           [--feedback-limit K]] [--compare DIR2] [--label NAME]\n"
     "                           [--compare-label NAME]\n"
     "                           [--randomisation FILE] [--model MODEL.xml] [--threads T]\n"
@@ -58,6 +59,8 @@ const char* kUsage =
     "  --sample N       N worlds drawn by WorldRandomiser from --randomisation, episodes 0..N-1 of\n"
     "  --seed S         seed S (default 1)\n"
     "  --cpg-only       also run the results' CPG without its compensator\n"
+    "  --prior-only     also run the results' controller with its policy's prior alone: the actor's\n"
+    "                   network zeroed, so the mean is the prior (compensator.course_prior; docs/sac.md)\n"
     "  --feedback GAIN  also run the results' CPG with the reference heading law instead of its\n"
     "                   compensator: u = -GAIN * heading error (rad/rad) on every joint, within\n"
     "                   +-K_l of its policy.bin (0.02 rad without one) (heading_feedback.h)\n"
@@ -79,6 +82,7 @@ struct Controller {
   CpgParams params;
   std::string policy_path;     // empty: the CPG alone (or with the heading law)
   double feedback_gain = -1.0;  // >= 0: the reference heading law instead of a policy
+  bool prior_only = false;      // the policy with its actor's network zeroed: its prior alone
 };
 
 Controller loadController(const std::string& dir, const std::string& label, bool with_policy) {
@@ -149,7 +153,7 @@ Summary summarise(const std::string& controller, const std::string& family, cons
 int main(int argc, char** argv) {
   std::string task_path, results, compare, label, compare_label, csv_path, json_path, trajectory_dir;
   std::string randomisation = defaultRandomisationConfigPath(), model = defaultModelPath();
-  bool grid = false, cpg_only = false;
+  bool grid = false, cpg_only = false, prior_only = false;
   double feedback_gain = -1.0, feedback_limit = -1.0;
   std::string feedback_law = "heading";
   long sample = 0, seed = 1, threads = 1;
@@ -158,7 +162,7 @@ int main(int argc, char** argv) {
               {"--compare-label", &compare_label}, {"--randomisation", &randomisation}, {"--model", &model},
               {"--csv", &csv_path}, {"--json", &json_path}, {"--trajectories", &trajectory_dir},
               {"--feedback-law", &feedback_law}});
-  args.switches({{"--grid", &grid}, {"--cpg-only", &cpg_only}});
+  args.switches({{"--grid", &grid}, {"--cpg-only", &cpg_only}, {"--prior-only", &prior_only}});
   args.numbers({{"--feedback", &feedback_gain, 0.0}, {"--feedback-limit", &feedback_limit, 1e-9}});
   args.integers({{"--sample", &sample, 1}, {"--seed", &seed, 0}, {"--threads", &threads, 1}});
   args.parse(argc, argv);
@@ -186,6 +190,14 @@ int main(int argc, char** argv) {
     const std::string name = label.empty() ? fs::path(results).lexically_normal().filename().string() : label;
     controllers.push_back(loadController(results, name.empty() ? "results" : name, true));
     if (cpg_only) controllers.push_back(loadController(results, controllers[0].label + "_cpg_only", false));
+    if (prior_only) {
+      if (controllers[0].policy_path.empty()) {
+        throw std::runtime_error("--prior-only: results folder '" + results + "' has no policy in its result");
+      }
+      controllers.push_back(controllers[0]);
+      controllers.back().label += "_prior_only";
+      controllers.back().prior_only = true;
+    }
     if (feedback_gain >= 0.0) {
       controllers.push_back(loadController(results, controllers[0].label + "_cpg_" + feedback_law + "_law", false));
       controllers.back().feedback_gain = feedback_gain;
@@ -209,6 +221,13 @@ int main(int argc, char** argv) {
         ServoMuxConfig mux;
         double scale = c.feedback_gain >= 0.0 ? k_l : 0.0;
         policies[w].push_back(c.policy_path.empty() ? nullptr : loadPolicy(c.policy_path, &scale));
+        if (c.prior_only) {
+          auto* sac = dynamic_cast<Sac*>(policies[w].back().get());
+          if (sac == nullptr || sac->config().prior.empty()) {
+            throw std::runtime_error("--prior-only: policy file " + c.policy_path + " has no prior");
+          }
+          sac->actorNet().params().setZero();  // the mean is then prior . o (mirror or not)
+        }
         // The trainer's mux: the compensation clamp widened to the policy's action scale.
         mux.compensation_limit = std::max(mux.compensation_limit, scale);
         rollouts[w].push_back(std::make_unique<Rollout>(sim, task, HopfCpg::Options{}, mux));
