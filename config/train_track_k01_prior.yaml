@@ -3,8 +3,8 @@
 # reaches all 36 worlds of task 2's grid at K_l 0.1 (0 % at 0.02, 36 % at 0.05). train.launch
 # task:=task2's default in process. Seeds 1-5: 100 [97.2, 100] % of the grid (ES alone
 # randomised: 3-8 %), nominal 5.48 [5.08, 5.73] J/m (the nominal train.yaml: 5.59 [5.37, 5.81]).
-# The law alone on the same CPGs reaches 100 % at 4.79-5.18 J/m: the learnt residual adds nothing
-# measurable.
+# The law alone on the same CPGs reaches 100 % at 4.79-5.18 J/m: the learnt residual adds no
+# robustness (it buys 9-10 % speed for 6-10 % more J/m, as eq. 7-8 pays it to).
 #   train_asc --task config/task2.yaml --config config/train_track_k01_prior.yaml --results results/task2_prior
 rounds: 3
 es0_generations: 30        # 30 x 17 = 510 episodes

@@ -3,7 +3,7 @@
 # sin(course error)) with G = 0.1, and the residual net(o) is pulled towards 0 (prior_weight).
 # train.launch task:=task1's default in process. Task 1, seeds 1-5: 100 % of the 36-world grid in
 # every run (ES alone randomised: 11-19 %), nominal 4.85 [4.65, 5.22] J/m (-3.4 to +4.3 % against
-# es0). The law alone on the same CPGs does as well: the learnt residual adds nothing measurable.
+# es0). The law alone on the same CPGs does as well: the pull holds the learnt residual at nothing.
 #   train_asc --task config/task1.yaml --config config/train_track_prior.yaml --results results/task1_prior
 rounds: 3
 es0_generations: 30        # 30 x 17 = 510 episodes
