@@ -145,8 +145,10 @@ std::unique_ptr<Compensator> makeCompensator(const CompensatorConfig& config);
 
 // ---------------------------------------------------------------- policy file
 // Little-endian binary: "ASCFPOL\0", uint32 version, uint32 length + algorithm name, uint32
-// obs_dim, act_dim, number of hidden layers, each hidden size, float64 action_scale, uint64 count
-// of float64 values, the values, uint64 FNV-1a hash of everything before it.
+// obs_dim, act_dim, number of hidden layers, each hidden size, (version >= 2: uint32 length + the
+// activation's name), (>= 3: uint64 count + float64 mirror signs), (>= 4: uint64 count + float64
+// prior weights), float64 action_scale, uint64 count of float64 values, the values, uint64 FNV-1a
+// style hash of everything before it (binary_io.cpp's fnv1a; docs/sac.md).
 constexpr std::uint32_t kPolicyFileVersion = 4;  // 2 adds the activation (1: tanh), 3 the mirror, 4 the prior
 
 struct PolicyFileContents {
