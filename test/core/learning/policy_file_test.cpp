@@ -261,29 +261,39 @@ TEST_P(PolicyFileTest, TheActivationIsRecordedAndChecked) {
 namespace asc_fish {
 namespace {
 
+// What the mirror and prior tests share: a trained policy of `with` (one of them set) is written
+// in `version`, loads back into a compensator of `with` acting the same, and a plain compensator
+// refuses it (`has`); a plain policy is version 1 and `with`'s refuses it (`has_none`). Returns the
+// policy's path; the caller removes it.
+std::string expectRecordedAndChecked(const CompensatorConfig& with, int version, const std::string& has,
+                                     const std::string& has_none, const std::string& name) {
+  auto trained = makeCompensator(with);
+  trainABit(*trained);
+  const std::string path = tempPath(name);
+  trained->save(path);
+  EXPECT_EQ(readBytes(path)[8], version);
+  auto loaded = makeCompensator(with);
+  loaded->load(path);
+  EXPECT_TRUE(loaded->act(probe(), true).isApprox(trained->act(probe(), true), 1e-12));
+  auto plain = makeCompensator(fishConfig("sac"));
+  expectRefused(*plain, path, has);
+  const std::string plain_path = tempPath(name + "_plain");
+  plain->save(plain_path);
+  EXPECT_EQ(readBytes(plain_path)[8], 1);
+  expectRefused(*loaded, plain_path, has_none);
+  std::remove(plain_path.c_str());
+  return path;
+}
+
 // A mirrored actor's policy is version 3, holds its mirror, and loads only into a compensator with
 // the same mirror: a plain policy would act differently on the same observation.
 TEST(PolicyFile, TheMirrorIsRecordedAndChecked) {
   CompensatorConfig odd = fishConfig("sac");
   odd.mirror = std::vector<double>(static_cast<std::size_t>(odd.obs_dim), 1.0);
   odd.mirror[2] = -1.0;
-  auto trained = makeCompensator(odd);
-  trainABit(*trained);
-  const std::string path = tempPath("sac_mirror");
-  trained->save(path);
-  EXPECT_EQ(readBytes(path)[8], 3);
+  const std::string path = expectRecordedAndChecked(odd, 3, "has mirror [", "has no mirror", "sac_mirror");
   EXPECT_EQ(readPolicyFile(path).mirror, odd.mirror);
-  auto loaded = makeCompensator(odd);
-  loaded->load(path);
-  EXPECT_TRUE(loaded->act(probe(), true).isApprox(trained->act(probe(), true), 1e-12));
-  auto plain = makeCompensator(fishConfig("sac"));
-  expectRefused(*plain, path, "has mirror [");
-  const std::string plain_path = tempPath("sac_plain");
-  plain->save(plain_path);
-  EXPECT_EQ(readBytes(plain_path)[8], 1);
-  expectRefused(*loaded, plain_path, "has no mirror");
   std::remove(path.c_str());
-  std::remove(plain_path.c_str());
 }
 
 // A policy with a prior is version 4, holds its prior (and its mirror), and loads only into a
@@ -292,28 +302,14 @@ TEST(PolicyFile, ThePriorIsRecordedAndChecked) {
   CompensatorConfig led = fishConfig("sac");
   led.prior = std::vector<double>(static_cast<std::size_t>(led.obs_dim), 0.0);
   led.prior[2] = -5.0;
-  auto trained = makeCompensator(led);
-  trainABit(*trained);
-  const std::string path = tempPath("sac_prior");
-  trained->save(path);
-  EXPECT_EQ(readBytes(path)[8], 4);
+  const std::string path = expectRecordedAndChecked(led, 4, "has prior [", "has no prior", "sac_prior");
   EXPECT_EQ(readPolicyFile(path).prior, led.prior);
   EXPECT_TRUE(readPolicyFile(path).mirror.empty());
-  auto loaded = makeCompensator(led);
-  loaded->load(path);
-  EXPECT_TRUE(loaded->act(probe(), true).isApprox(trained->act(probe(), true), 1e-12));
-  auto plain = makeCompensator(fishConfig("sac"));
-  expectRefused(*plain, path, "has prior [");
   CompensatorConfig other = led;
   other.prior[2] = -4.0;
   auto different = makeCompensator(other);
   expectRefused(*different, path, "has prior [");
-  const std::string plain_path = tempPath("sac_plain_prior");
-  plain->save(plain_path);
-  EXPECT_EQ(readBytes(plain_path)[8], 1);
-  expectRefused(*loaded, plain_path, "has no prior");
   std::remove(path.c_str());
-  std::remove(plain_path.c_str());
 }
 
 }  // namespace

@@ -24,6 +24,20 @@ Eigen::MatrixXd normals(int rows, int cols, Rng& rng) {
   return m;
 }
 
+// n exploring steps on random 3-entry observations (reward: the second entry), each with an update:
+// what the mirror and prior tests learn on before they check the actor again.
+void learnOnRandomTransitions(Sac& sac, Rng& rng, int n) {
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd o(3), next(3);
+    for (int k = 0; k < 3; ++k) {
+      o[k] = rng.normal();
+      next[k] = rng.normal();
+    }
+    sac.observe(o, sac.act(o, false), o[1], next, false);
+    sac.update();
+  }
+}
+
 // The finite-difference checks of the SAC losses: a small SAC at alpha 0.3, a batch of 7
 // transitions and its reparameterisation noise, drawn from rng (seeded by the test).
 class SacLossGradient : public ::testing::Test {
@@ -294,15 +308,7 @@ TEST(Sac, AMirroredActorIsOddAndStaysOddWhileLearning) {
     }
   };
   expectOdd("untrained");
-  for (int i = 0; i < 60; ++i) {
-    Eigen::VectorXd o(3), next(3);
-    for (int k = 0; k < 3; ++k) {
-      o[k] = rng.normal();
-      next[k] = rng.normal();
-    }
-    sac.observe(o, sac.act(o, false), o[1], next, false);
-    sac.update();
-  }
+  learnOnRandomTransitions(sac, rng, 60);
   ASSERT_GT(sac.updates(), 0);
   expectOdd("after learning");
 
@@ -360,18 +366,10 @@ TEST(Sac, APriorShiftsTheMeanBeforeTheSquashAndIsNotLearnt) {
     }
   };
   expectShifted("untrained");
-  // Zero weights: the network's mean is its bias alone, and the action is the law around it.
+  // The shift shows in the action: on the same input it is not the plain actor's, in every joint.
   const Eigen::VectorXd o(Eigen::Vector3d(0.4, -0.2, 0.1));
   EXPECT_GT((sac.act(o, true) - plain.act(o, true)).cwiseAbs().minCoeff(), 1e-4);
-  for (int i = 0; i < 60; ++i) {
-    Eigen::VectorXd x(3), next(3);
-    for (int k = 0; k < 3; ++k) {
-      x[k] = rng.normal();
-      next[k] = rng.normal();
-    }
-    sac.observe(x, sac.act(x, false), x[1], next, false);
-    sac.update();
-  }
+  learnOnRandomTransitions(sac, rng, 60);
   ASSERT_GT(sac.updates(), 0);
   EXPECT_NE(sac.actorNet().params(), plain.actorNet().params());
   expectShifted("after learning");
