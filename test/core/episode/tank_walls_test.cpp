@@ -32,8 +32,8 @@ TEST(TankWalls, RefusesWhatIsNotARectangleNamingIt) {
 TEST(TankWalls, ClearanceIsPositiveInsideNegativeOutsideAndNamesTheNearestWall) {
   const TankWalls w = parseTankWalls("0 4 -1 1");
   EXPECT_DOUBLE_EQ(w.clearance({2.0, 0.0}), 1.0);
-  EXPECT_DOUBLE_EQ(w.clearance({3.8, 0.0}), 0.2);
-  EXPECT_DOUBLE_EQ(w.clearance({4.3, 0.0}), -0.3);
+  EXPECT_NEAR(w.clearance({3.8, 0.0}), 0.2, 1e-12);
+  EXPECT_NEAR(w.clearance({4.3, 0.0}), -0.3, 1e-12);
   EXPECT_TRUE(w.contains({3.8, 0.0}, 0.1));
   EXPECT_FALSE(w.contains({3.8, 0.0}, 0.3));
   EXPECT_STREQ(w.nearestWall({3.9, 0.0}), "x_max");
