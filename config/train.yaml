@@ -1,4 +1,5 @@
-# Adversarial Structured Control training schedule (README, "Training").
+# Adversarial Structured Control training schedule (docs/training.md); the base of the experiments in
+# config/experiments/.
 # Phase es0: ES on the CPG, compensator off; then `rounds` x (compensator phase, ES phase).
 rounds: 3
 es0_generations: 30        # 30 x 17 = 510 episodes
@@ -27,5 +28,5 @@ compensator:
   tau: 0.005
   update_after: 1000
   observation: heading     # heading (the paper's 18 entries) | course (+ the filtered course error:
-                           # docs/robustness.md, "A compensator that can steer")
+                           # docs/experiments.md, "a compensator that can steer")
   course_weight: 0.0       # course only: learning reward = eq. 7 - course_weight * |course error| (rad)

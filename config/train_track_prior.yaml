@@ -1,9 +1,10 @@
-# config/train_track_mirror.yaml with the hand course law as the actor's prior (docs/robustness.md,
-# "The course law as the actor's prior"; docs/sac.md): the mean is K_l * tanh(net(o) - (G / K_l)
-# sin(course error)) with G = 0.1, and the residual net(o) is pulled towards 0 (prior_weight).
-# train.launch task:=task1's default in process. Task 1, seeds 1-5: 100 % of the 36-world grid in
-# every run (ES alone randomised: 11-19 %), nominal 4.85 [4.65, 5.22] J/m (-3.4 to +4.3 % against
-# es0). The law alone on the same CPGs does as well: the pull holds the learnt residual at nothing.
+# Task 1's default training (train.launch task:=task1 in process): the compensator's actor starts
+# from the hand course law and learns a residual pulled towards it. It sees the track observation
+# (distance, course error), is odd under the fish's left-right mirror, and its 40 episodes per round
+# are drawn in randomised worlds; each phase is verified in 8 of them as well as the nominal one.
+# The mean is K_l * tanh(net(o) - (G / K_l) sin(course error)) with G = 0.1 (docs/sac.md). Task 1,
+# seeds 1-5: 100 % of the 36-world robustness grid, nominal 4.85 [4.65, 5.22] J/m (README, "Results";
+# how it was found: docs/experiments.md).
 #   train_asc --task config/task1.yaml --config config/train_track_prior.yaml --results results/task1_prior
 rounds: 3
 es0_generations: 30        # 30 x 17 = 510 episodes

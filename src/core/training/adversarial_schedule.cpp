@@ -2,13 +2,14 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <set>
-
-#include "asc_fish/core/util/yaml_file.h"
 #include <sstream>
 #include <stdexcept>
 
 #include "asc_fish/core/learning/compensator_observation.h"
+#include "asc_fish/core/util/yaml_base.h"
+#include "asc_fish/core/util/yaml_file.h"
 
 namespace asc_fish {
 namespace {
@@ -28,6 +29,24 @@ void read(const YAML::Node& node, const char* key, T* out, const std::string& wh
   } catch (const YAML::Exception&) {
     throw std::invalid_argument(where + ": key '" + key + "' has the wrong type");
   }
+}
+
+// The keys a training config may hold, at the top and in its es and compensator maps: a misspelt
+// one is refused naming the file that holds it (each file of a base chain is checked on its own).
+void refuseUnknownTrainKeys(const YAML::Node& node, const std::string& origin) {
+  if (!node.IsMap()) return;
+  refuseUnknownKeys<std::invalid_argument>(node, {"mode", "rounds", "es0_generations", "es0_search", "es_generations", "compensator_episodes", "updates_per_tick", "randomisation", "verify_worlds",
+                       "compensator_collectors", "seed", "threads", "es", "compensator"},
+                origin);
+  if (const YAML::Node es = node["es"]; es && es.IsMap())
+    refuseUnknownKeys<std::invalid_argument>(es, {"population", "sigma", "learning_rate", "weight_decay", "sigma_decay", "sigma_min",
+                       "mirrored", "rank_shaping", "evaluate_mean"},
+                  origin + ": es");
+  if (const YAML::Node k = node["compensator"]; k && k.IsMap())
+    refuseUnknownKeys<std::invalid_argument>(k, {"algorithm", "k_l", "hidden", "lr", "batch_size", "gamma", "tau", "update_after",
+                      "random_steps", "initial_alpha", "auto_alpha", "target_entropy", "initial_log_std", "exploration_noise",
+                      "buffer_capacity", "observation", "course_weight", "mirror", "course_prior", "prior_weight"},
+                  origin + ": compensator");
 }
 
 }  // namespace
@@ -63,9 +82,7 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   c.compensator.obs_dim = kCompensatorObsDim;
   c.compensator.act_dim = kNumJoints;
   if (!node || !node.IsMap()) throw std::invalid_argument(origin + ": a training config must be a YAML map");
-  refuseUnknownKeys<std::invalid_argument>(node, {"mode", "rounds", "es0_generations", "es0_search", "es_generations", "compensator_episodes", "updates_per_tick", "randomisation", "verify_worlds",
-                       "compensator_collectors", "seed", "threads", "es", "compensator"},
-                origin);
+  refuseUnknownTrainKeys(node, origin);
   read(node, "mode", &c.mode, origin);
   read(node, "rounds", &c.rounds, origin);
   read(node, "es0_generations", &c.es0_generations, origin);
@@ -76,7 +93,8 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   read(node, "compensator_collectors", &c.compensator_collectors, origin);
   if (!c.randomisation.empty() && c.randomisation.front() != '/') {
     const std::string::size_type slash = origin.find_last_of('/');
-    if (slash != std::string::npos) c.randomisation = origin.substr(0, slash + 1) + c.randomisation;
+    if (slash != std::string::npos)
+      c.randomisation = std::filesystem::path(origin.substr(0, slash + 1) + c.randomisation).lexically_normal().string();
   }
   read(node, "compensator_episodes", &c.compensator_episodes, origin);
   read(node, "updates_per_tick", &c.updates_per_tick, origin);
@@ -84,9 +102,6 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   read(node, "threads", &c.threads, origin);
   if (const YAML::Node es = node["es"]) {
     const std::string where = origin + ": es";
-    refuseUnknownKeys<std::invalid_argument>(es, {"population", "sigma", "learning_rate", "weight_decay", "sigma_decay", "sigma_min",
-                       "mirrored", "rank_shaping", "evaluate_mean"},
-                  where);
     read(es, "population", &c.es.population, where);
     read(es, "sigma", &c.es.sigma, where);
     read(es, "learning_rate", &c.es.learning_rate, where);
@@ -99,10 +114,6 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   }
   if (const YAML::Node k = node["compensator"]) {
     const std::string where = origin + ": compensator";
-    refuseUnknownKeys<std::invalid_argument>(k, {"algorithm", "k_l", "hidden", "lr", "batch_size", "gamma", "tau", "update_after",
-                      "random_steps", "initial_alpha", "auto_alpha", "target_entropy", "initial_log_std", "exploration_noise",
-                      "buffer_capacity", "observation", "course_weight", "mirror", "course_prior", "prior_weight"},
-                  where);
     read(k, "algorithm", &c.compensator.algorithm, where);
     read(k, "k_l", &c.compensator.action_scale, where);
     read(k, "hidden", &c.compensator.hidden_sizes, where);
@@ -164,7 +175,7 @@ void TrainConfig::setSeed(std::uint64_t s) { seed = es.seed = compensator.seed =
 void TrainConfig::setThreads(int n) { threads = es.threads = n; }
 
 TrainConfig loadTrainConfig(const std::string& path) {
-  return trainConfigFromYaml(loadYamlFile<std::invalid_argument>(path, "training config"), path);
+  return trainConfigFromYaml(loadYamlWithBase(path, "training config", refuseUnknownTrainKeys, {"randomisation"}), path);
 }
 
 YAML::Node trainConfigToYaml(const TrainConfig& c) {

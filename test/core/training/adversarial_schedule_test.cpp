@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "asc_fish/core/training/adversarial_schedule.h"
@@ -38,8 +42,9 @@ TEST(AdversarialSchedule, CompensatorOnlyBaselineIsOneCompensatorPhase) {
 }
 
 TEST(AdversarialSchedule, ShippedConfigsStayWithinThePapersBudget) {
-  for (const char* name : {"train.yaml", "train_course.yaml", "train_steer.yaml", "train_steer_k01.yaml", "train_track.yaml",
-                           "train_track_k01.yaml", "train_track_mirror.yaml", "train_track_k01_mirror.yaml",
+  for (const char* name : {"train.yaml", "experiments/train_course.yaml", "experiments/train_steer.yaml",
+                           "experiments/train_steer_k01.yaml", "experiments/train_track.yaml", "experiments/train_track_k01.yaml",
+                           "experiments/train_track_mirror.yaml", "experiments/train_track_k01_mirror.yaml",
                            "train_track_prior.yaml", "train_track_k01_prior.yaml"}) {
     const TrainConfig c = loadTrainConfig(std::string(ASC_FISH_SOURCE_DIR) + "/config/" + name);
     const auto phases = buildSchedule(c);
@@ -48,12 +53,12 @@ TEST(AdversarialSchedule, ShippedConfigsStayWithinThePapersBudget) {
     // Issue 14's budget of 1000 counts the verification episodes too (each phase: nominal + N).
     EXPECT_LE(plannedEpisodes(phases) + static_cast<long>(phases.size()) * (c.verify_worlds + 1), 1000) << name;
   }
-  const TrainConfig steer = loadTrainConfig(std::string(ASC_FISH_SOURCE_DIR) + "/config/train_steer_k01.yaml");
+  const TrainConfig steer = loadTrainConfig(std::string(ASC_FISH_SOURCE_DIR) + "/config/experiments/train_steer_k01.yaml");
   EXPECT_EQ(steer.compensator.observation, "steer");
   EXPECT_EQ(steer.compensator.action_scale, 0.1);
   ASSERT_TRUE(steer.compensator.initial_log_std.has_value());
   EXPECT_EQ(*steer.compensator.initial_log_std, -3.0);
-  for (const char* name : {"train_track.yaml", "train_track_k01.yaml"}) {
+  for (const char* name : {"experiments/train_track.yaml", "experiments/train_track_k01.yaml"}) {
     const TrainConfig track = loadTrainConfig(std::string(ASC_FISH_SOURCE_DIR) + "/config/" + name);
     EXPECT_EQ(track.compensator.observation, "track") << name;
     EXPECT_EQ(track.compensator.obs_dim, kTrackObsDim) << name;
@@ -164,4 +169,81 @@ TEST(TrainConfig, ASeedOrThreadCountSetsEveryCopyOfIt) {
   a << trainConfigToYaml(c);
   b << trainConfigToYaml(trainConfigFromYaml(YAML::Load("{seed: 11}"), "test"));
   EXPECT_EQ(std::string(a.c_str()), std::string(b.c_str()));
+}
+
+namespace {
+
+// A training config file `name` under the test's folder, holding `text`.
+std::string writeConfig(const std::string& name, const std::string& text) {
+  const std::filesystem::path p = std::filesystem::path(::testing::TempDir()) / "train_config_base" / name;
+  std::filesystem::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+}  // namespace
+
+TEST(TrainConfigBase, AConfigHoldsOnlyWhatDiffersFromItsBase) {
+  writeConfig("base.yaml", "rounds: 3\nes_generations: 6\ncompensator: {k_l: 0.02, lr: 0.0003, observation: heading}\n");
+  const TrainConfig c = loadTrainConfig(writeConfig("child.yaml", "base: base.yaml\nes_generations: 4\ncompensator: {lr: 0.001}\n"));
+  EXPECT_EQ(c.rounds, 3);
+  EXPECT_EQ(c.es_generations, 4);
+  EXPECT_EQ(c.compensator.lr, 0.001);
+  EXPECT_EQ(c.compensator.action_scale, 0.02);  // the base's, merged key by key
+  EXPECT_EQ(c.compensator.observation, "heading");
+}
+
+TEST(TrainConfigBase, AnUnknownKeyIsRefusedNamingTheFileThatHoldsIt) {
+  writeConfig("good_base.yaml", "rounds: 3\n");
+  writeConfig("bad_base.yaml", "rounds: 3\ncompensator: {kl: 0.1}\n");
+  auto refusal = [](const std::string& path) -> std::string {
+    try {
+      loadTrainConfig(path);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "loaded";
+  };
+  const std::string child = refusal(writeConfig("typo_child.yaml", "base: good_base.yaml\nround: 4\n"));
+  EXPECT_NE(child.find("typo_child.yaml: unknown key 'round'"), std::string::npos) << child;
+  const std::string base = refusal(writeConfig("child_of_bad.yaml", "base: bad_base.yaml\nrounds: 4\n"));
+  EXPECT_NE(base.find("bad_base.yaml: compensator: unknown key 'kl'"), std::string::npos) << base;
+  // The merged result is validated as one file: a value out of range in the child is named.
+  const std::string range = refusal(writeConfig("bad_value.yaml", "base: good_base.yaml\nrounds: -1\n"));
+  EXPECT_NE(range.find("rounds = -1"), std::string::npos) << range;
+  const std::string missing = refusal(writeConfig("orphan.yaml", "base: gone.yaml\n"));
+  EXPECT_NE(missing.find("orphan.yaml: base"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("gone.yaml"), std::string::npos) << missing;
+}
+
+TEST(TrainConfigBase, ARandomisationFileIsRelativeToTheFileThatNamesIt) {
+  writeConfig("worlds.yaml", "enabled: false\n");
+  writeConfig("randomised.yaml", "randomisation: worlds.yaml\n");
+  const TrainConfig c = loadTrainConfig(writeConfig("deeper/child.yaml", "base: ../randomised.yaml\nseed: 2\n"));
+  EXPECT_EQ(std::filesystem::path(c.randomisation),
+            (std::filesystem::path(::testing::TempDir()) / "train_config_base" / "worlds.yaml").lexically_normal());
+}
+
+TEST(TrainConfigBase, TheExperimentsAreTheirBasesWithTheirDifferences) {
+  const std::string dir = std::string(ASC_FISH_SOURCE_DIR) + "/config/";
+  const TrainConfig nominal = loadTrainConfig(dir + "train.yaml");
+  const TrainConfig course = loadTrainConfig(dir + "experiments/train_course.yaml");
+  EXPECT_EQ(course.rounds, nominal.rounds);
+  EXPECT_EQ(course.es.population, nominal.es.population);
+  EXPECT_EQ(course.compensator_episodes, 40);
+  EXPECT_EQ(course.compensator.observation, "course");
+  EXPECT_EQ(std::filesystem::path(course.randomisation).filename(), "randomisation_compensator.yaml");
+  EXPECT_TRUE(std::filesystem::exists(course.randomisation)) << course.randomisation;
+  const TrainConfig mirror = loadTrainConfig(dir + "experiments/train_track_k01_mirror.yaml");
+  EXPECT_EQ(mirror.compensator.observation, "track");  // from train_track.yaml, two bases up
+  EXPECT_EQ(mirror.compensator.action_scale, 0.1);     // from train_track_k01.yaml
+  EXPECT_EQ(mirror.compensator.mirror, mirrorSigns("track"));
+  EXPECT_EQ(mirror.randomisation, course.randomisation);  // from train_course.yaml, four bases up
+  // The shipped task-2 default is task 1's with K_l, the course weight and the law's gain changed.
+  const TrainConfig task1 = loadTrainConfig(dir + "train_track_prior.yaml");
+  const TrainConfig task2 = loadTrainConfig(dir + "train_track_k01_prior.yaml");
+  EXPECT_EQ(task2.randomisation, task1.randomisation);
+  EXPECT_EQ(task2.compensator.initial_log_std, task1.compensator.initial_log_std);
+  EXPECT_EQ(task2.compensator.course_weight, 1.0);
+  EXPECT_EQ(task2.compensator.prior_weight, 100.0);
 }

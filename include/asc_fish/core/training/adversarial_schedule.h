@@ -73,6 +73,11 @@ struct TrainConfig {
 // CompensatorConfig::prior via coursePrior(); 0: off), prior_weight (CompensatorConfig::prior_weight)}.
 // Unknown keys are refused, naming them.
 TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origin);
+// The file at `path`; a file may start from another with `base: FILE` (relative to its own folder)
+// and hold only what differs (util/yaml_base.h: maps merged key by key, lists replaced, chains
+// allowed, cycles refused). Each file of the chain is checked for unknown keys, naming it; the
+// merged result is read and validated as one file. A `randomisation` file is relative to the folder
+// of the file that names it.
 TrainConfig loadTrainConfig(const std::string& path);
 // Every field of the config under the keys above (plus the ES and compensator options that have
 // no YAML key, and the three seeds), for the resume fingerprint. The thread counts are left out:
