@@ -26,6 +26,10 @@ const char* kUsage =
     "usage: optimize_cpg --task TASK.yaml --out PARAMS.yaml [--init PARAMS.yaml|random]\n"
     "                    [--seed N] [--generations N] [--population N (even)] [--threads N]\n"
     "                    [--sigma S] [--lr L] [--model MODEL.xml] [--trajectory-prefix P]\n"
+    "Runs the Evolution Strategy on the 16 CPG parameters in process and writes the best as the\n"
+    "YAML that cpg_global loads.\n"
+    "  --generations N  ES generations (default 50); --population N: perturbations per generation\n"
+    "                   (default 16); --threads N (default 1); --seed N (default 1)\n"
     "  --init       initial CPG parameters (default config/cpg_hand_gait.yaml), or 'random':\n"
     "               uniform in the parameter box, drawn from --seed\n"
     "  --sigma      ES perturbation, fraction of each parameter's half range (default 0.03)\n"
@@ -40,53 +44,23 @@ struct Args {
   double sigma = 0.03, lr = 0.02;
 };
 
-[[noreturn]] void usageError(const std::string& why) {
-  std::cerr << "optimize_cpg: " << why << "\n" << kUsage;
-  std::exit(2);
-}
-
-long toInt(const std::string& flag, const std::string& v, long lo, long hi) {
-  long x = 0;
-  if (!parseLong(v, &x) || x < lo || x > hi) {
-    usageError(flag + " = '" + v + "' must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  }
-  return x;
-}
-
-double toDouble(const std::string& flag, const std::string& v, double lo, double hi) {
-  double x = 0.0;
-  if (!parseDouble(v, &x) || !(x > lo && x <= hi)) {
-    usageError(flag + " = '" + v + "' must be a number in (" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  }
-  return x;
-}
-
 Args parse(int argc, char** argv) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string f = argv[i];
-    if (f == "--help" || f == "-h") {
-      std::cout << kUsage;
-      std::exit(0);
-    }
-    if (i + 1 >= argc) usageError(f + " needs a value");
-    const std::string v = argv[++i];
-    if (f == "--task") a.task = v;
-    else if (f == "--out") a.out = v;
-    else if (f == "--init") a.init = v;
-    else if (f == "--model") a.model = v;
-    else if (f == "--trajectory-prefix") a.trajectory_prefix = v;
-    else if (f == "--seed") a.seed = static_cast<std::uint64_t>(toInt(f, v, 0, 1L << 62));
-    else if (f == "--generations") a.generations = static_cast<int>(toInt(f, v, 0, 100000));
-    else if (f == "--population") a.population = static_cast<int>(toInt(f, v, 2, 10000));
-    else if (f == "--threads") a.threads = static_cast<int>(toInt(f, v, 1, 256));
-    else if (f == "--sigma") a.sigma = toDouble(f, v, 0.0, 1.0);
-    else if (f == "--lr") a.lr = toDouble(f, v, 0.0, 1.0);
-    else usageError("unknown option " + f);
-  }
-  if (a.task.empty()) usageError("--task is required");
-  if (a.out.empty()) usageError("--out is required");
-  if (a.population % 2 != 0) usageError("--population = " + std::to_string(a.population) + " must be even (mirrored pairs)");
+  long seed = 1, generations = a.generations, population = a.population, threads = a.threads;
+  ToolArgs args("optimize_cpg", kUsage);
+  args.texts({{"--task", &a.task}, {"--out", &a.out}, {"--init", &a.init}, {"--model", &a.model},
+              {"--trajectory-prefix", &a.trajectory_prefix}});
+  args.integers({{"--seed", &seed, 0, 1L << 62}, {"--generations", &generations, 0, 100000},
+                 {"--population", &population, 2, 10000}, {"--threads", &threads, 1, 256}});
+  args.numbers({{"--sigma", &a.sigma, 1e-9, 1.0}, {"--lr", &a.lr, 1e-9, 1.0}});  // > 0: a zero step never moves
+  args.parse(argc, argv);
+  if (a.task.empty()) args.fail("--task is required");
+  if (a.out.empty()) args.fail("--out is required");
+  if (population % 2 != 0) args.fail("--population = " + std::to_string(population) + " must be even (mirrored pairs)");
+  a.seed = static_cast<std::uint64_t>(seed);
+  a.generations = static_cast<int>(generations);
+  a.population = static_cast<int>(population);
+  a.threads = static_cast<int>(threads);
   return a;
 }
 

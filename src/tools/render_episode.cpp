@@ -1,9 +1,7 @@
 // render_episode: shows a saved episode (trajectory.csv) with MuJoCo's own renderer, offscreen
 // through OSMesa (no display, no GPU), as PNG frames, a filmstrip and, when ffmpeg is installed, a video.
 //
-//   render_episode --trajectory final/trajectory.csv --out frames/ [--model models/fish.xml]
-//                  [--width 640] [--height 360] [--fps 10] [--strip 6] [--target X,Y]...
-//                  [--distance 1.0] [--view top|oblique] [--video]
+//   render_episode --trajectory final/trajectory.csv --out frames/ [...]   (render_episode --help)
 //
 // The fish is posed from each row (qpos = x, y, yaw, joint1..4; mj_kinematics, no physics), the
 // camera follows the body's middle, the target(s) are drawn as red spheres and the nose's path so
@@ -43,51 +41,41 @@ struct Options {
   bool video = false;
 };
 
-[[noreturn]] void usage(const std::string& why) {
-  throw std::invalid_argument(
-      why + "\nusage: render_episode --trajectory FILE --out DIR [--model PATH] [--width W] [--height H]"
-            " [--fps F] [--strip N] [--target X,Y]... [--distance M] [--view top|oblique] [--video]");
-}
-
-double number(const std::string& flag, const std::string& v, double lo, double hi) {
-  double d = 0.0;
-  if (!asc_fish::parseDouble(v, &d) || d < lo || d > hi) {
-    usage(flag + " = '" + v + "' must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  }
-  return d;
-}
+const char* kUsage =
+    "usage: render_episode --trajectory FILE --out DIR [--model PATH] [--width W] [--height H] [--fps F]\n"
+    "                      [--strip N] [--target X,Y]... [--distance M] [--view top|oblique] [--video]\n"
+    "Draws a saved episode (trajectory.csv) offscreen: PNG frames, a filmstrip and, with --video and\n"
+    "ffmpeg, episode.mp4 in DIR.\n"
+    "  --width, --height  frame size in pixels (default 640 x 360); --fps F frames per second (default 10)\n"
+    "  --strip N          frames in the filmstrip (default 6; 0: none)\n"
+    "  --target X,Y       a target drawn as a red sphere (repeatable)\n"
+    "  --distance M       camera distance (default 1.0 m); --view top (default) or oblique\n";
 
 Options parse(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--trajectory") o.trajectory = value();
-    else if (a == "--out") o.out = value();
-    else if (a == "--model") o.model = value();
-    else if (a == "--width") o.width = static_cast<int>(number(a, value(), 16, 4096));
-    else if (a == "--height") o.height = static_cast<int>(number(a, value(), 16, 4096));
-    else if (a == "--fps") o.fps = number(a, value(), 0.1, 200);
-    else if (a == "--strip") o.strip = static_cast<int>(number(a, value(), 0, 50));
-    else if (a == "--distance") o.distance = number(a, value(), 0.1, 100);
-    else if (a == "--view") {
-      o.view = value();
-      if (o.view != "top" && o.view != "oblique") usage("--view = '" + o.view + "' must be top or oblique");
-    } else if (a == "--target") {
-      const std::string v = value();
-      const auto comma = v.find(',');
-      if (comma == std::string::npos) usage("--target = '" + v + "' must be X,Y");
-      o.targets.emplace_back(number("--target x", v.substr(0, comma), -1e4, 1e4),
-                             number("--target y", v.substr(comma + 1), -1e4, 1e4));
-    } else if (a == "--video") o.video = true;
-    else if (a == "--help" || a == "-h") usage("");
-    else usage("unknown argument '" + a + "'");
+  long width = o.width, height = o.height, strip = o.strip;
+  std::vector<std::string> targets;
+  asc_fish::ToolArgs args("render_episode", kUsage);
+  args.texts({{"--trajectory", &o.trajectory}, {"--out", &o.out}, {"--model", &o.model}, {"--view", &o.view}});
+  args.integers({{"--width", &width, 16, 4096}, {"--height", &height, 16, 4096}, {"--strip", &strip, 0, 50}});
+  args.numbers({{"--fps", &o.fps, 0.1, 200}, {"--distance", &o.distance, 0.1, 100}});
+  args.lists({{"--target", &targets}});
+  args.switches({{"--video", &o.video}});
+  args.parse(argc, argv);
+  if (o.trajectory.empty()) args.fail("--trajectory is required");
+  if (o.out.empty()) args.fail("--out is required");
+  if (o.view != "top" && o.view != "oblique") args.fail("--view must be top or oblique, got '" + o.view + "'");
+  for (const std::string& v : targets) {
+    const std::size_t comma = v.find(',');
+    std::pair<double, double> xy;
+    if (comma == std::string::npos || !asc_fish::parseDouble(v.substr(0, comma), &xy.first) ||
+        !asc_fish::parseDouble(v.substr(comma + 1), &xy.second) || std::abs(xy.first) > 1e4 || std::abs(xy.second) > 1e4)
+      args.fail("--target needs X,Y (m, within 1e4), got '" + v + "'");
+    o.targets.push_back(xy);
   }
-  if (o.trajectory.empty()) usage("--trajectory is required");
-  if (o.out.empty()) usage("--out is required");
+  o.width = static_cast<int>(width);
+  o.height = static_cast<int>(height);
+  o.strip = static_cast<int>(strip);
   return o;
 }
 
@@ -286,8 +274,9 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const Options options = parse(argc, argv);  // a usage error exits 2 naming the flag
   try {
-    return run(parse(argc, argv));
+    return run(options);
   } catch (const std::exception& e) {
     std::cerr << "render_episode: " << e.what() << "\n";
     return 2;

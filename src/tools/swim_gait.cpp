@@ -1,44 +1,48 @@
 // Swims the fish on a travelling-wave gait in simulation and prints its speed and energy.
-// usage: swim_gait [--model PATH] [--seconds T] [--freq HZ] [--lag RAD] [--amp A1,A2,A3,A4] [--offset O1,..,O4]
+// usage: swim_gait --help.
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/cpg/travelling_wave.h"
+#include "asc_fish/core/util/tool_args.h"
 
 using namespace asc_fish;
 
+namespace {
+
+const char* kUsage =
+    "usage: swim_gait [--model PATH] [--seconds T] [--freq HZ] [--lag RAD] [--amp A1,A2,A3,A4] [--offset O1,O2,O3,O4]\n"
+    "Swims the fish from rest on a travelling wave q_i = A_i sin(2 pi f t - i lag) + O_i and prints its\n"
+    "speed and energy. Defaults: the hand gait (f 1.1 Hz, lag 0.8 rad, A 0.2,0.3,0.4,0.5 rad), 20 s.\n";
+
+// --amp / --offset: one number per joint, head to tail.
+void readJoints(const ToolArgs& args, const char* flag, const std::string& list, JointVector* out) {
+  if (list.empty()) return;
+  const std::vector<std::string> items = splitList(list);
+  if (items.size() != static_cast<std::size_t>(kNumJoints)) args.fail(std::string(flag) + " needs 4 numbers, got '" + list + "'");
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (!parseDouble(items[j], &(*out)[j])) args.fail(std::string(flag) + " needs 4 numbers, got '" + list + "'");
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  std::string model = defaultModelPath();
+  std::string model = defaultModelPath(), amp, offset;
   double seconds = 20.0;
   TravellingWave gait = handGait();
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "swim_gait: " << a << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--model") model = next();
-    else if (a == "--seconds") seconds = std::stod(next());
-    else if (a == "--freq") gait.frequency_hz = std::stod(next());
-    else if (a == "--lag") gait.phase_lag = std::stod(next());
-    else if (a == "--amp" || a == "--offset") {
-      JointVector& v = a == "--amp" ? gait.amplitude : gait.offset;
-      std::stringstream ss(next());
-      std::string item;
-      for (int j = 0; j < kNumJoints && std::getline(ss, item, ','); ++j) v[j] = std::stod(item);
-    } else {
-      std::cerr << "usage: swim_gait [--model PATH] [--seconds T] [--freq HZ] [--lag RAD] [--amp A1,A2,A3,A4] [--offset O1,O2,O3,O4]\n";
-      return 2;
-    }
-  }
+  ToolArgs args("swim_gait", kUsage);
+  args.texts({{"--model", &model}, {"--amp", &amp}, {"--offset", &offset}});
+  args.numbers({{"--seconds", &seconds, 0.02, 3600.0}, {"--freq", &gait.frequency_hz}, {"--lag", &gait.phase_lag}});
+  args.parse(argc, argv);
+  readJoints(args, "--amp", amp, &gait.amplitude);
+  readJoints(args, "--offset", offset, &gait.offset);
   try {
     gait.validate();
     FishSim sim(model);

@@ -2,9 +2,7 @@
 // (core/synthetic_fish.h) on two gaits, fits the start model to them, and checks the fit on a third,
 // unseen gait. Prints the report, the recovered parameters against the truth, and writes the fitted
 // model when --out is given.
-// usage: sysid_synthetic [--model PATH] [--seconds T] [--free K1,K2,..] [--delay-true N]
-//                        [--delays 0,1,2] [--max-evals N] [--global-evals N] [--horizons S1,S2]
-//                        [--threads N] [--out FITTED.xml]
+// usage: sysid_synthetic --help.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -13,6 +11,7 @@
 #include <vector>
 
 #include "asc_fish/core/sim/fish_sim.h"
+#include "asc_fish/core/sysid/fit_model_cli.h"
 #include "asc_fish/core/sysid/replay.h"
 #include "asc_fish/core/sim/sim_recording.h"
 #include "asc_fish/core/sysid/synthetic_fish.h"
@@ -25,7 +24,10 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: sysid_synthetic [--model PATH] [--seconds T] [--free K1,K2,..] [--delay-true N] [--delays 0,1,2]\n"
-    "                       [--max-evals N] [--global-evals N] [--horizons S1,S2] [--threads N] [--out FITTED.xml]\n";
+    "                       [--max-evals N] [--global-evals N] [--horizons S1,S2] [--threads N] [--out FITTED.xml]\n"
+    "Records the hidden fish on two gaits, fits the start model to them and checks the fit on a third,\n"
+    "unseen gait (docs/system_identification.md). The flags are fit_model's; --seconds T is each\n"
+    "recording's length (default 10 s), --delay-true N the hidden fish's command delay in ticks.\n";
 
 }  // namespace
 
@@ -35,54 +37,33 @@ int main(int argc, char** argv) {
   // 10 s per recording: over 20 s the position error piles up and the cost gets rough enough that
   // BOBYQA stalls (docs/system_identification.md, "Recording length").
   double seconds = 10.0;
-  int delay_true = 0;
-  std::vector<std::string> free_specs;
+  long delay_true = 0, max_evals = 1000, global_evals = 0, threads = 1;
+  std::string free_list, delay_list, horizon_list;
   FitOptions options;
-  options.max_evaluations = 1000;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "sysid_synthetic: " << a << " needs a value\n" << kUsage;
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    try {
-      if (a == "--model") model = next();
-      else if (a == "--seconds") seconds = std::stod(next());
-      else if (a == "--free") free_specs = splitList(next());
-      else if (a == "--delay-true") delay_true = std::stoi(next());
-      else if (a == "--delays") {
-        options.delays.clear();
-        for (const auto& d : splitList(next())) options.delays.push_back(std::stoi(d));
-      } else if (a == "--max-evals") options.max_evaluations = std::stoi(next());
-      else if (a == "--global-evals") options.global_evaluations = std::stoi(next());
-      else if (a == "--horizons") {
-        for (const auto& h : splitList(next())) options.horizons.push_back(std::stod(h));
-      }
-      else if (a == "--threads") options.threads = std::stoi(next());
-      else if (a == "--out") out_path = next();
-      else {
-        std::cerr << kUsage;
-        return 2;
-      }
-    } catch (const std::logic_error&) {
-      std::cerr << "sysid_synthetic: bad value for " << a << "\n";
-      return 2;
-    }
-  }
+  ToolArgs args("sysid_synthetic", kUsage);
+  args.texts({{"--model", &model}, {"--free", &free_list}, {"--delays", &delay_list}, {"--horizons", &horizon_list},
+              {"--out", &out_path}});
+  args.numbers({{"--seconds", &seconds, 1.0, 600.0}});
+  args.integers({{"--delay-true", &delay_true, 0, 100}, {"--max-evals", &max_evals, 1, 1000000},
+                 {"--global-evals", &global_evals, 0, 1000000}, {"--threads", &threads, 1, 256}});
+  args.parse(argc, argv);
+  if (const std::string why = readDelayList(delay_list, &options.delays); !why.empty()) args.fail(why);
+  if (const std::string why = readHorizonList(horizon_list, &options.horizons); !why.empty()) args.fail(why);
+  const std::vector<std::string> free_specs = splitList(free_list);
+  options.max_evaluations = static_cast<int>(max_evals);
+  options.global_evaluations = static_cast<int>(global_evals);
+  options.threads = static_cast<int>(threads);
   try {
     FishSim start_sim(model);
     const WorldParams start = worldParamsOf(*start_sim.model());
     WorldParams truth = hiddenFish(start);
-    truth.command_delay_ticks = delay_true;
+    truth.command_delay_ticks = static_cast<int>(delay_true);
     FishSim hidden(start_sim);
     applyWorldParams(truth, *start_sim.model(), hidden.mutableModel());
 
     std::vector<Recording> recordings;
     for (const NamedGait& g : fitGaits()) {
-      recordings.push_back(cleanRecording(simulateRecording(&hidden, g.gait, seconds, g.name, delay_true), {}, nullptr));
+      recordings.push_back(cleanRecording(simulateRecording(&hidden, g.gait, seconds, g.name, static_cast<int>(delay_true)), {}, nullptr));
     }
     // The same default as fit_model: the non-zero fluid coefficients of both classes, and K_p.
     if (free_specs.empty()) {
@@ -109,7 +90,7 @@ int main(int argc, char** argv) {
 
     // The unseen gait: recorded on the hidden fish, replayed on the start and the fitted model.
     const NamedGait unseen = unseenGait();
-    const Recording validation = cleanRecording(simulateRecording(&hidden, unseen.gait, seconds, unseen.name, delay_true), {}, nullptr);
+    const Recording validation = cleanRecording(simulateRecording(&hidden, unseen.gait, seconds, unseen.name, static_cast<int>(delay_true)), {}, nullptr);
     SystemIdentifier check(start_sim, {validation}, 1);
     std::vector<TrajectoryErrorSummary> before, after;
     check.residuals(start, options.scales, &before);

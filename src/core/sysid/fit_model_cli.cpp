@@ -50,6 +50,27 @@ std::string summaryLine(const TrajectoryErrorSummary& s) {
 
 }  // namespace
 
+std::string readDelayList(const std::string& list, std::vector<int>* out) {
+  if (list.empty()) return "";
+  out->clear();
+  for (const auto& d : splitList(list)) {
+    long ticks = 0;
+    if (!parseLong(d, &ticks) || ticks < 0 || ticks > 100) return "--delays needs whole numbers in [0, 100], got '" + d + "'";
+    out->push_back(static_cast<int>(ticks));
+  }
+  return "";
+}
+
+std::string readHorizonList(const std::string& list, std::vector<double>* out) {
+  for (const auto& h : splitList(list)) {
+    double seconds = 0.0;
+    if (h == "none") continue;
+    if (!parseDouble(h, &seconds) || seconds <= 0.0) return "--horizons needs seconds > 0 or 'none', got '" + h + "'";
+    out->push_back(seconds);
+  }
+  return "";
+}
+
 int fitModelMain(int argc, const char* const* argv, const RecordingReader& reader, std::ostream& out,
                  std::ostream& err) {
   std::string model = defaultModelPath();
@@ -62,62 +83,30 @@ int fitModelMain(int argc, const char* const* argv, const RecordingReader& reade
   options.max_evaluations = 1000;
   options.threads = 2;
   CleaningOptions cleaning;
-  bool horizons_given = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      out << kUsage;
-      return 0;
-    }
-    if (a.rfind("--", 0) != 0) {
-      bags.push_back(a);
-      continue;
-    }
-    if (i + 1 >= argc) {
-      err << "fit_model: " << a << " needs a value\n" << kUsage;
-      return 2;
-    }
-    const std::string v = argv[++i];
-    try {
-      if (a == "--model") model = v;
-      else if (a == "--out") out_path = v;
-      else if (a == "--report") report_path = v;
-      else if (a == "--command-topic") topics.command = v;
-      else if (a == "--pose-topic") topics.pose = v;
-      else if (a == "--joint-topic") topics.joints = v;
-      else if (a == "--free") free_specs = splitList(v);
-      else if (a == "--delays") {
-        options.delays.clear();
-        for (const auto& d : splitList(v)) options.delays.push_back(std::stoi(d));
-      } else if (a == "--validate") validation_bags.push_back(v);
-      else if (a == "--max-evals") options.max_evaluations = std::stoi(v);
-      else if (a == "--global-evals") options.global_evaluations = std::stoi(v);
-      else if (a == "--horizons") {
-        horizons_given = true;
-        for (const auto& h : splitList(v)) {
-          if (h != "none") options.horizons.push_back(std::stod(h));
-        }
-      }
-      else if (a == "--threads") options.threads = std::stoi(v);
-      else if (a == "--max-gap") cleaning.max_gap = std::stod(v);
-      else if (a == "--outlier-distance") cleaning.outlier_distance = std::stod(v);
-      else if (a == "--position-scale") options.scales.position = std::stod(v);
-      else if (a == "--heading-scale") options.scales.heading = std::stod(v);
-      else if (a == "--velocity-scale") options.scales.velocity = std::stod(v);
-      else if (a == "--huber") options.huber = std::stod(v);
-      else {
-        err << "fit_model: unknown flag " << a << "\n" << kUsage;
-        return 2;
-      }
-    } catch (const std::logic_error&) {
-      err << "fit_model: " << a << ": '" << v << "' is not a number\n";
-      return 2;
-    }
-  }
-  if (bags.empty()) {
-    err << "fit_model: no recordings given\n" << kUsage;
-    return 2;
-  }
+  std::string free_list, delay_list, horizon_list;
+  long max_evals = options.max_evaluations, global_evals = 0, threads = options.threads;
+  ToolArgs args("fit_model", kUsage);
+  args.texts({{"--model", &model}, {"--out", &out_path}, {"--report", &report_path}, {"--command-topic", &topics.command},
+              {"--pose-topic", &topics.pose}, {"--joint-topic", &topics.joints}, {"--free", &free_list},
+              {"--delays", &delay_list}, {"--horizons", &horizon_list}});
+  args.lists({{"--validate", &validation_bags}});
+  args.integers({{"--max-evals", &max_evals, 1, 1000000}, {"--global-evals", &global_evals, 0, 1000000},
+                 {"--threads", &threads, 1, 256}});
+  constexpr double kPositive = 1e-12;  // a scale or distance of 0 would divide by zero
+  args.numbers({{"--max-gap", &cleaning.max_gap, kPositive}, {"--outlier-distance", &cleaning.outlier_distance, kPositive},
+                {"--position-scale", &options.scales.position, kPositive},
+                {"--heading-scale", &options.scales.heading, kPositive},
+                {"--velocity-scale", &options.scales.velocity, kPositive}, {"--huber", &options.huber, kPositive}});
+  args.positionals(&bags);
+  if (const int status = args.parse(argc, argv, out, err); status >= 0) return status;
+  options.max_evaluations = static_cast<int>(max_evals);
+  options.global_evaluations = static_cast<int>(global_evals);
+  options.threads = static_cast<int>(threads);
+  free_specs = splitList(free_list);
+  if (const std::string why = readDelayList(delay_list, &options.delays); !why.empty()) return args.fail(why, err);
+  if (const std::string why = readHorizonList(horizon_list, &options.horizons); !why.empty()) return args.fail(why, err);
+  const bool horizons_given = !horizon_list.empty();
+  if (bags.empty()) return args.fail("no recordings given (BAG ...)", err);
   if (report_path.empty()) {
     const std::string stem = out_path.size() > 4 && out_path.substr(out_path.size() - 4) == ".xml"
                                  ? out_path.substr(0, out_path.size() - 4)

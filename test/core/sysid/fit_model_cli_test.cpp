@@ -6,6 +6,8 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/sysid/fit_model_cli.h"
@@ -60,10 +62,27 @@ TEST(FitModelCli, UsageErrors) {
   const RecordingReader none = [](const std::string& p, const RecordingTopics&) -> Recording {
     throw RecordingError("bag not found: '" + p + "'");
   };
-  EXPECT_EQ(run({}, none).code, 2);
-  EXPECT_EQ(run({"--bogus", "1", "a.bag"}, none).code, 2);
-  EXPECT_EQ(run({"--max-evals", "ten", "a.bag"}, none).code, 2);
-  EXPECT_EQ(run({"--help"}, none).code, 0);
+  // Each refusal: status 2, the flag (or what is missing) named first, then the usage.
+  const std::vector<std::pair<std::vector<std::string>, std::string>> refused{
+      {{}, "fit_model: no recordings given"},
+      {{"--bogus", "1", "a.bag"}, "fit_model: unknown argument '--bogus'"},
+      {{"--max-evals", "ten", "a.bag"}, "fit_model: --max-evals needs a whole number in [1, 1000000], got 'ten'"},
+      {{"--threads", "0", "a.bag"}, "fit_model: --threads needs a whole number in [1, 256], got '0'"},
+      {{"--huber", "-1", "a.bag"}, "fit_model: --huber needs a number >= 1e-12, got '-1'"},
+      {{"--delays", "0,x", "a.bag"}, "fit_model: --delays needs whole numbers in [0, 100], got 'x'"},
+      {{"--horizons", "5,0", "a.bag"}, "fit_model: --horizons needs seconds > 0 or 'none', got '0'"},
+      {{"a.bag", "--validate"}, "fit_model: --validate needs a value"},
+  };
+  for (const auto& [args, why] : refused) {
+    const CliRun r = run(args, none);
+    EXPECT_EQ(r.code, 2) << why;
+    EXPECT_EQ(r.err.rfind(why, 0), 0u) << r.err;
+    EXPECT_NE(r.err.find("usage: fit_model"), std::string::npos) << r.err;
+  }
+  const CliRun help = run({"--help"}, none);
+  EXPECT_EQ(help.code, 0);
+  EXPECT_EQ(help.out.rfind("usage: fit_model", 0), 0u) << help.out;
+  EXPECT_TRUE(help.err.empty()) << help.err;
   const CliRun missing = run({"nowhere.bag"}, none);
   EXPECT_EQ(missing.code, 1);
   EXPECT_NE(missing.err.find("nowhere.bag"), std::string::npos) << missing.err;

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -101,4 +102,48 @@ TEST(ToolArgs, SplitListDropsEmptyItems) {
   EXPECT_EQ(splitList("a,b,,c,"), (std::vector<std::string>{"a", "b", "c"}));
   EXPECT_EQ(splitList("5"), (std::vector<std::string>{"5"}));
   EXPECT_TRUE(splitList("").empty());
+}
+
+TEST(ToolArgs, AListFlagKeepsEveryValueAndPositionalsAreCollectedWhereATakesThem) {
+  std::vector<std::string> validate, bags;
+  std::string out;
+  ToolArgs args("tool", kUsage);
+  args.texts({{"--out", &out}});
+  args.lists({{"--validate", &validate}});
+  args.positionals(&bags);
+  const char* words[] = {"tool", "a.bag", "--validate", "c.bag", "--out", "f.xml", "b.bag", "--validate", "d.bag"};
+  std::ostringstream o, e;
+  EXPECT_EQ(args.parse(9, words, o, e), -1) << e.str();
+  EXPECT_EQ(validate, (std::vector<std::string>{"c.bag", "d.bag"}));
+  EXPECT_EQ(bags, (std::vector<std::string>{"a.bag", "b.bag"}));
+  EXPECT_EQ(out, "f.xml");
+}
+
+TEST(ToolArgs, AToolThatReturnsItsStatusGetsTheRefusalOnItsStream) {
+  std::vector<std::string> bags;
+  long evals = 0;
+  ToolArgs args("tool", kUsage);
+  args.integers({{"--max-evals", &evals, 1}});
+  args.positionals(&bags);
+  auto status = [&](std::vector<const char*> words, std::string* out, std::string* err) {
+    words.insert(words.begin(), "tool");
+    std::ostringstream o, e;
+    const int s = args.parse(static_cast<int>(words.size()), words.data(), o, e);
+    *out = o.str();
+    *err = e.str();
+    return s;
+  };
+  std::string out, err;
+  EXPECT_EQ(status({"--max-evals", "ten", "a.bag"}, &out, &err), 2);
+  EXPECT_EQ(err, std::string("tool: --max-evals needs a whole number >= 1, got 'ten'\n") + kUsage);
+  EXPECT_EQ(status({"--bogus", "1"}, &out, &err), 2);
+  EXPECT_NE(err.find("unknown argument '--bogus'"), std::string::npos) << err;
+  EXPECT_EQ(status({"--max-evals"}, &out, &err), 2);
+  EXPECT_NE(err.find("--max-evals needs a value"), std::string::npos) << err;
+  EXPECT_EQ(status({"--help"}, &out, &err), 0);
+  EXPECT_EQ(out, kUsage);
+  EXPECT_TRUE(err.empty());
+  std::ostringstream e;
+  EXPECT_EQ(args.fail("no recordings given", e), 2);
+  EXPECT_EQ(e.str(), std::string("tool: no recordings given\n") + kUsage);
 }

@@ -5,6 +5,7 @@
 #include <functional>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "asc_fish/core/sysid/recording.h"
 
@@ -20,6 +21,11 @@ using RecordingReader = std::function<Recording(const std::string& path, const R
 
 // Returns the process exit code: 0 done, 1 a failure (the message names the file, topic or key),
 // 2 a usage error.
+// The --delays and --horizons lists of fit_model and sysid_synthetic ("0,1,2"; "5,10" or "none"):
+// "" when read into *out, else the refusal naming the flag and the bad item.
+std::string readDelayList(const std::string& list, std::vector<int>* out);
+std::string readHorizonList(const std::string& list, std::vector<double>* out);
+
 int fitModelMain(int argc, const char* const* argv, const RecordingReader& reader, std::ostream& out,
                  std::ostream& err);
 

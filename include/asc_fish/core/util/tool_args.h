@@ -11,6 +11,7 @@
 //   args.parse(argc, argv);
 //   if (results.empty()) args.fail("--results DIR is required");
 #include <initializer_list>
+#include <iosfwd>
 #include <limits>
 #include <string>
 #include <utility>
@@ -48,6 +49,11 @@ class ToolArgs {
     const char* flag;
     bool* out;
   };
+  // A flag that may be given more than once: each value is appended.
+  struct List {
+    const char* flag;
+    std::vector<std::string>* out;
+  };
 
   ToolArgs(std::string tool, std::string usage);
 
@@ -56,6 +62,10 @@ class ToolArgs {
   void numbers(std::initializer_list<Number> flags);
   void ranges(std::initializer_list<Range> flags);
   void switches(std::initializer_list<Switch> flags);
+  void lists(std::initializer_list<List> flags);
+  // The words that are not flags (a tool's files, e.g. fit_model's bags) go to *out; without this
+  // such a word is refused as an unknown argument.
+  void positionals(std::vector<std::string>* out) { positionals_ = out; }
   // For a tool roslaunch may start: parse() passes over roslaunch's own `__name:=` / `__log:=`
   // (any `__key:=value`) instead of refusing them as unknown.
   void skipRosRemappings() { skip_ros_remappings_ = true; }
@@ -63,9 +73,14 @@ class ToolArgs {
   // Reads argv[1..argc-1] into the flags' outputs; refuses (fail) a flag not in the table, a
   // missing value ("<flag> needs a value") and a value out of its bounds.
   void parse(int argc, const char* const* argv) const;
+  // The same for a tool that returns its status instead of exiting (fit_model's, tested in
+  // process): -1 to go on; 0 after --help (the usage on `out`); 2 after a refusal (on `err`).
+  int parse(int argc, const char* const* argv, std::ostream& out, std::ostream& err) const;
 
   // "<tool>: <why>" and the usage on stderr; exit status 2.
   [[noreturn]] void fail(const std::string& why) const;
+  // The same on `err`, for a tool that returns its status: returns 2.
+  int fail(const std::string& why, std::ostream& err) const;
 
  private:
   void parseOne(const std::string& flag, const std::string& value) const;
@@ -76,6 +91,8 @@ class ToolArgs {
   std::vector<Number> numbers_;
   std::vector<Range> ranges_;
   std::vector<Switch> switches_;
+  std::vector<List> lists_;
+  std::vector<std::string>* positionals_ = nullptr;
   bool skip_ros_remappings_ = false;
 };
 
