@@ -1,4 +1,4 @@
-# Task 1 for the paper's speed protocol (README "Results", poor-gait rows): the same route as
+# Task 1 for the paper's speed protocol (README "What it achieves", the poor-gait row): the same route as
 # config/task1.yaml, with the reward's speed cap v_o raised to 0.25 m/s and beta lowered to 0.03, so
 # that swimming at the paper's 0.21 m/s pays (with task1.yaml's cap of 0.22 m/s and beta 0.05 the
 # optimum is 0.188 m/s: bin/run_reward_sweep).

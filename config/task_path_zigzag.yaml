@@ -5,4 +5,4 @@ start: {x: 0.0, y: 0.0, yaw: 0.0}
 targets: [[1.5, 0.0], [2.5, -1.0], [4.0, -1.0], [5.0, 0.2], [6.5, 0.2]]
 reach_radius: 0.2
 time_limit: 40.0                    # s per segment
-reward: {v_cap: 0.22, beta: 0.05}   # eq. 7-8: v_o (m/s), beta (m/s per W): README "Training"
+reward: {v_cap: 0.22, beta: 0.05}   # eq. 7-8: v_o (m/s), beta (m/s per W): docs/training.md

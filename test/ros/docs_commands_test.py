@@ -10,7 +10,9 @@ A user types what the docs say on a real fish. This test extracts from the docs:
   and a default that is a plain number, word or list equals the node's config file, where it has one;
 - topic tables (`| pub | fish/x |`) under a node's heading: the node's sources name the topic;
 - task facts quoted in prose ("Task 1 ... reach radius 0.1 m"): equal to config/taskN.yaml;
-- placeholder folders that no command makes (`/tmp/ws`, `task1_seed0`).
+- placeholder folders that no command makes (`/tmp/ws`, `task1_seed0`);
+- every file under config/ that the docs name exists (a config moved to config/experiments/ is
+  named there), placeholders in capitals (`config/TASK.yaml`, `config/taskN.yaml`) aside.
 It prints how many commands it checked and every problem it found.
 """
 import glob
@@ -161,6 +163,7 @@ class DocsCommands(unittest.TestCase):
         self.check_bare_args()
         self.check_task_facts()
         self.check_placeholders()
+        self.check_config_files()
         print("docs: %d commands and table rows checked, %d problems" % (self.checked, len(self.problems)))
         self.assertGreater(self.checked, 50, "the extraction found too little: it is broken")
         self.assertEqual(self.problems, [], "\n" + "\n".join(self.problems))
@@ -280,6 +283,16 @@ class DocsCommands(unittest.TestCase):
                     if re.search(bad, line):
                         self.checked += 1
                         self.problem(path, n, why)
+
+    def check_config_files(self):
+        for path in doc_files():
+            for n, line in enumerate(open(path), 1):
+                for name in re.findall(r"\bconfig/[\w/.-]*\w\.yaml\b", line):
+                    if re.search(r"[A-Z]|task[A-Z]|taskN\b", name):
+                        continue  # a placeholder
+                    self.checked += 1
+                    if not os.path.exists(os.path.join(ROOT, name)):
+                        self.problem(path, n, "%s does not exist" % name)
 
 
 if __name__ == "__main__":
