@@ -1,4 +1,4 @@
-# The hand gait of the README ("before optimisation", core handGait()): a 1.1 Hz travelling wave,
+# The hand gait (docs/model.md, "before optimisation", core handGait()): a 1.1 Hz travelling wave,
 # 0.8 rad lag per joint from head to tail, amplitude growing towards the tail. joint1's phase -pi/2
 # makes the CPG's cos wave the sin wave of TravellingWave. Order, units and bounds: docs/cpg_es.md.
 amplitude: [0.2, 0.3, 0.4, 0.5]                 # rad

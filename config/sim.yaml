@@ -1,4 +1,4 @@
-# mujoco_fish_sim parameters (README, "mujoco_fish_sim").
+# mujoco_fish_sim parameters (docs/sim.md).
 # model_path defaults to the package's models/fish.xml (set by sim.launch).
 control_period: 0.02      # s, a whole multiple of the model timestep (0.004 s)
 mode: paced               # paced | lockstep (lockstep needs /use_sim_time)

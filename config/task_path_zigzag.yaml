@@ -1,5 +1,5 @@
 # A path with turns both ways (issue 16): right, left, left, right, each waypoint reached in turn.
-# Trained by sub-goals (train_path: one controller per segment); README "Paths by sub-goals".
+# Trained by sub-goals (train_path: one controller per segment); docs/paths.md.
 name: zigzag
 start: {x: 0.0, y: 0.0, yaw: 0.0}
 targets: [[1.5, 0.0], [2.5, -1.0], [4.0, -1.0], [5.0, 0.2], [6.5, 0.2]]

@@ -1,7 +1,7 @@
 # Task 2's default training (train.launch task:=task2 in process): train_track_prior.yaml with
 # K_l = 0.1 rad (task 2's arc gait turns faster than 0.02 rad can correct) and the course law of
 # G = 1 rad per rad, which reaches all 36 worlds of task 2's grid at K_l 0.1. Seeds 1-5: 100 [97.2,
-# 100] % of the grid, nominal 5.48 [5.08, 5.73] J/m (README, "Results").
+# 100] % of the grid, nominal 5.48 [5.08, 5.73] J/m (README, "What it achieves").
 #   train_asc --task config/task2.yaml --config config/train_track_k01_prior.yaml --results results/task2_prior
 base: train_track_prior.yaml
 compensator:

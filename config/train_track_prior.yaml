@@ -3,7 +3,7 @@
 # (distance, course error), is odd under the fish's left-right mirror, and its 40 episodes per round
 # are drawn in randomised worlds; each phase is verified in 8 of them as well as the nominal one.
 # The mean is K_l * tanh(net(o) - (G / K_l) sin(course error)) with G = 0.1 (docs/sac.md). Task 1,
-# seeds 1-5: 100 % of the 36-world robustness grid, nominal 4.85 [4.65, 5.22] J/m (README, "Results";
+# seeds 1-5: 100 % of the 36-world robustness grid, nominal 4.85 [4.65, 5.22] J/m (README, "What it achieves";
 # how it was found: docs/experiments.md).
 #   train_asc --task config/task1.yaml --config config/train_track_prior.yaml --results results/task1_prior
 rounds: 3

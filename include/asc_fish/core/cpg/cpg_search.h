@@ -3,7 +3,7 @@
 //
 // Why not EvolutionStrategy alone: from a random gait (unsynchronised joint frequencies, lags of
 // either sign) the mirrored ES with its small sigma climbs to "stop swimming" (score ~0 beats a
-// negative one) and never reaches the target (README, issue 13: 1 of 20 runs). The obstacle is
+// negative one) and never reaches the target (docs/experiments.md, the first grid: 1 of 20 runs). The obstacle is
 // the frequency/lag structure, which a local search cannot cross, so the first generations of the
 // phase (`scan`) are a deterministic structured scan:
 //   stage 1  frequency x lag: all four frequencies set to one value f and the three lags to one

@@ -18,7 +18,7 @@ struct TravellingWave {
   void validate() const;
 };
 
-// The hand gait every "before" figure is measured on (README, "Calibration").
+// The hand gait every "before" figure is measured on (docs/model.md, "Calibration").
 TravellingWave handGait();
 
 }  // namespace asc_fish
