@@ -12,7 +12,8 @@ A user types what the docs say on a real fish. This test extracts from the docs:
 - task facts quoted in prose ("Task 1 ... reach radius 0.1 m"): equal to config/taskN.yaml;
 - placeholder folders that no command makes (`/tmp/ws`, `task1_seed0`);
 - every file under config/ that the docs name exists (a config moved to config/experiments/ is
-  named there), placeholders in capitals (`config/TASK.yaml`, `config/taskN.yaml`) aside.
+  named there), placeholders in capitals (`config/TASK.yaml`, `config/taskN.yaml`) aside;
+- every relative link (`[text](page.md)`, an image) names a file that exists, from the page's folder.
 It prints how many commands it checked and every problem it found.
 """
 import glob
@@ -164,6 +165,7 @@ class DocsCommands(unittest.TestCase):
         self.check_task_facts()
         self.check_placeholders()
         self.check_config_files()
+        self.check_links()
         print("docs: %d commands and table rows checked, %d problems" % (self.checked, len(self.problems)))
         self.assertGreater(self.checked, 50, "the extraction found too little: it is broken")
         self.assertEqual(self.problems, [], "\n" + "\n".join(self.problems))
@@ -293,6 +295,16 @@ class DocsCommands(unittest.TestCase):
                     self.checked += 1
                     if not os.path.exists(os.path.join(ROOT, name)):
                         self.problem(path, n, "%s does not exist" % name)
+
+    def check_links(self):
+        for path in doc_files():
+            for n, line in enumerate(open(path), 1):
+                for target in re.findall(r"\]\(([^)\s]+)\)", line):
+                    if re.match(r"[a-z]+://|#|mailto:", target):
+                        continue
+                    self.checked += 1
+                    if not os.path.exists(os.path.join(os.path.dirname(path), target.split("#")[0])):
+                        self.problem(path, n, "the link %s names no file" % target)
 
 
 if __name__ == "__main__":
