@@ -1,5 +1,6 @@
 #include "asc_fish/core/episode/graph_episode_feed.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -30,8 +31,26 @@ double secondsBetween(std::int64_t later_ns, std::int64_t earlier_ns) {
   return static_cast<double>(sec) + 1e-9 * static_cast<double>(nsec);
 }
 
+std::string zeroEnergyProblem(double energy_j, int ticks, const std::string& source) {
+  if (ticks < 2 || energy_j != 0.0) return "";
+  std::string why = format("the episode's servo energy is exactly 0 J over %d ticks with energy_source ", ticks) + source;
+  if (source == "efforts") {
+    why += ": the driver reports no joint efforts (the Maestro reports none). Meter the servo rail on "
+           "fish/power_meter and set energy_source:=power (docs/power_meter.md)";
+  } else if (source == "power") {
+    why += ": the power meter reads 0 W: is fish/power_meter the servo rail's meter, and the rail on?";
+  } else {
+    why += ": fish/energy reads 0 J";
+  }
+  return why + "; the reward's energy term would be gone and the training would learn speed alone";
+}
+
 GraphEpisodeFeed::GraphEpisodeFeed(const Config& config, Hooks hooks, const std::atomic<bool>& stop)
-    : config_(config), hooks_(std::move(hooks)), stop_(stop), pairer_(config.measured_energy, config.pair_window) {}
+    : config_(config),
+      hooks_(std::move(hooks)),
+      stop_(stop),
+      pairer_(config.measured_energy && !config.metered, config.pair_window),
+      meter_(config.power_timeout) {}
 
 void GraphEpisodeFeed::addOdom(std::int64_t stamp, const FishState& odom) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -64,6 +83,42 @@ void GraphEpisodeFeed::addEnergy(std::int64_t stamp, double energy) {
   handOnPairs();
 }
 
+std::string GraphEpisodeFeed::addPower(std::int64_t stamp, double voltage, double current) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::string why = meter_.add(stamp, voltage, current);
+  // Between episodes only the samples the next episode's first tick may need are kept.
+  if (!collecting_) meter_.forgetBefore(meter_.newest() - static_cast<std::int64_t>(config_.power_timeout * 1e9));
+  releaseMetered();
+  return why;
+}
+
+void GraphEpisodeFeed::releaseMetered() {
+  const auto wait = static_cast<std::int64_t>(config_.power_timeout * 1e9);
+  bool released = false;
+  while (!unmetered_.empty() &&
+         (meter_.newest() >= unmetered_.front().stamp || newest_tick_ - unmetered_.front().stamp >= wait)) {
+    ticks_.push_back(std::move(unmetered_.front()));
+    unmetered_.pop_front();
+    released = true;
+  }
+  if (released) cv_.notify_all();
+}
+
+double GraphEpisodeFeed::meteredEnergy(std::int64_t last_stamp, std::int64_t stamp) {
+  const PowerMeter::Energy e = meter_.energy(last_stamp, stamp);
+  if (!e.known) {
+    collecting_ = false;
+    ticks_.clear();
+    unmetered_.clear();
+    throw EpisodeNotScored(format("episode not scored: the servo rail's energy over the tick [%.3f, %.3f] s is not "
+                                  "known: fish/power_meter: ",
+                                  stamp * 1e-9 - secondsBetween(stamp, last_stamp), stamp * 1e-9) +
+                           e.why);
+  }
+  meter_.forgetBefore(last_stamp);
+  return e.joules;
+}
+
 void GraphEpisodeFeed::handOnPairs() {
   std::vector<Pairer::Tick> ready;
   std::vector<Pairer::Skipped> skipped;
@@ -85,6 +140,12 @@ void GraphEpisodeFeed::push(std::int64_t stamp, const FishState& odom, const Fis
   s.tau = joints.tau;
   s.energy = energy;
   // Non-finite values pass on: the core Task ends the episode as diverged on them.
+  if (config_.metered) {
+    newest_tick_ = std::max(newest_tick_, stamp);
+    unmetered_.push_back(Tick{stamp, s});
+    releaseMetered();
+    return;
+  }
   ticks_.push_back(Tick{stamp, s});
   cv_.notify_all();
 }
@@ -119,6 +180,7 @@ void GraphEpisodeFeed::wake() {
 void GraphEpisodeFeed::begin() {
   std::lock_guard<std::mutex> lock(mutex_);
   ticks_.clear();
+  unmetered_.clear();
   pairer_.clear();
   skipped_ticks_ = 0;
   collecting_ = true;
@@ -141,6 +203,7 @@ void GraphEpisodeFeed::waitForOperatorLocked(std::unique_lock<std::mutex>& lock)
     throw std::runtime_error("stopped while waiting for the operator");
   }
   ticks_.clear();  // the states of while the fish was held and placed
+  unmetered_.clear();
   if (hooks_.operatorCame) hooks_.operatorCame();
 }
 
@@ -148,6 +211,8 @@ void GraphEpisodeFeed::run(GraphEpisode* episode, const TaskSpec& task, std::int
   const auto timeout = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(timeout_s));
   auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::int64_t last_stamp = 0;  // metered: the previous tick's
+  double metered_j = 0.0;       // metered: since the episode's first tick
   std::unique_lock<std::mutex> lock(mutex_);
   while (!episode->done()) {
     if (!cv_.wait_until(lock, deadline, [&] { return !ticks_.empty() || !ok(); })) {
@@ -176,10 +241,21 @@ void GraphEpisodeFeed::run(GraphEpisode* episode, const TaskSpec& task, std::int
       }
       if (t.stamp < start_ns) continue;  // a state from before the reset
       t.state.time = secondsBetween(t.stamp, start_ns);
+      if (config_.metered) {
+        last_stamp = t.stamp;
+        metered_j = 0.0;
+        t.state.energy = 0.0;
+      }
       episode->begin(t.state);
       continue;
     }
     t.state.time = secondsBetween(t.stamp, start_ns);
+    if (config_.metered) {
+      if (t.stamp <= last_stamp) continue;  // a repeated stamp: GraphEpisode would ignore it too
+      metered_j += meteredEnergy(last_stamp, t.stamp);
+      last_stamp = t.stamp;
+      t.state.energy = metered_j;
+    }
     const int target_before = episode->task().currentIndex();
     if (episode->add(t.state) && episode->task().currentIndex() != target_before && hooks_.newTarget) {
       hooks_.newTarget(episode->currentTarget());

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <functional>
 #include <string>
@@ -307,4 +308,110 @@ TEST(GraphEpisodeFeed, ShuttingDownEndsTheEpisodeUnfinished) {
   feed.begin();
   feed.run(&episode, tenTickTask(), kResetNs, 10.0);
   EXPECT_FALSE(episode.done());
+}
+
+namespace {
+
+// A 6 V rail whose current ramps 1 A + 10 A/s from the reset: power 6 + 60 t W.
+constexpr double kRail = 6.0;
+double rampCurrent(std::int64_t stamp) { return 1.0 + 10.0 * secondsBetween(stamp, kResetNs); }
+double rampEnergy(double t) { return 6.0 * t + 30.0 * t * t; }  // its integral from the reset
+
+GraphEpisodeFeed::Config metered() {
+  GraphEpisodeFeed::Config c;
+  c.measured_energy = false;
+  c.metered = true;
+  c.power_timeout = 0.05;
+  return c;
+}
+
+// Sim ticks 0..12 from the reset (odometry and joints), the meter at 100 Hz until `meter_until`
+// (ns after the reset); with `late_meter` each tick's samples come after the tick's messages.
+void feedMeteredTicks(GraphEpisodeFeed* feed, std::int64_t meter_until, bool late_meter) {
+  constexpr std::int64_t kSampleNs = kTickNs / 2;
+  std::int64_t next_sample = kResetNs - 2 * kSampleNs;
+  for (int k = 0; k <= 12; ++k) {
+    const std::int64_t stamp = kResetNs + k * kTickNs;
+    auto meter = [&] {
+      for (; next_sample <= stamp && next_sample <= kResetNs + meter_until; next_sample += kSampleNs) {
+        feed->addPower(next_sample, kRail, rampCurrent(next_sample));
+      }
+    };
+    if (!late_meter) meter();
+    feed->addOdom(stamp, odomAt(0.01 * k));
+    feed->addJoints(stamp, jointsMoving(0.0));  // efforts of 0: only the meter has the energy
+    if (late_meter) meter();
+  }
+}
+
+}  // namespace
+
+TEST(GraphEpisodeFeed, MeteredEnergyIsTheRailsIntegralOverEachTickFromTheStamps) {
+  for (bool late_meter : {false, true}) {
+    std::atomic<bool> stop{false};
+    Recorded rec;
+    GraphEpisodeFeed feed(metered(), recordingHooks(&rec), stop);
+    GraphEpisode episode(tenTickTask(), GraphEpisode::Energy::kMeasured);
+    GraphEpisode want(tenTickTask(), GraphEpisode::Energy::kMeasured);
+    feed.begin();
+    feedMeteredTicks(&feed, 12 * kTickNs, late_meter);
+    for (int k = 0; k <= 12; ++k) {
+      const double t = secondsBetween(kResetNs + k * kTickNs, kResetNs);
+      score(&want, expected(0.01 * k, 0.0, t, rampEnergy(t)));
+    }
+    feed.run(&episode, tenTickTask(), kResetNs, 10.0);
+    ASSERT_TRUE(episode.done());
+    EXPECT_NEAR(episode.metrics().energy_j, want.metrics().energy_j, 1e-9) << "late meter " << late_meter;
+    EXPECT_NEAR(episode.metrics().energy_j, rampEnergy(0.2), 1e-9);
+    EXPECT_NEAR(episode.metrics().score, want.metrics().score, 1e-9);
+    EXPECT_TRUE(rec.skipped.empty());
+  }
+}
+
+TEST(GraphEpisodeFeed, AMeterThatStopsEndsTheEpisodeUnscoredNamingIt) {
+  std::atomic<bool> stop{false};
+  Recorded rec;
+  GraphEpisodeFeed feed(metered(), recordingHooks(&rec), stop);
+  GraphEpisode episode(tenTickTask(), GraphEpisode::Energy::kMeasured);
+  feed.begin();
+  feedMeteredTicks(&feed, 3 * kTickNs, false);  // the meter stops at 60 ms, the timeout is 50 ms
+  try {
+    feed.run(&episode, tenTickTask(), kResetNs, 10.0);
+    FAIL() << "scored with a stopped meter";
+  } catch (const EpisodeNotScored& e) {
+    const std::string why = e.what();
+    EXPECT_NE(why.find("episode not scored"), std::string::npos) << why;
+    EXPECT_NE(why.find("fish/power_meter"), std::string::npos) << why;
+    EXPECT_NE(why.find("stale"), std::string::npos) << why;
+  }
+  EXPECT_FALSE(episode.done());
+  EXPECT_FALSE(feed.collecting());
+}
+
+TEST(GraphEpisodeFeed, AMeterSampleWithNanOrNegativeVoltageIsRefusedAndItsEpisodeNotScored) {
+  for (double bad_voltage : {std::nan(""), -6.0}) {
+    std::atomic<bool> stop{false};
+    Recorded rec;
+    GraphEpisodeFeed feed(metered(), recordingHooks(&rec), stop);
+    GraphEpisode episode(tenTickTask(), GraphEpisode::Energy::kMeasured);
+    feed.begin();
+    EXPECT_NE(feed.addPower(kResetNs + 3 * kTickNs + 5000000, bad_voltage, 1.0), "");
+    feedMeteredTicks(&feed, 12 * kTickNs, false);
+    try {
+      feed.run(&episode, tenTickTask(), kResetNs, 10.0);
+      FAIL() << "scored over a refused sample";
+    } catch (const EpisodeNotScored& e) {
+      EXPECT_NE(std::string(e.what()).find("voltage"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(episode.done());
+  }
+}
+
+TEST(GraphEpisodeFeed, AnEpisodeOfExactlyZeroEnergyIsAProblemNamingTheEnergySource) {
+  const std::string efforts = zeroEnergyProblem(0.0, 500, "efforts");
+  EXPECT_NE(efforts.find("energy_source efforts"), std::string::npos) << efforts;
+  EXPECT_NE(efforts.find("energy_source:=power"), std::string::npos) << efforts;
+  EXPECT_NE(zeroEnergyProblem(0.0, 500, "power").find("energy_source power"), std::string::npos);
+  EXPECT_EQ(zeroEnergyProblem(1e-9, 500, "efforts"), "");
+  EXPECT_EQ(zeroEnergyProblem(0.0, 1, "efforts"), "") << "an episode over at its first tick has spent nothing";
 }

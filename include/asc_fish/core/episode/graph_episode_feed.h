@@ -11,6 +11,11 @@
 // - Time. A state's time is its stamp less the start's, in seconds as ROS computes a Duration's.
 //   In simulation the start is the reset's stamp (earlier states are dropped); on a real fish the
 //   first tick after the operator is ready.
+// - Metered energy (Config::metered). Each tick's energy is the servo rail's energy over the tick,
+//   [previous tick's stamp, this tick's], from a power meter's stamped samples (PowerMeter). A tick
+//   waits for the meter to reach its stamp (or for ticks power_timeout later: a meter that lags or
+//   stopped). A tick whose energy is not known (no sample, stale, a gap, a refused sample) ends the
+//   episode unscored: run() throws EpisodeNotScored, naming why; it is never read as zero.
 // - The operator (real fish). Before each episode the fish is held (Hooks::askOperator) until the
 //   operator says it is at the start (operatorReady: ~next_episode). An episode whose first tick
 //   is more than start_tolerance from the task's start is not scored: the operator is asked again.
@@ -25,9 +30,11 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "asc_fish/core/episode/graph_episode.h"
+#include "asc_fish/core/episode/power_meter.h"
 #include "asc_fish/core/episode/stamp_pairer.h"
 #include "asc_fish/core/sim/fish_types.h"
 
@@ -36,6 +43,18 @@ namespace asc_fish {
 // later - earlier (ns) in seconds, as ros::Duration::toSec gives it (whole seconds + 1e-9 * the rest).
 double secondsBetween(std::int64_t later_ns, std::int64_t earlier_ns);
 
+// An episode that cannot be scored (the metered energy of a tick is not known): the caller runs it
+// again, or gives up naming what() after some.
+class EpisodeNotScored : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Empty when an episode's energy is plausible; otherwise why a training must not go on with it: an
+// episode of `ticks` ticks whose energy is exactly 0 J (efforts through a driver that reports none,
+// a meter that reads 0 A) would train speed alone. `source`: the ~energy_source value, named.
+std::string zeroEnergyProblem(double energy_j, int ticks, const std::string& source);
+
 class GraphEpisodeFeed {
  public:
   struct Config {
@@ -43,6 +62,8 @@ class GraphEpisodeFeed {
     bool measured_energy = true;   // simulation: a tick also waits for its energy
     double start_tolerance = 0.2;  // m (real fish)
     double tracker_timeout = 0.1;  // s (real fish)
+    bool metered = false;          // the energy from addPower's samples (then not measured_energy)
+    double power_timeout = 0.1;    // s: PowerMeter's timeout, and how long a tick waits for the meter
     // Ticks that may wait for a message of a topic that has not sent a later stamp yet. Only a topic
     // that stopped fills it: a connection that lags (a loaded machine) must not lose ticks.
     std::size_t pair_window = 3000;
@@ -65,6 +86,8 @@ class GraphEpisodeFeed {
   void addOdom(std::int64_t stamp, const FishState& odom);
   void addJoints(std::int64_t stamp, const FishState& joints);
   void addEnergy(std::int64_t stamp, double energy);
+  // A power meter's sample (metered): empty when kept, otherwise why it is refused.
+  std::string addPower(std::int64_t stamp, double voltage, double current);
   // ~next_episode: true when an episode was waiting for the operator (it then starts).
   bool operatorReady();
   // ~start while training: on a real fish during an episode the operator is ready; false otherwise.
@@ -94,6 +117,9 @@ class GraphEpisodeFeed {
 
   void handOnPairs();      // caller holds mutex_
   void push(std::int64_t stamp, const FishState& odom, const FishState& joints, double energy);  // ditto
+  void releaseMetered();   // ditto: the ticks the meter has reached (or never will)
+  // The worker: the metered energy of the tick at `stamp` since the last one; throws EpisodeNotScored.
+  double meteredEnergy(std::int64_t last_stamp, std::int64_t stamp);
   void skip(const std::string& why);                                                      // ditto
   void waitForOperatorLocked(std::unique_lock<std::mutex>& lock);
   bool ok() const { return !hooks_.ok || hooks_.ok(); }
@@ -108,7 +134,10 @@ class GraphEpisodeFeed {
   bool operator_ready_ = false;
   std::atomic<bool> waiting_for_operator_{false};
   std::deque<Tick> ticks_;
+  std::deque<Tick> unmetered_;  // metered: ticks waiting for the meter to reach their stamp
+  std::int64_t newest_tick_ = 0;
   Pairer pairer_;
+  PowerMeter meter_;  // metered: the rail's samples
   std::optional<std::pair<std::int64_t, FishState>> tracker_;  // real fish: the newest odometry
   std::atomic<long> skipped_ticks_{0};
   std::atomic<long> refused_starts_{0};
