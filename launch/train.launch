@@ -25,14 +25,17 @@
   <arg name="driver" default="sim" doc="sim | maestro: train the real fish (backend:=graph; pose from a tracker on fish/odom)"/>
   <arg name="port" default="/dev/ttyACM0" doc="maestro only: the board's command port"/>
   <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>
-  <arg name="energy_source" default="$(eval 'measured' if arg('driver') == 'sim' else 'efforts')"
-       doc="measured: the simulator's fish/energy; efforts: |tau dq| from fish/joint_states (a fish without a meter)"/>
+  <arg name="energy_source" default="$(eval 'measured' if arg('driver') == 'sim' else 'power')"
+       doc="measured: the simulator's fish/energy; efforts: |tau dq| from fish/joint_states (a driver that reports efforts; the Maestro reports none); power: the servo rail's meter on fish/power_meter (docs/power_meter.md)"/>
+  <arg name="power_meter_rate" default="$(eval 100 if arg('energy_source') == 'power' and arg('driver') == 'sim' else 0)"
+       doc="driver:=sim: the simulator's emulated meter on fish/power_meter, Hz (a whole multiple of 50; 0: none)"/>
   <arg name="start_tolerance" default="0.2" doc="m, maestro only: an episode whose tracked start is farther from the task's start is not scored"/>
 
   <!-- A misspelt backend or task is refused by roslaunch. -->
   <arg name="backend_is_known" value="$(eval {'inproc': True, 'graph': True}[backend])"/>
   <arg name="task_is_known" value="$(eval {'task1': True, 'task2': True, 'task_waypoints': True, 'family': True}[task])"/>
   <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
+  <arg name="energy_source_is_known" value="$(eval {'measured': True, 'efforts': True, 'power': True}[energy_source])"/>
   <!-- The real fish trains through the graph only (nothing to roll out in process). -->
   <arg name="maestro_needs_graph" value="$(eval {True: True}[driver == 'sim' or backend == 'graph'])"/>
 
@@ -56,6 +59,10 @@
     <arg name="model" value="$(arg model)"/>
   </include>
 
+  <!-- energy_source power: the simulator meters its servo rail, and the compensator's reward is
+       the meter's, as the trainer's episode energy. -->
+  <param name="mujoco_fish_sim/power_meter_rate" value="$(arg power_meter_rate)"/>
+  <param name="sac_compensator/power_meter" value="$(eval energy_source == 'power')"/>
   <node pkg="asc_fish" type="trainer" name="trainer" output="screen" required="true">
     <param name="task" value="$(find asc_fish)/config/$(arg task).yaml"/>
     <param name="train_config" value="$(arg train_config)"/>

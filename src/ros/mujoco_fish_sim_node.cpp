@@ -3,12 +3,15 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/BatteryState.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/UInt64.h>
 
 #include <asc_fish/FishEnergy.h>
 
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "asc_fish/core/servo/joint_command_parser.h"
 #include "asc_fish/ros/episode_marker.h"
@@ -48,6 +51,19 @@ MujocoFishSimConfig MujocoFishSimNode::readConfig(const ros::NodeHandle& pnh) {
   c.lockstep_resend = p.inRange("lockstep_resend", 1.0, 0.01, 60.0);
   c.world_frame = p.get<std::string>("world_frame", "world");
   c.frame_prefix = p.get<std::string>("frame_prefix", "fish/");
+  c.power_meter_rate = p.inRange("power_meter_rate", 0.0, 0.0, 100000.0);
+  c.power_meter.rate = c.power_meter_rate > 0.0 ? c.power_meter_rate : 1.0;
+  c.power_meter.voltage = p.inRange("rail_voltage", 6.0, 1e-3, 1000.0);
+  c.power_meter.noise = p.inRange("power_meter_noise", 0.0, 0.0, 100.0);
+  c.power_meter.seed = static_cast<std::uint64_t>(p.intInRange("power_meter_seed", 1, 0, 2000000000));
+  // In lockstep each tick's samples are published with it (the trainer and the compensator wait for
+  // them): the meter samples a whole number of times per control period.
+  const double per_tick = c.power_meter_rate * c.control_period;
+  if (c.lockstep && c.power_meter_rate > 0.0 && std::abs(per_tick - std::round(per_tick)) > 1e-6 * per_tick) {
+    p.reject("power_meter_rate", "= " + std::to_string(c.power_meter_rate) + " Hz: in lockstep it must be a whole " +
+                                     "multiple of the control rate (1 / control_period = " +
+                                     std::to_string(1.0 / c.control_period) + " Hz)");
+  }
   bool use_sim_time = false;
   ros::param::get("/use_sim_time", use_sim_time);
   c.publish_clock = use_sim_time;
@@ -75,6 +91,12 @@ MujocoFishSimNode::MujocoFishSimNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   joint_pub_ = nh_.advertise<sensor_msgs::JointState>("fish/joint_states", kStateQueue);
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("fish/odom", kStateQueue);
   energy_pub_ = nh_.advertise<FishEnergy>("fish/energy", kStateQueue);
+  if (config_.power_meter_rate > 0.0) {
+    meter_.emplace(config_.power_meter);
+    meter_pub_ = nh_.advertise<sensor_msgs::BatteryState>("fish/power_meter", kStateQueue);
+    ROS_INFO("mujoco_fish_sim: power meter on fish/power_meter at %.1f Hz, rail %.2f V, current noise %.4f A",
+             config_.power_meter_rate, config_.power_meter.voltage, config_.power_meter.noise);
+  }
   rejected_pub_ = pnh_.advertise<std_msgs::UInt64>("rejected_commands", 1, true);
   publishRejected();
   command_sub_ = nh_.subscribe("fish/servo_command", 10, &MujocoFishSimNode::onCommand, this,
@@ -240,10 +262,35 @@ void MujocoFishSimNode::publishState() {
   energy.power = s.time > last_energy_time_ ? (s.energy - last_energy_) / (s.time - last_energy_time_) : 0.0;
   last_energy_ = s.energy;
   last_energy_time_ = s.time;
+  if (meter_) publishMeter(stamp, s.energy);
   // Joint states last: in lockstep the controllers answer it, and odometry must be there before.
   energy_pub_.publish(energy);
   odom_pub_.publish(odom);
   joint_pub_.publish(js);
+}
+
+void MujocoFishSimNode::publishMeter(const ros::Time& stamp, double energy) {
+  // The episode's energy restarts at 0 on a reset; the rail's does not.
+  meter_energy_ += energy >= meter_sim_energy_ ? energy - meter_sim_energy_ : energy;
+  meter_sim_energy_ = energy;
+  const double now = time_origin_ + sim_.time();
+  std::vector<PowerMeterEmulation::Sample> samples;
+  meter_->advance(now, meter_energy_, &samples);
+  for (const PowerMeterEmulation::Sample& x : samples) {
+    sensor_msgs::BatteryState b;
+    // The time of the sample on the clock of the states: sim time, or (paced on wall time) this
+    // state's stamp less how long ago in sim time the sample was.
+    b.header.stamp = config_.publish_clock ? ros::Time(x.time) : stamp - ros::Duration(now - x.time);
+    b.header.frame_id = config_.frame_prefix + "servo_rail";
+    b.voltage = static_cast<float>(x.voltage);
+    b.current = static_cast<float>(x.current);
+    b.charge = b.capacity = b.design_capacity = b.percentage = std::numeric_limits<float>::quiet_NaN();
+    b.power_supply_status = sensor_msgs::BatteryState::POWER_SUPPLY_STATUS_UNKNOWN;
+    b.power_supply_health = sensor_msgs::BatteryState::POWER_SUPPLY_HEALTH_UNKNOWN;
+    b.power_supply_technology = sensor_msgs::BatteryState::POWER_SUPPLY_TECHNOLOGY_UNKNOWN;
+    b.present = true;
+    meter_pub_.publish(b);
+  }
 }
 
 void MujocoFishSimNode::stepOnce() {

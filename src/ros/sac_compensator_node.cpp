@@ -86,6 +86,8 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
   p.updates_per_tick = r.intInRange("updates_per_tick", p.updates_per_tick, 0, 64);
   p.v_cap = r.inRange("v_cap", p.v_cap, 1e-9, kMax);
   p.reward_beta = r.inRange("reward_beta", p.reward_beta, 0.0, kMax);
+  p.power_meter = r.get<bool>("power_meter", p.power_meter);
+  p.power_timeout = r.inRange("power_timeout", p.power_timeout, 1e-3, 10.0);
   r.refuseIfAny();
   return p;
 }
@@ -140,6 +142,10 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   odom_sub_ = nh.subscribe("fish/odom", 10, &SacCompensatorNode::onOdom, this);
   joints_sub_ = nh.subscribe("fish/joint_states", 10, &SacCompensatorNode::onJointStates, this);
   energy_sub_ = nh.subscribe("fish/energy", 10, &SacCompensatorNode::onEnergy, this);
+  if (params_.power_meter) {
+    meter_.emplace(params_.power_timeout);
+    power_sub_ = nh.subscribe("fish/power_meter", 100, &SacCompensatorNode::onPowerMeter, this);
+  }
   target_sub_ = nh.subscribe("fish/target", 1, &SacCompensatorNode::onTarget, this);
   cpg_sub_ = nh.subscribe("fish/cpg_command", 10, &SacCompensatorNode::onCpgCommand, this);
   set_learning_srv_ = pnh.advertiseService("set_learning", &SacCompensatorNode::onSetLearning, this);
@@ -202,6 +208,14 @@ void SacCompensatorNode::onEnergy(const FishEnergy::ConstPtr& msg) {
   answerPendingIfStateArrived();
 }
 
+void SacCompensatorNode::onPowerMeter(const sensor_msgs::BatteryState::ConstPtr& msg) {
+  const std::string why = meter_->add(static_cast<std::int64_t>(msg->header.stamp.toNSec()), msg->voltage, msg->current);
+  if (!why.empty()) ROS_WARN_THROTTLE(1.0, "sac_compensator: a fish/power_meter sample is refused: %s", why.c_str());
+  // A tick needs the samples since the previous tick: a second back is plenty.
+  meter_->forgetBefore(meter_->newest() - 1000000000 - static_cast<std::int64_t>(params_.power_timeout * 1e9));
+  answerPendingIfStateArrived();
+}
+
 void SacCompensatorNode::onTarget(const geometry_msgs::PointStamped::ConstPtr& msg) {
   if (!finite(msg->point.x) || !finite(msg->point.y)) {
     ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite /fish/target dropped");
@@ -237,6 +251,12 @@ void SacCompensatorNode::answerPendingIfStateArrived() {
   const ros::Time t = pending_->header.stamp;
   if (!have_odom_ || !have_joints_ || odom_stamp_ < t || joints_stamp_ < t) return;
   if (have_energy_ && energy_stamp_ < t) return;  // the simulator publishes it: wait for it too
+  // A live meter (its newest sample within power_timeout) is waited for too: the simulator's
+  // publishes the samples up to a tick with it.
+  if (meter_ && !meter_->empty()) {
+    const std::int64_t tick = static_cast<std::int64_t>(t.toNSec()), newest = meter_->newest();
+    if (newest < tick && newest >= tick - static_cast<std::int64_t>(params_.power_timeout * 1e9)) return;
+  }
   const auto msg = pending_;
   pending_.reset();
   answer(msg);
@@ -318,15 +338,28 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
     if (learning_) {
       if (have_previous_) {
         // The tick's mean power from the simulator's energy integral, as in process; without
-        // /fish/energy (a real fish) the power at this instant from the joint states.
-        const double power = have_energy_ && energy_stamp_ == tick ? tick_power_ : servoPower(state_);
-        // With a course observation, the course term of the trainer's config (courseShapedReward).
-        const double reward = courseShapedReward(
-            compensatorReward(state_, target_, params_.v_cap, params_.reward_beta, power), obs,
-            params_.compensator.course_weight);
-        compensator_->observe(previous_obs_, previous_action_, reward, obs, false);
-        for (int k = 0; k < params_.updates_per_tick; ++k) compensator_->update();
+        // /fish/energy (a real fish) the power at this instant from the joint states; with
+        // ~power_meter the rail's mean power over the tick.
+        double power = have_energy_ && energy_stamp_ == tick ? tick_power_ : servoPower(state_);
+        bool known = true;
+        if (meter_) {
+          const auto from = static_cast<std::int64_t>(previous_tick_.toNSec()), to = static_cast<std::int64_t>(tick.toNSec());
+          const PowerMeter::Energy e = meter_->energy(from, to);
+          known = e.known && to > from;
+          if (known) power = e.joules / (tick - previous_tick_).toSec();
+          else ROS_WARN_THROTTLE(1.0, "sac_compensator: no transition learnt: fish/power_meter: %s", e.why.c_str());
+          meter_->forgetBefore(from);
+        }
+        if (known) {
+          // With a course observation, the course term of the trainer's config (courseShapedReward).
+          const double reward = courseShapedReward(
+              compensatorReward(state_, target_, params_.v_cap, params_.reward_beta, power), obs,
+              params_.compensator.course_weight);
+          compensator_->observe(previous_obs_, previous_action_, reward, obs, false);
+          for (int k = 0; k < params_.updates_per_tick; ++k) compensator_->update();
+        }
       }
+      previous_tick_ = tick;
       previous_obs_ = obs;
       previous_action_ = action;
       have_previous_ = true;

@@ -6,8 +6,10 @@
 #include <asc_fish/SetCpgParams.h>
 #include <asc_fish/SetWorld.h>
 #include <asc_fish/TrainerStatus.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <std_srvs/SetBool.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -59,10 +61,15 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
   p.autostart = r.get<bool>("autostart", true);
   p.shutdown_when_done = r.get<bool>("shutdown_when_done", true);
   p.real_fish = r.get<bool>("real_fish", false);
-  const std::string energy = r.get<std::string>("energy_source", p.real_fish ? "efforts" : "measured");
-  if (energy == "measured") p.measured_energy = true;
-  else if (energy == "efforts") p.measured_energy = false;
-  else r.reject("energy_source", "= '" + energy + "' must be 'measured' (/fish/energy) or 'efforts' (from /fish/joint_states)");
+  // A real fish's driver (the Maestro) reports no efforts: its energy comes from a meter.
+  p.energy_source = r.get<std::string>("energy_source", p.real_fish ? "power" : "measured");
+  p.measured_energy = p.energy_source == "measured";
+  p.metered_energy = p.energy_source == "power";
+  if (p.energy_source != "measured" && p.energy_source != "efforts" && p.energy_source != "power") {
+    r.reject("energy_source", "= '" + p.energy_source + "' must be 'measured' (/fish/energy), 'efforts' (from " +
+                                  "/fish/joint_states) or 'power' (a meter on fish/power_meter)");
+  }
+  p.power_timeout = r.inRange("power_timeout", p.power_timeout, 1e-3, 10.0);
   p.episode_timeout = r.inRange("episode_timeout", 300.0, 1e-3, 86400.0);
   p.service_wait = r.inRange("service_wait", p.service_wait, 1e-3, 3600.0);
   p.start_tolerance = r.inRange("start_tolerance", p.start_tolerance, 1e-6, 100.0);
@@ -132,6 +139,8 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   feed.measured_energy = params_.measured_energy;
   feed.start_tolerance = params_.start_tolerance;
   feed.tracker_timeout = params_.tracker_timeout;
+  feed.metered = params_.metered_energy;
+  feed.power_timeout = params_.power_timeout;
   GraphEpisodeFeed::Hooks hooks;
   hooks.skipped = [](const std::string& why) { ROS_WARN_THROTTLE(5.0, "trainer: %s", why.c_str()); };
   hooks.refused = [](const std::string& why) { ROS_WARN("trainer: %s", why.c_str()); };
@@ -149,6 +158,11 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   joints_sub_ = nh_.subscribe("fish/joint_states", 1000, &TrainerNode::onJointStates, this, ros::TransportHints().tcpNoDelay());
   if (params_.measured_energy) {
     energy_sub_ = nh_.subscribe("fish/energy", 1000, &TrainerNode::onEnergy, this, ros::TransportHints().tcpNoDelay());
+  }
+  if (params_.metered_energy) {
+    diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
+    power_sub_ = nh_.subscribe("fish/power_meter", 1000, &TrainerNode::onPowerMeter, this, ros::TransportHints().tcpNoDelay());
+    diag_timer_ = nh_.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { publishMeterDiagnostics(); });
   }
   start_srv_ = pnh_.advertiseService("start", &TrainerNode::onStart, this);
   stop_srv_ = pnh_.advertiseService("stop", &TrainerNode::onStop, this);
@@ -345,9 +359,29 @@ void TrainerNode::pauseSim(bool pause) {
 }
 
 EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
+  // An episode the meter cannot score runs again; a meter that fails this often is not coming back.
+  constexpr int kMaxUnscored = 3;
+  for (int attempt = 1;; ++attempt) {
+    try {
+      return runEpisodeOnce(params);
+    } catch (const EpisodeNotScored& e) {
+      meterProblem(e.what());
+      if (attempt >= kMaxUnscored) {
+        throw std::runtime_error(std::string(e.what()) + "; " + std::to_string(kMaxUnscored) +
+                                 " episodes in a row: is the servo rail's meter publishing fish/power_meter "
+                                 "(energy_source power, ~power_timeout " + std::to_string(params_.power_timeout) + " s)?");
+      }
+      ROS_WARN("trainer: the episode runs again (%d of %d)", attempt + 1, kMaxUnscored);
+    }
+  }
+}
+
+EpisodeMetrics TrainerNode::runEpisodeOnce(const CpgParams& params) {
   setCpgParams(params, params_.backend == Backend::kGraph);
-  GraphEpisode episode(params_.task, params_.measured_energy ? GraphEpisode::Energy::kMeasured
-                                                             : GraphEpisode::Energy::kFromEfforts);
+  // Metered, the feed gives each state the rail's energy since the episode's first tick.
+  GraphEpisode episode(params_.task, params_.measured_energy || params_.metered_energy
+                                         ? GraphEpisode::Energy::kMeasured
+                                         : GraphEpisode::Energy::kFromEfforts);
   publishTarget(episode.currentTarget());
   feed_->begin();
   try {
@@ -376,7 +410,11 @@ EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
     ROS_WARN("trainer: %ld ticks of this episode were skipped (incomplete): its score is over %d ticks",
              feed_->skippedTicks(), episode.ticks());
   }
-  return episode.metrics();
+  const EpisodeMetrics m = episode.metrics();
+  // Refused at the first such episode: the training would learn speed alone.
+  const std::string zero = zeroEnergyProblem(m.energy_j, episode.ticks(), params_.energy_source);
+  if (!zero.empty()) throw std::runtime_error(zero);
+  return m;
 }
 
 void TrainerNode::hold(bool on) {
@@ -466,6 +504,55 @@ void TrainerNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg) {
 
 void TrainerNode::onEnergy(const FishEnergy::ConstPtr& msg) {
   feed_->addEnergy(static_cast<std::int64_t>(msg->header.stamp.toNSec()), msg->energy);
+}
+
+void TrainerNode::onPowerMeter(const sensor_msgs::BatteryState::ConstPtr& msg) {
+  const std::string why = feed_->addPower(static_cast<std::int64_t>(msg->header.stamp.toNSec()), msg->voltage,
+                                          msg->current);
+  if (why.empty()) {
+    std::lock_guard<std::mutex> lock(meter_mutex_);
+    meter_newest_ = std::max(meter_newest_, msg->header.stamp);
+    return;
+  }
+  meterProblem("a fish/power_meter sample at " + std::to_string(msg->header.stamp.toSec()) + " s is refused: " + why);
+}
+
+void TrainerNode::meterProblem(const std::string& why) {
+  ROS_ERROR_THROTTLE(1.0, "trainer: %s", why.c_str());
+  {
+    std::lock_guard<std::mutex> lock(meter_mutex_);
+    meter_problem_ = why;
+    meter_problem_time_ = ros::Time::now();
+  }
+  publishMeterDiagnostics();
+}
+
+void TrainerNode::publishMeterDiagnostics() {
+  diagnostic_msgs::DiagnosticStatus st;
+  st.name = "trainer: power meter";
+  st.hardware_id = "fish/power_meter";
+  const ros::Time now = ros::Time::now();
+  {
+    std::lock_guard<std::mutex> lock(meter_mutex_);
+    if (!meter_problem_.empty() && (now - meter_problem_time_).toSec() < 5.0) {
+      st.level = diagnostic_msgs::DiagnosticStatus::ERROR;
+      st.message = meter_problem_;
+    } else if (meter_newest_.isZero()) {
+      st.level = diagnostic_msgs::DiagnosticStatus::WARN;
+      st.message = "no fish/power_meter sample yet";
+    } else if ((now - meter_newest_).toSec() > params_.power_timeout) {
+      st.level = diagnostic_msgs::DiagnosticStatus::WARN;
+      st.message = "stale: the newest fish/power_meter sample is " + std::to_string((now - meter_newest_).toSec()) +
+                   " s old (~power_timeout " + std::to_string(params_.power_timeout) + " s)";
+    } else {
+      st.level = diagnostic_msgs::DiagnosticStatus::OK;
+      st.message = "fish/power_meter samples are fresh";
+    }
+  }
+  diagnostic_msgs::DiagnosticArray arr;
+  arr.header.stamp = now;
+  arr.status.push_back(st);
+  diag_pub_.publish(arr);
 }
 
 bool TrainerNode::onStart(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {

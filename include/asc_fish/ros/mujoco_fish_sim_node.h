@@ -21,6 +21,7 @@
 #include <std_srvs/Trigger.h>
 
 #include "asc_fish/core/sim/fish_sim.h"
+#include "asc_fish/core/sim/power_meter_emulation.h"
 #include "asc_fish/core/sim/world_params.h"
 
 namespace asc_fish {
@@ -35,6 +36,11 @@ struct MujocoFishSimConfig {
   double lockstep_resend = 1.0;   // wall s without a command before the state is sent again
   std::string world_frame = "world";
   std::string frame_prefix = "fish/";
+  // A power meter on the servo rail (fish/power_meter, sensor_msgs/BatteryState; docs/power_meter.md):
+  // ~power_meter_rate Hz (0: none), ~rail_voltage V, ~power_meter_noise A (the current's std),
+  // ~power_meter_seed.
+  double power_meter_rate = 0.0;
+  PowerMeterEmulation::Config power_meter;
 };
 
 class MujocoFishSimNode {
@@ -70,6 +76,11 @@ class MujocoFishSimNode {
   std::deque<JointVector> in_flight_;  // commands sent but not yet acted on (delay_ticks_ > 0)
   ros::Publisher joint_pub_, odom_pub_, clock_pub_, rejected_pub_, energy_pub_;
   double last_energy_ = 0.0, last_energy_time_ = 0.0;  // for the power of the last tick
+  // The emulated meter (power_meter_rate > 0) and the servo energy over all episodes it meters.
+  std::optional<PowerMeterEmulation> meter_;
+  ros::Publisher meter_pub_;
+  double meter_energy_ = 0.0, meter_sim_energy_ = 0.0;
+  void publishMeter(const ros::Time& stamp, double energy);
   ros::Subscriber command_sub_;
   ros::ServiceServer reset_srv_, pause_srv_, step_srv_, set_world_srv_;
   tf2_ros::TransformBroadcaster tf_;

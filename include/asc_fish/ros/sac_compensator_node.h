@@ -18,6 +18,7 @@
 // from the compensation in force over 0.2 s (core switchFade), as in training.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@
 #include <geometry_msgs/PointStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <sensor_msgs/BatteryState.h>
 #include <sensor_msgs/JointState.h>
 #include <std_srvs/SetBool.h>
 
@@ -32,6 +34,7 @@
 #include "asc_fish/FishEnergy.h"
 #include "asc_fish/JointCommand.h"
 #include "asc_fish/SetObservationNoise.h"
+#include "asc_fish/core/episode/power_meter.h"
 #include "asc_fish/core/learning/compensator.h"
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/sim/episode_world.h"
@@ -55,6 +58,11 @@ class SacCompensatorNode {
     int updates_per_tick = 1;
     double v_cap = 0.22;            // m/s, eq. 7's v_o (as config/task*.yaml)
     double reward_beta = 0.05;      // eq. 7's beta, 1/(m/s) per W
+    // ~power_meter: the reward's power is the servo rail's meter (fish/power_meter), its energy
+    // over the tick [previous tick, this tick] (PowerMeter) divided by the tick's length, as the
+    // trainer's energy_source power scores the episode. ~power_timeout: the PowerMeter's, s.
+    bool power_meter = false;
+    double power_timeout = 0.1;
   };
 
   // Reads and validates every parameter from the private handle. Throws std::invalid_argument
@@ -114,6 +122,11 @@ class SacCompensatorNode {
   bool have_energy_ = false;
   ros::Time energy_stamp_;
   double tick_power_ = 0.0;
+  // ~power_meter: the rail's samples, the stamp of the tick previous_obs_ is of.
+  void onPowerMeter(const sensor_msgs::BatteryState::ConstPtr& msg);
+  std::optional<PowerMeter> meter_;
+  ros::Time previous_tick_;
+  ros::Subscriber power_sub_;
   asc_fish::JointCommand::ConstPtr pending_;  // a tick waiting for its state (wait_for_state)
   Eigen::Vector2d target_ = Eigen::Vector2d::Zero();
 

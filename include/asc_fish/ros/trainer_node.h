@@ -15,6 +15,7 @@
 #include <asc_fish/FishEnergy.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <sensor_msgs/BatteryState.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Bool.h>
 #include <std_srvs/Trigger.h>
@@ -57,9 +58,15 @@ class TrainerNode : public SerialBackend {
     bool real_fish = false;
     double start_tolerance = 0.2;   // m, (0, 100]
     double tracker_timeout = 0.1;   // s, (0, 10]
-    // ~energy_source: measured (/fish/energy, the simulator's integral; default in simulation) or
-    // efforts (integrated from /fish/joint_states at the tick rate; default with real_fish)
+    // ~energy_source: measured (/fish/energy, the simulator's integral; default in simulation),
+    // efforts (integrated from /fish/joint_states at the tick rate) or power (the servo rail's
+    // meter on fish/power_meter, sensor_msgs/BatteryState, integrated over each tick; default with
+    // real_fish; docs/power_meter.md). ~power_timeout: s, (0, 10], the oldest a meter sample may be
+    // at a tick, and the widest gap between samples.
+    std::string energy_source = "measured";
     bool measured_energy = true;
+    bool metered_energy = false;
+    double power_timeout = 0.1;
     double episode_timeout = 300.0; // ~episode_timeout: wall s for one graph episode, (0, 86400]
     double service_wait = 30.0;     // ~service_wait: wall s a needed graph service may take to appear, (0, 3600]
     // What the files above hold, loaded and validated.
@@ -96,6 +103,13 @@ class TrainerNode : public SerialBackend {
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
   void onJointStates(const sensor_msgs::JointState::ConstPtr& msg);
   void onEnergy(const FishEnergy::ConstPtr& msg);
+  // energy_source power: the meter's samples to the feed; a refused one is named (log, /diagnostics).
+  void onPowerMeter(const sensor_msgs::BatteryState::ConstPtr& msg);
+  // /diagnostics "trainer: power meter": the last problem (kept 5 s), or whether samples come.
+  void publishMeterDiagnostics();
+  void meterProblem(const std::string& why);
+  // One graph episode; runEpisode runs it again when it is not scored (EpisodeNotScored).
+  EpisodeMetrics runEpisodeOnce(const CpgParams& params);
   bool onStart(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onStop(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onNextEpisode(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
@@ -126,7 +140,12 @@ class TrainerNode : public SerialBackend {
   std::unique_ptr<GraphEpisodeFeed> feed_;  // made before the subscriptions that fill it
 
   ros::Publisher status_pub_, target_pub_, estop_pub_;
-  ros::Subscriber odom_sub_, joints_sub_, energy_sub_;
+  ros::Subscriber odom_sub_, joints_sub_, energy_sub_, power_sub_;
+  ros::Publisher diag_pub_;
+  ros::Timer diag_timer_;
+  std::mutex meter_mutex_;  // guards the two below (callbacks and the worker)
+  std::string meter_problem_;
+  ros::Time meter_problem_time_, meter_newest_;
   ros::ServiceServer start_srv_, stop_srv_, next_srv_;
 
   std::thread worker_;
