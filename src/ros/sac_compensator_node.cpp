@@ -145,6 +145,7 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (params_.power_meter) {
     meter_.emplace(params_.power_timeout);
     power_sub_ = nh.subscribe("fish/power_meter", 100, &SacCompensatorNode::onPowerMeter, this);
+    ROS_INFO("sac_compensator: the reward's power is the servo rail's, from fish/power_meter");
   }
   target_sub_ = nh.subscribe("fish/target", 1, &SacCompensatorNode::onTarget, this);
   cpg_sub_ = nh.subscribe("fish/cpg_command", 10, &SacCompensatorNode::onCpgCommand, this);
@@ -201,7 +202,7 @@ void SacCompensatorNode::onEnergy(const FishEnergy::ConstPtr& msg) {
     ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite /fish/energy dropped");
     return;
   }
-  if (!have_energy_) ROS_INFO("sac_compensator: /fish/energy is published: the reward uses each tick's mean power");
+  if (!have_energy_ && !meter_) ROS_INFO("sac_compensator: /fish/energy is published: the reward uses each tick's mean power");
   have_energy_ = true;
   energy_stamp_ = msg->header.stamp;
   tick_power_ = msg->power;

@@ -162,7 +162,8 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (params_.metered_energy) {
     diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
     power_sub_ = nh_.subscribe("fish/power_meter", 1000, &TrainerNode::onPowerMeter, this, ros::TransportHints().tcpNoDelay());
-    diag_timer_ = nh_.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { publishMeterDiagnostics(); });
+    // Wall time: the simulation may be paused, and the meter still be named.
+    diag_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { publishMeterDiagnostics(); });
   }
   start_srv_ = pnh_.advertiseService("start", &TrainerNode::onStart, this);
   stop_srv_ = pnh_.advertiseService("stop", &TrainerNode::onStop, this);
@@ -365,7 +366,9 @@ EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
     try {
       return runEpisodeOnce(params);
     } catch (const EpisodeNotScored& e) {
+      ROS_ERROR("trainer: %s", e.what());
       meterProblem(e.what());
+      publishMeterDiagnostics();
       if (attempt >= kMaxUnscored) {
         throw std::runtime_error(std::string(e.what()) + "; " + std::to_string(kMaxUnscored) +
                                  " episodes in a row: is the servo rail's meter publishing fish/power_meter "
@@ -514,17 +517,16 @@ void TrainerNode::onPowerMeter(const sensor_msgs::BatteryState::ConstPtr& msg) {
     meter_newest_ = std::max(meter_newest_, msg->header.stamp);
     return;
   }
-  meterProblem("a fish/power_meter sample at " + std::to_string(msg->header.stamp.toSec()) + " s is refused: " + why);
+  const std::string problem = "a fish/power_meter sample at " + std::to_string(msg->header.stamp.toSec()) +
+                              " s is refused: " + why;
+  ROS_ERROR_THROTTLE(1.0, "trainer: %s", problem.c_str());
+  meterProblem(problem);  // on /diagnostics with the next second's status
 }
 
 void TrainerNode::meterProblem(const std::string& why) {
-  ROS_ERROR_THROTTLE(1.0, "trainer: %s", why.c_str());
-  {
-    std::lock_guard<std::mutex> lock(meter_mutex_);
-    meter_problem_ = why;
-    meter_problem_time_ = ros::Time::now();
-  }
-  publishMeterDiagnostics();
+  std::lock_guard<std::mutex> lock(meter_mutex_);
+  meter_problem_ = why;
+  meter_problem_time_ = ros::Time::now();
 }
 
 void TrainerNode::publishMeterDiagnostics() {

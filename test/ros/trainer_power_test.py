@@ -16,7 +16,6 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import BatteryState, JointState
 from std_srvs.srv import Trigger
 
-PLANNED = 2 * 5 + 2 + 1 * 5  # test/ros/trainer_tiny.yaml
 TICK_NS = 20000000
 MARKER = "episode_start"
 
@@ -71,7 +70,7 @@ class TrainerPowerTest(unittest.TestCase):
         reply = rospy.ServiceProxy("trainer/start", Trigger)()
         self.assertTrue(reply.success, reply.message)
         last = None
-        end = time.time() + 240.0
+        end = time.time() + 840.0  # wall s: a whole task's episodes on two shared cores
         while time.time() < end and last is None:
             with self.lock:
                 if self.statuses and self.statuses[-1].state in ("done", "error"):
@@ -79,10 +78,11 @@ class TrainerPowerTest(unittest.TestCase):
             time.sleep(0.05)
         self.assertIsNotNone(last, "no final /trainer/status")
         self.assertEqual(last.state, "done")
-        self.assertEqual(last.episode, PLANNED)
+        planned = rospy.get_param("~episodes")
+        self.assertEqual(last.episode, planned)
         with open(os.path.join(self.dir, "episodes.csv")) as f:
             rows = list(csv.DictReader(f))
-        self.assertEqual(len(rows), PLANNED)
+        self.assertEqual(len(rows), planned)
         # Each episode began at a reset (marked); its last tick is `steps` ticks later. The episode's
         # simulator energy is the closest of those at `steps` ticks after a marker.
         with self.lock:

@@ -107,7 +107,7 @@ class TrainerNode : public SerialBackend {
   void onPowerMeter(const sensor_msgs::BatteryState::ConstPtr& msg);
   // /diagnostics "trainer: power meter": the last problem (kept 5 s), or whether samples come.
   void publishMeterDiagnostics();
-  void meterProblem(const std::string& why);
+  void meterProblem(const std::string& why);  // kept for /diagnostics
   // One graph episode; runEpisode runs it again when it is not scored (EpisodeNotScored).
   EpisodeMetrics runEpisodeOnce(const CpgParams& params);
   bool onStart(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
@@ -142,7 +142,7 @@ class TrainerNode : public SerialBackend {
   ros::Publisher status_pub_, target_pub_, estop_pub_;
   ros::Subscriber odom_sub_, joints_sub_, energy_sub_, power_sub_;
   ros::Publisher diag_pub_;
-  ros::Timer diag_timer_;
+  ros::WallTimer diag_timer_;
   std::mutex meter_mutex_;  // guards the two below (callbacks and the worker)
   std::string meter_problem_;
   ros::Time meter_problem_time_, meter_newest_;
