@@ -61,7 +61,7 @@
 
   <!-- energy_source power: the simulator meters its servo rail, and the compensator's reward is
        the meter's, as the trainer's episode energy. -->
-  <param name="mujoco_fish_sim/power_meter_rate" value="$(arg power_meter_rate)"/>
+  <param if="$(eval driver == 'sim')" name="mujoco_fish_sim/power_meter_rate" value="$(arg power_meter_rate)"/>
   <param name="sac_compensator/power_meter" value="$(eval energy_source == 'power')"/>
   <node pkg="asc_fish" type="trainer" name="trainer" output="screen" required="true">
     <param name="task" value="$(find asc_fish)/config/$(arg task).yaml"/>

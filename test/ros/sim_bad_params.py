@@ -21,6 +21,16 @@ class SimBadParams(trainer_proc.NodeRefusals):
     def test_period_not_a_multiple_of_timestep(self):
         self.assert_refused("whole multiple", "control_period:=0.021")
 
+    def test_negative_power_meter_rate(self):
+        self.assert_refused("power_meter_rate", "power_meter_rate:=-1")
+
+    def test_power_meter_rate_off_the_ticks_in_lockstep(self):
+        # (Refused for the missing /use_sim_time too: every bad parameter is named.)
+        self.assert_refused("whole multiple of the control rate", "mode:=lockstep", "power_meter_rate:=30")
+
+    def test_rail_voltage_not_positive(self):
+        self.assert_refused("rail_voltage", "power_meter_rate:=100", "rail_voltage:=0")
+
     def test_missing_model(self):
         self.assert_refused("/no/such/fish.xml", "model_path:=/no/such/fish.xml")
 

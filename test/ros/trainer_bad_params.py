@@ -30,7 +30,10 @@ class TrainerBadParams(unittest.TestCase):
         self.assert_refused(["backend", "foo"], backend="foo")
 
     def test_unknown_energy_source(self):
-        self.assert_refused(["energy_source", "joules", "measured", "efforts"], energy_source="joules")
+        self.assert_refused(["energy_source", "joules", "measured", "efforts", "power"], energy_source="joules")
+
+    def test_power_timeout_not_positive(self):
+        self.assert_refused(["power_timeout"], energy_source="power", power_timeout="0.0")
 
     def test_missing_results_dir(self):
         self.assert_refused(["results_dir", "required"], results_dir=None)
