@@ -407,6 +407,25 @@ TEST(GraphEpisodeFeed, AMeterSampleWithNanOrNegativeVoltageIsRefusedAndItsEpisod
   }
 }
 
+TEST(GraphEpisodeFeed, OnARealFishWithoutEffortsTheEpisodesEnergyIsExactlyZeroAndAProblem) {
+  // The Maestro reports positions only: efforts of 0, so energy_source efforts integrates 0 J.
+  std::atomic<bool> stop{false};
+  Recorded rec;
+  GraphEpisodeFeed feed(realFish(), recordingHooks(&rec), stop);
+  RealFishEpisode ep(feed);
+  ep.operatorReady();
+  for (int k = 0; k <= 12; ++k) {
+    const std::int64_t stamp = 100 * kTickNs + k * kTickNs;
+    feed.addOdom(stamp, odomAt(0.01 * k));
+    feed.addJoints(stamp, jointsMoving(0.0));
+  }
+  ASSERT_TRUE(eventually([&] { return ep.episode.done(); }));
+  ep.worker.join();
+  EXPECT_EQ(ep.episode.metrics().energy_j, 0.0);
+  const std::string why = zeroEnergyProblem(ep.episode.metrics().energy_j, ep.episode.ticks(), "efforts");
+  EXPECT_NE(why.find("energy_source efforts"), std::string::npos) << why;
+}
+
 TEST(GraphEpisodeFeed, AnEpisodeOfExactlyZeroEnergyIsAProblemNamingTheEnergySource) {
   const std::string efforts = zeroEnergyProblem(0.0, 500, "efforts");
   EXPECT_NE(efforts.find("energy_source efforts"), std::string::npos) << efforts;
