@@ -102,10 +102,11 @@ GraphEpisodeFeed::Config realFish() {
 // Runs one real-fish episode in a thread, as the trainer node's worker does.
 struct RealFishEpisode {
   GraphEpisodeFeed& feed;
-  GraphEpisode episode{tenTickTask(), GraphEpisode::Energy::kFromEfforts};
+  GraphEpisode episode;
   std::string error;
   std::thread worker;
-  explicit RealFishEpisode(GraphEpisodeFeed& f) : feed(f) {
+  explicit RealFishEpisode(GraphEpisodeFeed& f, GraphEpisode::Energy energy = GraphEpisode::Energy::kFromEfforts)
+      : feed(f), episode(tenTickTask(), energy) {
     feed.begin();
     worker = std::thread([this] {
       try {
@@ -405,6 +406,35 @@ TEST(GraphEpisodeFeed, AMeterSampleWithNanOrNegativeVoltageIsRefusedAndItsEpisod
     }
     EXPECT_FALSE(episode.done());
   }
+}
+
+TEST(GraphEpisodeFeed, OnARealFishTheMeteredEnergyIsTheRailsFromTheOperatorsStart) {
+  // The driver's ticks with the tracker's poses (3 ms off), the meter at 100 Hz on its own stamps
+  // (4 ms off the ticks): the episode's energy is the rail's from its first tick to its last.
+  std::atomic<bool> stop{false};
+  Recorded rec;
+  GraphEpisodeFeed::Config c = realFish();
+  c.metered = true;
+  c.power_timeout = 0.05;
+  GraphEpisodeFeed feed(c, recordingHooks(&rec), stop);
+  RealFishEpisode ep(feed, GraphEpisode::Energy::kMeasured);
+  ep.operatorReady();
+  const std::int64_t first = kResetNs;  // the first tick after the operator came
+  for (std::int64_t s = first - 4 * kTickNs + 4000000; s < first + 14 * kTickNs; s += kTickNs / 2) {
+    feed.addPower(s, kRail, rampCurrent(s));
+    if ((s - first - 4000000) % kTickNs == 0 && s - 4000000 >= first) {
+      const std::int64_t tick = s - 4000000;
+      feed.addOdom(tick - 3000000, odomAt(0.01 * static_cast<double>((tick - first) / kTickNs)));
+      feed.addJoints(tick, jointsMoving(0.0));
+    }
+  }
+  ASSERT_TRUE(eventually([&] { return ep.episode.done(); }));
+  ep.worker.join();
+  EXPECT_EQ(ep.error, "");
+  const double t_end = 0.02 * ep.episode.ticks();
+  // The ramp's power is linear, so the samples' trapezoids are exact.
+  EXPECT_NEAR(ep.episode.metrics().energy_j, rampEnergy(t_end) - rampEnergy(0.0), 1e-9);
+  EXPECT_TRUE(rec.skipped.empty());
 }
 
 TEST(GraphEpisodeFeed, OnARealFishWithoutEffortsTheEpisodesEnergyIsExactlyZeroAndAProblem) {
