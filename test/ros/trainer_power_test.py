@@ -13,6 +13,7 @@ import rospy
 import rostest
 from asc_fish.msg import FishEnergy, TrainerStatus
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import BatteryState, JointState
 from std_srvs.srv import Trigger
 
@@ -31,6 +32,8 @@ class TrainerPowerTest(unittest.TestCase):
         rospy.Subscriber("fish/joint_states", JointState, self.on_joints, queue_size=1000)
         rospy.Subscriber("fish/power_meter", BatteryState, self.on_meter, queue_size=1000)
         rospy.Subscriber("/diagnostics", DiagnosticArray, self.on_diagnostics, queue_size=100)
+        self.compensator_logs = []
+        rospy.Subscriber("/rosout", Log, self.on_log, queue_size=1000)
         self.dir = rospy.get_param("trainer/results_dir")
 
     def on_status(self, msg):
@@ -53,6 +56,11 @@ class TrainerPowerTest(unittest.TestCase):
     def on_diagnostics(self, msg):
         with self.lock:
             self.diagnostics += [s for s in msg.status if s.name == "trainer: power meter"]
+
+    def on_log(self, msg):
+        if msg.name == "/sac_compensator":
+            with self.lock:
+                self.compensator_logs.append(msg.msg)
 
     def energy_at(self, stamp):
         # The simulator's stamps are doubles made ROS times: within a microsecond of the tick's.
@@ -107,6 +115,10 @@ class TrainerPowerTest(unittest.TestCase):
             levels = [d.level for d in self.diagnostics]
         self.assertTrue(levels, "no /diagnostics of the power meter")
         self.assertNotIn(DiagnosticStatus.ERROR, levels, "the meter was reported failing")
+        # The compensator's reward was the meter's on every tick it learnt from.
+        with self.lock:
+            logs = list(self.compensator_logs)
+        self.assertFalse([m for m in logs if "no transition learnt" in m or "refused" in m], logs)
 
 
 if __name__ == "__main__":
