@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""energy_source power through the graph: the trainer trains a tiny schedule scoring each episode
-from the simulator's emulated meter (fish/power_meter); each episode's metered energy is within
+"""energy_source power through the graph: the trainer trains a tiny schedule, scoring each episode
+with the simulator's emulated meter (fish/power_meter); each episode's metered energy is within
 ~tolerance of the simulator's own integral (/fish/energy at the episode's last tick), and the meter
 is reported healthy on /diagnostics. Prints the relative errors (the meter's against the simulator's)."""
 import csv
