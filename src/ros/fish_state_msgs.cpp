@@ -9,6 +9,28 @@ double yawOf(const geometry_msgs::Quaternion& q) {
   return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
 }
 
+geometry_msgs::Quaternion quaternionOfYaw(double yaw) {
+  geometry_msgs::Quaternion q;
+  q.z = std::sin(0.5 * yaw);
+  q.w = std::cos(0.5 * yaw);
+  return q;
+}
+
+nav_msgs::Odometry odometryOf(const FishState& s, const ros::Time& stamp, const std::string& frame,
+                              const std::string& child_frame) {
+  nav_msgs::Odometry odom;
+  odom.header.stamp = stamp;
+  odom.header.frame_id = frame;
+  odom.child_frame_id = child_frame;
+  odom.pose.pose.position.x = s.pose.x;
+  odom.pose.pose.position.y = s.pose.y;
+  odom.pose.pose.orientation = quaternionOfYaw(s.pose.yaw);
+  odom.twist.twist.linear.x = s.v_forward;
+  odom.twist.twist.linear.y = s.v_lateral;
+  odom.twist.twist.angular.z = s.yaw_rate;
+  return odom;
+}
+
 void readOdometry(const nav_msgs::Odometry& odom, FishState* s) {
   const auto& p = odom.pose.pose.position;
   const auto& v = odom.twist.twist.linear;
