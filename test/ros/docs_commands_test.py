@@ -25,7 +25,7 @@ import yaml
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", ".."))
 NODES = ["mujoco_fish_sim", "cpg_global", "sac_compensator", "servo_mux", "servo_driver", "trainer",
-         "fish_markers", "fish_goal", "launch_check"]
+         "fish_markers", "fish_goal", "launch_check", "tracker_odom", "tank_tracker"]
 NODE_CONFIG = {"mujoco_fish_sim": "sim.yaml", "cpg_global": "cpg_global.yaml", "sac_compensator": "sac.yaml",
                "servo_mux": "servo_mux.yaml", "servo_driver": "maestro.yaml"}
 TOOLS = ["train_asc", "swim_gait", "evaluate_gait", "render_episode", "optimize_cpg", "fit_model", "sysid_synthetic",
