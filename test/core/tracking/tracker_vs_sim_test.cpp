@@ -45,7 +45,7 @@ struct Errors {
   double heading = 0.0;   // rad
   double yaw_rate = 0.0;  // rad/s
   double mean_speed = 0.0;  // the truth's, for scale
-  std::size_t estimates = 0, poses = 0;
+  std::size_t estimates = 0, poses = 0, lost = 0;  // lost: samples the tracker dropped
   PoseTrackerCounts counts;
 };
 
@@ -82,6 +82,7 @@ Errors track(const TrackerEmulatorOptions& emulated, const PoseTrackerOptions& f
   for (double* v : {&e.velocity, &e.forward, &e.lateral, &e.position, &e.heading, &e.yaw_rate}) *v = std::sqrt(*v / n);
   e.mean_speed = speed / n;
   e.counts = estimator.counts();
+  e.lost = tracker.dropped();
   return e;
 }
 
@@ -109,7 +110,10 @@ TEST(TrackerVsSim, DefaultTrackerRecoversTheSwim) {
   // The swim is a real one, and most poses give an estimate (dropouts cost a few).
   EXPECT_GT(e.mean_speed, 0.1);
   EXPECT_GT(e.estimates, 0.8 * 30 * 25);
-  EXPECT_GT(e.counts.dropouts + e.counts.acquisitions, 0u);
+  // The tracker's 0.2 s dropouts happened, and the 0.5 s timeout bridged every one.
+  EXPECT_GT(e.lost, 30u);
+  EXPECT_EQ(e.counts.dropouts, 0u);
+  EXPECT_EQ(e.counts.acquisitions, 1u);
   EXPECT_EQ(e.counts.outliers, 0u);  // noise alone never trips the gate
   // Bounds above the measured figures (docs/tracker.md: 0.058 m/s, 3.5 mm, 0.020 rad), below the
   // head's sideways swing (0.22 m/s RMS) and the tracker's own noise.
