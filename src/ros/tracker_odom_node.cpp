@@ -71,7 +71,8 @@ TrackerOdomNode::TrackerOdomNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   }
   // Wall timers: a dropout is found and reported even when the clock stands still.
   expire_timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &TrackerOdomNode::onExpire, this);
-  diag_timer_ = nh_.createWallTimer(ros::WallDuration(config_.diagnostics_period), &TrackerOdomNode::onDiagnostics, this);
+  diag_timer_ =
+      nh_.createWallTimer(ros::WallDuration(config_.diagnostics_period), &TrackerOdomNode::onDiagnostics, this);
 }
 
 void TrackerOdomNode::onPose(const geometry_msgs::PoseStamped::ConstPtr& msg) { handle(msg->header.stamp, msg->pose); }
@@ -124,7 +125,8 @@ void TrackerOdomNode::handle(const ros::Time& stamp, const geometry_msgs::Pose& 
     r.rejection = PoseRejection::kBadOrientation;
   } else {
     // A NaN anywhere makes the pose non-finite; the core names it.
-    r = tracker_.add(StampedPose{stamp.toSec(), Pose2D{pose.position.x, pose.position.y, std::isfinite(norm) ? yawOf(q) : norm}});
+    const double yaw = std::isfinite(norm) ? yawOf(q) : norm;
+    r = tracker_.add(StampedPose{stamp.toSec(), Pose2D{pose.position.x, pose.position.y, yaw}});
   }
   if (r.rejection != PoseRejection::kNone) {
     ROS_WARN_THROTTLE(1.0, "tracker_odom: pose refused, %s (%zu refused so far)", tracker_.lastReason().c_str(),

@@ -179,10 +179,11 @@ int main(int argc, char** argv) {
       v->push_back(*m);
     };
   };
-  ros::Subscriber truth = nh.subscribe<nav_msgs::Odometry>("truth/odom", 100, OdomCallback([](const nav_msgs::Odometry::ConstPtr& m) {
+  const OdomCallback on_truth = [](const nav_msgs::Odometry::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(rec.mutex);
     rec.truth[m->header.stamp] = *m;
-  }));
+  };
+  ros::Subscriber truth = nh.subscribe<nav_msgs::Odometry>("truth/odom", 100, on_truth);
   ros::Subscriber tracked = nh.subscribe<nav_msgs::Odometry>("fish/odom", 100, keep(&rec.tracked));
   ros::Subscriber from_tf = nh.subscribe<nav_msgs::Odometry>("tf/odom", 100, keep(&rec.from_tf));
   ros::Subscriber bad = nh.subscribe<nav_msgs::Odometry>("bad/odom", 100, keep(&rec.bad));

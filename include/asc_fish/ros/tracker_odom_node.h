@@ -6,8 +6,9 @@
 // stamp. Either way the pose is of the marker (~marker_x/_y/_yaw: its pose in the head frame) and
 // core PoseTracker makes the estimate: fish/odom in ~world_frame, child ~child_frame, the pose of
 // the nose, the twist in the head frame, as the simulator fills it, each stamped with the stamp of
-// the pose it is for (when that was taken, not when it arrived; ~delay behind the newest pose). While the estimate is invalid (before acquisition,
-// after a dropout) nothing is published: nothing downstream moves the fish without a fresh pose.
+// the pose it is for (when that was taken, not when it arrived; ~delay behind the newest pose).
+// While the estimate is invalid (before acquisition, after a dropout) nothing is published: nothing
+// downstream moves the fish without a fresh pose.
 // Every refused pose and every dropout is counted and named on /diagnostics and in the log.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/Pose.h>
