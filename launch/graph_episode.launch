@@ -17,6 +17,10 @@
   <arg name="port" default="/dev/ttyACM0" doc="maestro only"/>
   <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>
   <arg name="model" default="$(find asc_fish)/models/fish.xml" doc="driver:=sim: the MuJoCo model"/>
+  <!-- Refuses an argument this file does not declare (roslaunch would ignore it) while roslaunch
+       reads this file, before any node starts: launch_check ($(find) followed by a name resolves
+       to the package's executable, as xacro's command does). -->
+  <param name="launch_check/graph_episode" command="$(find asc_fish)/launch_check --launch-file $(dirname)/graph_episode.launch"/>
   <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
   <param name="/use_sim_time" value="$(eval driver == 'sim')"/>
 

@@ -7,10 +7,10 @@
   <arg name="dir" default="$(env HOME)/.ros/bags" doc="folder of the bag (created if missing)"/>
   <arg name="extra_topics" default="" doc="more topics, space separated"/>
 
-  <!-- Refuses an argument this file does not declare (roslaunch would ignore it): launch_check. -->
-  <node pkg="asc_fish" type="launch_check" name="launch_check_record" required="true">
-    <param name="launch_file" value="$(dirname)/record.launch"/>
-  </node>
+  <!-- Refuses an argument this file does not declare (roslaunch would ignore it) while roslaunch
+       reads this file, before any node starts: launch_check ($(find) followed by a name resolves
+       to the package's executable, as xacro's command does). -->
+  <param name="launch_check/record" command="$(find asc_fish)/launch_check --launch-file $(dirname)/record.launch"/>
   <node pkg="rosbag" type="record" name="record_$(arg task)_$(arg seed)" output="screen" required="true"
         launch-prefix="bash -c 'mkdir -p $(arg dir) &amp;&amp; $0 $@'"
         args="-o $(arg dir)/$(arg task)_seed$(arg seed)

@@ -42,16 +42,15 @@
   <arg name="on_path" value="$(eval path_dir != '')"/>
   <arg name="retries" default="1" doc="how often fish_goal swims again for a missed waypoint (finish line crossed outside the reach radius) before the next one; 0: hand over at once"/>
 
+  <!-- Refuses an argument this file does not declare (roslaunch would ignore it) while roslaunch
+       reads this file, before any node starts: launch_check; with driver:=maestro also a call that
+       names no controller. -->
+  <arg name="maestro_choice" value="$(eval 'controller,results_dir,params_file,path_dir' if driver == 'maestro' else '')"/>
+  <param name="launch_check/run" command="$(find asc_fish)/launch_check --launch-file $(dirname)/run.launch --require-one-of '$(arg maestro_choice)' --reason 'driver:=maestro drives a real fish with the controller you name'"/>
+
   <!-- Refuse a misspelt driver or controller instead of silently starting neither. -->
   <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
   <arg name="controller_is_known" value="$(eval {'trained': True, 'hand': True}[controller])"/>
-
-  <!-- Refuses an argument this file does not declare (roslaunch would ignore it): launch_check. -->
-  <node pkg="asc_fish" type="launch_check" name="launch_check_run" required="true">
-    <param name="launch_file" value="$(dirname)/run.launch"/>
-    <rosparam param="require_one_of" subst_value="true">$(eval "['controller', 'results_dir', 'params_file', 'path_dir']" if driver == 'maestro' else '[]')</rosparam>
-    <param name="require_one_of_reason" value="driver:=maestro drives a real fish with the controller you name"/>
-  </node>
 
   <!-- In simulation the mux runs on sim time and follows resets; on the fish, wall time. -->
   <param name="/use_sim_time" value="$(arg sim_time)"/>

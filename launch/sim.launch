@@ -7,10 +7,10 @@
   <arg name="config" default="$(find asc_fish)/config/sim.yaml"/>
   <arg name="frame_prefix" default="fish/" doc="tf frames PREFIXhead, PREFIXlink1..4 (one prefix per fish)"/>
 
-  <!-- Refuses an argument this file does not declare (roslaunch would ignore it): launch_check. -->
-  <node pkg="asc_fish" type="launch_check" name="launch_check_sim" required="true">
-    <param name="launch_file" value="$(dirname)/sim.launch"/>
-  </node>
+  <!-- Refuses an argument this file does not declare (roslaunch would ignore it) while roslaunch
+       reads this file, before any node starts: launch_check ($(find) followed by a name resolves
+       to the package's executable, as xacro's command does). -->
+  <param name="launch_check/sim" command="$(find asc_fish)/launch_check --launch-file $(dirname)/sim.launch"/>
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <node pkg="asc_fish" type="mujoco_fish_sim" name="mujoco_fish_sim" output="screen" required="true">
     <rosparam command="load" file="$(arg config)"/>

@@ -29,17 +29,17 @@
        doc="measured: the simulator's fish/energy; efforts: |tau dq| from fish/joint_states (a fish without a meter)"/>
   <arg name="start_tolerance" default="0.2" doc="m, maestro only: an episode whose tracked start is farther from the task's start is not scored"/>
 
+  <!-- Refuses an argument this file does not declare (roslaunch would ignore it) while roslaunch
+       reads this file, before any node starts: launch_check ($(find) followed by a name resolves
+       to the package's executable, as xacro's command does). -->
+  <param name="launch_check/train" command="$(find asc_fish)/launch_check --launch-file $(dirname)/train.launch"/>
+
   <!-- A misspelt backend or task is refused by roslaunch. -->
   <arg name="backend_is_known" value="$(eval {'inproc': True, 'graph': True}[backend])"/>
   <arg name="task_is_known" value="$(eval {'task1': True, 'task2': True, 'task_waypoints': True, 'family': True}[task])"/>
   <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
   <!-- The real fish trains through the graph only (nothing to roll out in process). -->
   <arg name="maestro_needs_graph" value="$(eval {True: True}[driver == 'sim' or backend == 'graph'])"/>
-
-  <!-- Refuses an argument this file does not declare (roslaunch would ignore it): launch_check. -->
-  <node pkg="asc_fish" type="launch_check" name="launch_check_train" required="true">
-    <param name="launch_file" value="$(dirname)/train.launch"/>
-  </node>
 
   <!-- The family: its sets trained in process (train_family; results_dir/family.yaml is the family file). -->
   <node if="$(eval task == 'family')" pkg="asc_fish" type="train_family" name="train_family" output="screen" required="true"

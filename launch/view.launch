@@ -7,10 +7,10 @@
   <arg name="reach_radius" default="0.1" doc="m, the disc drawn around the target (config/task1.yaml reach_radius)"/>
   <arg name="trail_length" default="2000" doc="odometry points kept for the nose's path"/>
 
-  <!-- Refuses an argument this file does not declare (roslaunch would ignore it): launch_check. -->
-  <node pkg="asc_fish" type="launch_check" name="launch_check_view" required="true">
-    <param name="launch_file" value="$(dirname)/view.launch"/>
-  </node>
+  <!-- Refuses an argument this file does not declare (roslaunch would ignore it) while roslaunch
+       reads this file, before any node starts: launch_check ($(find) followed by a name resolves
+       to the package's executable, as xacro's command does). -->
+  <param name="launch_check/view" command="$(find asc_fish)/launch_check --launch-file $(dirname)/view.launch"/>
 
   <include if="$(arg sim)" file="$(find asc_fish)/launch/sim.launch">
     <arg name="mode" value="$(arg mode)"/>

@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """What the top-level launch files refuse, each with one line that says why.
 
+- an argument the launch file does not declare (launch_check; roslaunch would ignore it): named
+  first and alone, while roslaunch reads the file, before any node starts (on a fresh checkout,
+  run.launch controler:=hand is not told "no trained controller");
 - run.launch before any training: the missing results folder, the train.launch command that fills
   it and controller:=hand (fish_goal, required), and no other node's error;
-- an argument the launch file does not declare (launch_check; roslaunch would ignore it);
 - run.launch driver:=maestro without a named controller.
 """
 import os
@@ -19,11 +21,18 @@ import rostest
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", ".."))
 
 
-def refused(*args, env=None):
-    """Runs roslaunch (it must stop by itself) and returns its FATAL lines and the output.
+def fresh_home():
+    """A HOME without results: a fresh checkout's."""
+    return dict(os.environ, HOME=tempfile.mkdtemp(prefix="asc_fish_home_"))
 
-    Two refusals may both apply (run.launch driver:=maestro without a results folder: fish_goal's
-    missing file and launch_check's missing controller choice); each test looks for its own line."""
+
+def refusals(out):
+    """The lines that refuse: a node's FATAL line, launch_check's, roslaunch's own exception."""
+    return [l for l in out.splitlines() if "[FATAL]" in l or "[launch_check]" in l or "RLException" in l]
+
+
+def refused(*args, env=None):
+    """Runs roslaunch (it must stop by itself) and returns its refusal lines and the output."""
     p = subprocess.Popen(["roslaunch", "asc_fish"] + list(args), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                          text=True, env=env)
     try:
@@ -32,19 +41,39 @@ def refused(*args, env=None):
         p.send_signal(signal.SIGINT)
         out, _ = p.communicate(timeout=30)
         raise AssertionError("roslaunch %s did not stop by itself within 90 s:\n%s" % (args, out))
-    fatal = [l for l in out.splitlines() if "[FATAL]" in l]
-    assert fatal, "roslaunch %s was not refused:\n%s" % (args, out)
-    return "\n".join(fatal), out
+    lines = refusals(out)
+    assert lines, "roslaunch %s was not refused:\n%s" % (args, out)
+    return "\n".join(lines), out
+
+
+def refused_first_by_launch_check(test, args, want):
+    """The call is refused by launch_check, first, before any node starts."""
+    line, out = refused(*args, env=fresh_home())
+    first = refusals(out)[0]
+    test.assertIn("[launch_check]", first, out)
+    test.assertIn(want, first, out)
+    test.assertNotIn("[FATAL]", out)  # no node said anything: none was started
+    test.assertNotIn("process[", out)
+    return first
 
 
 class LaunchRefusals(unittest.TestCase):
-    def test_unknown_arguments_are_named(self):
-        line, _ = refused("run.launch", "controller:=hand", "parms_file:=/tmp/x.yaml")
-        self.assertIn("run.launch has no argument 'parms_file'", line)
-        line, _ = refused("train.launch", "tsk:=task2", "record:=false")
-        self.assertIn("train.launch has no argument 'tsk'", line)
-        line, _ = refused("sim.launch", "mdoe:=lockstep")
-        self.assertIn("sim.launch has no argument 'mdoe'", line)
+    def test_a_typo_is_named_first(self):
+        # On a fresh checkout fish_goal would refuse run.launch for its missing trained controller:
+        # the misspelt argument that made the user miss controller:=hand is what they are told.
+        first = refused_first_by_launch_check(self, ["run.launch", "driver:=sim", "controler:=hand"],
+                                              "run.launch has no argument 'controler' (did you mean 'controller'?)")
+        self.assertNotIn("no trained controller", first)
+        print(first)
+        refused_first_by_launch_check(self, ["run.launch", "controller:=hand", "parms_file:=/tmp/x.yaml"],
+                                      "run.launch has no argument 'parms_file' (did you mean 'params_file'?)")
+        # Every launch file a user starts directly (docs/ and README name each).
+        for launch, typo in (("train.launch", "tsk:=task2"), ("view.launch", "rvis:=true"), ("sim.launch", "mdoe:=lockstep"),
+                             ("record.launch", "dri:=/tmp"), ("graph_episode.launch", "polcy_file:=x"),
+                             ("cpg_global.launch", "trigger_:=state"), ("sac_compensator.launch", "algo:=sac"),
+                             ("servo_driver.launch", "prot:=/dev/null")):
+            refused_first_by_launch_check(self, [launch, typo],
+                                          "%s has no argument '%s'" % (launch, typo.split(":=")[0]))
 
     def test_a_real_fish_needs_a_named_controller(self):
         # The default results folder exists (an old run's), so only the missing choice can refuse.
@@ -53,7 +82,9 @@ class LaunchRefusals(unittest.TestCase):
         os.makedirs(old_run)
         shutil.copy(os.path.join(ROOT, "config", "cpg_hand_gait.yaml"), os.path.join(old_run, "cpg_params.yaml"))
         open(os.path.join(old_run, "policy.bin"), "wb").close()
-        line, _ = refused("run.launch", "driver:=maestro", "port:=/nonexistent/ttyACM0", env=dict(os.environ, HOME=home))
+        line, out = refused("run.launch", "driver:=maestro", "port:=/nonexistent/ttyACM0", env=dict(os.environ, HOME=home))
+        self.assertIn("[launch_check]", line)
+        self.assertNotIn("process[", out)  # refused before the servo driver opens anything
         self.assertIn("driver:=maestro", line)
         for a in ("controller", "results_dir", "params_file"):
             self.assertIn(a, line)

@@ -24,6 +24,10 @@ TEST(LaunchArgs, DeclaredArgsSkipCommentsAndParams) {
             (std::vector<std::string>{"driver", "results_dir", "driver_is_known", "after_includes"}));
 }
 
+TEST(LaunchArgs, SettableArgsHaveNoValue) {
+  EXPECT_EQ(settableLaunchArgs(kLaunch), (std::vector<std::string>{"driver", "results_dir", "after_includes"}));
+}
+
 TEST(LaunchArgs, AMisspeltArgumentIsNamed) {
   const LaunchCall call = parseLaunchCall(
       {"/usr/bin/python3", "/usr/bin/roslaunch", "asc_fish", "run.launch", "driver:=maestro", "parms_file:=/x.yaml",
@@ -48,6 +52,32 @@ TEST(LaunchArgs, AnIncludedFileIsNotTheCall) {
   EXPECT_TRUE(call.names.empty());
   // Nor does a file whose name merely ends the same way count.
   EXPECT_FALSE(parseLaunchCall({"roslaunch", "x", "myrun.launch"}, "run.launch").found);
+}
+
+TEST(LaunchArgs, TheRefusalNamesTheFirstUnknownArgumentAndItsNearestDeclaredOne) {
+  const std::string declared = kLaunch;
+  const LaunchCall typo = parseLaunchCall({"roslaunch", "asc_fish", "run.launch", "drver:=sim", "resuts_dir:=/r"}, "run.launch");
+  const std::string why = launchCallRefusal(typo, "run.launch", declared, {}, "");
+  EXPECT_NE(why.find("run.launch has no argument 'drver' (did you mean 'driver'?)"), std::string::npos) << why;
+  // The arguments a command line may set: not driver_is_known (value=).
+  EXPECT_NE(why.find("Its arguments: driver, results_dir, after_includes"), std::string::npos) << why;
+  // Nothing near: no guess.
+  const LaunchCall far = parseLaunchCall({"roslaunch", "asc_fish", "run.launch", "speed:=1"}, "run.launch");
+  EXPECT_EQ(launchCallRefusal(far, "run.launch", declared, {}, "").find("did you mean"), std::string::npos);
+}
+
+TEST(LaunchArgs, RequireOneOfNeedsOneOfThemOnTheCommandLine) {
+  const std::string declared = kLaunch;
+  const std::vector<std::string> one_of{"results_dir", "after_includes"};
+  const LaunchCall none = parseLaunchCall({"roslaunch", "run.launch", "driver:=maestro"}, "run.launch");
+  EXPECT_EQ(launchCallRefusal(none, "run.launch", declared, one_of, "a real fish"),
+            "run.launch: a real fish: give one of results_dir, after_includes explicitly");
+  const LaunchCall one = parseLaunchCall({"roslaunch", "run.launch", "driver:=maestro", "after_includes:=2"}, "run.launch");
+  EXPECT_EQ(launchCallRefusal(one, "run.launch", declared, one_of, "a real fish"), "");
+  EXPECT_EQ(launchCallRefusal(none, "run.launch", declared, {}, ""), "");
+  // An included file (not on the command line) is roslaunch's to check: never refused here.
+  const LaunchCall included = parseLaunchCall({"roslaunch", "my.launch", "whatever:=1"}, "run.launch");
+  EXPECT_EQ(launchCallRefusal(included, "run.launch", declared, one_of, ""), "");
 }
 
 }  // namespace
