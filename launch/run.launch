@@ -17,7 +17,7 @@
          between the controllers and the servos (a graph without it must stop; on the real fish the
          driver's own watchdog then takes the servos to the safe pose at the rated speed), the
          simulator is the fish, and fish_goal refuses a run whose trained controller files do not
-         exist. -->
+         exist, and stops the fish after the route (on_done) and before a wall (tank). -->
   <arg name="driver" default="sim" doc="sim | maestro"/>
   <arg name="port" default="/dev/ttyACM0" doc="maestro only: the board's command port"/>
   <arg name="task" default="task1" doc="the goal: config/TASK.yaml (task1: (4, 0); task2: (2.5, 2.5))"/>
@@ -42,6 +42,13 @@
   <arg name="on_path" value="$(eval path_dir != '')"/>
   <arg name="retries" default="1" doc="how often fish_goal swims again for a missed waypoint (finish line crossed outside the reach radius) before the next one; 0: hand over at once"/>
 
+  <!-- After the route, and near a wall (docs/run.md): fish_goal stops the fish with fish/estop
+       (servo_mux and servo_driver take the servos to the safe pose at the rated speed). -->
+  <arg name="on_done" default="stop" doc="stop | hold | continue: after the last waypoint, the servos to the safe pose (the fish glides to rest); station-keeping at it; swim on"/>
+  <arg name="hold_radius" default="0.3" doc="m, on_done:=hold: stopped within it of the last waypoint; farther, the controller swims back to within half of it"/>
+  <arg name="tank" default="" doc="the geofence 'x_min x_max y_min y_max' (m, the tracker's world frame): the fish is stopped (latched until a new route) when its nose comes within fence_margin of a wall; empty: none"/>
+  <arg name="fence_margin" default="0.6" doc="m, with tank: the nose's distance to a wall at which the fish is stopped (from 0.3 m/s it glides on 0.25 m in 2 s, 0.5 m in 10 s)"/>
+
   <!-- Refuses an argument this file does not declare (roslaunch would ignore it) while roslaunch
        reads this file, before any node starts: launch_check; with driver:=maestro also a call that
        names no controller. -->
@@ -60,6 +67,10 @@
   <node pkg="asc_fish" type="fish_goal" name="fish_goal" output="screen" required="true" unless="$(arg on_path)">
     <param name="task" value="$(find asc_fish)/config/$(arg task).yaml"/>
     <param name="retries" value="$(arg retries)"/>
+    <param name="on_done" value="$(arg on_done)"/>
+    <param name="hold_radius" value="$(arg hold_radius)"/>
+    <param name="tank" value="$(arg tank)"/>
+    <param name="fence_margin" value="$(arg fence_margin)"/>
     <!-- Always set (an empty list for the hand gait): a private parameter of an earlier run stays on
          the parameter server. -->
     <rosparam param="required_files" subst_value="true">$(eval str([params_file] + ([policy] if policy not in ('', 'none') else [])) if controller == 'trained' else '[]')</rosparam>
@@ -68,6 +79,10 @@
   <node pkg="asc_fish" type="fish_goal" name="fish_goal" output="screen" required="true" if="$(arg on_path)">
     <param name="path_dir" value="$(arg path_dir)"/>
     <param name="retries" value="$(arg retries)"/>
+    <param name="on_done" value="$(arg on_done)"/>
+    <param name="hold_radius" value="$(arg hold_radius)"/>
+    <param name="tank" value="$(arg tank)"/>
+    <param name="fence_margin" value="$(arg fence_margin)"/>
     <rosparam param="required_files" subst_value="true">$(eval str([path_dir + '/segments.yaml']))</rosparam>
     <param name="missing_hint" value="no path controller in $(arg path_dir). Train one with `train_path --task config/task_waypoints.yaml --results $(arg path_dir)`"/>
   </node>

@@ -6,7 +6,8 @@
   run.launch controler:=hand is not told "no trained controller");
 - run.launch before any training: the missing results folder, the train.launch command that fills
   it and controller:=hand (fish_goal, required), and no other node's error;
-- run.launch driver:=maestro without a named controller.
+- run.launch driver:=maestro without a named controller;
+- run.launch's on_done and tank (fish_goal), named.
 """
 import os
 import shutil
@@ -99,6 +100,21 @@ class LaunchRefusals(unittest.TestCase):
             self.assertIn(want, line)
         self.assertNotIn("[ERROR]", out)
         print(line)
+
+    def test_on_done_and_tank_are_named(self):
+        for args, want in ((["on_done:=foo"], "on_done = 'foo' must be stop, hold or continue"),
+                           (["tank:=0 5 -1"], "tank = '0 5 -1' must be four numbers"),
+                           (["tank:=5 0 -1 1"], "x_min < x_max"),
+                           (["tank:=-1 5 -1 1", "fence_margin:=1.5"], "fence_margin = 1.5 leaves nothing"),
+                           (["tank:=-1 3 -1 1"], "target 1 (4, 0) is not inside the tank")):
+            line, out = refused("run.launch", "controller:=hand", *args, env=fresh_home())
+            self.assertIn("fish_goal", line)
+            self.assertIn(want, line)
+            self.assertNotIn("no trained controller", out)
+        # A bad on_done on a fresh checkout is named before the missing controller.
+        line, _ = refused("run.launch", "on_done:=foo", env=fresh_home())
+        self.assertIn("on_done = 'foo'", line)
+        self.assertNotIn("does not exist", line)
 
 
 if __name__ == "__main__":
