@@ -96,7 +96,10 @@ class ControllerCrash(unittest.TestCase):
         cls.policy = cls.make_policy()
         args = ["roslaunch", "asc_fish", "run.launch", "driver:=" + cls.driver, "controller:=trained",
                 "params_file:=" + os.path.join(ROOT, "config", "cpg_hand_gait.yaml"),
-                "policy:=" + cls.policy, "mux_params:=" + cls.mux_yaml, "respawn_delay:=0.5"]
+                "policy:=" + cls.policy, "mux_params:=" + cls.mux_yaml, "respawn_delay:=0.5",
+                # The hand gait reaches task 1's target after about 21 s: the fish must keep
+                # swimming (no route-done stop, docs/run.md) while the controllers are killed.
+                "on_done:=continue"]
         if cls.driver == "maestro":
             cls.port = os.path.join(cls.tmp, "maestro")
             cls.board_log = os.path.join(cls.tmp, "board.log")
