@@ -83,6 +83,17 @@ FishSim::FishSim(MjModelPtr model, const Options& options, const std::string& or
         << dt << " s";
     throw std::invalid_argument(msg.str());
   }
+  for (int i = 0; i < kNumJoints; ++i) {
+    const double o = options.servo_zero_offsets[i];
+    if (!(std::abs(o) <= kJointLimit)) {
+      std::ostringstream msg;
+      msg << "servo_zero_offsets[" << i << "] (" << jointNames()[i] << ") = " << o
+          << " rad must be finite and within +-" << kJointLimit << " rad";
+      throw std::invalid_argument(msg.str());
+    }
+  }
+  if (options.walls) options.walls->validate("walls");
+  options_ = options;
   control_period_ = options.control_period;
   lookUpIndices(origin);
   reset();
@@ -91,8 +102,10 @@ FishSim::FishSim(MjModelPtr model, const Options& options, const std::string& or
 FishSim::FishSim(const FishSim& other)
     : model_(mj_copyModel(nullptr, other.model_.get())),
       data_(mj_copyData(nullptr, model_.get(), other.data_.get())),
+      options_(other.options_),
       control_period_(other.control_period_),
       substeps_(other.substeps_),
+      wall_contacts_(other.wall_contacts_),
       energy_(other.energy_),
       qpos_x_(other.qpos_x_),
       qpos_y_(other.qpos_y_),
@@ -162,12 +175,14 @@ StepStatus FishSim::step(const JointVector& command) {
       return {false, "servo command for " + jointNames()[i] + " is not finite"};
     }
     const int a = actuator_[i];
-    d->ctrl[a] = std::clamp(command[i], m->actuator_ctrlrange[2 * a], m->actuator_ctrlrange[2 * a + 1]);
+    d->ctrl[a] = std::clamp(command[i] + options_.servo_zero_offsets[i], m->actuator_ctrlrange[2 * a],
+                            m->actuator_ctrlrange[2 * a + 1]);
   }
   const int warnings_before = totalWarnings(d);
   const double dt = m->opt.timestep;
   for (int s = 0; s < substeps_; ++s) {
     mj_step(m, d);
+    keepInTank();
     // Servo power after the step, held over the step (rectangle rule on the step's end state).
     double power = 0.0;
     for (int i = 0; i < kNumJoints; ++i) {
@@ -189,6 +204,29 @@ StepStatus FishSim::step(const JointVector& command) {
     if (!std::isfinite(d->qvel[i])) return {false, "simulation velocity is not finite"};
   }
   return {};
+}
+
+bool FishSim::keepInTank() {
+  if (!options_.walls) return false;
+  const TankWalls& w = *options_.walls;
+  mjData* d = data_.get();
+  bool moved = false;
+  // One axis at a time: a corner stops both components.
+  const auto clampAxis = [&](int qpos, int qvel, double lo, double hi) {
+    if (d->qpos[qpos] < lo) {
+      d->qpos[qpos] = lo;
+      d->qvel[qvel] = std::max(d->qvel[qvel], 0.0);
+      moved = true;
+    } else if (d->qpos[qpos] > hi) {
+      d->qpos[qpos] = hi;
+      d->qvel[qvel] = std::min(d->qvel[qvel], 0.0);
+      moved = true;
+    }
+  };
+  clampAxis(qpos_x_, qvel_x_, w.x_min, w.x_max);
+  clampAxis(qpos_y_, qvel_y_, w.y_min, w.y_max);
+  if (moved) ++wall_contacts_;
+  return moved;
 }
 
 FishState FishSim::observe() const {

@@ -221,3 +221,91 @@ TEST(FishSim, CopiesAreIndependentAndDeterministic) {
   EXPECT_EQ(sa.pose.yaw, sb.pose.yaw);
   EXPECT_EQ(sa.energy, sb.energy);
 }
+
+TEST(FishSimServoZero, EachServoHoldsItsCommandPlusItsOffset) {
+  FishSimOptions o;
+  o.servo_zero_offsets << 0.05, 0.0, -0.03, 0.0;
+  FishSim off(defaultModelPath(), o);
+  FishSim nominal(defaultModelPath());
+  for (int k = 0; k < 150; ++k) {  // 3 s at rest: the position servos settle
+    ASSERT_TRUE(off.step(JointVector::Zero()).ok);
+    ASSERT_TRUE(nominal.step(JointVector::Zero()).ok);
+  }
+  for (int i = 0; i < kNumJoints; ++i) {
+    EXPECT_NEAR(off.observe().q[i], o.servo_zero_offsets[i], 0.005) << jointNames()[i];
+    EXPECT_NEAR(nominal.observe().q[i], 0.0, 1e-9) << jointNames()[i];
+  }
+  // A copy is the same miscalibrated fish.
+  FishSim copy(off);
+  ASSERT_TRUE(copy.step(JointVector::Zero()).ok);
+  EXPECT_NEAR(copy.observe().q[0], 0.05, 0.005);
+}
+
+TEST(FishSimServoZero, AnOffsetSteersTheHandGaitAway) {
+  FishSimOptions o;
+  o.servo_zero_offsets << 0.05, 0.0, 0.0, 0.0;
+  FishSim off(defaultModelPath(), o);
+  FishSim nominal(defaultModelPath());
+  const double yaw_off = swim(off, handGait(), 10.0).pose.yaw;
+  const double yaw_nominal = swim(nominal, handGait(), 10.0).pose.yaw;
+  EXPECT_GT(std::abs(yaw_off - yaw_nominal), 0.1) << "a 0.05 rad zero offset turns the fish";
+}
+
+TEST(FishSimServoZero, ABadOffsetIsRefusedNamingTheServo) {
+  for (double bad : {std::nan(""), 1.0, -kJointLimit - 0.01}) {
+    FishSimOptions o;
+    o.servo_zero_offsets[2] = bad;
+    try {
+      FishSim sim(defaultModelPath(), o);
+      FAIL() << "offset " << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("servo_zero_offsets[2] (joint3)"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(FishSimWalls, TheNoseStopsAtTheWallItSwimsInto) {
+  FishSimOptions o;
+  o.walls = TankWalls{-1.0, 0.3, -1.0, 1.0};
+  FishSim tank(defaultModelPath(), o);
+  FishSim open(defaultModelPath());
+  double max_x = -1e9;
+  for (int k = 0; k < 400; ++k) {  // 8 s of the hand gait, heading +x: about 1.5 m of open water
+    ASSERT_TRUE(tank.step(handGait().at(tank.time())).ok);
+    ASSERT_TRUE(open.step(handGait().at(open.time())).ok);
+    const FishState s = tank.observe();
+    max_x = std::max(max_x, s.pose.x);
+    EXPECT_LE(s.pose.x, 0.3) << "the nose passed the wall at t=" << s.time;
+    if (s.pose.x == 0.3) {
+      EXPECT_LE(s.vx_world, 0.0) << "still moving into the wall at t=" << s.time;
+    }
+  }
+  EXPECT_GT(open.observe().pose.x, 1.0) << "the gait does swim past where the wall is";
+  EXPECT_GT(max_x, 0.29) << "the fish reached the wall";
+  EXPECT_GT(tank.wallContacts(), 10);
+  EXPECT_EQ(open.wallContacts(), 0);
+  EXPECT_GT(tank.observe().pose.x, 0.0) << "it stays at the wall, pushing on it, rather than bouncing back";
+}
+
+TEST(FishSimWalls, SideWallsKeepTheNoseInAndACopyHasThem) {
+  FishSimOptions o;
+  o.walls = TankWalls{-5.0, 5.0, -0.2, 0.2};
+  FishSim tank(defaultModelPath(), o);
+  tank.reset(Pose2D{0.0, 0.0, M_PI / 2});  // heading +y
+  swim(tank, handGait(), 4.0);
+  FishSim copy(tank);
+  for (FishSim* sim : {&tank, &copy}) {
+    for (int k = 0; k < 100; ++k) {
+      ASSERT_TRUE(sim->step(handGait().at(sim->time())).ok);
+      EXPECT_LE(sim->observe().pose.y, 0.2);
+      EXPECT_GE(sim->observe().pose.y, -0.2);
+    }
+    EXPECT_GT(sim->observe().pose.y, 0.15);
+  }
+}
+
+TEST(FishSimWalls, AnEmptyTankIsRefused) {
+  FishSimOptions o;
+  o.walls = TankWalls{1.0, 0.0, -1.0, 1.0};
+  EXPECT_THROW(FishSim(defaultModelPath(), o), std::invalid_argument);
+}

@@ -3,10 +3,12 @@
 // It owns mjModel/mjData (RAII), knows the fish's joints and actuators by name, and accounts the
 // servo energy. It never asks for a wall clock: time is the simulation's own.
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <mujoco/mujoco.h>
 
+#include "asc_fish/core/episode/tank_walls.h"
 #include "asc_fish/core/sim/fish_types.h"
 
 namespace asc_fish {
@@ -33,7 +35,20 @@ struct StepStatus {
 };
 
 struct FishSimOptions {
+  FishSimOptions() = default;
+  explicit FishSimOptions(double period) : control_period(period) {}
+
   double control_period = 0.02;  // s; a whole multiple of the model's timestep
+  // Where each servo's zero really is (rad): servo i holds command[i] + servo_zero_offsets[i] (then
+  // clamped to its joint's range). A servo mounted or calibrated a little off, the commonest fault
+  // of a real fish; zero in every model the controllers are trained on. |offset| <= kJointLimit.
+  JointVector servo_zero_offsets = JointVector::Zero();
+  // The tank's walls (the rehearsal tank's simulator). The wall is rigid, inelastic and frictionless
+  // and acts on the nose (the head frame's origin, the root joints' position): after every physics
+  // step a nose past a wall is put back on it and the outward component of the root's velocity is
+  // zeroed, so a fish that swims into a wall stops there and may slide along it or turn away. The
+  // rest of the body is not kept in (a tail may sweep past a wall the nose is on). None: open water.
+  std::optional<TankWalls> walls;
 };
 
 class FishSim {
@@ -62,6 +77,10 @@ class FishSim {
   void restore(const mjData& snapshot);
   // Applies the servo targets (radians, clamped to the joint limits) for one control period.
   StepStatus step(const JointVector& command);
+  // Physics steps so far (since construction, over resets) that ended with the nose put back on a
+  // wall (Options::walls); for a node to report that the fish is at a wall.
+  long wallContacts() const { return wall_contacts_; }
+  const Options& options() const { return options_; }
   FishState observe() const;
 
   double time() const { return data_->time; }
@@ -80,11 +99,15 @@ class FishSim {
  private:
   FishSim(MjModelPtr model, const Options& options, const std::string& origin);
   void lookUpIndices(const std::string& origin);
+  // Options::walls after one physics step; true when the nose was put back.
+  bool keepInTank();
 
   MjModelPtr model_;
   MjDataPtr data_;
+  Options options_;
   double control_period_ = 0.02;
   int substeps_ = 1;
+  long wall_contacts_ = 0;
   double energy_ = 0.0;
   // Indices into qpos/qvel/ctrl/actuator_force, resolved once by name.
   int qpos_x_ = 0, qpos_y_ = 0, qpos_yaw_ = 0;
