@@ -153,6 +153,7 @@ const char* toString(DoneReason reason) {
     case DoneReason::kPassedTarget: return "passed_target";
     case DoneReason::kTimeLimit: return "time_limit";
     case DoneReason::kDiverged: return "diverged";
+    case DoneReason::kLeftTank: return "left_tank";
   }
   return "?";
 }
@@ -172,6 +173,13 @@ TaskStep Task::diverge() {
   r.done = true;
   r.reason = reason_;
   return r;
+}
+
+TaskStep Task::end(TaskStep step, DoneReason reason) {
+  if (!done()) reason_ = reason;
+  step.done = true;
+  step.reason = reason_;
+  return step;
 }
 
 TaskStep Task::update(const FishState& state, double dt) {

@@ -102,3 +102,70 @@ TEST(GraphEpisode, AbortEndsItAsDivergedAndStatesBeforeBeginAreIgnored) {
   EXPECT_TRUE(episode.done());
   EXPECT_EQ(episode.metrics().reason, DoneReason::kDiverged);
 }
+
+TEST(GraphEpisodeWalls, ANoseWithinTheMarginEndsTheEpisodeAsAMissNamingTheWall) {
+  const RolloutResult r = recordedRollout();  // straight towards (0.6, 0)
+  GraphEpisode open(shortTask(), GraphEpisode::Energy::kMeasured);
+  GraphEpisode tank(shortTask(), GraphEpisode::Energy::kMeasured);
+  tank.setWalls(TankWalls{-1.0, 0.5, -1.0, 1.0}, 0.2);  // the nose may not pass x = 0.3
+  open.begin(r.trajectory.front().state);
+  tank.begin(r.trajectory.front().state);
+  double open_reward = 0.0;
+  int expected_steps = -1;
+  for (size_t i = 1; i < r.trajectory.size() && !tank.done(); ++i) {
+    const FishState& s = r.trajectory[i].state;
+    ASSERT_TRUE(open.add(s));
+    open_reward += open.lastStep().reward.reward;
+    ASSERT_TRUE(tank.add(s));
+    if (s.pose.x > 0.3) expected_steps = static_cast<int>(i);
+    else EXPECT_FALSE(tank.done()) << "ended inside the margin at x = " << s.pose.x;
+  }
+  ASSERT_TRUE(tank.done());
+  const EpisodeMetrics m = tank.metrics();
+  EXPECT_EQ(m.reason, DoneReason::kLeftTank);
+  EXPECT_STREQ(toString(m.reason), "left_tank");
+  EXPECT_FALSE(m.success);
+  EXPECT_EQ(m.steps, expected_steps);
+  EXPECT_DOUBLE_EQ(m.total_reward, open_reward) << "each tick scored as without walls";
+  EXPECT_DOUBLE_EQ(m.score, open_reward / expected_steps) << "scored as a miss: the mean over its ticks";
+  EXPECT_EQ(tank.lastStep().reason, DoneReason::kLeftTank);
+  EXPECT_TRUE(tank.lastStep().done);
+  const std::string why = tank.wallReason();
+  EXPECT_NE(why.find("x_max wall (x = 0.5 m)"), std::string::npos) << why;
+  EXPECT_NE(why.find("wall_margin 0.2 m"), std::string::npos) << why;
+  EXPECT_TRUE(open.wallReason().empty());
+  // A new episode forgets the wall it hit, keeps the walls.
+  tank.begin(r.trajectory.front().state);
+  EXPECT_TRUE(tank.wallReason().empty());
+  EXPECT_FALSE(tank.done());
+}
+
+TEST(GraphEpisodeWalls, ReachingTheTargetOrDivergingIsNotAWall) {
+  const RolloutResult r = recordedRollout();
+  GraphEpisode tank(shortTask(), GraphEpisode::Energy::kMeasured);
+  tank.setWalls(TankWalls{-1.0, 1.0, -1.0, 1.0}, 0.1);  // the target (0.6, 0) fits with its margin
+  tank.begin(r.trajectory.front().state);
+  for (size_t i = 1; i < r.trajectory.size() && !tank.done(); ++i) tank.add(r.trajectory[i].state);
+  EXPECT_EQ(tank.metrics().reason, DoneReason::kReachedTarget);
+  EXPECT_TRUE(tank.wallReason().empty());
+
+  tank.begin(r.trajectory.front().state);
+  FishState lost = r.trajectory[1].state;
+  lost.pose.x = std::numeric_limits<double>::quiet_NaN();  // a NaN pose is "outside" every tank
+  tank.add(lost);
+  EXPECT_EQ(tank.metrics().reason, DoneReason::kDiverged);
+  EXPECT_TRUE(tank.wallReason().empty());
+}
+
+TEST(GraphEpisodeWalls, BadWallsOrMarginAreRefusedByName) {
+  GraphEpisode e(shortTask());
+  EXPECT_THROW(e.setWalls(TankWalls{1.0, -1.0, -1.0, 1.0}, 0.1), std::invalid_argument);
+  for (double bad : {-0.1, std::nan("")}) {
+    try {
+      e.setWalls(TankWalls{-1.0, 1.0, -1.0, 1.0}, bad);
+      FAIL() << "margin " << bad << " accepted";
+    } catch (const std::invalid_argument& ex) {
+      EXPECT_NE(std::string(ex.what()).find("wall_margin"), std::string::npos) << ex.what();
+    }
+  }
+}

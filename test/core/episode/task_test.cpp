@@ -207,5 +207,23 @@ TEST(Task, RefusesAnInvalidSpec) {
   }
 }
 
+TEST(Task, EndKeepsTheTicksRewardAndAnEarlierEnd) {
+  Task t(loadTaskSpec(kConfig + "task1.yaml"));
+  FishState s;
+  s.time = 0.02;
+  s.v_forward = s.vx_world = 0.2;
+  const TaskStep step = t.update(s, 0.02);
+  ASSERT_FALSE(step.done);
+  const TaskStep ended = t.end(step, DoneReason::kLeftTank);
+  EXPECT_TRUE(ended.done);
+  EXPECT_EQ(ended.reason, DoneReason::kLeftTank);
+  EXPECT_EQ(ended.reward.reward, step.reward.reward);
+  EXPECT_EQ(t.doneReason(), DoneReason::kLeftTank);
+  EXPECT_EQ(t.diverge().reason, DoneReason::kDiverged) << "diverge() always ends as diverged";
+  Task over(t.spec());
+  over.diverge();
+  EXPECT_EQ(over.end(step, DoneReason::kLeftTank).reason, DoneReason::kDiverged) << "an ended episode keeps its end";
+}
+
 }  // namespace
 }  // namespace asc_fish

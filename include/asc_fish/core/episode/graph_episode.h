@@ -8,7 +8,11 @@
 // at the tick rate that misses the power's peaks between ticks, and 0 without efforts.
 #include <Eigen/Core>
 
+#include <optional>
+#include <string>
+
 #include "asc_fish/core/episode/episode_metrics.h"
+#include "asc_fish/core/episode/tank_walls.h"
 #include "asc_fish/core/sim/fish_types.h"
 #include "asc_fish/core/episode/task.h"
 
@@ -28,6 +32,14 @@ class GraphEpisode {
   bool add(FishState state);
   // Ends the episode as diverged (e.g. the fish stopped reporting).
   void abort();
+  // The tank: a scored tick whose nose is less than `margin` (m, >= 0) from a wall ends the episode
+  // there (DoneReason::kLeftTank), scored as a miss is: the mean reward of its ticks so far, no
+  // success. A controller that swims into a wall is a bad one, and a real fish must not hit it.
+  // Throws std::invalid_argument for bad walls or margin. Kept over begin().
+  void setWalls(const TankWalls& walls, double margin);
+  // Which wall ended the episode and where the nose was ("the x_max wall (x = 5.5 m): nose at
+  // (5.32, 0.01), 0.18 m from it, wall_margin 0.2 m"); empty unless it ended kLeftTank.
+  const std::string& wallReason() const { return wall_reason_; }
 
   bool started() const { return started_; }
   bool done() const { return task_.done(); }
@@ -48,6 +60,9 @@ class GraphEpisode {
   TaskStep last_step_;
   bool started_ = false;
   int ticks_ = 0;
+  std::optional<TankWalls> walls_;
+  double wall_margin_ = 0.0;
+  std::string wall_reason_;
 };
 
 }  // namespace asc_fish

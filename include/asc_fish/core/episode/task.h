@@ -50,7 +50,8 @@ TaskSpec taskSpecFromYaml(const YAML::Node& node, const std::string& origin);
 TaskSpec loadTaskSpec(const std::string& path);
 std::string taskSpecToYaml(const TaskSpec& spec);
 
-enum class DoneReason { kNone, kReachedTarget, kPassedTarget, kTimeLimit, kDiverged };
+// kLeftTank: the fish would have left the tank (GraphEpisode::setWalls): ended, and scored as a miss.
+enum class DoneReason { kNone, kReachedTarget, kPassedTarget, kTimeLimit, kDiverged, kLeftTank };
 const char* toString(DoneReason reason);
 
 struct TaskStep {
@@ -75,6 +76,9 @@ class Task {
   TaskStep update(const FishState& state, double dt);
   // Ends the episode as diverged (e.g. the simulator reported an error).
   TaskStep diverge();
+  // Ends the episode at the tick update() answered `step` for, for `reason` (kLeftTank: at a wall),
+  // the tick's reward kept; returns step marked done. An episode already over keeps its own end.
+  TaskStep end(TaskStep step, DoneReason reason);
 
   const TaskSpec& spec() const { return spec_; }
   const Eigen::Vector2d& currentTarget() const { return spec_.targets[index_]; }
