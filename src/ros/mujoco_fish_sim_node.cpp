@@ -9,8 +9,10 @@
 #include <asc_fish/FishEnergy.h>
 
 #include <cmath>
+#include <sstream>
 
 #include "asc_fish/core/servo/joint_command_parser.h"
+#include "asc_fish/core/util/to_text.h"
 #include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/param_reader.h"
 
@@ -31,6 +33,49 @@ Pose2D relative(const Pose2D& parent, const Pose2D& child) {
   return {c * dx + s * dy, -s * dx + c * dy, std::remainder(child.yaw - parent.yaw, 2.0 * M_PI)};
 }
 
+// ~servo_zero_offsets: a list of four numbers (rad), or the same as text ("0.05 0 0 0", as a
+// command line or a launch argument gives it); none: all zero.
+JointVector readServoZeroOffsets(const ros::NodeHandle& pnh, const ParamReader& p) {
+  const char* name = "servo_zero_offsets";
+  JointVector out = JointVector::Zero();
+  std::vector<double> v;
+  std::string text;
+  if (!pnh.hasParam(name)) return out;
+  if (pnh.getParam(name, text)) {
+    std::istringstream in(text);
+    std::string word;
+    while (in >> word) {
+      std::size_t used = 0;
+      try {
+        v.push_back(std::stod(word, &used));
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != word.size()) {
+        p.reject(name, "= '" + text + "' must be four numbers (rad), one per servo");
+        return out;
+      }
+    }
+  } else if (!pnh.getParam(name, v)) {
+    p.reject(name, "must be a list of four numbers (rad), one per servo");
+    return out;
+  }
+  if (v.size() != static_cast<std::size_t>(kNumJoints)) {
+    p.reject(name, "has " + std::to_string(v.size()) + " values: it needs four (rad), one per servo");
+    return out;
+  }
+  for (int i = 0; i < kNumJoints; ++i) {
+    if (!(std::abs(v[i]) <= kJointLimit)) {
+      std::ostringstream why;
+      why << "[" << i << "] (" << jointNames()[i] << ") = " << v[i] << " rad must be within +-" << kJointLimit;
+      p.reject(name, why.str());
+      return out;
+    }
+    out[i] = v[i];
+  }
+  return out;
+}
+
 }  // namespace
 
 MujocoFishSimConfig MujocoFishSimNode::readConfig(const ros::NodeHandle& pnh) {
@@ -48,6 +93,15 @@ MujocoFishSimConfig MujocoFishSimNode::readConfig(const ros::NodeHandle& pnh) {
   c.lockstep_resend = p.inRange("lockstep_resend", 1.0, 0.01, 60.0);
   c.world_frame = p.get<std::string>("world_frame", "world");
   c.frame_prefix = p.get<std::string>("frame_prefix", "fish/");
+  c.sim_options.servo_zero_offsets = readServoZeroOffsets(pnh, p);
+  const std::string tank = p.get<std::string>("tank", "");
+  if (!tank.empty()) {
+    try {
+      c.sim_options.walls = parseTankWalls(tank, "tank");
+    } catch (const std::invalid_argument& e) {
+      p.reject("tank", std::string("= '") + tank + "': " + e.what());
+    }
+  }
   bool use_sim_time = false;
   ros::param::get("/use_sim_time", use_sim_time);
   c.publish_clock = use_sim_time;
@@ -62,7 +116,11 @@ MujocoFishSimNode::MujocoFishSimNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh),
       pnh_(pnh),
       config_(readConfig(pnh)),
-      sim_(config_.model_path, FishSimOptions{config_.control_period}),
+      sim_(config_.model_path, [this] {
+        FishSimOptions o = config_.sim_options;
+        o.control_period = config_.control_period;
+        return o;
+      }()),
       nominal_model_(mj_copyModel(nullptr, sim_.model())) {
   if (!nominal_model_) throw ModelError("mujoco_fish_sim: cannot copy the model " + config_.model_path);
   next_world_ = worldParamsOf(*nominal_model_);
@@ -86,6 +144,13 @@ MujocoFishSimNode::MujocoFishSimNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   ROS_INFO("mujoco_fish_sim: model %s, %s mode, control period %.4f s (%d substeps)%s",
            config_.model_path.c_str(), config_.lockstep ? "lockstep" : "paced", config_.control_period,
            sim_.substeps(), config_.publish_clock ? ", publishing /clock" : "");
+  if (!config_.sim_options.servo_zero_offsets.isZero()) {
+    ROS_INFO("mujoco_fish_sim: servo zero offsets %s rad", toText(config_.sim_options.servo_zero_offsets.transpose()).c_str());
+  }
+  if (config_.sim_options.walls) {
+    ROS_INFO("mujoco_fish_sim: tank walls '%s' (x_min x_max y_min y_max, m) keep the nose in",
+             toText(*config_.sim_options.walls).c_str());
+  }
 }
 
 MujocoFishSimNode::~MujocoFishSimNode() { stop_ = true; }
@@ -255,8 +320,15 @@ void MujocoFishSimNode::stepOnce() {
     applied = in_flight_.front();
     in_flight_.pop_front();
   }
+  const long contacts_before = sim_.wallContacts();
   const StepStatus st = sim_.step(applied);
   episode_start_ = false;
+  if (sim_.wallContacts() != contacts_before) {
+    const FishState s = sim_.observe();
+    ROS_WARN_THROTTLE(2.0, "mujoco_fish_sim: the fish is at the tank's %s wall (nose at %.2f, %.2f)",
+                      config_.sim_options.walls->nearestWall(Eigen::Vector2d(s.pose.x, s.pose.y)), s.pose.x,
+                      s.pose.y);
+  }
   if (!st.ok) {
     ++diverged_;
     ROS_ERROR_THROTTLE(1.0, "mujoco_fish_sim: simulation diverged (%s); reset to the start pose (%lu so far)",

@@ -75,6 +75,19 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
   } catch (const std::exception& e) {
     r.reject("task", "= '" + p.task_path + "': " + e.what());
   }
+  // The tank (graph episodes): its walls, and the task must fit in them.
+  const std::string tank = r.get<std::string>("tank", "");
+  p.wall_margin = r.inRange("wall_margin", p.wall_margin, 0.0, 10.0);
+  if (!tank.empty()) {
+    try {
+      p.tank = parseTankWalls(tank, "tank");
+      const std::string why = p.tank->whyTaskDoesNotFit(p.task, p.wall_margin);
+      if (!why.empty()) r.reject("tank", "= '" + tank + "' does not hold ~task '" + p.task_path + "': " + why);
+    } catch (const std::invalid_argument& e) {
+      r.reject("tank", std::string("= '") + tank + "': " + e.what());
+    }
+    if (p.backend != Backend::kGraph) r.reject("tank", "= '" + tank + "' needs ~backend graph (in process there is no tank)");
+  }
   try {
     p.config = loadTrainConfig(p.train_config_path);
     if (p.seed >= 0) p.config.setSeed(static_cast<std::uint64_t>(p.seed));
@@ -348,6 +361,7 @@ EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
   setCpgParams(params, params_.backend == Backend::kGraph);
   GraphEpisode episode(params_.task, params_.measured_energy ? GraphEpisode::Energy::kMeasured
                                                              : GraphEpisode::Energy::kFromEfforts);
+  if (params_.tank) episode.setWalls(*params_.tank, params_.wall_margin);
   publishTarget(episode.currentTarget());
   feed_->begin();
   try {
@@ -372,6 +386,9 @@ EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
   pauseSim(true);
   if (params_.real_fish) hold(true);  // while the trainer thinks and the operator resets the fish
   if (!episode.done()) throw std::runtime_error("shut down during an episode");
+  if (episode.metrics().reason == DoneReason::kLeftTank) {
+    ROS_WARN("trainer: episode ended at %s: scored as a miss", episode.wallReason().c_str());
+  }
   if (feed_->skippedTicks() > 0) {
     ROS_WARN("trainer: %ld ticks of this episode were skipped (incomplete): its score is over %d ticks",
              feed_->skippedTicks(), episode.ticks());

@@ -24,6 +24,18 @@ class SimBadParams(trainer_proc.NodeRefusals):
     def test_missing_model(self):
         self.assert_refused("/no/such/fish.xml", "model_path:=/no/such/fish.xml")
 
+    def test_servo_zero_offsets_of_three_servos(self):
+        self.assert_refused("servo_zero_offsets has 3 values", "servo_zero_offsets:=0.05 0 0")
+
+    def test_servo_zero_offset_beyond_the_joint_limit(self):
+        self.assert_refused("servo_zero_offsets [1] (joint2) = 2 rad", "servo_zero_offsets:=0 2 0 0")
+
+    def test_servo_zero_offsets_not_numbers(self):
+        self.assert_refused("servo_zero_offsets = '0 x 0 0'", "servo_zero_offsets:=0 x 0 0")
+
+    def test_tank_not_a_rectangle(self):
+        self.assert_refused("tank = '1 0 0 1'", "tank:=1 0 0 1")
+
     def test_wrong_type(self):
         self.assert_refused("real_time_factor", "real_time_factor:=fast")
 

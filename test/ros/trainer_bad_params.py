@@ -69,6 +69,21 @@ class TrainerBadParams(unittest.TestCase):
         self.assert_refused(["train_config", "compensator.observation course", "inproc"], backend="graph",
                             train_config=f.name)
 
+    def test_a_tank_that_does_not_hold_the_task(self):
+        # The target (0.5, 0) is 0.1 m from x_max: not inside with the 0.2 m margin. Both are named.
+        self.assert_refused(["tank", "-1 0.6 -1 1", "trainer_test", "target 1 (0.5, 0)", "0.2 m"],
+                            backend="graph", tank="-1 0.6 -1 1")
+
+    def test_a_tank_that_is_not_a_rectangle(self):
+        self.assert_refused(["tank", "1 2 3", "x_min x_max y_min y_max"], backend="graph", tank="1 2 3")
+        self.assert_refused(["tank", "x_min < x_max"], backend="graph", tank="2 1 -1 1")
+
+    def test_a_negative_wall_margin(self):
+        self.assert_refused(["wall_margin", "-0.1"], backend="graph", tank="-1 2 -1 1", wall_margin="-0.1")
+
+    def test_a_tank_in_process(self):
+        self.assert_refused(["tank", "backend graph"], tank="-1 2 -1 1")
+
     def test_service_wait_out_of_range(self):
         self.assert_refused(["service_wait", "0"], service_wait="0.0")
 

@@ -35,6 +35,8 @@ struct MujocoFishSimConfig {
   double lockstep_resend = 1.0;   // wall s without a command before the state is sent again
   std::string world_frame = "world";
   std::string frame_prefix = "fish/";
+  // The fish the simulator is (the rehearsal tank's): each servo's zero offset and the tank's walls.
+  FishSimOptions sim_options;  // its control_period is control_period above
 };
 
 class MujocoFishSimNode {

@@ -22,11 +22,13 @@
 #include <atomic>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "asc_fish/core/cpg/cpg_params.h"
 #include "asc_fish/core/episode/graph_episode_feed.h"
+#include "asc_fish/core/episode/tank_walls.h"
 #include "asc_fish/core/episode/task.h"
 #include "asc_fish/core/training/adversarial_schedule.h"
 #include "asc_fish/core/training/episode_backend.h"
@@ -62,6 +64,12 @@ class TrainerNode : public SerialBackend {
     bool measured_energy = true;
     double episode_timeout = 300.0; // ~episode_timeout: wall s for one graph episode, (0, 86400]
     double service_wait = 30.0;     // ~service_wait: wall s a needed graph service may take to appear, (0, 3600]
+    // ~tank: the tank's walls ("x_min x_max y_min y_max", m; "" = none). A graph episode whose tracked
+    // nose comes within ~wall_margin (m, [0, 10], default 0.2) of a wall ends there, named, scored
+    // as a miss (GraphEpisode::setWalls); a task whose start or a target is not inside with that
+    // margin is refused at start.
+    std::optional<TankWalls> tank;
+    double wall_margin = 0.2;
     // What the files above hold, loaded and validated.
     TaskSpec task;
     TrainConfig config;
