@@ -17,8 +17,9 @@
   <arg name="port" default="/dev/ttyACM0" doc="maestro only"/>
   <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>
   <arg name="model" default="$(find asc_fish)/models/fish.xml" doc="driver:=sim: the MuJoCo model"/>
+  <arg name="sim_time" default="$(eval driver == 'sim')" doc="/use_sim_time; maestro: true against the rehearsal tank (launch/tank.launch), which is the clock"/>
   <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
-  <param name="/use_sim_time" value="$(eval driver == 'sim')"/>
+  <param name="/use_sim_time" value="$(arg sim_time)"/>
 
   <include if="$(eval driver == 'sim')" file="$(find asc_fish)/launch/sim.launch">
     <arg name="mode" value="lockstep"/>

@@ -28,6 +28,9 @@
   <arg name="energy_source" default="$(eval 'measured' if arg('driver') == 'sim' else 'efforts')"
        doc="measured: the simulator's fish/energy; efforts: |tau dq| from fish/joint_states (a fish without a meter)"/>
   <arg name="start_tolerance" default="0.2" doc="m, maestro only: an episode whose tracked start is farther from the task's start is not scored"/>
+  <arg name="sim_time" default="$(eval driver == 'sim')" doc="maestro: true against the rehearsal tank (launch/tank.launch, the clock)"/>
+  <arg name="tank" default="" doc="graph: the tank's walls 'x_min x_max y_min y_max' (m); an episode whose nose comes within wall_margin of one ends there (a miss); empty: none"/>
+  <arg name="wall_margin" default="0.2" doc="m, with tank:="/>
 
   <!-- A misspelt backend or task is refused by roslaunch. -->
   <arg name="backend_is_known" value="$(eval {'inproc': True, 'graph': True}[backend])"/>
@@ -54,6 +57,7 @@
     <arg name="port" value="$(arg port)"/>
     <arg name="maestro_params" value="$(arg maestro_params)"/>
     <arg name="model" value="$(arg model)"/>
+    <arg name="sim_time" value="$(arg sim_time)"/>
   </include>
 
   <node pkg="asc_fish" type="trainer" name="trainer" output="screen" required="true">
@@ -70,6 +74,8 @@
     <param name="start_tolerance" value="$(arg start_tolerance)"/>
     <param name="model_path" value="$(arg model)"/>
     <param name="randomisation" value="$(arg randomisation)"/>
+    <param name="tank" type="str" value="$(arg tank)"/>
+    <param name="wall_margin" value="$(arg wall_margin)"/>
   </node>
 
   <include if="$(arg record)" file="$(find asc_fish)/launch/record.launch">

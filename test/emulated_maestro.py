@@ -11,6 +11,12 @@ The slave end of the pty is linked at --link, so the driver's `port` can point a
 closed and the link removed, as when a USB cable is pulled. Removing the file restores it on a new
 pty behind the same link. Every complete command is appended to --log as hex bytes, one per line.
 
+With --publish TOPIC the board is the rehearsal tank's servos (launch/tank.launch): after every
+read that set a target of the calibrated channels, the four servos' angles (radians, from the
+targets through --calibration, servo_driver's own parameter file) are published on that ROS topic
+as asc_fish/JointCommand, stamped with the ROS time (sim time when /use_sim_time), for the tank's
+simulator to swim. A channel not driven yet (target 0) holds angle 0.
+
 Arguments of the form a:=b (added by roslaunch) are ignored.
 """
 import argparse
@@ -102,6 +108,43 @@ class Port:
         self.master = self.slave = None
 
 
+class TargetPublisher:
+    """The targets of the four calibrated channels as joint angles on a ROS topic (--publish)."""
+
+    def __init__(self, topic, calibration_path):
+        import rospy
+        import yaml
+        from asc_fish.msg import JointCommand
+        with open(calibration_path) as f:
+            cal = yaml.safe_load(f)
+        self.channels = cal.get("channels", [0, 1, 2, 3])
+        self.centre = cal.get("centre_us", [1500.0] * 4)
+        self.per_rad = cal.get("us_per_rad", [636.62] * 4)
+        self.direction = cal.get("direction", [1] * 4)
+        for key, v in (("channels", self.channels), ("centre_us", self.centre), ("us_per_rad", self.per_rad),
+                       ("direction", self.direction)):
+            if len(v) != 4:
+                raise SystemExit("emulated_maestro: %s in %s has %d values, not 4" % (key, calibration_path, len(v)))
+        self.rospy = rospy
+        self.msg = JointCommand
+        rospy.init_node("emulated_maestro", anonymous=True, disable_signals=True)
+        self.pub = rospy.Publisher(topic, JointCommand, queue_size=10, tcp_nodelay=True)
+
+    def angles(self, targets):
+        out = []
+        for j, ch in enumerate(self.channels):
+            t = targets[ch]
+            out.append(0.0 if t == 0 else (t / 4.0 - self.centre[j]) / (self.direction[j] * self.per_rad[j]))
+        return out
+
+    def publish(self, targets):
+        m = self.msg()
+        m.header.stamp = self.rospy.Time.now()
+        m.name = ["joint1", "joint2", "joint3", "joint4"]
+        m.position = self.angles(targets)
+        self.pub.publish(m)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--link", required=True, help="path of the symlink to the pty slave")
@@ -112,6 +155,11 @@ def main():
     parser.add_argument("--channels", type=int, default=24)
     parser.add_argument("--serial-timeout", type=float, default=0.0,
                         help="s without a byte after the first one sets the serial timeout error")
+    parser.add_argument("--publish", metavar="TOPIC",
+                        help="publish the servos' angles (asc_fish/JointCommand) on this ROS topic")
+    parser.add_argument("--calibration", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..",
+                                                              "config", "maestro.yaml"),
+                        help="--publish: servo_driver's parameter file (channels, centre_us, us_per_rad, direction)")
     args = parser.parse_args([a for a in sys.argv[1:] if ":=" not in a])
 
     os.makedirs(os.path.dirname(os.path.abspath(args.link)), exist_ok=True)
@@ -123,6 +171,7 @@ def main():
     signal.signal(signal.SIGTERM, lambda *_: state.update(stop=True))
     signal.signal(signal.SIGINT, lambda *_: state.update(stop=True))
 
+    publisher = TargetPublisher(args.publish, args.calibration) if args.publish else None
     port.up()
     last_byte = None
     while not state["stop"]:
@@ -155,14 +204,18 @@ def main():
             continue
         last_byte = time.monotonic()
         reply = b""
+        targets_set = False
         for b in data:
             cmd, out = maestro.feed(b)
+            targets_set = targets_set or (cmd is not None and cmd[0] in (SET_TARGET, GO_HOME))
             if cmd is not None and log:
                 stamp = "%.6f " % time.monotonic() if args.log_times else ""
                 log.write(stamp + " ".join("%02x" % x for x in cmd) + "\n")
             reply += out
         if reply:
             os.write(port.master, reply)
+        if publisher and targets_set:
+            publisher.publish(maestro.targets)
     port.down()
 
 

@@ -90,7 +90,13 @@ void ServoDriverNode::init() {
   next_connect_ = ros::SteadyTime::now();
   next_errors_ = ros::SteadyTime::now();
   backoff_ = params_.reconnect_min;
-  tick_timer_ = nh_.createSteadyTimer(ros::WallDuration(1.0 / params_.rate), &ServoDriverNode::onTick, this);
+  // On sim time (the rehearsal tank, faster than real time) the board is driven at `rate` of sim
+  // time, so the fish gets its commands at the control rate whatever the time scale.
+  if (ros::Time::isSimTime()) {
+    sim_tick_timer_ = nh_.createTimer(ros::Duration(1.0 / params_.rate), &ServoDriverNode::onSimTick, this);
+  } else {
+    tick_timer_ = nh_.createSteadyTimer(ros::WallDuration(1.0 / params_.rate), &ServoDriverNode::onTick, this);
+  }
   diag_timer_ = nh_.createWallTimer(ros::WallDuration(params_.diagnostics_period),
                                     &ServoDriverNode::onDiagnostics, this);
   ROS_INFO("servo_driver: Maestro on %s at %d baud, %.0f Hz, command timeout %.2f s -> %s",
@@ -247,6 +253,15 @@ bool ServoDriverNode::exchange(const ros::Time& now, std::string* error) {
     if (e) ROS_WARN_THROTTLE(5.0, "servo_driver: board reports errors: %s", maestro::describeErrors(e).c_str());
   }
   return true;
+}
+
+void ServoDriverNode::onSimTick(const ros::TimerEvent&) {
+  // Sim time moves in the simulator's steps: a timer that fell behind fires again at the same
+  // instant, and a second exchange then would publish a state of the same stamp.
+  const ros::Time now = ros::Time::now();
+  if (now <= last_sim_tick_) return;
+  last_sim_tick_ = now;
+  onTick(ros::SteadyTimerEvent{});
 }
 
 void ServoDriverNode::onTick(const ros::SteadyTimerEvent&) {

@@ -52,6 +52,7 @@ class ServoDriverNode {
   void onCommand(const JointCommand::ConstPtr& msg);
   void onEstop(const std_msgs::Bool::ConstPtr& msg);
   void onTick(const ros::SteadyTimerEvent&);
+  void onSimTick(const ros::TimerEvent&);
   void onDiagnostics(const ros::WallTimerEvent&);
   bool connect(std::string* error);
   void disconnect(const std::string& why);
@@ -71,6 +72,8 @@ class ServoDriverNode {
   ros::Subscriber cmd_sub_, estop_sub_;
   ros::Publisher state_pub_, diag_pub_;
   ros::SteadyTimer tick_timer_;
+  ros::Timer sim_tick_timer_;  // instead of tick_timer_ on sim time
+  ros::Time last_sim_tick_;
   ros::WallTimer diag_timer_;
   sensor_msgs::JointState state_;
 

@@ -1,0 +1,50 @@
+<launch>
+  <!-- The rehearsal tank (docs/tank.md): a simulated "real" fish for the lab's side of a real-fish
+       training or run (train.launch / run.launch driver:=maestro port:=$(arg port) sim_time:=true).
+         roslaunch asc_fish tank.launch [tank_model:=...] [servo_zero_offsets:="0.05 0 0 0"] [time_scale:=10]
+       - the board: an emulated Pololu Maestro on a pseudo-terminal linked at `port`; servo_driver
+         drives it, and the angles its targets mean (through maestro_params, the lab's calibration)
+         are what the tank's servos are told to hold;
+       - the fish: mujoco_fish_sim in tank/ on a model of its own (tank_model, not the model trained
+         on), each servo's zero offset, walls that keep the nose in, paced at time_scale x real time
+         on sim time (it publishes /clock, so the whole graph runs with /use_sim_time true);
+       - the tracker: the fish's true pose is the lab's /fish/odom. -->
+  <arg name="tank_model" default="$(find asc_fish)/models/tank/fluid_plus25.xml"
+       doc="the tank fish's MuJoCo model (models/tank/: fluid_plus25.xml, kp_minus20.xml; models/fish.xml: the nominal fish)"/>
+  <arg name="servo_zero_offsets" default="0 0 0 0" doc="rad, joint1..joint4: where each tank servo's zero really is"/>
+  <arg name="tank" default="-1.5 5.5 -2 4" doc="the walls, 'x_min x_max y_min y_max' (m); holds task1 and task2 with 1.5 m to spare"/>
+  <arg name="time_scale" default="1" doc="the tank runs at this many times real time (sim time); 0: as fast as it can"/>
+  <arg name="port" default="/tmp/asc_fish_tank/ttyACM0" doc="the emulated board's port (a link to a pty): servo_driver's port:="/>
+  <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml" doc="the calibration that turns the board's pulses into tank servo angles"/>
+  <arg name="start_x" default="0.0" doc="m: where the operator first puts the fish"/>
+  <arg name="start_y" default="0.0"/>
+  <arg name="start_yaw" default="0.0"/>
+  <arg name="time_scale_ok" value="$(eval {True: True}[0 &lt;= float(time_scale) &lt;= 1000])"/>
+
+  <param name="/use_sim_time" value="true"/>
+
+  <!-- Refuses an argument this file does not declare (roslaunch would ignore it): launch_check. -->
+  <node pkg="asc_fish" type="launch_check" name="launch_check_tank" required="true">
+    <param name="launch_file" value="$(dirname)/tank.launch"/>
+  </node>
+
+  <node pkg="asc_fish" type="emulated_maestro.py" name="tank_maestro" required="true"
+        args="--link $(arg port) --publish /tank/fish/servo_command --calibration $(arg maestro_params)"/>
+
+  <group ns="tank">
+    <node pkg="asc_fish" type="mujoco_fish_sim" name="mujoco_fish_sim" required="true">
+      <rosparam command="load" file="$(find asc_fish)/config/sim.yaml"/>
+      <param name="model_path" value="$(arg tank_model)"/>
+      <param name="mode" value="paced"/>
+      <param name="real_time_factor" value="$(arg time_scale)"/>
+      <param name="servo_zero_offsets" type="str" value="$(arg servo_zero_offsets)"/>
+      <param name="tank" type="str" value="$(arg tank)"/>
+      <param name="start_x" value="$(arg start_x)"/>
+      <param name="start_y" value="$(arg start_y)"/>
+      <param name="start_yaw" value="$(arg start_yaw)"/>
+      <param name="frame_prefix" value="tank/"/>
+      <!-- A perfect tracker at the control rate: the truth is the lab's odometry. -->
+      <remap from="fish/odom" to="/fish/odom"/>
+    </node>
+  </group>
+</launch>
