@@ -8,6 +8,7 @@
        - the fish: mujoco_fish_sim in tank/ on a model of its own (tank_model, not the model trained
          on), each servo's zero offset, walls that keep the nose in, paced at time_scale x real time
          on sim time (it publishes /clock, so the whole graph runs with /use_sim_time true);
+       - the power meter: the servo rail's voltage and current on /fish/power_meter;
        - the tracker: the fish's true pose is the lab's /fish/odom. -->
   <arg name="tank_model" default="$(find asc_fish)/models/tank/fluid_plus25.xml"
        doc="the tank fish's MuJoCo model (models/tank/: fluid_plus25.xml, kp_minus20.xml; models/fish.xml: the nominal fish)"/>
@@ -16,6 +17,10 @@
   <arg name="time_scale" default="1" doc="the tank runs at this many times real time (sim time); 0: as fast as it can"/>
   <arg name="port" default="/tmp/asc_fish_tank/ttyACM0" doc="the emulated board's port (a link to a pty): servo_driver's port:="/>
   <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml" doc="the calibration that turns the board's pulses into tank servo angles"/>
+  <arg name="power_meter_rate" default="100" doc="Hz: the servo rail's meter on /fish/power_meter (sensor_msgs/BatteryState); 0: none"/>
+  <arg name="rail_voltage" default="6.0" doc="V, the servo rail"/>
+  <arg name="power_meter_noise" default="0.0" doc="A, the current's standard deviation"/>
+  <arg name="power_meter_seed" default="1"/>
   <arg name="start_x" default="0.0" doc="m: where the operator first puts the fish"/>
   <arg name="start_y" default="0.0"/>
   <arg name="start_yaw" default="0.0"/>
@@ -43,6 +48,11 @@
       <param name="start_y" value="$(arg start_y)"/>
       <param name="start_yaw" value="$(arg start_yaw)"/>
       <param name="frame_prefix" value="tank/"/>
+      <param name="power_meter_rate" value="$(arg power_meter_rate)"/>
+      <param name="rail_voltage" value="$(arg rail_voltage)"/>
+      <param name="power_meter_noise" value="$(arg power_meter_noise)"/>
+      <param name="power_meter_seed" value="$(arg power_meter_seed)"/>
+      <remap from="fish/power_meter" to="/fish/power_meter"/>
       <!-- A perfect tracker at the control rate: the truth is the lab's odometry. -->
       <remap from="fish/odom" to="/fish/odom"/>
     </node>
