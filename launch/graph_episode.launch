@@ -18,7 +18,10 @@
   <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>
   <arg name="model" default="$(find asc_fish)/models/fish.xml" doc="driver:=sim: the MuJoCo model"/>
   <arg name="sim_time" default="$(eval driver == 'sim')" doc="/use_sim_time; maestro: true against the rehearsal tank (launch/tank.launch), which is the clock"/>
+  <arg name="tracker" default="odom" doc="maestro only: odom: a tracker publishes fish/odom itself; pose: tracker_odom from fish/tracker_pose (geometry_msgs/PoseStamped: vrpn_client_ros, OptiTrack, Vicon, the tank's tank_tracker); tf: tracker_odom from the tf frame tracker_frame (apriltag_ros)"/>
+  <arg name="tracker_frame" default="" doc="tracker:=tf: the tracked tf frame"/>
   <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
+  <arg name="tracker_is_known" value="$(eval {'odom': True, 'pose': True, 'tf': True}[tracker])"/>
   <param name="/use_sim_time" value="$(arg sim_time)"/>
 
   <include if="$(eval driver == 'sim')" file="$(find asc_fish)/launch/sim.launch">
@@ -30,6 +33,13 @@
     <arg name="port" value="$(arg port)"/>
     <arg name="config" value="$(arg maestro_params)"/>
   </include>
+
+  <!-- The real fish's pose from a motion-capture or camera tracker (docs/tracker.md). -->
+  <node if="$(eval driver == 'maestro' and tracker != 'odom')" pkg="asc_fish" type="tracker_odom" name="tracker_odom"
+        output="screen" required="true">
+    <param name="source" value="$(arg tracker)"/>
+    <param if="$(eval tracker == 'tf')" name="tf_child" value="$(arg tracker_frame)"/>
+  </node>
 
   <node pkg="asc_fish" type="cpg_global" name="cpg_global" output="screen" required="true">
     <rosparam command="load" file="$(find asc_fish)/config/cpg_global.yaml"/>

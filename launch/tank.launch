@@ -1,7 +1,8 @@
 <launch>
   <!-- The rehearsal tank (docs/tank.md): a simulated "real" fish for the lab's side of a real-fish
-       training or run (train.launch / run.launch driver:=maestro port:=$(arg port) sim_time:=true).
-         roslaunch asc_fish tank.launch [tank_model:=...] [servo_zero_offsets:="0.05 0 0 0"] [time_scale:=10]
+       training or run,
+         roslaunch asc_fish tank.launch [tank_model:=...] [servo_zero_offsets:="0.05 0 0 0"] [time_scale:=5]
+       against train.launch / run.launch driver:=maestro sim_time:=true tracker:=pose port:=$(arg port).
        - the board: an emulated Pololu Maestro on a pseudo-terminal linked at `port`; servo_driver
          drives it, and the angles its targets mean (through maestro_params, the lab's calibration)
          are what the tank's servos are told to hold;
@@ -9,7 +10,9 @@
          on), each servo's zero offset, walls that keep the nose in, paced at time_scale x real time
          on sim time (it publishes /clock, so the whole graph runs with /use_sim_time true);
        - the power meter: the servo rail's voltage and current on /fish/power_meter;
-       - the tracker: the fish's true pose is the lab's /fish/odom. -->
+       - the tracker: tank_tracker's motion capture of the true pose (its own rate, noise, latency,
+         dropouts) on /fish/tracker_pose, geometry_msgs/PoseStamped, for the lab's tracker_odom
+         (tracker:=pose on the lab's side); tracker:=perfect puts the truth on /fish/odom. -->
   <arg name="tank_model" default="$(find asc_fish)/models/tank/fluid_plus25.xml"
        doc="the tank fish's MuJoCo model (models/tank/: fluid_plus25.xml, kp_minus20.xml; models/fish.xml: the nominal fish)"/>
   <arg name="servo_zero_offsets" default="0 0 0 0" doc="rad, joint1..joint4: where each tank servo's zero really is"/>
@@ -21,10 +24,19 @@
   <arg name="rail_voltage" default="6.0" doc="V, the servo rail"/>
   <arg name="power_meter_noise" default="0.0" doc="A, the current's standard deviation"/>
   <arg name="power_meter_seed" default="1"/>
+  <arg name="tracker" default="mocap" doc="mocap: tank_tracker's motion capture on /fish/tracker_pose (the lab runs tracker_odom: tracker:=pose); perfect: the true pose on /fish/odom at the control rate"/>
+  <arg name="tracker_rate" default="25.0" doc="Hz, mocap"/>
+  <arg name="position_noise" default="0.003" doc="m, mocap: per axis"/>
+  <arg name="heading_noise" default="0.02" doc="rad, mocap"/>
+  <arg name="latency" default="0.03" doc="s, mocap: from a pose's stamp to its publication"/>
+  <arg name="dropout_probability" default="0.02" doc="mocap: per sample"/>
+  <arg name="dropout_burst" default="0.2" doc="s, mocap: how long a dropout lasts"/>
+  <arg name="tracker_seed" default="1" doc="mocap: the noise and dropout draws"/>
   <arg name="start_x" default="0.0" doc="m: where the operator first puts the fish"/>
   <arg name="start_y" default="0.0"/>
   <arg name="start_yaw" default="0.0"/>
   <arg name="time_scale_ok" value="$(eval {True: True}[0 &lt;= float(time_scale) &lt;= 1000])"/>
+  <arg name="tracker_is_known" value="$(eval {'mocap': True, 'perfect': True}[tracker])"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -53,8 +65,18 @@
       <param name="power_meter_noise" value="$(arg power_meter_noise)"/>
       <param name="power_meter_seed" value="$(arg power_meter_seed)"/>
       <remap from="fish/power_meter" to="/fish/power_meter"/>
-      <!-- A perfect tracker at the control rate: the truth is the lab's odometry. -->
-      <remap from="fish/odom" to="/fish/odom"/>
+      <!-- The truth: what the tracker sees, or with tracker:=perfect the lab's odometry itself. -->
+      <remap from="fish/odom" to="$(eval 'truth/odom' if tracker == 'mocap' else '/fish/odom')"/>
+    </node>
+    <node if="$(eval tracker == 'mocap')" pkg="asc_fish" type="tank_tracker" name="tank_tracker" required="true">
+      <param name="rate" value="$(arg tracker_rate)"/>
+      <param name="position_noise" value="$(arg position_noise)"/>
+      <param name="heading_noise" value="$(arg heading_noise)"/>
+      <param name="latency" value="$(arg latency)"/>
+      <param name="dropout_probability" value="$(arg dropout_probability)"/>
+      <param name="dropout_burst" value="$(arg dropout_burst)"/>
+      <param name="seed" value="$(arg tracker_seed)"/>
+      <remap from="fish/tracker_pose" to="/fish/tracker_pose"/>
     </node>
   </group>
 </launch>

@@ -30,6 +30,9 @@
   <arg name="power_meter_rate" default="$(eval 100 if arg('energy_source') == 'power' and arg('driver') == 'sim' else 0)"
        doc="driver:=sim: the simulator's emulated meter on fish/power_meter, Hz (a whole multiple of 50; 0: none)"/>
   <arg name="start_tolerance" default="0.2" doc="m, maestro only: an episode whose tracked start is farther from the task's start is not scored"/>
+  <arg name="tracker" default="odom" doc="maestro only: odom (a tracker publishes fish/odom) | pose (tracker_odom from fish/tracker_pose) | tf (tracker_odom from the tf frame tracker_frame); docs/tracker.md"/>
+  <arg name="tracker_frame" default="" doc="tracker:=tf: the tracked frame"/>
+  <arg name="tracker_timeout" default="$(eval 0.1 if tracker == 'odom' else 0.25)" doc="s, maestro only: the oldest the tracked pose may be at a tick (tracker_odom's estimate is ~0.1 s behind: its delay plus the tracker's latency)"/>
   <arg name="sim_time" default="$(eval driver == 'sim')" doc="maestro: true against the rehearsal tank (launch/tank.launch, the clock)"/>
   <arg name="tank" default="" doc="graph: the tank's walls 'x_min x_max y_min y_max' (m); an episode whose nose comes within wall_margin of one ends there (a miss); empty: none"/>
   <arg name="wall_margin" default="0.2" doc="m, with tank:="/>
@@ -61,6 +64,8 @@
     <arg name="maestro_params" value="$(arg maestro_params)"/>
     <arg name="model" value="$(arg model)"/>
     <arg name="sim_time" value="$(arg sim_time)"/>
+    <arg name="tracker" value="$(arg tracker)"/>
+    <arg name="tracker_frame" value="$(arg tracker_frame)"/>
   </include>
 
   <!-- energy_source power: the simulator meters its servo rail, and the compensator's reward is
@@ -81,6 +86,7 @@
     <param name="start_tolerance" value="$(arg start_tolerance)"/>
     <param name="model_path" value="$(arg model)"/>
     <param name="randomisation" value="$(arg randomisation)"/>
+    <param name="tracker_timeout" value="$(arg tracker_timeout)"/>
     <param name="tank" type="str" value="$(arg tank)"/>
     <param name="wall_margin" value="$(arg wall_margin)"/>
   </node>

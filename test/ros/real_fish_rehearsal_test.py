@@ -78,7 +78,16 @@ class RealFishRehearsal(unittest.TestCase):
                 forgot_once = True  # the fish is where the last episode left it: this start must be refused
             else:
                 self.assertTrue(reset(0.0, 0.0, 0.0).success)
-                time.sleep(0.3)
+                # As an operator watching the tracker: it has lost the fish (a jump of the whole
+                # episode's length) and takes its timeout to find it again at the start.
+                t0 = time.time()
+                while time.time() - t0 < 10:
+                    with self.lock:
+                        back = self.pose is not None and math.hypot(*self.pose) < 0.05
+                    if back:
+                        break
+                    time.sleep(0.02)
+                time.sleep(0.1)
             res = next_episode()
             self.assertTrue(res.success, res.message)
             # Wait until the trainer has taken it (its status leaves waiting_for_operator).
