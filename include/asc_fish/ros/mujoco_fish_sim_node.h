@@ -36,6 +36,8 @@ struct MujocoFishSimConfig {
   double lockstep_resend = 1.0;   // wall s without a command before the state is sent again
   std::string world_frame = "world";
   std::string frame_prefix = "fish/";
+  // The fish the simulator is (the rehearsal tank's): each servo's zero offset and the tank's walls.
+  FishSimOptions sim_options;  // its control_period is control_period above
   // A power meter on the servo rail (fish/power_meter, sensor_msgs/BatteryState; docs/power_meter.md):
   // ~power_meter_rate Hz (0: none), ~rail_voltage V, ~power_meter_noise A (the current's std),
   // ~power_meter_seed.
