@@ -118,10 +118,13 @@ CpgGlobalNode::CpgGlobalNode(ros::NodeHandle nh, ros::NodeHandle pnh)
 }
 
 void CpgGlobalNode::tick(const ros::Time& stamp, bool episode_start) {
-  // Checked first: a lockstep simulator sends a state again when its answer is late, and that must
-  // not restart (or advance) the CPG a second time.
+  // Checked first: a lockstep simulator sends a state again when no servo command came for it. That
+  // must not restart (or advance) the CPG a second time, and it must be answered: the first answer
+  // (or what followed from it) was lost, e.g. published before servo_mux had connected, and a
+  // lockstep graph that drops the resend stalls for good. So the same command goes out again.
   if (have_stamp_ && stamp == last_stamp_) {
-    ROS_WARN_THROTTLE(5.0, "cpg_global: tick at the same stamp %.6f s twice: ignored", stamp.toSec());
+    ROS_WARN("cpg_global: the state at %.6f s came again (a lockstep resend): its command sent again", stamp.toSec());
+    command_pub_.publish(last_command_);
     return;
   }
   bool restart = episode_start;
@@ -156,6 +159,7 @@ void CpgGlobalNode::tick(const ros::Time& stamp, bool episode_start) {
     msg.position.push_back(q(j));
   }
   command_pub_.publish(msg);
+  last_command_ = msg;
 }
 
 void CpgGlobalNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {

@@ -243,6 +243,14 @@ void SacCompensatorNode::answerPendingIfStateArrived() {
 }
 
 void SacCompensatorNode::onCpgCommand(const asc_fish::JointCommand::ConstPtr& msg) {
+  // A tick's CPG command again: cpg_global answering a lockstep resend of a state whose servo command
+  // was lost. Its compensation goes out again as it was; answering anew would step the course
+  // filter (and learn) twice in one tick.
+  if (pending_ && pending_->header.stamp == msg->header.stamp) return;  // still waiting for its state
+  if (have_last_out_ && last_out_.header.stamp == msg->header.stamp) {
+    compensation_pub_.publish(last_out_);
+    return;
+  }
   if (pending_) {
     ROS_WARN_THROTTLE(1.0, "sac_compensator: the state of tick %.3f never came; answered with what there is",
                       pending_->header.stamp.toSec());
@@ -383,6 +391,8 @@ void SacCompensatorNode::publish(const std_msgs::Header& header, const JointVect
     out.position.push_back(last_published_[j]);
   }
   compensation_pub_.publish(out);
+  last_out_ = out;
+  have_last_out_ = true;
 }
 
 bool SacCompensatorNode::onSetLearning(std_srvs::SetBool::Request& req,

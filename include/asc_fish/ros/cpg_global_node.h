@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "asc_fish/GetCpgParams.h"
+#include "asc_fish/JointCommand.h"
 #include "asc_fish/SetCpgParams.h"
 #include "asc_fish/core/cpg/bearing_family.h"
 #include "asc_fish/core/cpg/hopf_cpg.h"
@@ -91,6 +92,7 @@ class CpgGlobalNode {
   std::uint64_t explorations_ = 0;
   ros::Time last_stamp_;
   bool have_stamp_ = false;
+  JointCommand last_command_;  // the answer to last_stamp_, sent again when that state comes again
   bool have_target_ = false;
   geometry_msgs::Point target_;
   bool have_odom_ = false;

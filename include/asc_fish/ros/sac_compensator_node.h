@@ -103,6 +103,8 @@ class SacCompensatorNode {
   bool fade_pending_ = false, fading_ = false;
   JointVector fade_offset_ = JointVector::Zero();
   JointVector last_published_ = JointVector::Zero();
+  asc_fish::JointCommand last_out_;  // the last compensation, sent again for a lockstep resend
+  bool have_last_out_ = false;
   ros::Time fade_start_;
   bool learning_ = false;
   bool active_ = true;
