@@ -349,25 +349,35 @@ EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
   GraphEpisode episode(params_.task, params_.measured_energy ? GraphEpisode::Energy::kMeasured
                                                              : GraphEpisode::Energy::kFromEfforts);
   publishTarget(episode.currentTarget());
-  feed_->begin();
-  try {
-    std::int64_t start = 0;
-    if (params_.real_fish) {
-      feed_->waitForOperator();
-    } else {
-      ResetSim srv;
-      srv.request.x = params_.task.start.x + start_offset_.x;
-      srv.request.y = params_.task.start.y + start_offset_.y;
-      srv.request.yaw = params_.task.start.yaw + start_offset_.yaw;
-      call(kSimReset, srv, true);
-      if (!srv.response.success) throw std::runtime_error(std::string(kSimReset) + " failed: " + srv.response.message);
-      start = static_cast<std::int64_t>(srv.response.stamp.toNSec());
-      pauseSim(false);
+  // A subscription that is still connecting (the simulator just started or respawned) loses the
+  // reset's first state: the episode is started again rather than scored from a later tick.
+  constexpr int kStartAttempts = 5;
+  for (int attempt = 1;; ++attempt) {
+    feed_->begin();
+    try {
+      std::int64_t start = 0;
+      if (params_.real_fish) {
+        feed_->waitForOperator();
+      } else {
+        ResetSim srv;
+        srv.request.x = params_.task.start.x + start_offset_.x;
+        srv.request.y = params_.task.start.y + start_offset_.y;
+        srv.request.yaw = params_.task.start.yaw + start_offset_.yaw;
+        call(kSimReset, srv, true);
+        if (!srv.response.success) throw std::runtime_error(std::string(kSimReset) + " failed: " + srv.response.message);
+        start = static_cast<std::int64_t>(srv.response.stamp.toNSec());
+        pauseSim(false);
+      }
+      feed_->run(&episode, params_.task, start, params_.episode_timeout);
+      break;
+    } catch (const MissedEpisodeStart& e) {
+      pauseSim(true);
+      if (attempt == kStartAttempts) throw;
+      ROS_WARN("trainer: %s: the episode starts again (attempt %d of %d)", e.what(), attempt + 1, kStartAttempts);
+    } catch (...) {
+      pauseSim(true);
+      throw;
     }
-    feed_->run(&episode, params_.task, start, params_.episode_timeout);
-  } catch (...) {
-    pauseSim(true);
-    throw;
   }
   pauseSim(true);
   if (params_.real_fish) hold(true);  // while the trainer thinks and the operator resets the fish

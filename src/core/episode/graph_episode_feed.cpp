@@ -175,6 +175,12 @@ void GraphEpisodeFeed::run(GraphEpisode* episode, const TaskSpec& task, std::int
         start_ns = t.stamp;
       }
       if (t.stamp < start_ns) continue;  // a state from before the reset
+      if (!config_.real_fish && t.stamp != start_ns) {
+        collecting_ = false;
+        ticks_.clear();
+        throw MissedEpisodeStart(format("the episode's first state (%.3f s) never came whole; the first was at %.3f s",
+                                        start_ns * 1e-9, t.stamp * 1e-9));
+      }
       t.state.time = secondsBetween(t.stamp, start_ns);
       episode->begin(t.state);
       continue;

@@ -176,6 +176,45 @@ TEST(GraphEpisodeFeed, InSimulationPairsTheTopicsByStampAndTimesTheEpisodeFromTh
   EXPECT_EQ(rec.asked, 0) << "no operator in simulation";
 }
 
+TEST(GraphEpisodeFeed, InSimulationAnEpisodeWhoseFirstStateWasLostIsNotScoredFromALaterTick) {
+  // A subscription that connected after the simulator published the reset's state: the first whole
+  // tick is one period late. Scored from there, the episode would be another than in process.
+  for (const bool odom_lost : {true, false}) {
+    std::atomic<bool> stop{false};
+    Recorded rec;
+    GraphEpisodeFeed feed(GraphEpisodeFeed::Config{}, recordingHooks(&rec), stop);
+    GraphEpisode episode(tenTickTask(), GraphEpisode::Energy::kMeasured);
+    feed.begin();
+    for (int k = odom_lost ? 0 : 1; k <= 12; ++k) {
+      const std::int64_t stamp = kResetNs + k * kTickNs;
+      if (k > 0 || !odom_lost) feed.addOdom(stamp, odomAt(0.01 * k));
+      feed.addJoints(stamp, jointsMoving(2.0));
+      feed.addEnergy(stamp, 1.0);
+    }
+    try {
+      feed.run(&episode, tenTickTask(), kResetNs, 10.0);
+      FAIL() << "the first state never came whole";
+    } catch (const MissedEpisodeStart& e) {
+      EXPECT_STREQ(e.what(), "the episode's first state (5.000 s) never came whole; the first was at 5.020 s");
+    }
+    EXPECT_FALSE(episode.started());
+    EXPECT_FALSE(feed.collecting());
+  }
+  // The same ticks with the first one whole start the episode (the case above is the only refusal).
+  std::atomic<bool> stop{false};
+  Recorded rec;
+  GraphEpisodeFeed feed(GraphEpisodeFeed::Config{}, recordingHooks(&rec), stop);
+  GraphEpisode episode(tenTickTask(), GraphEpisode::Energy::kMeasured);
+  feed.begin();
+  for (int k = 0; k <= 12; ++k) {
+    feed.addOdom(kResetNs + k * kTickNs, odomAt(0.01 * k));
+    feed.addJoints(kResetNs + k * kTickNs, jointsMoving(2.0));
+    feed.addEnergy(kResetNs + k * kTickNs, 1.0);
+  }
+  feed.run(&episode, tenTickTask(), kResetNs, 10.0);
+  EXPECT_TRUE(episode.done());
+}
+
 TEST(GraphEpisodeFeed, InSimulationATickWithoutItsEnergyNamesTheMissingTopic) {
   std::atomic<bool> stop{false};
   Recorded rec;

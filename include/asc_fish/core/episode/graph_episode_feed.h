@@ -25,6 +25,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "asc_fish/core/episode/graph_episode.h"
@@ -35,6 +36,13 @@ namespace asc_fish {
 
 // later - earlier (ns) in seconds, as ros::Duration::toSec gives it (whole seconds + 1e-9 * the rest).
 double secondsBetween(std::int64_t later_ns, std::int64_t earlier_ns);
+
+// In simulation, the first whole tick after the reset was not the reset's own: its state was lost
+// (a subscription that connected after the simulator had published it). The episode would begin
+// ticks late and score another trajectory than the in-process one: the caller resets again.
+struct MissedEpisodeStart : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 class GraphEpisodeFeed {
  public:
@@ -77,7 +85,8 @@ class GraphEpisodeFeed {
   // Throws when stopped before the operator came.
   void waitForOperator();
   // Feeds the ticks to `episode` until it is done, or ok() is false. start_ns: the reset's stamp
-  // (simulation; ignored on a real fish). Throws when no tick comes for timeout_s (wall).
+  // (simulation; ignored on a real fish). Throws when no tick comes for timeout_s (wall), and
+  // MissedEpisodeStart when the first tick from start_ns on is not start_ns's (simulation).
   void run(GraphEpisode* episode, const TaskSpec& task, std::int64_t start_ns, double timeout_s);
 
   bool collecting() const { return collecting_; }
