@@ -27,7 +27,7 @@ DEBIAN_PATH = "/usr/bin:/bin:/usr/sbin:/sbin"
 TOOL_RE = re.compile(
     r"(?<![\w./-])(rosrun|rostopic|rosbag|rosparam|roslaunch|rostest|rosnode|rosservice|rosmsg|rossrv|"
     r"roscore|roswtf|rosclean|rosversion|rospack|catkin_make|catkin_test_results|catkin_find|"
-    r"rviz|rqt\w*|ffmpeg|mpirun|mpiexec)(?![\w.-])")
+    r"rviz|rqt\w*|ffmpeg|mpirun|mpiexec|stress-ng)(?![\w.-])")
 # Tools left to `install_deps --viz`: what they are for, and the package that must be in that list.
 OPTIONAL_TOOLS = {"rviz": "rviz", "ffmpeg": "ffmpeg"}
 IMPORT_RE = re.compile(r"^\s*(?:import|from)\s+([A-Za-z_][\w]*)", re.M)

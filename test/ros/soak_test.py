@@ -1,0 +1,26 @@
+#!/usr/bin/python3
+"""The chaos soak's short mode (bin/soak --minutes 2), in the long suite only (ASC_FISH_LONG=1):
+run.launch driver:=sim swims while its controllers are killed and stalled and junk commands arrive,
+and every servo command must keep the mux's contract (docs/reliability.md). Junk is stamped like the
+CPG's last command here (--junk-stamps payload); the soak's default also sends stamps off the clock."""
+import os
+import subprocess
+import sys
+import unittest
+
+SOAK = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "bin", "soak")
+
+
+class SoakShort(unittest.TestCase):
+    @unittest.skipUnless(os.environ.get("ASC_FISH_LONG", "") == "1", "the long suite only (ASC_FISH_LONG=1)")
+    def test_two_minutes_of_chaos_keep_every_servo_command_in_contract(self):
+        out = subprocess.run(["/usr/bin/python3", SOAK, "--minutes", "2", "--seed", "2", "--junk-stamps", "payload"],
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
+        print(out.stdout)
+        self.assertIn("servo commands checked", out.stdout)
+        self.assertEqual(out.returncode, 0, out.stdout[-3000:])
+
+
+if __name__ == "__main__":
+    import rostest
+    rostest.rosrun("asc_fish", "soak", SoakShort, sys.argv)
