@@ -1,6 +1,8 @@
 // cpg_global on the graph: it publishes at its rate with the right names, answers joint states with
 // exactly the core CPG's output, and obeys its services (refusing bad parameters); with a family
 // file its commands are the core BearingFamily's blend for the same poses and target.
+#include <algorithm>
+
 #include <asc_fish/GetCpgParams.h>
 #include <asc_fish/JointCommand.h>
 #include <asc_fish/SetCpgParams.h>
@@ -27,11 +29,9 @@ namespace {
 struct Collector {
   std::mutex mutex;
   std::vector<JointCommand> msgs;
-  std::vector<double> arrival;  // wall time of arrival
   void cb(const JointCommand::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex);
     msgs.push_back(*m);
-    arrival.push_back(ros::WallTime::now().toSec());
   }
   std::size_t size() {
     std::lock_guard<std::mutex> lock(mutex);
@@ -57,9 +57,17 @@ TEST(CpgGlobal, TimerNodePublishesAtItsRateWithJointNames) {
   ros::WallDuration(2.0).sleep();
   std::lock_guard<std::mutex> lock(c.mutex);
   const std::size_t n = c.msgs.size() - start;
-  const double span = c.arrival.back() - c.arrival[start];
-  const double rate = (n - 1) / span;
-  EXPECT_NEAR(rate, 50.0, 5.0) << n << " messages in " << span << " s";
+  // The rate from the commands' own stamps, as their median interval (was: the count over 2 s of
+  // wall-clock arrivals within +-10 %, which is the scheduler's rate on a loaded machine, not the
+  // node's). A late timer callback lengthens one interval and shortens the next (the timer keeps
+  // its schedule), so the median stays one period. Slack: 2 ms of the 20 ms period.
+  ASSERT_GT(n, 10u) << "the timer node published " << n << " commands in 2 s";
+  std::vector<double> gaps;
+  for (std::size_t i = start + 1; i < c.msgs.size(); ++i) {
+    gaps.push_back((c.msgs[i].header.stamp - c.msgs[i - 1].header.stamp).toSec());
+  }
+  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+  EXPECT_NEAR(gaps[gaps.size() / 2], 1.0 / 50.0, 0.002) << "median stamp interval over " << n << " commands";
   double prev = 0.0;
   double maxAbs = 0.0;
   for (std::size_t i = start; i < c.msgs.size(); ++i) {
