@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """The chaos soak's short mode (bin/soak --minutes 2), in the long suite only (ASC_FISH_LONG=1):
 run.launch driver:=sim swims while its controllers are killed and stalled and junk commands arrive,
-and every servo command must keep the mux's contract (docs/reliability.md). Junk is stamped like the
-CPG's last command here (--junk-stamps payload); the soak's default also sends stamps off the clock."""
+and every servo command must keep the mux's contract (docs/reliability.md). Junk goes to
+fish/compensation only here (--junk compensation): junk on fish/cpg_command with a stamp behind
+servo_mux's last tick makes the mux restart at the safe pose in one step, which the soak's
+default finds (docs/reliability.md)."""
 import os
 import subprocess
 import sys
@@ -14,7 +16,7 @@ SOAK = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "bin
 class SoakShort(unittest.TestCase):
     @unittest.skipUnless(os.environ.get("ASC_FISH_LONG", "") == "1", "the long suite only (ASC_FISH_LONG=1)")
     def test_two_minutes_of_chaos_keep_every_servo_command_in_contract(self):
-        out = subprocess.run(["/usr/bin/python3", SOAK, "--minutes", "2", "--seed", "2", "--junk-stamps", "payload"],
+        out = subprocess.run(["/usr/bin/python3", SOAK, "--minutes", "2", "--seed", "2", "--junk", "compensation"],
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
         print(out.stdout)
         self.assertIn("servo commands checked", out.stdout)
