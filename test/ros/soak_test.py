@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The chaos soak's short mode (bin/soak --minutes 2), in the long suite only (ASC_FISH_LONG=1):
+"""The chaos soak's short mode: bin/soak for 30 s (2 minutes in the long suite, ASC_FISH_LONG=1):
 run.launch driver:=sim swims while its controllers are killed and stalled and junk commands arrive,
 and every servo command must keep the mux's contract (docs/reliability.md). Junk goes to
 fish/compensation only here (--junk compensation): junk on fish/cpg_command with a stamp behind
@@ -14,9 +14,11 @@ SOAK = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "bin
 
 
 class SoakShort(unittest.TestCase):
-    @unittest.skipUnless(os.environ.get("ASC_FISH_LONG", "") == "1", "the long suite only (ASC_FISH_LONG=1)")
-    def test_two_minutes_of_chaos_keep_every_servo_command_in_contract(self):
-        out = subprocess.run(["/usr/bin/python3", SOAK, "--minutes", "2", "--seed", "2", "--junk", "compensation"],
+    def test_chaos_keeps_every_servo_command_in_contract(self):
+        # The suite: 30 s of chaos (about 8 actions) after 5 s of swimming; the long suite: 2 minutes.
+        minutes, warmup = ("2", "20") if os.environ.get("ASC_FISH_LONG", "") == "1" else ("0.5", "5")
+        out = subprocess.run(["/usr/bin/python3", SOAK, "--minutes", minutes, "--warmup", warmup, "--seed", "2",
+                              "--junk", "compensation"],
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
         print(out.stdout)
         self.assertIn("servo commands checked", out.stdout)
