@@ -140,6 +140,39 @@ TEST_F(StateNode, AnswersEachStateWithTheCoreCpgOutputAtItsStamp) {
   }
 }
 
+TEST_F(StateNode, ALockstepResendIsAnsweredWithTheSameCommandAndNoExtraStep) {
+  // A lockstep simulator sends a state again when no servo command came for it: the first answer
+  // (or what followed from it) was lost, e.g. published before servo_mux had connected. Dropping
+  // the repeat stalled the graph for good; it is answered with the same command, the CPG neither
+  // restarted nor stepped (the stamps go back first, so the CPG starts as a fresh core one).
+  const double t0 = 0.0005, dt = 0.02;
+  const int ticks = 10, repeated = 5;
+  for (int k = 0; k < ticks; ++k) {
+    for (int copy = 0; copy < (k == repeated ? 2 : 1); ++copy) {
+      sensor_msgs::JointState s;
+      s.header.stamp = ros::Time(t0 + k * dt);
+      s.name = {"joint1", "joint2", "joint3", "joint4"};
+      s.position = {0, 0, 0, 0};
+      const std::size_t before = c_.size();
+      pub_.publish(s);
+      ASSERT_TRUE(waitFor([&] { return c_.size() > before; }, 5.0)) << "no answer to state " << k << " copy " << copy;
+    }
+  }
+  std::lock_guard<std::mutex> lock(c_.mutex);
+  ASSERT_EQ(c_.msgs.size(), static_cast<std::size_t>(ticks + 1));
+  const JointCommand& first = c_.msgs[repeated];
+  const JointCommand& again = c_.msgs[repeated + 1];
+  EXPECT_EQ(again.header.stamp, first.header.stamp);
+  EXPECT_EQ(again.header.frame_id, first.header.frame_id);
+  EXPECT_EQ(again.position, first.position);
+  HopfCpg core(stateNodeParams());
+  for (int k = 0, i = 0; k < ticks; ++k, ++i) {
+    if (k > 0) core.step(dt);
+    if (k == repeated + 1) ++i;  // past the repeat
+    for (int j = 0; j < 4; ++j) ASSERT_NEAR(c_.msgs[i].position[j], core.output()(j), 1e-9) << "tick " << k;
+  }
+}
+
 TEST_F(StateNode, SetGetAndRefuse) {
   GetCpgParams::Response r = get();
   const CpgVector v0 = stateNodeParams().toVector();
