@@ -1,6 +1,8 @@
 // cpg_global on the graph: it publishes at its rate with the right names, answers joint states with
 // exactly the core CPG's output, and obeys its services (refusing bad parameters); with a family
 // file its commands are the core BearingFamily's blend for the same poses and target.
+#include <algorithm>
+
 #include <asc_fish/GetCpgParams.h>
 #include <asc_fish/JointCommand.h>
 #include <asc_fish/SetCpgParams.h>
@@ -27,11 +29,9 @@ namespace {
 struct Collector {
   std::mutex mutex;
   std::vector<JointCommand> msgs;
-  std::vector<double> arrival;  // wall time of arrival
   void cb(const JointCommand::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex);
     msgs.push_back(*m);
-    arrival.push_back(ros::WallTime::now().toSec());
   }
   std::size_t size() {
     std::lock_guard<std::mutex> lock(mutex);
@@ -57,9 +57,17 @@ TEST(CpgGlobal, TimerNodePublishesAtItsRateWithJointNames) {
   ros::WallDuration(2.0).sleep();
   std::lock_guard<std::mutex> lock(c.mutex);
   const std::size_t n = c.msgs.size() - start;
-  const double span = c.arrival.back() - c.arrival[start];
-  const double rate = (n - 1) / span;
-  EXPECT_NEAR(rate, 50.0, 5.0) << n << " messages in " << span << " s";
+  // The rate from the commands' own stamps, as their median interval (was: the count over 2 s of
+  // wall-clock arrivals within +-10 %, which is the scheduler's rate on a loaded machine, not the
+  // node's). A late timer callback lengthens one interval and shortens the next (the timer keeps
+  // its schedule), so the median stays one period. Slack: 2 ms of the 20 ms period.
+  ASSERT_GT(n, 10u) << "the timer node published " << n << " commands in 2 s";
+  std::vector<double> gaps;
+  for (std::size_t i = start + 1; i < c.msgs.size(); ++i) {
+    gaps.push_back((c.msgs[i].header.stamp - c.msgs[i - 1].header.stamp).toSec());
+  }
+  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+  EXPECT_NEAR(gaps[gaps.size() / 2], 1.0 / 50.0, 0.002) << "median stamp interval over " << n << " commands";
   double prev = 0.0;
   double maxAbs = 0.0;
   for (std::size_t i = start; i < c.msgs.size(); ++i) {
@@ -129,6 +137,39 @@ TEST_F(StateNode, AnswersEachStateWithTheCoreCpgOutputAtItsStamp) {
     const JointCommand& m = c_.msgs[k];
     EXPECT_NEAR(m.header.stamp.toSec(), 0.001 + k * 0.02, 1e-9);
     for (int j = 0; j < 4; ++j) ASSERT_NEAR(m.position[j], core.output()(j), 1e-9) << "tick " << k << " joint " << j;
+  }
+}
+
+TEST_F(StateNode, ALockstepResendIsAnsweredWithTheSameCommandAndNoExtraStep) {
+  // A lockstep simulator sends a state again when no servo command came for it: the first answer
+  // (or what followed from it) was lost, e.g. published before servo_mux had connected. Dropping
+  // the repeat stalled the graph for good; it is answered with the same command, the CPG neither
+  // restarted nor stepped (the stamps go back first, so the CPG starts as a fresh core one).
+  const double t0 = 0.0005, dt = 0.02;
+  const int ticks = 10, repeated = 5;
+  for (int k = 0; k < ticks; ++k) {
+    for (int copy = 0; copy < (k == repeated ? 2 : 1); ++copy) {
+      sensor_msgs::JointState s;
+      s.header.stamp = ros::Time(t0 + k * dt);
+      s.name = {"joint1", "joint2", "joint3", "joint4"};
+      s.position = {0, 0, 0, 0};
+      const std::size_t before = c_.size();
+      pub_.publish(s);
+      ASSERT_TRUE(waitFor([&] { return c_.size() > before; }, 5.0)) << "no answer to state " << k << " copy " << copy;
+    }
+  }
+  std::lock_guard<std::mutex> lock(c_.mutex);
+  ASSERT_EQ(c_.msgs.size(), static_cast<std::size_t>(ticks + 1));
+  const JointCommand& first = c_.msgs[repeated];
+  const JointCommand& again = c_.msgs[repeated + 1];
+  EXPECT_EQ(again.header.stamp, first.header.stamp);
+  EXPECT_EQ(again.header.frame_id, first.header.frame_id);
+  EXPECT_EQ(again.position, first.position);
+  HopfCpg core(stateNodeParams());
+  for (int k = 0, i = 0; k < ticks; ++k, ++i) {
+    if (k > 0) core.step(dt);
+    if (k == repeated + 1) ++i;  // past the repeat
+    for (int j = 0; j < 4; ++j) ASSERT_NEAR(c_.msgs[i].position[j], core.output()(j), 1e-9) << "tick " << k;
   }
 }
 

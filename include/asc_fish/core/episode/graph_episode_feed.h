@@ -55,6 +55,13 @@ class EpisodeNotScored : public std::runtime_error {
 // a meter that reads 0 A) would train speed alone. `source`: the ~energy_source value, named.
 std::string zeroEnergyProblem(double energy_j, int ticks, const std::string& source);
 
+// In simulation, the first whole tick after the reset was not the reset's own: its state was lost
+// (a subscription that connected after the simulator had published it). The episode would begin
+// ticks late and score another trajectory than the in-process one: the caller resets again.
+struct MissedEpisodeStart : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 class GraphEpisodeFeed {
  public:
   struct Config {
@@ -100,7 +107,8 @@ class GraphEpisodeFeed {
   // Throws when stopped before the operator came.
   void waitForOperator();
   // Feeds the ticks to `episode` until it is done, or ok() is false. start_ns: the reset's stamp
-  // (simulation; ignored on a real fish). Throws when no tick comes for timeout_s (wall).
+  // (simulation; ignored on a real fish). Throws when no tick comes for timeout_s (wall), and
+  // MissedEpisodeStart when the first tick from start_ns on is not start_ns's (simulation).
   void run(GraphEpisode* episode, const TaskSpec& task, std::int64_t start_ns, double timeout_s);
 
   bool collecting() const { return collecting_; }
