@@ -5,3 +5,4 @@ targets: [[4.0, 0.0]]               # m
 reach_radius: 0.1                   # m, nose to target
 time_limit: 40.0                    # s (the hand gait needs about 21 s)
 reward: {v_cap: 0.22, beta: 0.05}   # eq. 7-8: v_o (m/s), beta (m/s per W): README "Training"
+train_config: train_track_prior.yaml  # the shipped training config (every tool and both backends of train.launch)

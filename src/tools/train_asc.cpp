@@ -39,13 +39,15 @@ void onSignal(int) {
 }
 
 const char* kUsage =
-    "usage: train_asc --results DIR [--task config/task1.yaml] [--config config/train.yaml]\n"
+    "usage: train_asc --results DIR [--task config/task1.yaml] [--config FILE]\n"
     "                 [--init hand|random|random:N|PARAMS.yaml] [--seed N] [--threads N]\n"
     "                 [--algorithm sac|ddpg] [--rounds N] [--baseline es|sac] [--search es|scan]\n"
     "                 [--model models/fish.xml] [--randomisation config/randomisation.yaml] [--quiet]\n"
     "  under mpirun (mpirun -np N train_asc ...): each ES generation's candidates are split across the\n"
     "            N ranks (and each rank's --threads); rank 0 prints and writes the results, bit-identical\n"
     "            to the same run without mpirun\n"
+    "  --config: the training config (default: the task file's train_config, e.g. config/task1.yaml's\n"
+    "            config/train_track_prior.yaml; a task without one trains config/train.yaml)\n"
     "  --init random: a random gait drawn with the training seed; random:N: drawn with seed N\n"
     "  --baseline es: ES alone with the episode budget of the ASC schedule;\n"
     "  --baseline sac: the compensator alone (no CPG, scale = the joint limit), same budget\n"
@@ -91,7 +93,7 @@ int main(int argc, char** argv) {
   const bool rank0 = split == nullptr || split->rank() == 0;
   try {
     const TaskSpec task = loadTaskSpec(task_path);
-    TrainConfig config = f.loadConfig();
+    TrainConfig config = f.loadConfig(&task);
     if (rounds >= 0) config.rounds = static_cast<int>(rounds);
     if (!algorithm.empty()) config.compensator.algorithm = algorithm;
     if (!search.empty()) config.es0_search = search;

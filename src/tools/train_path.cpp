@@ -16,11 +16,12 @@ using namespace asc_fish;
 namespace {
 
 const char* kUsage =
-    "usage: train_path --results DIR [--task config/task_waypoints.yaml] [--config config/train.yaml]\n"
+    "usage: train_path --results DIR [--task config/task_waypoints.yaml] [--config FILE]\n"
     "                  [--init hand|random|random:N|PARAMS.yaml] [--seed N] [--threads N]\n"
     "                  [--retries N] [--model models/fish.xml] [--quiet]\n"
     "  --task: a task whose targets are the path's waypoints, reached in turn; each segment gets the\n"
     "          task's reach radius, time limit and reward\n"
+    "  --config: the training config (default: the task's train_config, else config/train.yaml)\n"
     "  --init: segment 0's initial CPG; segment i > 0 starts from segment i - 1's trained CPG\n"
     "  --retries: a segment whose best controller misses its waypoint is trained again with seed + r\n"
     "             in segment_<i>_retry<r>/, up to N times (default 2), before the path stops\n"
@@ -40,7 +41,7 @@ int main(int argc, char** argv) {
   f.parse(args, argc, argv);
   try {
     const TaskSpec path = loadTaskSpec(task_path);
-    TrainConfig config = f.loadConfig();
+    TrainConfig config = f.loadConfig(&path);
     config.validate();
     const CpgParams initial = initialGait(f.init, config.seed);
     FishSim sim(f.model);

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -83,7 +84,8 @@ void TaskSpec::validate() const {
 
 TaskSpec taskSpecFromYaml(const YAML::Node& node, const std::string& origin) {
   if (!node.IsMap()) throw TaskError(origin + ": a task must be a map");
-  refuseUnknownKeys<TaskError>(node, {"name", "start", "targets", "reach_radius", "time_limit", "reward"}, origin, "");
+  refuseUnknownKeys<TaskError>(node, {"name", "start", "targets", "reach_radius", "time_limit", "reward", "train_config"},
+                               origin, "");
   TaskSpec t;
   if (node["name"]) t.name = node["name"].as<std::string>();
   const YAML::Node start = readMap(node, "start", origin);
@@ -122,12 +124,27 @@ TaskSpec taskSpecFromYaml(const YAML::Node& node, const std::string& origin) {
   if (t.reward.v_cap <= 0.0) throw TaskError(origin + ": key 'reward.v_cap' = " + toText(t.reward.v_cap) + " must be > 0");
   t.reward.beta = readNumber(reward, "beta", origin, "reward.");
   if (t.reward.beta < 0.0) throw TaskError(origin + ": key 'reward.beta' = " + toText(t.reward.beta) + " must be >= 0");
+  if (const YAML::Node tc = node["train_config"]) {
+    t.train_config = tc.IsScalar() ? tc.as<std::string>() : std::string();
+    const std::string ext = ".yaml";
+    if (t.train_config.size() <= ext.size() || t.train_config.compare(t.train_config.size() - ext.size(), ext.size(), ext) != 0) {
+      throw TaskError(origin + ": key 'train_config' must name a training config file (*.yaml)");
+    }
+  }
   validateFrom<TaskError>(t, origin);
   return t;
 }
 
 TaskSpec loadTaskSpec(const std::string& path) {
-  return taskSpecFromYaml(loadYamlFile<TaskError>(path, "task"), path);
+  TaskSpec t = taskSpecFromYaml(loadYamlFile<TaskError>(path, "task"), path);
+  if (!t.train_config.empty()) {
+    const std::filesystem::path config = std::filesystem::absolute(std::filesystem::path(path).parent_path() / t.train_config);
+    if (!std::filesystem::is_regular_file(config)) {
+      throw TaskError(path + ": key 'train_config' = '" + t.train_config + "': no such file " + config.lexically_normal().string());
+    }
+    t.train_config = config.lexically_normal().string();
+  }
+  return t;
 }
 
 std::string taskSpecToYaml(const TaskSpec& t) {
@@ -143,6 +160,7 @@ std::string taskSpecToYaml(const TaskSpec& t) {
   o << "reach_radius: " << t.reach_radius << "\n";
   o << "time_limit: " << t.time_limit << "\n";
   o << "reward: {v_cap: " << t.reward.v_cap << ", beta: " << t.reward.beta << "}\n";
+  if (!t.train_config.empty()) o << "train_config: \"" << t.train_config << "\"\n";
   return o.str();
 }
 

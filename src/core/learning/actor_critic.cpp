@@ -109,6 +109,17 @@ void ActorCriticT<S>::load(const std::string& path) {
 }
 
 template <typename S>
+std::vector<StoredTransition> ActorCriticT<S>::storedTransitions() const {
+  std::vector<StoredTransition> out(static_cast<std::size_t>(buffer_.size()));
+  for (Eigen::Index i = 0; i < buffer_.size(); ++i) {
+    StoredTransition& t = out[static_cast<std::size_t>(i)];
+    buffer_.get(i, &t.obs, &t.action, &t.reward, &t.next_obs, &t.done);
+    t.action *= config_.action_scale;  // the buffer holds a / K_l
+  }
+  return out;
+}
+
+template <typename S>
 void ActorCriticT<S>::saveLearner(const std::string& path) const {
   const std::vector<const Adam<S>*> optimisers(optimisers_.begin(), optimisers_.end());
   saveLearnerFile<S>(path, algorithm_, config_, packValues(), optimisers, buffer_, rng_, steps_seen_, updates_);

@@ -9,6 +9,7 @@
 #include "asc_fish/core/util/binary_io.h"
 #include "asc_fish/core/util/to_text.h"
 #include "asc_fish/core/learning/ddpg.h"
+#include "asc_fish/core/learning/learner_config.h"
 #include "asc_fish/core/learning/sac.h"
 
 namespace asc_fish {
@@ -253,6 +254,7 @@ BinaryWriter beginLearnerFile(const std::string& algorithm, const CompensatorCon
   w.putBytes(std::string(kLearnerMagic, sizeof(kLearnerMagic)));
   w.put(kLearnerFileVersion);
   w.putString(policyFileBytes(policyContents(algorithm, config, std::move(values))));
+  putCompensatorConfig(w, config);
   return w;
 }
 
@@ -271,11 +273,13 @@ BinaryReader openLearnerFile(const std::string& path, const CompensatorConfig& c
     r.fail("is not an asc_fish learner checkpoint (bad magic)");
   }
   const auto version = r.get<std::uint32_t>("the version");
-  if (version != kLearnerFileVersion) {
-    r.fail("has format version " + toText(version) + "; this build reads version " + toText(kLearnerFileVersion));
+  if (version < 1 || version > kLearnerFileVersion) {
+    r.fail("has format version " + toText(version) + "; this build reads versions 1 to " + toText(kLearnerFileVersion));
   }
   PolicyFileContents c = parsePolicyFile(r.getString("the policy"), path);
   checkPolicyMatches(c, config, expected_values, path);
+  // The config is for a reader that adopts it (adoptedLearnerConfig); the sizes are checked above.
+  if (version >= 2) getCompensatorConfig(r);
   values = std::move(c.values);
   return r;
 }

@@ -61,6 +61,18 @@ void ReplayBuffer<S>::add(const Eigen::Ref<const Eigen::VectorXd>& obs,
 }
 
 template <typename S>
+void ReplayBuffer<S>::get(Eigen::Index i, Eigen::VectorXd* obs, Eigen::VectorXd* action, double* reward,
+                          Eigen::VectorXd* next_obs, bool* done) const {
+  if (i < 0 || i >= size_) throw std::out_of_range("ReplayBuffer::get: " + std::to_string(i) + " of " + std::to_string(size_));
+  const auto col = data_.col((next_ - size_ + i + capacity()) % capacity());
+  *obs = col.segment(0, obs_dim_).template cast<double>();
+  *action = col.segment(act_row_, act_dim_).template cast<double>();
+  *next_obs = col.segment(next_row_, obs_dim_).template cast<double>();
+  *reward = static_cast<double>(col[reward_row_]);
+  *done = col[done_row_] != S(0);
+}
+
+template <typename S>
 void ReplayBuffer<S>::sample(Eigen::Index n, Rng& rng, Batch& batch) const {
   if (size_ == 0) throw std::logic_error("ReplayBuffer::sample: the buffer is empty");
   batch.obs.resize(obs_dim_, n);

@@ -74,7 +74,9 @@ YAML::Node runFingerprint(const std::string& backend, const TrainConfig& config,
   YAML::Node n;
   n["backend"] = backend;
   n["config"] = trainConfigToYaml(config);
-  n["task"] = YAML::Load(taskSpecToYaml(task));
+  TaskSpec episodes = task;
+  episodes.train_config.clear();  // what trains the task is the config above, not the task's episodes
+  n["task"] = YAML::Load(taskSpecToYaml(episodes));
   n["initial"] = YAML::Load(cpgParamsToYaml(initial));
   n["model_hash"] = model_hash;
   // Spelt out before the file's hash: a refused resume then names it. Only when randomised, so a

@@ -2,7 +2,16 @@
 
 #include <stdexcept>
 
+#include "asc_fish/core/learning/compensator_observation.h"
+
 namespace asc_fish {
+
+CompensatorConfig learnerConfig(const TrainConfig& config) {
+  CompensatorConfig c = config.compensator;
+  c.obs_dim = observationDim(c.observation);
+  c.act_dim = kNumJoints;
+  return c;
+}
 
 std::vector<EpisodeMetrics> EpisodeBackend::collectCompensatorEpisodes(const CpgParams&, long, int) {
   throw std::runtime_error(name() + " backend cannot collect compensator episodes in parallel (compensator_collectors)");

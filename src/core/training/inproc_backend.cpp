@@ -33,8 +33,7 @@ constexpr std::uint64_t kCollectorStream = 3;
 
 InprocBackend::InprocBackend(const FishSim& sim, const TaskSpec& task, const TrainConfig& config)
     : config_(config), model_hash_(compiledModelHash(sim.model())) {
-  config_.compensator.obs_dim = observationDim(config_.compensator.observation);
-  config_.compensator.act_dim = kNumJoints;
+  config_.compensator = learnerConfig(config_);
   compensator_ = makeCompensator(config_.compensator);
   // The rollouts apply the servo_mux's arithmetic (config/servo_mux.yaml's values); its compensation
   // clamp is widened when the compensator's own scale is wider (the SAC-alone baseline).

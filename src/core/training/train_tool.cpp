@@ -37,8 +37,11 @@ void overrideSeedAndThreads(TrainConfig& config, long seed, long threads) {
   if (threads > 0) config.setThreads(static_cast<int>(threads));
 }
 
-TrainToolFlags::TrainToolFlags()
-    : config(std::string(ASC_FISH_SOURCE_DIR) + "/config/train.yaml"), model(defaultModelPath()) {}
+std::string trainConfigOf(const TaskSpec& task) {
+  return task.train_config.empty() ? std::string(ASC_FISH_SOURCE_DIR) + "/config/train.yaml" : task.train_config;
+}
+
+TrainToolFlags::TrainToolFlags() : model(defaultModelPath()) {}
 
 void TrainToolFlags::addTo(ToolArgs& args) {
   args.texts({{"--config", &config}, {"--init", &init}, {"--results", &results}, {"--model", &model}});
@@ -51,8 +54,8 @@ void TrainToolFlags::parse(const ToolArgs& args, int argc, const char* const* ar
   if (results.empty()) args.fail("--results DIR is required");
 }
 
-TrainConfig TrainToolFlags::loadConfig() const {
-  TrainConfig c = loadTrainConfig(config);
+TrainConfig TrainToolFlags::loadConfig(const TaskSpec* task) const {
+  TrainConfig c = loadTrainConfig(!config.empty() ? config : task ? trainConfigOf(*task) : trainConfigOf(TaskSpec{}));
   overrideSeedAndThreads(c, seed, threads);
   return c;
 }

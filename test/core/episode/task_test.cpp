@@ -32,6 +32,12 @@ TEST(TaskYaml, ShippedTasksLoad) {
   const TaskSpec back = taskSpecFromYaml(YAML::Load(taskSpecToYaml(w)), "round trip");
   EXPECT_EQ(back.targets, w.targets);
   EXPECT_EQ(back.reward.beta, w.reward.beta);
+  // Each paper task names its shipped training config, made absolute next to the task file; a task
+  // without one (the tools then train config/train.yaml) has none.
+  EXPECT_EQ(t1.train_config, kConfig + "train_track_prior.yaml");
+  EXPECT_EQ(t2.train_config, kConfig + "train_track_k01_prior.yaml");
+  EXPECT_EQ(w.train_config, "");
+  EXPECT_EQ(taskSpecFromYaml(YAML::Load(taskSpecToYaml(t1)), "round trip").train_config, t1.train_config);
 }
 
 const char* kGood =
@@ -51,6 +57,24 @@ std::string replace(std::string s, const std::string& from, const std::string& t
   const auto at = s.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   return s.replace(at, from.size(), to);
+}
+
+TEST(TaskYaml, ABadTrainConfigIsRefusedNamingTheKey) {
+  EXPECT_THAT(errorOf(std::string(kGood) + "train_config: 3\n"), HasSubstr("key 'train_config' must name"));
+  EXPECT_THAT(errorOf(std::string(kGood) + "train_config: [a.yaml]\n"), HasSubstr("key 'train_config' must name"));
+  EXPECT_THAT(errorOf(std::string(kGood) + "train_config: \"\"\n"), HasSubstr("key 'train_config' must name"));
+  EXPECT_EQ(errorOf(std::string(kGood) + "train_config: x.yaml\n"), "(accepted)");
+  // A file that is not there is refused by the loader, naming the key and where it looked.
+  const std::string path = ::testing::TempDir() + "task_bad_train_config.yaml";
+  std::ofstream(path) << kGood << "train_config: no_such_config.yaml\n";
+  try {
+    loadTaskSpec(path);
+    ADD_FAILURE() << "a missing train_config was accepted";
+  } catch (const TaskError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("key 'train_config' = 'no_such_config.yaml': no such file"));
+    EXPECT_THAT(e.what(), HasSubstr(path));
+  }
+  std::remove(path.c_str());
 }
 
 TEST(TaskYaml, ErrorsNameTheKey) {

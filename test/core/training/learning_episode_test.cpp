@@ -40,6 +40,7 @@ class RecordingCompensator : public Compensator {
     return {};
   }
   long bufferSize() const override { return static_cast<long>(stored_obs.size()); }
+  std::vector<StoredTransition> storedTransitions() const override { return {}; }
   long updates() const override { return updates_; }
   void save(const std::string&) const override {}
   void load(const std::string&) override {}

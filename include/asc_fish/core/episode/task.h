@@ -35,6 +35,10 @@ struct TaskSpec {
   double reach_radius = 0.15;            // m, nose to target
   double time_limit = 40.0;              // s
   RewardParams reward;
+  // The shipped training config for this task (empty: none, the tools train config/train.yaml).
+  // Written relative to the task file's folder; loadTaskSpec makes it absolute and checks it exists.
+  // It names what trains the task, not how an episode runs: not in a run's fingerprint.
+  std::string train_config;
   // Throws TaskError naming the field.
   void validate() const;
 };
@@ -46,6 +50,7 @@ struct TaskSpec {
 //   reach_radius: 0.15                  # m
 //   time_limit: 40.0                    # s
 //   reward: {v_cap: 0.22, beta: 0.05}   # eq. 7-8
+//   train_config: train_track_prior.yaml  # optional: the task's default training config (a .yaml file)
 TaskSpec taskSpecFromYaml(const YAML::Node& node, const std::string& origin);
 TaskSpec loadTaskSpec(const std::string& path);
 std::string taskSpecToYaml(const TaskSpec& spec);

@@ -35,6 +35,7 @@ class ActorCriticT : public Compensator {
   void observe(const Eigen::VectorXd& obs, const Eigen::VectorXd& action, double reward,
                const Eigen::VectorXd& next_obs, bool done) override;
   long bufferSize() const override { return static_cast<long>(buffer_.size()); }
+  std::vector<StoredTransition> storedTransitions() const override;
   long updates() const override { return updates_; }
   void save(const std::string& path) const override;
   void load(const std::string& path) override;

@@ -87,6 +87,13 @@ struct CompensatorConfig {
   void validate() const;
 };
 
+// One transition of a learner's replay buffer, the action in applied units (within +-K_l).
+struct StoredTransition {
+  Eigen::VectorXd obs, action, next_obs;
+  double reward = 0.0;
+  bool done = false;
+};
+
 // What one update() did.
 struct UpdateStats {
   bool updated = false;  // false while the buffer holds fewer than max(update_after, batch_size)
@@ -117,6 +124,8 @@ class Compensator {
   // One gradient step on a sampled batch (if the buffer is full enough).
   virtual UpdateStats update() = 0;
   virtual long bufferSize() const = 0;
+  // The replay buffer's transitions, oldest first (what it learns from; a test compares them).
+  virtual std::vector<StoredTransition> storedTransitions() const = 0;
   virtual long updates() const = 0;
 
   // Versioned policy file (see writePolicyFile). load() refuses, with std::runtime_error, a file
@@ -184,9 +193,10 @@ std::vector<double> loadPolicyValues(const std::string& path, const CompensatorC
                                      std::size_t expected_values);
 
 // ---------------------------------------------------------------- learner checkpoint
-// "ASCFLRN\0", uint32 version, the policy file's bytes (uint64 length + bytes), then the
-// algorithm's learning state in its own order, uint64 FNV-1a hash of everything before it.
-constexpr std::uint32_t kLearnerFileVersion = 1;
+// "ASCFLRN\0", uint32 version, the policy file's bytes (uint64 length + bytes), (version >= 2: the
+// whole CompensatorConfig, learner_config.h), then the algorithm's learning state in its own order,
+// uint64 FNV-1a hash of everything before it.
+constexpr std::uint32_t kLearnerFileVersion = 2;  // 2 adds the config
 
 // What Sac and Ddpg share: a writer holding the header and the policy, to which the algorithm
 // appends its learning state; and a reader past the policy (checked against config, values out).

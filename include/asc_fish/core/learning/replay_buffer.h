@@ -39,6 +39,10 @@ class ReplayBuffer {
   // Fills batch with n transitions drawn uniformly; the buffer must not be empty.
   void sample(Eigen::Index n, Rng& rng, Batch& batch) const;
 
+  // Transition i of the stored ones, oldest first (0 <= i < size()), as add() took it (in S).
+  void get(Eigen::Index i, Eigen::VectorXd* obs, Eigen::VectorXd* action, double* reward, Eigen::VectorXd* next_obs,
+           bool* done) const;
+
   Eigen::Index size() const { return size_; }
   Eigen::Index capacity() const { return data_.cols(); }
   void clear() { size_ = next_ = 0; }

@@ -13,9 +13,15 @@
 #include "asc_fish/core/cpg/cpg_params.h"
 #include "asc_fish/core/episode/episode_metrics.h"
 #include "asc_fish/core/episode/rollout.h"
+#include "asc_fish/core/training/adversarial_schedule.h"
 #include "asc_fish/core/training/training_worlds.h"
 
 namespace asc_fish {
+
+// The compensator config a training config's learner is built with (its observation's sizes, the
+// fish's joints): the one rule for InprocBackend's learner and the one the graph trainer hands to
+// the sac_compensator node, so both learn the same object.
+CompensatorConfig learnerConfig(const TrainConfig& config);
 
 class EpisodeBackend {
  public:

@@ -20,8 +20,14 @@ std::string progressLine(const TrainerProgress& p);
 // setThreads); -1 keeps the config's. Not validated here: the caller validates after all overrides.
 void overrideSeedAndThreads(TrainConfig& config, long seed, long threads);
 
+// The training config a task trains with when none is given: the task file's train_config (the
+// shipped one, TaskSpec::train_config), else the package's config/train.yaml. The one rule for
+// train_asc, train_path, the trainer node and train.launch's both backends.
+std::string trainConfigOf(const TaskSpec& task);
+
 // The flags train_asc, train_path and train_family take alike, with their defaults: --config
-// (config/train.yaml), --init (hand), --results (required), --model, --seed, --threads and --quiet.
+// (empty: the task's, trainConfigOf; without a task config/train.yaml), --init (hand), --results
+// (required), --model, --seed, --threads and --quiet.
 struct TrainToolFlags {
   std::string config, init = "hand", results, model;
   long seed = -1, threads = -1;
@@ -32,8 +38,9 @@ struct TrainToolFlags {
   // missing --results.
   void addTo(ToolArgs& args);
   void parse(const ToolArgs& args, int argc, const char* const* argv);
-  // The --config file with --seed / --threads applied, not yet validated.
-  TrainConfig loadConfig() const;
+  // The --config file (none given: `task`'s, else config/train.yaml) with --seed / --threads
+  // applied, not yet validated.
+  TrainConfig loadConfig(const TaskSpec* task = nullptr) const;
 };
 
 // From now on SIGINT and SIGTERM set the returned flag: the trainers stop at the next generation or
