@@ -11,12 +11,11 @@
   <arg name="record" default="true" doc="rosbag of the graph's topics (launch/record.launch)"/>
   <arg name="results_dir" default="$(env HOME)/.ros/asc_fish_results/$(arg task)_seed$(arg seed)"/>
   <arg name="init" default="hand" doc="hand | random | random:N | a CPG parameter file"/>
-  <!-- In process, both tasks train randomised by default, with the course law as the compensator's
-       prior (docs/robustness.md, "The course law as the actor's prior"): task 1 config/train_track_prior.yaml
-       (K_l 0.02), task 2 config/train_track_k01_prior.yaml (K_l 0.1). The graph backend learns with the
-       heading observation only, so it keeps config/train.yaml. -->
-  <arg name="train_config" default="$(eval find('asc_fish') + '/config/' + (('train_track_prior.yaml' if task == 'task1' else 'train_track_k01_prior.yaml' if task == 'task2' else 'train.yaml') if backend == 'inproc' else 'train.yaml'))"
-       doc="the training schedule; default in process config/train_track_prior.yaml for task1 and config/train_track_k01_prior.yaml for task2, else config/train.yaml"/>
+  <!-- Empty: the task file's train_config (config/task1.yaml: config/train_track_prior.yaml, task2:
+       config/train_track_k01_prior.yaml; a task without one config/train.yaml), with either backend:
+       the graph's sac_compensator learns with the learner the trainer builds from it (docs/trainer.md). -->
+  <arg name="train_config" default=""
+       doc="the training schedule; empty: the task's train_config (task1: config/train_track_prior.yaml, task2: config/train_track_k01_prior.yaml), else config/train.yaml"/>
   <arg name="threads" default="2"/>
   <arg name="demo" default="true" doc="inproc: a demonstration episode through the graph after each phase"/>
   <arg name="bag_dir" default="$(arg results_dir)"/>
@@ -43,7 +42,7 @@
 
   <!-- The family: its sets trained in process (train_family; results_dir/family.yaml is the family file). -->
   <node if="$(eval task == 'family')" pkg="asc_fish" type="train_family" name="train_family" output="screen" required="true"
-        args="--results $(arg results_dir) --family $(arg family) --config $(arg train_config) --init $(arg init) --seed $(arg seed) --threads $(arg threads) --model $(arg model) --quiet"/>
+        args="--results $(arg results_dir) --family $(arg family) $(eval ('--config ' + train_config) if train_config else '') --init $(arg init) --seed $(arg seed) --threads $(arg threads) --model $(arg model) --quiet"/>
 
   <group unless="$(eval task == 'family')">
   <!-- The graph of one deterministic episode at a time (docs/graph.md): lockstep sim, cpg_global,

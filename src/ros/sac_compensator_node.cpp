@@ -1,10 +1,14 @@
 #include "asc_fish/ros/sac_compensator_node.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 #include "asc_fish/core/learning/compensator_observation.h"
+#include "asc_fish/core/learning/learner_config.h"
+#include "asc_fish/core/episode/graph_episode_feed.h"
 #include "asc_fish/core/episode/reward.h"
 #include "asc_fish/core/episode/path.h"
 #include "asc_fish/core/training/path_controller.h"
@@ -136,6 +140,7 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   }
   learning_ = params_.learning;
   active_ = params_.active;
+  updates_per_tick_ = params_.updates_per_tick;
   compensation_pub_ = nh.advertise<asc_fish::JointCommand>("fish/compensation", 10);
   odom_sub_ = nh.subscribe("fish/odom", 10, &SacCompensatorNode::onOdom, this);
   joints_sub_ = nh.subscribe("fish/joint_states", 10, &SacCompensatorNode::onJointStates, this);
@@ -148,6 +153,7 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   save_srv_ = pnh.advertiseService("save_policy", &SacCompensatorNode::onSavePolicy, this);
   load_learner_srv_ = pnh.advertiseService("load_learner", &SacCompensatorNode::onLoadLearner, this);
   save_learner_srv_ = pnh.advertiseService("save_learner", &SacCompensatorNode::onSaveLearner, this);
+  setup_learner_srv_ = pnh.advertiseService("setup_learner", &SacCompensatorNode::onSetupLearner, this);
   set_noise_srv_ = pnh.advertiseService("set_observation_noise", &SacCompensatorNode::onSetObservationNoise, this);
   ROS_INFO("sac_compensator: %s, %s observation, k_l %.4f rad, hidden %s, learning %s, %s",
            params_.compensator.algorithm.c_str(), params_.compensator.observation.c_str(), params_.compensator.action_scale,
@@ -199,6 +205,7 @@ void SacCompensatorNode::onEnergy(const FishEnergy::ConstPtr& msg) {
   have_energy_ = true;
   energy_stamp_ = msg->header.stamp;
   tick_power_ = msg->power;
+  tick_energy_ = msg->energy;
   answerPendingIfStateArrived();
 }
 
@@ -209,7 +216,10 @@ void SacCompensatorNode::onTarget(const geometry_msgs::PointStamped::ConstPtr& m
   }
   target_ = Eigen::Vector2d(msg->point.x, msg->point.y);
   have_target_ = true;
-  have_previous_ = false;  // a new goal starts a new episode: no transition across it
+  // A new goal starts a new episode: no transition across it. With a trainer's task the episode's
+  // own start (the marker, or ~set_learning on a real fish) does that, and a waypoint reached is no
+  // end of the chain (as in process).
+  if (!learning_task_) have_previous_ = false;
   if (segment_waypoints_.empty()) return;
   double distance = 0.0;
   const int best = nearestWaypoint(segment_waypoints_, target_, &distance);
@@ -261,7 +271,9 @@ void SacCompensatorNode::onCpgCommand(const asc_fish::JointCommand::ConstPtr& ms
 void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
   // No transition spans two episodes.
   if (isEpisodeStart(msg->header)) {
+    seen_marker_ = true;
     have_previous_ = false;
+    episode_.reset();
     observer_.reset();
     noise_ = next_noise_;
     noise_rng_ = Rng(next_noise_seed_);
@@ -314,19 +326,14 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
     const Eigen::VectorXd full = observer_(seen, target_, cmd);
     Compensator* policy = acting();
     const Eigen::VectorXd obs = observationFromCourse(full, policy->config().obs_dim);
+    // The transition that ends at this tick is stored and learnt from before the policy acts on it,
+    // as in process (LearningEpisode: on_tick, then the next tick's act).
+    if (learning_ && learnFromTick(msg->header, obs)) {
+      publish(msg->header, zero);  // the episode is over: the trainer stops the fish
+      return;
+    }
     const Eigen::VectorXd action = policy->act(obs, learning_ ? false : params_.deterministic);
     if (learning_) {
-      if (have_previous_) {
-        // The tick's mean power from the simulator's energy integral, as in process; without
-        // /fish/energy (a real fish) the power at this instant from the joint states.
-        const double power = have_energy_ && energy_stamp_ == tick ? tick_power_ : servoPower(state_);
-        // With a course observation, the course term of the trainer's config (courseShapedReward).
-        const double reward = courseShapedReward(
-            compensatorReward(state_, target_, params_.v_cap, params_.reward_beta, power), obs,
-            params_.compensator.course_weight);
-        compensator_->observe(previous_obs_, previous_action_, reward, obs, false);
-        for (int k = 0; k < params_.updates_per_tick; ++k) compensator_->update();
-      }
       previous_obs_ = obs;
       previous_action_ = action;
       have_previous_ = true;
@@ -337,6 +344,61 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
     have_previous_ = false;
     publish(msg->header, zero);
   }
+}
+
+bool SacCompensatorNode::learnFromTick(const std_msgs::Header& header, const Eigen::VectorXd& obs) {
+  const ros::Time tick = header.stamp;
+  const CompensatorConfig& c = compensator_->config();
+  if (!learning_task_) {
+    // No trainer's task: the reward of ~v_cap and ~reward_beta, no end of episode of its own.
+    if (have_previous_) {
+      // The tick's mean power from the simulator's energy integral, as in process; without
+      // /fish/energy (a real fish) the power at this instant from the joint states.
+      const double power = have_energy_ && energy_stamp_ == tick ? tick_power_ : servoPower(state_);
+      const double reward = courseShapedReward(
+          compensatorReward(state_, target_, params_.v_cap, params_.reward_beta, power), obs, c.course_weight);
+      compensator_->observe(previous_obs_, previous_action_, reward, obs, false);
+      for (int k = 0; k < updates_per_tick_; ++k) compensator_->update();
+    }
+    return false;
+  }
+  // The trainer's task scores the true state (the policy saw the noisy one), its energy the
+  // simulator's integral when /fish/energy is published (as the trainer's GraphEpisode).
+  FishState s = state_;
+  const bool measured = have_energy_ && energy_stamp_ == tick;
+  s.energy = measured ? tick_energy_ : 0.0;
+  if (!episode_ && !isEpisodeStart(header) && seen_marker_) {
+    // A simulator marks its episodes' starts: a tick before the next one (the last ticks of an
+    // episode already over, while learning was switched on) belongs to no episode. Nothing is
+    // stored, nor drawn from the learner's stream.
+    have_previous_ = false;
+    return true;
+  }
+  if (!episode_ || isEpisodeStart(header)) {
+    episode_ = std::make_unique<GraphEpisode>(
+        *learning_task_, measured ? GraphEpisode::Energy::kMeasured : GraphEpisode::Energy::kFromEfforts);
+    episode_start_ = tick;
+    s.time = 0.0;
+    episode_->begin(s);
+    have_previous_ = false;
+    return false;
+  }
+  if (episode_->done()) {
+    have_previous_ = false;
+    return true;
+  }
+  s.time = secondsBetween(static_cast<std::int64_t>(tick.toNSec()), static_cast<std::int64_t>(episode_start_.toNSec()));
+  if (!episode_->add(s)) return false;  // a tick stamped no later than the last one: not scored
+  const TaskStep& step = episode_->lastStep();
+  if (have_previous_) {
+    const double reward = courseShapedReward(step.reward.reward, obs, c.course_weight);
+    // Reaching the target or diverging ends the episode (no bootstrap); the time limit truncates it.
+    const bool terminal = step.done && step.reason != DoneReason::kTimeLimit;
+    compensator_->observe(previous_obs_, previous_action_, reward, obs, terminal);
+  }
+  for (int k = 0; k < updates_per_tick_; ++k) compensator_->update();
+  have_previous_ = false;
+  return episode_->done();
 }
 
 bool SacCompensatorNode::onSetObservationNoise(asc_fish::SetObservationNoise::Request& req,
@@ -389,6 +451,7 @@ bool SacCompensatorNode::onSetLearning(std_srvs::SetBool::Request& req,
                                        std_srvs::SetBool::Response& res) {
   learning_ = req.data;
   have_previous_ = false;
+  episode_.reset();
   res.success = true;
   res.message = std::string("learning ") + (learning_ ? "on" : "off") + ", " +
                 std::to_string(compensator_->bufferSize()) + " transitions stored, " +
@@ -400,6 +463,7 @@ bool SacCompensatorNode::onSetLearning(std_srvs::SetBool::Request& req,
 bool SacCompensatorNode::onSetActive(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
   active_ = req.data;
   have_previous_ = false;
+  episode_.reset();
   res.success = true;
   res.message = active_ ? "active: the policy compensates" : "inactive: zero compensation, no learning";
   ROS_INFO("sac_compensator: %s", res.message.c_str());
@@ -463,9 +527,47 @@ bool SacCompensatorNode::onSavePolicy(asc_fish::FilePath::Request& req, asc_fish
 
 bool SacCompensatorNode::onLoadLearner(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res) {
   return fileService("loaded learner", req.path, res, [this](const std::string& p) {
-    compensator_->loadLearner(p);
+    loadLearnerOfItsConfig(p);
     have_previous_ = false;
   });
+}
+
+void SacCompensatorNode::loadLearnerOfItsConfig(const std::string& path) {
+  if (!segment_policies_.empty()) throw std::runtime_error("a path's segment policies (~path_dir) do not learn");
+  CompensatorConfig& c = params_.compensator;
+  const CompensatorConfig next = adoptedLearnerConfig(c, readLearnerConfig(path), learning_, path);
+  if (compensatorConfigDifference(next, c).empty()) {
+    compensator_->loadLearner(path);
+    return;
+  }
+  std::unique_ptr<Compensator> other = makeCompensator(next);
+  other->loadLearner(path);  // a file that does not fit leaves the node as it was
+  compensator_ = std::move(other);
+  c = next;
+  ROS_INFO("sac_compensator: the learner of %s: %s", path.c_str(), describeCompensatorConfig(c).c_str());
+}
+
+bool SacCompensatorNode::onSetupLearner(asc_fish::SetupLearner::Request& req, asc_fish::SetupLearner::Response& res) {
+  res.success = false;
+  try {
+    if (req.updates_per_tick < 0 || req.updates_per_tick > 100) {
+      throw std::invalid_argument("updates_per_tick = " + std::to_string(req.updates_per_tick) + " must be in [0, 100]");
+    }
+    const TaskSpec task = taskSpecFromYaml(YAML::Load(req.task), "the task of setup_learner");
+    loadLearnerOfItsConfig(req.path);
+    learning_task_ = task;
+    updates_per_tick_ = req.updates_per_tick;
+    have_previous_ = false;
+    episode_.reset();
+    res.success = true;
+    res.message = "learner " + req.path + " (" + describeCompensatorConfig(compensator_->config()) + "), task " +
+                  task.name + ", " + std::to_string(updates_per_tick_) + " updates per tick, " +
+                  std::to_string(compensator_->bufferSize()) + " transitions stored";
+  } catch (const std::exception& e) {
+    res.message = e.what();
+  }
+  ROS_INFO("sac_compensator: setup_learner: %s", res.message.c_str());
+  return true;
 }
 
 bool SacCompensatorNode::onSaveLearner(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res) {

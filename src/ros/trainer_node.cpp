@@ -5,6 +5,7 @@
 #include <asc_fish/ResetSim.h>
 #include <asc_fish/SetCpgParams.h>
 #include <asc_fish/SetWorld.h>
+#include <asc_fish/SetupLearner.h>
 #include <asc_fish/TrainerStatus.h>
 #include <std_srvs/SetBool.h>
 
@@ -17,6 +18,7 @@
 #include "asc_fish/core/cpg/random_gait.h"
 #include "asc_fish/core/training/checkpoint.h"
 #include "asc_fish/core/training/train_tool.h"
+#include "asc_fish/core/util/to_text.h"
 #include "asc_fish/ros/fish_state_msgs.h"
 #include "asc_fish/ros/observation_noise_msg.h"
 #include "asc_fish/ros/param_reader.h"
@@ -35,7 +37,7 @@ const char* kSavePolicy = "sac_compensator/save_policy";
 const char* kSetLearning = "sac_compensator/set_learning";
 const char* kSetActive = "sac_compensator/set_active";
 const char* kSaveLearner = "sac_compensator/save_learner";
-const char* kLoadLearner = "sac_compensator/load_learner";
+const char* kSetupLearner = "sac_compensator/setup_learner";
 
 }  // namespace
 
@@ -43,7 +45,8 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
   const ParamReader r(pnh);
   Params p;
   p.task_path = r.required<std::string>("task");
-  p.train_config_path = r.get<std::string>("train_config", kSource + "/config/train.yaml");
+  // Empty or unset: the task's train_config (trainConfigOf), read once the task is loaded below.
+  p.train_config_path = r.get<std::string>("train_config", "");
   p.init = r.get<std::string>("init", "hand");
   p.seed = r.intInRange("seed", -1, -1, 2000000000);
   p.threads = r.intInRange("threads", 2, 1, 64);
@@ -75,6 +78,7 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
   } catch (const std::exception& e) {
     r.reject("task", "= '" + p.task_path + "': " + e.what());
   }
+  if (p.train_config_path.empty()) p.train_config_path = trainConfigOf(p.task);
   try {
     p.config = loadTrainConfig(p.train_config_path);
     if (p.seed >= 0) p.config.setSeed(static_cast<std::uint64_t>(p.seed));
@@ -98,10 +102,14 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
       r.reject("randomisation", "= '" + p.config.randomisation + "': " + e.what());
     }
   }
-  // The graph's sac_compensator learns with config/sac.yaml's observation and reward (the paper's).
-  if (p.backend == Backend::kGraph && p.config.compensator.observation != "heading") {
-    r.reject("train_config", "= '" + p.train_config_path + "': compensator.observation " + p.config.compensator.observation +
-                               " trains with ~backend inproc only (the graph's sac_compensator learns on config/sac.yaml)");
+  // Through the graph the servo_mux clamps the compensation at its own limit: a K_l beyond it would
+  // train another controller than in process (where the clamp is widened to K_l).
+  double mux_limit = 0.0;
+  if (p.backend == Backend::kGraph && ros::NodeHandle().getParam("servo_mux/compensation_limit", mux_limit) &&
+      mux_limit < p.config.compensator.action_scale) {
+    r.reject("train_config", "= '" + p.train_config_path + "': compensator.k_l " + toText(p.config.compensator.action_scale) +
+                               " is beyond servo_mux's compensation_limit " + toText(mux_limit) +
+                               " (config/servo_mux.yaml): raise it to train this config through the graph");
   }
   // Randomised through the graph, the model gives the nominal world the randomisation scales.
   if ((p.backend == Backend::kInproc || !p.config.randomisation.empty()) && !std::filesystem::exists(p.model_path)) {
@@ -122,6 +130,13 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     } else if (!params_.config.randomisation.empty()) {
       setTrainingWorlds(TrainingWorlds(params_.config.randomisation, params_.config.seed,
                                        worldParamsOf(*FishSim(params_.model_path).model())));
+    }
+    if (params_.backend == Backend::kGraph) {
+      // The learner is built here as InprocBackend builds it (learnerConfig, the same seed) and
+      // handed to sac_compensator (~setup_learner), which learns with its config, not its own.
+      std::filesystem::create_directories(std::filesystem::path(params_.results_dir) / "checkpoint");
+      initial_learner_ = (std::filesystem::path(params_.results_dir) / "checkpoint" / "graph_initial_learner.bin").string();
+      makeCompensator(learnerConfig(params_.config))->saveLearner(initial_learner_);
     }
     trainer_ = std::make_unique<Trainer>(*backend, params_.task, params_.config, params_.initial, params_.results_dir);
   } catch (const std::exception& e) {
@@ -205,6 +220,9 @@ void TrainerNode::work() {
     pauseSim(true);
     // The sac_compensator node may have restarted since the last run: switch everything again.
     forgetSwitches();
+    // Before any compensator phase has finished, the learner is the initial one (a phase that
+    // starts loads its own start, the checkpoint's after one has finished).
+    if (params_.backend == Backend::kGraph && !trainer_->compensatorActive()) loadLearner(initial_learner_);
     const bool done = trainer_->run([this](const TrainerProgress& p) { onProgress(p); }, &stop_, -1,
                                     [this](const Phase& ph, const CpgParams& c, const std::string& pol) {
                                       onPhaseDone(ph, c, pol);
@@ -354,6 +372,9 @@ EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
     std::int64_t start = 0;
     if (params_.real_fish) {
       feed_->waitForOperator();
+      // No episode-start marker without a simulator reset: switching learning on again starts the
+      // learner's episode (and ends its transition chain) here.
+      if (learning_on_) setLearning(true);
     } else {
       ResetSim srv;
       srv.request.x = params_.task.start.x + start_offset_.x;
@@ -403,6 +424,7 @@ bool TrainerNode::onNextEpisode(std_srvs::Trigger::Request&, std_srvs::Trigger::
 }
 
 void TrainerNode::setLearning(bool on) {
+  learning_on_ = on;
   std_srvs::SetBool srv;
   srv.request.data = on;
   call(kSetLearning, srv, true);
@@ -446,7 +468,18 @@ void TrainerNode::fileCall(const char* service, const std::string& path) {
 void TrainerNode::savePolicy(const std::string& path) { fileCall(kSavePolicy, path); }
 void TrainerNode::loadPolicy(const std::string& path) { fileCall(kLoadPolicy, path); }
 void TrainerNode::saveLearner(const std::string& path) { fileCall(kSaveLearner, path); }
-void TrainerNode::loadLearner(const std::string& path) { fileCall(kLoadLearner, path); }
+void TrainerNode::loadLearner(const std::string& path) {
+  // Learning off first: the node takes the file's config only then (a node still learning for an
+  // earlier trainer would refuse another config), and switches are sent again after.
+  setLearning(false);
+  forgetSwitches();
+  SetupLearner srv;
+  srv.request.path = path;
+  srv.request.task = taskSpecToYaml(params_.task);
+  srv.request.updates_per_tick = params_.config.updates_per_tick;
+  call(kSetupLearner, srv, true);
+  if (!srv.response.success) throw std::runtime_error(std::string(kSetupLearner) + " failed: " + srv.response.message);
+}
 
 void TrainerNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
   FishState s;

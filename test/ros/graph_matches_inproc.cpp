@@ -13,6 +13,8 @@
 #include <asc_fish/SetCpgParams.h>
 #include <asc_fish/SetObservationNoise.h>
 #include <asc_fish/SetWorld.h>
+#include <asc_fish/SetupLearner.h>
+#include <std_srvs/SetBool.h>
 
 #include <unistd.h>
 
@@ -26,7 +28,10 @@
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/episode/rollout.h"
 #include "asc_fish/core/servo/servo_mux_config.h"
+#include "asc_fish/core/learning/learner_config.h"
 #include "asc_fish/core/sim/world_randomiser.h"
+#include "asc_fish/core/training/episode_backend.h"
+#include "asc_fish/core/training/learning_episode.h"
 
 namespace asc_fish {
 namespace {
@@ -394,6 +399,128 @@ TEST(GraphMatchesInProcess, BadWorldsAreRefusedNamingTheKey) {
   w.request.values.clear();
   ASSERT_TRUE(ros::service::call("mujoco_fish_sim/set_world", w));
   EXPECT_TRUE(w.response.success) << w.response.message;
+}
+
+// The learner a file holds, built with the file's own config.
+std::unique_ptr<Compensator> learnerOf(const std::string& path) {
+  auto c = makeCompensator(readLearnerConfig(path).value());
+  c->loadLearner(path);
+  return c;
+}
+
+bool setSwitch(const char* service, bool on) {
+  std_srvs::SetBool srv;
+  srv.request.data = on;
+  return ros::service::call(service, srv) && srv.response.success;
+}
+
+// A compensator episode through the graph stores in the node's learner what the in-process learner
+// (core LearningEpisode, as InprocBackend trains) stores for the same episode from the same learner
+// file: observations, actions, rewards, next observations and the terminal flag, transition by
+// transition, and as many updates. The learner is task 1's shipped one (config/train_track_prior.yaml:
+// track observation, mirror, course prior and its pull, course_weight, initial_log_std), with
+// update_after and batch_size small so that gradient steps interleave with the actions from the
+// first episode on. Task 1 with a reach radius of 3.7 m ends the first episode at x ~ 0.3 m as
+// reached (a terminal transition); the second runs on to its time limit (truncated).
+TEST(GraphMatchesInProcess, LearningEpisodesStoreWhatInProcessStores) {
+  for (const char* s : {"sac_compensator/setup_learner", "sac_compensator/save_learner"}) {
+    ASSERT_TRUE(ros::service::waitForService(s, ros::Duration(30.0))) << s;
+  }
+  ros::NodeHandle nh;
+  Recorder rec(nh);
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(30.0);
+  while (!rec.connected() && ros::WallTime::now() < end) ros::WallDuration(0.05).sleep();
+  ASSERT_TRUE(rec.connected());
+
+  CompensatorConfig config = learnerConfig(loadTrainConfig(kConfig + "train_track_prior.yaml"));
+  ASSERT_EQ(config.observation, "track");
+  ASSERT_FALSE(config.mirror.empty());
+  ASSERT_FALSE(config.prior.empty());
+  config.update_after = 64;
+  config.batch_size = 32;
+  TaskSpec reach = loadTaskSpec(kConfig + "task1.yaml");
+  reach.reach_radius = 3.7;
+  reach.time_limit = kTicks * kPeriod;
+  TaskSpec truncated = reach;
+  truncated.reach_radius = 0.1;
+
+  const std::string pid = std::to_string(getpid());
+  const std::string start_path = "/tmp/graph_matches_inproc_learner_" + pid + ".bin";
+  const std::string graph_path = "/tmp/graph_matches_inproc_learnt_" + pid + ".bin";
+  makeCompensator(config)->saveLearner(start_path);
+  const CpgParams hand = loadCpgParams(kConfig + "cpg_hand_gait.yaml");
+  ASSERT_TRUE(setCpgParams(hand));
+  ASSERT_TRUE(setSwitch("sac_compensator/set_active", true));
+
+  // In process: the same learner file, the same two episodes.
+  const auto inproc = makeCompensator(config);
+  inproc->loadLearner(start_path);
+  const FishSim sim(defaultModelPath(), FishSimOptions{kPeriod});
+  std::vector<long> inproc_sizes;
+  for (const TaskSpec& task : {reach, truncated}) {
+    Rollout rollout(sim, task, HopfCpg::Options{}, loadServoMuxConfig(kConfig + "servo_mux.yaml"));
+    Rollout::Options o;
+    LearningEpisode learning(*inproc, rollout, 1);
+    learning.attach(&o);
+    rollout.run(hand, o);
+    inproc_sizes.push_back(inproc->bufferSize());
+  }
+
+  // Through the graph: the trainer's calls (TrainerNode::loadLearner, SerialBackend's switches).
+  std::string learner = start_path;
+  std::vector<long> graph_sizes;
+  for (const TaskSpec& task : {reach, truncated}) {
+    ASSERT_TRUE(setSwitch("sac_compensator/set_learning", false));
+    SetupLearner setup;
+    setup.request.path = learner;
+    setup.request.task = taskSpecToYaml(task);
+    setup.request.updates_per_tick = 1;
+    ASSERT_TRUE(ros::service::call("sac_compensator/setup_learner", setup));
+    ASSERT_TRUE(setup.response.success) << setup.response.message;
+    ASSERT_TRUE(setSwitch("sac_compensator/set_learning", true));
+    std::vector<GraphTick> ticks;
+    ros::Time start;
+    ASSERT_TRUE(rec.runEpisode(&ticks, &start));
+    ASSERT_TRUE(setSwitch("sac_compensator/set_learning", false));
+    FilePath save;
+    save.request.path = graph_path;
+    ASSERT_TRUE(ros::service::call("sac_compensator/save_learner", save));
+    ASSERT_TRUE(save.response.success) << save.response.message;
+    learner = graph_path;  // the next episode goes on from it, as a trainer's phase does
+    graph_sizes.push_back(learnerOf(graph_path)->bufferSize());
+  }
+  const std::optional<CompensatorConfig> graph_config = readLearnerConfig(graph_path);
+  ASSERT_TRUE(graph_config.has_value());
+  EXPECT_EQ(compensatorConfigDifference(*graph_config, config), "") << "the node learnt with the file's config";
+  const auto graph = learnerOf(graph_path);
+  std::remove(start_path.c_str());
+  std::remove(graph_path.c_str());
+
+  EXPECT_EQ(graph_sizes, inproc_sizes) << "transitions stored after each episode";
+  EXPECT_EQ(graph->updates(), inproc->updates());
+  const std::vector<StoredTransition> a = graph->storedTransitions(), b = inproc->storedTransitions();
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 64u) << "updates ran during the episodes";
+  double obs = 0.0, action = 0.0, reward = 0.0, next = 0.0;
+  int terminal = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    obs = std::max(obs, (a[i].obs - b[i].obs).cwiseAbs().maxCoeff());
+    action = std::max(action, (a[i].action - b[i].action).cwiseAbs().maxCoeff());
+    next = std::max(next, (a[i].next_obs - b[i].next_obs).cwiseAbs().maxCoeff());
+    reward = std::max(reward, std::abs(a[i].reward - b[i].reward));
+    EXPECT_EQ(a[i].done, b[i].done) << "transition " << i;
+    terminal += b[i].done;
+  }
+  std::printf("learning through the graph vs in process: %zu transitions (%ld + %ld), %ld updates; "
+              "|d obs| <= %.3g, |d action| <= %.3g rad, |d reward| <= %.3g, |d next obs| <= %.3g\n",
+              a.size(), inproc_sizes[0], inproc_sizes[1] - inproc_sizes[0], inproc->updates(), obs, action, reward,
+              next);
+  EXPECT_EQ(terminal, 1) << "the first episode ends reached (terminal), the second truncated";
+  EXPECT_TRUE(b[static_cast<std::size_t>(inproc_sizes[0]) - 1].done);
+  EXPECT_LT(obs, 1e-6);
+  EXPECT_LT(action, 1e-6 * config.action_scale);
+  EXPECT_LT(reward, 1e-6);
+  EXPECT_LT(next, 1e-6);
 }
 
 }  // namespace

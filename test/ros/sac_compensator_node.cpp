@@ -14,8 +14,11 @@
 
 #include "asc_fish/FilePath.h"
 #include "asc_fish/JointCommand.h"
+#include "asc_fish/SetupLearner.h"
 #include "asc_fish/core/learning/compensator.h"
 #include "asc_fish/core/learning/compensator_observation.h"
+#include "asc_fish/core/learning/learner_config.h"
+#include "asc_fish/core/episode/task.h"
 #include "asc_fish/ros/fish_state_msgs.h"
 #include "asc_fish/ros/observation_noise_msg.h"
 
@@ -315,6 +318,76 @@ TEST_F(SacCompensatorNodeTest, SwitchedOffItCompensatesWithZeroAndLearnsNothing)
   ASSERT_TRUE(ros::service::call("/sac_compensator/set_active", sb));
   sendFresh(310.0);
   EXPECT_FALSE(allZero(tick(310.0)));
+}
+
+// A trainer's learner (~setup_learner): learning, a file of another config is refused naming both;
+// not learning, the node takes the file's config; a bad task or updates_per_tick is refused naming
+// it, the node unchanged. Last of the node's tests: it leaves the node with the track learner.
+TEST_F(SacCompensatorNodeTest, ItTakesATrainersLearnerOnlyWhenNotLearning) {
+  using namespace asc_fish;
+  CompensatorConfig track;
+  track.observation = "track";
+  track.obs_dim = observationDim(track.observation);
+  track.act_dim = kNumJoints;
+  track.mirror = mirrorSigns(track.observation);
+  track.prior = coursePrior(track.observation, 0.1, kKl);
+  track.prior_weight = 10.0;
+  track.update_after = 4;
+  track.batch_size = 4;
+  const std::string path = "/tmp/asc_fish_sac_compensator_rostest_track_learner.bin";
+  makeCompensator(track)->saveLearner(path);
+  const std::string task = taskSpecToYaml(loadTaskSpec(std::string(ASC_FISH_SOURCE_DIR) + "/config/task1.yaml"));
+
+  std_srvs::SetBool sb;
+  sb.request.data = true;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/set_learning", sb));
+  SetupLearner setup;
+  setup.request.path = path;
+  setup.request.task = task;
+  setup.request.updates_per_tick = 1;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/setup_learner", setup));
+  EXPECT_FALSE(setup.response.success);
+  for (const char* word : {path.c_str(), "track observation, mirror, prior", "heading observation", "observation track / heading"}) {
+    EXPECT_NE(setup.response.message.find(word), std::string::npos) << word << " in: " << setup.response.message;
+  }
+  FilePath load;
+  load.request.path = path;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/load_learner", load));
+  EXPECT_FALSE(load.response.success) << "load_learner refuses it too";
+
+  sb.request.data = false;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/set_learning", sb));
+  setup.request.task = "name: [";
+  ASSERT_TRUE(ros::service::call("/sac_compensator/setup_learner", setup));
+  EXPECT_FALSE(setup.response.success);
+  setup.request.task = "name: t\n";
+  ASSERT_TRUE(ros::service::call("/sac_compensator/setup_learner", setup));
+  EXPECT_FALSE(setup.response.success);
+  EXPECT_NE(setup.response.message.find("the task of setup_learner"), std::string::npos) << setup.response.message;
+  setup.request.task = task;
+  setup.request.updates_per_tick = 101;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/setup_learner", setup));
+  EXPECT_FALSE(setup.response.success);
+  EXPECT_NE(setup.response.message.find("updates_per_tick = 101"), std::string::npos) << setup.response.message;
+
+  setup.request.updates_per_tick = 1;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/setup_learner", setup));
+  EXPECT_TRUE(setup.response.success) << setup.response.message;
+  EXPECT_NE(setup.response.message.find("track observation"), std::string::npos) << setup.response.message;
+  // It learns with it: the track observation's transitions are stored.
+  sendTarget(4.0, 0.0);
+  sb.request.data = true;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/set_learning", sb));
+  for (int i = 0; i < 6; ++i) {
+    const double t = 400.0 + 0.02 * i;
+    sendOdom(t, 0.5 + 0.002 * i);
+    sendJoints(t);
+    expectWellFormed(tick(t));
+  }
+  sb.request.data = false;
+  ASSERT_TRUE(ros::service::call("/sac_compensator/set_learning", sb));
+  EXPECT_NE(sb.response.message.find("5 transitions"), std::string::npos) << sb.response.message;
+  std::remove(path.c_str());
 }
 
 }  // namespace

@@ -58,16 +58,15 @@ class TrainerBadParams(unittest.TestCase):
         self.assert_refused(["randomisation", "/no/such/randomisation.yaml"],
                             randomisation="/no/such/randomisation.yaml")
 
-    def test_course_observation_with_the_graph_backend(self):
-        # The graph's sac_compensator learns on config/sac.yaml: a course config would be trained
-        # as a heading one without this refusal.
-        with open(os.path.join(HERE, "trainer_tiny.yaml")) as f:
-            tiny = f.read()
-        self.assertIn("compensator: {", tiny)
+    def test_a_task_whose_train_config_is_missing(self):
+        # ~train_config unset: the task's train_config is the default, and a task naming a file
+        # that is not there is refused naming the task and its key.
+        with open(trainer_proc.TASK) as f:
+            task = f.read()
         with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
-            f.write(tiny.replace("compensator: {", "compensator: {observation: course, ", 1))
-        self.assert_refused(["train_config", "compensator.observation course", "inproc"], backend="graph",
-                            train_config=f.name)
+            f.write(task + "train_config: no_such_train_config.yaml\n")
+        self.assert_refused(["task", f.name, "key 'train_config' = 'no_such_train_config.yaml': no such file"],
+                            task=f.name, train_config=None)
 
     def test_service_wait_out_of_range(self):
         self.assert_refused(["service_wait", "0"], service_wait="0.0")

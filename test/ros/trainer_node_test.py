@@ -80,10 +80,15 @@ class TrainerNodeTest(unittest.TestCase):
         # (trainer_graph_late.test); it waited for them and trained as if they had been first.
         if not rospy.get_param("~autostarted", False):
             self.start()
-        last = self.wait_done(240.0)  # wall s: CI may share the two cores
+        # ~shipped: the shipped task-1 config on a short schedule (trainer_graph_shipped.test).
+        self.shipped = rospy.get_param("~shipped", False)
+        last = self.wait_done(840.0 if self.shipped else 240.0)  # wall s: CI may share the two cores
         self.assertIsNotNone(last, "no final /trainer/status")
         self.assertEqual(last.state, "done")
         self.assertEqual(last.backend, rospy.get_param("~backend"))
+        global PLANNED
+        if self.shipped:
+            PLANNED = last.episodes_total
         self.assertEqual(last.episode, PLANNED)
         self.assert_statuses_and_target()
         self.assert_results()
@@ -135,6 +140,23 @@ class TrainerNodeTest(unittest.TestCase):
                 self.assertTrue(i < len(published) and published[i] <= e * (1 + 1e-7),
                                 "episode %s: energy %s J was never published on /fish/energy" % (r["episode"], e))
             self.assert_es0_equals_in_process(rows, summary["seed"])
+        if self.shipped:
+            self.assert_policy_is_the_track_prior_one()
+
+    def assert_policy_is_the_track_prior_one(self):
+        # The graph's sac_compensator learnt with the trainer's learner (track observation, mirror,
+        # prior), not config/sac.yaml's heading one: the policy file says so (compensator.h's layout:
+        # magic, version, algorithm, obs_dim, ...; version 4 holds a prior).
+        import struct
+        with open(os.path.join(self.dir, "policy.bin"), "rb") as f:
+            data = f.read()
+        self.assertEqual(data[:8], b"ASCFPOL\0")
+        version, = struct.unpack_from("<I", data, 8)
+        n, = struct.unpack_from("<I", data, 12)
+        obs_dim, = struct.unpack_from("<I", data, 16 + n)
+        self.assertEqual(version, 4, "a policy with a prior is version 4")
+        self.assertEqual(data[16:16 + n], b"sac")
+        self.assertEqual(obs_dim, 3, "the track observation has 3 entries")
 
     def assert_es0_equals_in_process(self, rows, seed):
         # The nodes are the core, for training too: phase es0 through the graph (open loop, the same
@@ -157,6 +179,19 @@ class TrainerNodeTest(unittest.TestCase):
         fields = ("score", "speed_mps", "energy_j", "deviation_pct", "success", "steps", "fitness")
         for g, i in zip(graph, inproc):
             self.assertEqual([g[k] for k in fields], [i[k] for k in fields], "es0 episode %s" % g["episode"])
+        # Beyond es0 the learner's floats enter (ROS messages round the state): printed, and with the
+        # shipped config asserted to round-off (docs/trainer.md).
+        with open(os.path.join(out, "run", "episodes.csv")) as f:
+            every = list(csv.DictReader(f))
+        same = sum(1 for g, i in zip(rows, every) if [g[k] for k in fields] == [i[k] for k in fields])
+        worst = max((abs(float(g["score"]) - float(i["score"])) for g, i in zip(rows, every)), default=0.0)
+        print("graph vs in process: es0 %d rows equal; all phases %d of %d rows equal, largest score difference %.3g"
+              % (len(graph), same, len(rows), worst))
+        if self.shipped:
+            # The shipped task-1 learner (track observation) learns through the graph as in process:
+            # the compensator phases and the ES after them agree too, to round-off (measured: bit for bit).
+            self.assertEqual(len(every), len(rows))
+            self.assertLess(worst, 1e-6)
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@
 // from the compensation in force over 0.2 s (core switchFade), as in training.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,9 @@
 #include "asc_fish/FishEnergy.h"
 #include "asc_fish/JointCommand.h"
 #include "asc_fish/SetObservationNoise.h"
+#include "asc_fish/SetupLearner.h"
+#include "asc_fish/core/episode/graph_episode.h"
+#include "asc_fish/core/episode/task.h"
 #include "asc_fish/core/learning/compensator.h"
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/sim/episode_world.h"
@@ -83,6 +87,14 @@ class SacCompensatorNode {
   // The whole learner (networks, optimisers, replay buffer, random stream): the graph trainer's checkpoint.
   bool onLoadLearner(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res);
   bool onSaveLearner(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res);
+  // A trainer's learner and how it learns (SetupLearner.srv).
+  bool onSetupLearner(asc_fish::SetupLearner::Request& req, asc_fish::SetupLearner::Response& res);
+  // Loads a learner file, taking its config when not learning (adoptedLearnerConfig); a file that
+  // does not fit leaves the node as it was.
+  void loadLearnerOfItsConfig(const std::string& path);
+  // Learning, this tick (observation obs) ends the previous tick's transition: stores it and
+  // updates. Returns true when the episode is over (the trainer's task said so): nothing to act on.
+  bool learnFromTick(const std_msgs::Header& header, const Eigen::VectorXd& obs);
   bool onSetObservationNoise(asc_fish::SetObservationNoise::Request& req, asc_fish::SetObservationNoise::Response& res);
   // Runs a file action for a service: success, or the reason in the reply; the node keeps running.
   bool fileService(const char* what, const std::string& path, asc_fish::FilePath::Response& res,
@@ -114,6 +126,7 @@ class SacCompensatorNode {
   bool have_energy_ = false;
   ros::Time energy_stamp_;
   double tick_power_ = 0.0;
+  double tick_energy_ = 0.0;  // /fish/energy's energy since the reset, at energy_stamp_
   asc_fish::JointCommand::ConstPtr pending_;  // a tick waiting for its state (wait_for_state)
   Eigen::Vector2d target_ = Eigen::Vector2d::Zero();
 
@@ -126,13 +139,20 @@ class SacCompensatorNode {
   // The previous tick's observation and action, waiting for their reward and next state.
   bool have_previous_ = false;
   Eigen::VectorXd previous_obs_, previous_action_;
+  // A trainer's task (~setup_learner): each learning episode scored by it, from its start marker (or
+  // the first learning tick where there is none, a real fish) to its end.
+  std::optional<TaskSpec> learning_task_;
+  int updates_per_tick_ = 1;
+  std::unique_ptr<GraphEpisode> episode_;
+  ros::Time episode_start_;
+  bool seen_marker_ = false;  // a simulator's episode-start markers come: episodes start only at one
   // The observation's course filter, restarted at each episode-start marker.
   CompensatorObserver observer_;
 
   ros::Publisher compensation_pub_;
   ros::Subscriber odom_sub_, joints_sub_, energy_sub_, target_sub_, cpg_sub_;
   ros::ServiceServer set_learning_srv_, set_active_srv_, load_srv_, save_srv_, load_learner_srv_, save_learner_srv_,
-      set_noise_srv_;
+      setup_learner_srv_, set_noise_srv_;
 };
 
 }  // namespace asc_fish

@@ -40,7 +40,7 @@ class TrainerNode : public SerialBackend {
   enum class Backend { kInproc, kGraph };
   struct Params {
     std::string task_path;          // ~task (required)
-    std::string train_config_path;  // ~train_config (default: package config/train.yaml)
+    std::string train_config_path;  // ~train_config (empty or unset: the task's, trainConfigOf)
     std::string init = "hand";      // ~init: hand | random | a CPG parameter file
     long seed = -1;                 // ~seed: overrides the config's seeds when >= 0
     int threads = 2;                // ~threads: ES evaluation threads (inproc), [1, 64]
@@ -136,6 +136,8 @@ class TrainerNode : public SerialBackend {
   std::string last_phase_, last_module_;
   int last_round_ = 0;
   Pose2D start_offset_;  // of the world in force (applyWorld), added to the task's start
+  std::string initial_learner_;  // graph: the learner built in the core, handed to sac_compensator
+  bool learning_on_ = false;     // as last switched (setLearning)
 };
 
 }  // namespace asc_fish
