@@ -40,9 +40,10 @@
     <param name="launch_file" value="$(dirname)/train.launch"/>
   </node>
 
+  <arg name="family_config" value="$(eval '--config ' + train_config if train_config else '')"/>
   <!-- The family: its sets trained in process (train_family; results_dir/family.yaml is the family file). -->
   <node if="$(eval task == 'family')" pkg="asc_fish" type="train_family" name="train_family" output="screen" required="true"
-        args="--results $(arg results_dir) --family $(arg family) $(eval ('--config ' + train_config) if train_config else '') --init $(arg init) --seed $(arg seed) --threads $(arg threads) --model $(arg model) --quiet"/>
+        args="--results $(arg results_dir) --family $(arg family) $(arg family_config) --init $(arg init) --seed $(arg seed) --threads $(arg threads) --model $(arg model) --quiet"/>
 
   <group unless="$(eval task == 'family')">
   <!-- The graph of one deterministic episode at a time (docs/graph.md): lockstep sim, cpg_global,

@@ -68,6 +68,14 @@ class TrainerBadParams(unittest.TestCase):
         self.assert_refused(["task", f.name, "key 'train_config' = 'no_such_train_config.yaml': no such file"],
                             task=f.name, train_config=None)
 
+    def test_the_task_names_the_default_train_config(self):
+        # ~train_config unset: config/task1.yaml's train_config (train_track_prior.yaml: 834 training
+        # episodes, 7 phases), with the graph backend too; it then waits for the graph, which is not up.
+        task1 = os.path.join(HERE, "..", "..", "config", "task1.yaml")
+        rc, out = trainer_proc.run(30, **self.good(task=task1, train_config=None, backend="graph", service_wait="1.0"))
+        self.assertEqual(rc, 1, out)
+        self.assertIn("backend graph, task task1, 7 phases, 834 training episodes planned", out)
+
     def test_service_wait_out_of_range(self):
         self.assert_refused(["service_wait", "0"], service_wait="0.0")
 
