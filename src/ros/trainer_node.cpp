@@ -371,10 +371,12 @@ EpisodeMetrics TrainerNode::runEpisode(const CpgParams& params) {
   try {
     std::int64_t start = 0;
     if (params_.real_fish) {
+      // Nothing is learnt while the fish is held and placed; with no episode-start marker (no
+      // simulator reset) switching learning on again starts the learner's episode here.
+      const bool learning = learning_on_;
+      if (learning) setLearning(false);
       feed_->waitForOperator();
-      // No episode-start marker without a simulator reset: switching learning on again starts the
-      // learner's episode (and ends its transition chain) here.
-      if (learning_on_) setLearning(true);
+      if (learning) setLearning(true);
     } else {
       ResetSim srv;
       srv.request.x = params_.task.start.x + start_offset_.x;
