@@ -1,6 +1,6 @@
 // What the training tools share: the --seed / --threads overrides reach every part of the config,
 // -1 keeps the file's; a part trainer's progress line names the part and counts from 1, the
-// trainer's gives elapsed and ETA in minutes.
+// trainer's gives elapsed and ETA in minutes; without --config a task trains its own train_config.
 #include "asc_fish/core/training/train_tool.h"
 
 #include <gtest/gtest.h>
@@ -57,4 +57,21 @@ TEST(TrainTool, ProgressLineNamesThePhaseAndGivesTimesInMinutes) {
   EXPECT_EQ(line.rfind("[cpg] phase 1/" + std::to_string(phases.size()) + " es0    round 0  episode    3/90", 0), 0u)
       << line;
   EXPECT_NE(line.find("elapsed 1:05  ETA 0:07"), std::string::npos) << line;
+}
+
+static const std::string kPackageConfig = std::string(ASC_FISH_SOURCE_DIR) + "/config/";
+
+// One rule names the training config a task trains with when none is given: the task file's
+// train_config, else config/train.yaml; an explicit --config wins.
+TEST(TrainTool, TheDefaultTrainConfigIsTheTasks) {
+  const TaskSpec task1 = loadTaskSpec(kPackageConfig + "task1.yaml");
+  EXPECT_EQ(trainConfigOf(task1), kPackageConfig + "train_track_prior.yaml");
+  EXPECT_EQ(trainConfigOf(loadTaskSpec(kPackageConfig + "task2.yaml")), kPackageConfig + "train_track_k01_prior.yaml");
+  EXPECT_EQ(trainConfigOf(loadTaskSpec(kPackageConfig + "task_waypoints.yaml")), kPackageConfig + "train.yaml");
+  TrainToolFlags f;
+  EXPECT_EQ(f.loadConfig(&task1).compensator.observation, "track");
+  EXPECT_EQ(f.loadConfig().compensator.observation, loadTrainConfig(kPackageConfig + "train.yaml").compensator.observation);
+  f.config = kPackageConfig + "train.yaml";
+  EXPECT_EQ(f.loadConfig(&task1).rounds, loadTrainConfig(kPackageConfig + "train.yaml").rounds);
+  EXPECT_NE(f.loadConfig(&task1).compensator.observation, "track");
 }
