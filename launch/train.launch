@@ -24,21 +24,30 @@
   <arg name="driver" default="sim" doc="sim | maestro: train the real fish (backend:=graph; pose from a tracker on fish/odom)"/>
   <arg name="port" default="/dev/ttyACM0" doc="maestro only: the board's command port"/>
   <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>
-  <arg name="energy_source" default="$(eval 'measured' if arg('driver') == 'sim' else 'efforts')"
-       doc="measured: the simulator's fish/energy; efforts: |tau dq| from fish/joint_states (a fish without a meter)"/>
+  <arg name="energy_source" default="$(eval 'measured' if arg('driver') == 'sim' else 'power')"
+       doc="measured: the simulator's fish/energy; efforts: |tau dq| from fish/joint_states (a driver that reports efforts; the Maestro reports none); power: the servo rail's meter on fish/power_meter (docs/power_meter.md)"/>
+  <arg name="power_meter_rate" default="$(eval 100 if arg('energy_source') == 'power' and arg('driver') == 'sim' else 0)"
+       doc="driver:=sim: the simulator's emulated meter on fish/power_meter, Hz (a whole multiple of 50; 0: none)"/>
   <arg name="start_tolerance" default="0.2" doc="m, maestro only: an episode whose tracked start is farther from the task's start is not scored"/>
+  <arg name="tracker" default="odom" doc="maestro only: odom (a tracker publishes fish/odom) | pose (tracker_odom from fish/tracker_pose) | tf (tracker_odom from the tf frame tracker_frame); docs/tracker.md"/>
+  <arg name="tracker_frame" default="" doc="tracker:=tf: the tracked frame"/>
+  <arg name="tracker_timeout" default="$(eval 0.1 if tracker == 'odom' else 0.25)" doc="s, maestro only: the oldest the tracked pose may be at a tick (tracker_odom's estimate is ~0.1 s behind: its delay plus the tracker's latency)"/>
+  <arg name="sim_time" default="$(eval driver == 'sim')" doc="maestro: true against the rehearsal tank (launch/tank.launch, the clock)"/>
+  <arg name="tank" default="" doc="graph: the tank's walls 'x_min x_max y_min y_max' (m); an episode whose nose comes within wall_margin of one ends there (a miss); empty: none"/>
+  <arg name="wall_margin" default="0.2" doc="m, with tank:="/>
+
+  <!-- Refuses an argument this file does not declare (roslaunch would ignore it) while roslaunch
+       reads this file, before any node starts: launch_check ($(find) followed by a name resolves
+       to the package's executable, as xacro's command does). -->
+  <param name="launch_check/train" command="$(find asc_fish)/launch_check --launch-file $(dirname)/train.launch"/>
 
   <!-- A misspelt backend or task is refused by roslaunch. -->
   <arg name="backend_is_known" value="$(eval {'inproc': True, 'graph': True}[backend])"/>
   <arg name="task_is_known" value="$(eval {'task1': True, 'task2': True, 'task_waypoints': True, 'family': True}[task])"/>
   <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
+  <arg name="energy_source_is_known" value="$(eval {'measured': True, 'efforts': True, 'power': True}[energy_source])"/>
   <!-- The real fish trains through the graph only (nothing to roll out in process). -->
   <arg name="maestro_needs_graph" value="$(eval {True: True}[driver == 'sim' or backend == 'graph'])"/>
-
-  <!-- Refuses an argument this file does not declare (roslaunch would ignore it): launch_check. -->
-  <node pkg="asc_fish" type="launch_check" name="launch_check_train" required="true">
-    <param name="launch_file" value="$(dirname)/train.launch"/>
-  </node>
 
   <arg name="family_config" value="$(eval '--config ' + train_config if train_config else '')"/>
   <!-- The family: its sets trained in process (train_family; results_dir/family.yaml is the family file). -->
@@ -54,8 +63,15 @@
     <arg name="port" value="$(arg port)"/>
     <arg name="maestro_params" value="$(arg maestro_params)"/>
     <arg name="model" value="$(arg model)"/>
+    <arg name="sim_time" value="$(arg sim_time)"/>
+    <arg name="tracker" value="$(arg tracker)"/>
+    <arg name="tracker_frame" value="$(arg tracker_frame)"/>
   </include>
 
+  <!-- energy_source power: the simulator meters its servo rail, and the compensator's reward is
+       the meter's, as the trainer's episode energy. -->
+  <param if="$(eval driver == 'sim')" name="mujoco_fish_sim/power_meter_rate" value="$(arg power_meter_rate)"/>
+  <param name="sac_compensator/power_meter" value="$(eval energy_source == 'power')"/>
   <node pkg="asc_fish" type="trainer" name="trainer" output="screen" required="true">
     <param name="task" value="$(find asc_fish)/config/$(arg task).yaml"/>
     <param name="train_config" value="$(arg train_config)"/>
@@ -70,6 +86,9 @@
     <param name="start_tolerance" value="$(arg start_tolerance)"/>
     <param name="model_path" value="$(arg model)"/>
     <param name="randomisation" value="$(arg randomisation)"/>
+    <param name="tracker_timeout" value="$(arg tracker_timeout)"/>
+    <param name="tank" type="str" value="$(arg tank)"/>
+    <param name="wall_margin" value="$(arg wall_margin)"/>
   </node>
 
   <include if="$(arg record)" file="$(find asc_fish)/launch/record.launch">

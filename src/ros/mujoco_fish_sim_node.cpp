@@ -3,14 +3,19 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/BatteryState.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/UInt64.h>
 
 #include <asc_fish/FishEnergy.h>
 
 #include <cmath>
+#include <sstream>
+#include <limits>
+#include <vector>
 
 #include "asc_fish/core/servo/joint_command_parser.h"
+#include "asc_fish/core/util/to_text.h"
 #include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/param_reader.h"
 
@@ -31,6 +36,49 @@ Pose2D relative(const Pose2D& parent, const Pose2D& child) {
   return {c * dx + s * dy, -s * dx + c * dy, std::remainder(child.yaw - parent.yaw, 2.0 * M_PI)};
 }
 
+// ~servo_zero_offsets: a list of four numbers (rad), or the same as text ("0.05 0 0 0", as a
+// command line or a launch argument gives it); none: all zero.
+JointVector readServoZeroOffsets(const ros::NodeHandle& pnh, const ParamReader& p) {
+  const char* name = "servo_zero_offsets";
+  JointVector out = JointVector::Zero();
+  std::vector<double> v;
+  std::string text;
+  if (!pnh.hasParam(name)) return out;
+  if (pnh.getParam(name, text)) {
+    std::istringstream in(text);
+    std::string word;
+    while (in >> word) {
+      std::size_t used = 0;
+      try {
+        v.push_back(std::stod(word, &used));
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != word.size()) {
+        p.reject(name, "= '" + text + "' must be four numbers (rad), one per servo");
+        return out;
+      }
+    }
+  } else if (!pnh.getParam(name, v)) {
+    p.reject(name, "must be a list of four numbers (rad), one per servo");
+    return out;
+  }
+  if (v.size() != static_cast<std::size_t>(kNumJoints)) {
+    p.reject(name, "has " + std::to_string(v.size()) + " values: it needs four (rad), one per servo");
+    return out;
+  }
+  for (int i = 0; i < kNumJoints; ++i) {
+    if (!(std::abs(v[i]) <= kJointLimit)) {
+      std::ostringstream why;
+      why << "[" << i << "] (" << jointNames()[i] << ") = " << v[i] << " rad must be within +-" << kJointLimit;
+      p.reject(name, why.str());
+      return out;
+    }
+    out[i] = v[i];
+  }
+  return out;
+}
+
 }  // namespace
 
 MujocoFishSimConfig MujocoFishSimNode::readConfig(const ros::NodeHandle& pnh) {
@@ -48,6 +96,28 @@ MujocoFishSimConfig MujocoFishSimNode::readConfig(const ros::NodeHandle& pnh) {
   c.lockstep_resend = p.inRange("lockstep_resend", 1.0, 0.01, 60.0);
   c.world_frame = p.get<std::string>("world_frame", "world");
   c.frame_prefix = p.get<std::string>("frame_prefix", "fish/");
+  c.sim_options.servo_zero_offsets = readServoZeroOffsets(pnh, p);
+  const std::string tank = p.get<std::string>("tank", "");
+  if (!tank.empty()) {
+    try {
+      c.sim_options.walls = parseTankWalls(tank, "tank");
+    } catch (const std::invalid_argument& e) {
+      p.reject("tank", std::string("= '") + tank + "': " + e.what());
+    }
+  }
+  c.power_meter_rate = p.inRange("power_meter_rate", 0.0, 0.0, 100000.0);
+  c.power_meter.rate = c.power_meter_rate > 0.0 ? c.power_meter_rate : 1.0;
+  c.power_meter.voltage = p.inRange("rail_voltage", 6.0, 1e-3, 1000.0);
+  c.power_meter.noise = p.inRange("power_meter_noise", 0.0, 0.0, 100.0);
+  c.power_meter.seed = static_cast<std::uint64_t>(p.intInRange("power_meter_seed", 1, 0, 2000000000));
+  // In lockstep each tick's samples are published with it (the trainer and the compensator wait for
+  // them): the meter samples a whole number of times per control period.
+  const double per_tick = c.power_meter_rate * c.control_period;
+  if (c.lockstep && c.power_meter_rate > 0.0 && std::abs(per_tick - std::round(per_tick)) > 1e-6 * per_tick) {
+    p.reject("power_meter_rate", "= " + std::to_string(c.power_meter_rate) + " Hz: in lockstep it must be a whole " +
+                                     "multiple of the control rate (1 / control_period = " +
+                                     std::to_string(1.0 / c.control_period) + " Hz)");
+  }
   bool use_sim_time = false;
   ros::param::get("/use_sim_time", use_sim_time);
   c.publish_clock = use_sim_time;
@@ -62,7 +132,11 @@ MujocoFishSimNode::MujocoFishSimNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh),
       pnh_(pnh),
       config_(readConfig(pnh)),
-      sim_(config_.model_path, FishSimOptions{config_.control_period}),
+      sim_(config_.model_path, [this] {
+        FishSimOptions o = config_.sim_options;
+        o.control_period = config_.control_period;
+        return o;
+      }()),
       nominal_model_(mj_copyModel(nullptr, sim_.model())) {
   if (!nominal_model_) throw ModelError("mujoco_fish_sim: cannot copy the model " + config_.model_path);
   next_world_ = worldParamsOf(*nominal_model_);
@@ -75,6 +149,12 @@ MujocoFishSimNode::MujocoFishSimNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   joint_pub_ = nh_.advertise<sensor_msgs::JointState>("fish/joint_states", kStateQueue);
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("fish/odom", kStateQueue);
   energy_pub_ = nh_.advertise<FishEnergy>("fish/energy", kStateQueue);
+  if (config_.power_meter_rate > 0.0) {
+    meter_.emplace(config_.power_meter);
+    meter_pub_ = nh_.advertise<sensor_msgs::BatteryState>("fish/power_meter", kStateQueue);
+    ROS_INFO("mujoco_fish_sim: power meter on fish/power_meter at %.1f Hz, rail %.2f V, current noise %.4f A",
+             config_.power_meter_rate, config_.power_meter.voltage, config_.power_meter.noise);
+  }
   rejected_pub_ = pnh_.advertise<std_msgs::UInt64>("rejected_commands", 1, true);
   publishRejected();
   command_sub_ = nh_.subscribe("fish/servo_command", 10, &MujocoFishSimNode::onCommand, this,
@@ -86,6 +166,13 @@ MujocoFishSimNode::MujocoFishSimNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   ROS_INFO("mujoco_fish_sim: model %s, %s mode, control period %.4f s (%d substeps)%s",
            config_.model_path.c_str(), config_.lockstep ? "lockstep" : "paced", config_.control_period,
            sim_.substeps(), config_.publish_clock ? ", publishing /clock" : "");
+  if (!config_.sim_options.servo_zero_offsets.isZero()) {
+    ROS_INFO("mujoco_fish_sim: servo zero offsets %s rad", toText(config_.sim_options.servo_zero_offsets.transpose()).c_str());
+  }
+  if (config_.sim_options.walls) {
+    ROS_INFO("mujoco_fish_sim: tank walls '%s' (x_min x_max y_min y_max, m) keep the nose in",
+             toText(*config_.sim_options.walls).c_str());
+  }
 }
 
 MujocoFishSimNode::~MujocoFishSimNode() { stop_ = true; }
@@ -240,10 +327,35 @@ void MujocoFishSimNode::publishState() {
   energy.power = s.time > last_energy_time_ ? (s.energy - last_energy_) / (s.time - last_energy_time_) : 0.0;
   last_energy_ = s.energy;
   last_energy_time_ = s.time;
+  if (meter_) publishMeter(stamp, s.energy);
   // Joint states last: in lockstep the controllers answer it, and odometry must be there before.
   energy_pub_.publish(energy);
   odom_pub_.publish(odom);
   joint_pub_.publish(js);
+}
+
+void MujocoFishSimNode::publishMeter(const ros::Time& stamp, double energy) {
+  // The episode's energy restarts at 0 on a reset; the rail's does not.
+  meter_energy_ += energy >= meter_sim_energy_ ? energy - meter_sim_energy_ : energy;
+  meter_sim_energy_ = energy;
+  const double now = time_origin_ + sim_.time();
+  std::vector<PowerMeterEmulation::Sample> samples;
+  meter_->advance(now, meter_energy_, &samples);
+  for (const PowerMeterEmulation::Sample& x : samples) {
+    sensor_msgs::BatteryState b;
+    // The time of the sample on the clock of the states: sim time, or (paced on wall time) this
+    // state's stamp less how long ago in sim time the sample was.
+    b.header.stamp = config_.publish_clock ? ros::Time(x.time) : stamp - ros::Duration(now - x.time);
+    b.header.frame_id = config_.frame_prefix + "servo_rail";
+    b.voltage = static_cast<float>(x.voltage);
+    b.current = static_cast<float>(x.current);
+    b.charge = b.capacity = b.design_capacity = b.percentage = std::numeric_limits<float>::quiet_NaN();
+    b.power_supply_status = sensor_msgs::BatteryState::POWER_SUPPLY_STATUS_UNKNOWN;
+    b.power_supply_health = sensor_msgs::BatteryState::POWER_SUPPLY_HEALTH_UNKNOWN;
+    b.power_supply_technology = sensor_msgs::BatteryState::POWER_SUPPLY_TECHNOLOGY_UNKNOWN;
+    b.present = true;
+    meter_pub_.publish(b);
+  }
 }
 
 void MujocoFishSimNode::stepOnce() {
@@ -255,8 +367,15 @@ void MujocoFishSimNode::stepOnce() {
     applied = in_flight_.front();
     in_flight_.pop_front();
   }
+  const long contacts_before = sim_.wallContacts();
   const StepStatus st = sim_.step(applied);
   episode_start_ = false;
+  if (sim_.wallContacts() != contacts_before) {
+    const FishState s = sim_.observe();
+    ROS_WARN_THROTTLE(2.0, "mujoco_fish_sim: the fish is at the tank's %s wall (nose at %.2f, %.2f)",
+                      config_.sim_options.walls->nearestWall(Eigen::Vector2d(s.pose.x, s.pose.y)), s.pose.x,
+                      s.pose.y);
+  }
   if (!st.ok) {
     ++diverged_;
     ROS_ERROR_THROTTLE(1.0, "mujoco_fish_sim: simulation diverged (%s); reset to the start pose (%lu so far)",

@@ -90,6 +90,8 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
   p.updates_per_tick = r.intInRange("updates_per_tick", p.updates_per_tick, 0, 64);
   p.v_cap = r.inRange("v_cap", p.v_cap, 1e-9, kMax);
   p.reward_beta = r.inRange("reward_beta", p.reward_beta, 0.0, kMax);
+  p.power_meter = r.get<bool>("power_meter", p.power_meter);
+  p.power_timeout = r.inRange("power_timeout", p.power_timeout, 1e-3, 10.0);
   r.refuseIfAny();
   return p;
 }
@@ -145,6 +147,11 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   odom_sub_ = nh.subscribe("fish/odom", 10, &SacCompensatorNode::onOdom, this);
   joints_sub_ = nh.subscribe("fish/joint_states", 10, &SacCompensatorNode::onJointStates, this);
   energy_sub_ = nh.subscribe("fish/energy", 10, &SacCompensatorNode::onEnergy, this);
+  if (params_.power_meter) {
+    meter_.emplace(params_.power_timeout);
+    power_sub_ = nh.subscribe("fish/power_meter", 100, &SacCompensatorNode::onPowerMeter, this);
+    ROS_INFO("sac_compensator: the reward's power is the servo rail's, from fish/power_meter");
+  }
   target_sub_ = nh.subscribe("fish/target", 1, &SacCompensatorNode::onTarget, this);
   cpg_sub_ = nh.subscribe("fish/cpg_command", 10, &SacCompensatorNode::onCpgCommand, this);
   set_learning_srv_ = pnh.advertiseService("set_learning", &SacCompensatorNode::onSetLearning, this);
@@ -201,11 +208,19 @@ void SacCompensatorNode::onEnergy(const FishEnergy::ConstPtr& msg) {
     ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite /fish/energy dropped");
     return;
   }
-  if (!have_energy_) ROS_INFO("sac_compensator: /fish/energy is published: the reward uses each tick's mean power");
+  if (!have_energy_ && !meter_) ROS_INFO("sac_compensator: /fish/energy is published: the reward uses each tick's mean power");
   have_energy_ = true;
   energy_stamp_ = msg->header.stamp;
   tick_power_ = msg->power;
   tick_energy_ = msg->energy;
+  answerPendingIfStateArrived();
+}
+
+void SacCompensatorNode::onPowerMeter(const sensor_msgs::BatteryState::ConstPtr& msg) {
+  const std::string why = meter_->add(static_cast<std::int64_t>(msg->header.stamp.toNSec()), msg->voltage, msg->current);
+  if (!why.empty()) ROS_WARN_THROTTLE(1.0, "sac_compensator: a fish/power_meter sample is refused: %s", why.c_str());
+  // A tick needs the samples since the previous tick: a second back is plenty.
+  meter_->forgetBefore(meter_->newest() - 1000000000 - static_cast<std::int64_t>(params_.power_timeout * 1e9));
   answerPendingIfStateArrived();
 }
 
@@ -247,6 +262,12 @@ void SacCompensatorNode::answerPendingIfStateArrived() {
   const ros::Time t = pending_->header.stamp;
   if (!have_odom_ || !have_joints_ || odom_stamp_ < t || joints_stamp_ < t) return;
   if (have_energy_ && energy_stamp_ < t) return;  // the simulator publishes it: wait for it too
+  // A live meter (its newest sample within power_timeout) is waited for too: the simulator's
+  // publishes the samples up to a tick with it.
+  if (meter_ && !meter_->empty()) {
+    const std::int64_t tick = static_cast<std::int64_t>(t.toNSec()), newest = meter_->newest();
+    if (newest < tick && newest >= tick - static_cast<std::int64_t>(params_.power_timeout * 1e9)) return;
+  }
   const auto msg = pending_;
   pending_.reset();
   answer(msg);
@@ -334,6 +355,7 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
     }
     const Eigen::VectorXd action = policy->act(obs, learning_ ? false : params_.deterministic);
     if (learning_) {
+      previous_tick_ = tick;
       previous_obs_ = obs;
       previous_action_ = action;
       have_previous_ = true;
@@ -349,12 +371,23 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
 bool SacCompensatorNode::learnFromTick(const std_msgs::Header& header, const Eigen::VectorXd& obs) {
   const ros::Time tick = header.stamp;
   const CompensatorConfig& c = compensator_->config();
+  // With ~power_meter the rail's mean power over the tick; a tick the meter cannot give is not learnt.
+  std::optional<double> metered;
+  if (meter_ && have_previous_) {
+    const auto from = static_cast<std::int64_t>(previous_tick_.toNSec()), to = static_cast<std::int64_t>(tick.toNSec());
+    const PowerMeter::Energy e = meter_->energy(from, to);
+    if (e.known && to > from) metered = e.joules / (tick - previous_tick_).toSec();
+    else ROS_WARN_THROTTLE(1.0, "sac_compensator: no transition learnt: fish/power_meter: %s", e.why.c_str());
+    meter_->forgetBefore(from);
+  }
+  const bool known = !meter_ || metered.has_value();
   if (!learning_task_) {
     // No trainer's task: the reward of ~v_cap and ~reward_beta, no end of episode of its own.
-    if (have_previous_) {
+    if (have_previous_ && known) {
       // The tick's mean power from the simulator's energy integral, as in process; without
-      // /fish/energy (a real fish) the power at this instant from the joint states.
-      const double power = have_energy_ && energy_stamp_ == tick ? tick_power_ : servoPower(state_);
+      // /fish/energy (a real fish) the power at this instant from the joint states; with
+      // ~power_meter the rail's.
+      const double power = metered ? *metered : have_energy_ && energy_stamp_ == tick ? tick_power_ : servoPower(state_);
       const double reward = courseShapedReward(
           compensatorReward(state_, target_, params_.v_cap, params_.reward_beta, power), obs, c.course_weight);
       compensator_->observe(previous_obs_, previous_action_, reward, obs, false);
@@ -365,8 +398,9 @@ bool SacCompensatorNode::learnFromTick(const std_msgs::Header& header, const Eig
   // The trainer's task scores the true state (the policy saw the noisy one), its energy the
   // simulator's integral when /fish/energy is published (as the trainer's GraphEpisode).
   FishState s = state_;
-  const bool measured = have_energy_ && energy_stamp_ == tick;
-  s.energy = measured ? tick_energy_ : 0.0;
+  const bool measured = meter_ || (have_energy_ && energy_stamp_ == tick);
+  if (meter_ && metered && !isEpisodeStart(header)) metered_energy_ += *metered * (tick - previous_tick_).toSec();
+  s.energy = meter_ ? metered_energy_ : measured ? tick_energy_ : 0.0;
   if (!episode_ && !isEpisodeStart(header) && seen_marker_) {
     // A simulator marks its episodes' starts: a tick before the next one (the last ticks of an
     // episode already over, while learning was switched on) belongs to no episode. Nothing is
@@ -378,6 +412,8 @@ bool SacCompensatorNode::learnFromTick(const std_msgs::Header& header, const Eig
     episode_ = std::make_unique<GraphEpisode>(
         *learning_task_, measured ? GraphEpisode::Energy::kMeasured : GraphEpisode::Energy::kFromEfforts);
     episode_start_ = tick;
+    metered_energy_ = 0.0;
+    s.energy = meter_ ? 0.0 : s.energy;
     s.time = 0.0;
     episode_->begin(s);
     have_previous_ = false;
@@ -390,7 +426,7 @@ bool SacCompensatorNode::learnFromTick(const std_msgs::Header& header, const Eig
   s.time = secondsBetween(static_cast<std::int64_t>(tick.toNSec()), static_cast<std::int64_t>(episode_start_.toNSec()));
   if (!episode_->add(s)) return false;  // a tick stamped no later than the last one: not scored
   const TaskStep& step = episode_->lastStep();
-  if (have_previous_) {
+  if (have_previous_ && known) {
     const double reward = courseShapedReward(step.reward.reward, obs, c.course_weight);
     // Reaching the target or diverging ends the episode (no bootstrap); the time limit truncates it.
     const bool terminal = step.done && step.reason != DoneReason::kTimeLimit;

@@ -26,6 +26,7 @@
 #include <geometry_msgs/PointStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <sensor_msgs/BatteryState.h>
 #include <sensor_msgs/JointState.h>
 #include <std_srvs/SetBool.h>
 
@@ -33,6 +34,7 @@
 #include "asc_fish/FishEnergy.h"
 #include "asc_fish/JointCommand.h"
 #include "asc_fish/SetObservationNoise.h"
+#include "asc_fish/core/episode/power_meter.h"
 #include "asc_fish/SetupLearner.h"
 #include "asc_fish/core/episode/graph_episode.h"
 #include "asc_fish/core/episode/task.h"
@@ -59,6 +61,11 @@ class SacCompensatorNode {
     int updates_per_tick = 1;
     double v_cap = 0.22;            // m/s, eq. 7's v_o (as config/task*.yaml)
     double reward_beta = 0.05;      // eq. 7's beta, 1/(m/s) per W
+    // ~power_meter: the reward's power is the servo rail's meter (fish/power_meter), its energy
+    // over the tick [previous tick, this tick] (PowerMeter) divided by the tick's length, as the
+    // trainer's energy_source power scores the episode. ~power_timeout: the PowerMeter's, s.
+    bool power_meter = false;
+    double power_timeout = 0.1;
   };
 
   // Reads and validates every parameter from the private handle. Throws std::invalid_argument
@@ -126,7 +133,13 @@ class SacCompensatorNode {
   bool have_energy_ = false;
   ros::Time energy_stamp_;
   double tick_power_ = 0.0;
+  // ~power_meter: the rail's samples, the stamp of the tick previous_obs_ is of.
+  void onPowerMeter(const sensor_msgs::BatteryState::ConstPtr& msg);
+  std::optional<PowerMeter> meter_;
+  ros::Time previous_tick_;
+  ros::Subscriber power_sub_;
   double tick_energy_ = 0.0;  // /fish/energy's energy since the reset, at energy_stamp_
+  double metered_energy_ = 0.0;  // ~power_meter with a trainer's task: the rail's since the episode's start
   asc_fish::JointCommand::ConstPtr pending_;  // a tick waiting for its state (wait_for_state)
   Eigen::Vector2d target_ = Eigen::Vector2d::Zero();
 
