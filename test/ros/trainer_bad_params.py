@@ -61,16 +61,23 @@ class TrainerBadParams(unittest.TestCase):
         self.assert_refused(["randomisation", "/no/such/randomisation.yaml"],
                             randomisation="/no/such/randomisation.yaml")
 
-    def test_course_observation_with_the_graph_backend(self):
-        # The graph's sac_compensator learns on config/sac.yaml: a course config would be trained
-        # as a heading one without this refusal.
-        with open(os.path.join(HERE, "trainer_tiny.yaml")) as f:
-            tiny = f.read()
-        self.assertIn("compensator: {", tiny)
+    def test_a_task_whose_train_config_is_missing(self):
+        # ~train_config unset: the task's train_config is the default, and a task naming a file
+        # that is not there is refused naming the task and its key.
+        with open(trainer_proc.TASK) as f:
+            task = f.read()
         with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
-            f.write(tiny.replace("compensator: {", "compensator: {observation: course, ", 1))
-        self.assert_refused(["train_config", "compensator.observation course", "inproc"], backend="graph",
-                            train_config=f.name)
+            f.write(task + "train_config: no_such_train_config.yaml\n")
+        self.assert_refused(["task", f.name, "key 'train_config' = 'no_such_train_config.yaml': no such file"],
+                            task=f.name, train_config=None)
+
+    def test_the_task_names_the_default_train_config(self):
+        # ~train_config unset: config/task1.yaml's train_config (train_track_prior.yaml: 834 training
+        # episodes, 7 phases), with the graph backend too; it then waits for the graph, which is not up.
+        task1 = os.path.join(HERE, "..", "..", "config", "task1.yaml")
+        rc, out = trainer_proc.run(30, **self.good(task=task1, train_config=None, backend="graph", service_wait="1.0"))
+        self.assertEqual(rc, 1, out)
+        self.assertIn("backend graph, task task1, 7 phases, 834 training episodes planned", out)
 
     def test_a_tank_that_does_not_hold_the_task(self):
         # The target (0.5, 0) is 0.1 m from x_max: not inside with the 0.2 m margin. Both are named.
