@@ -60,6 +60,9 @@
     <!-- Answer each tick with the state of that tick, whatever order the messages arrive in. On the
          real fish the tracker's stamps are not the driver's: the newest fresh state is used. -->
     <param name="wait_for_state" value="$(eval driver == 'sim')"/>
+    <!-- tracker_odom's estimate is about 0.1 s behind the tick (its delay plus the tracker's
+         latency): with the default 0.1 s every tick would find the pose stale and compensate zero. -->
+    <param if="$(eval driver == 'maestro' and tracker != 'odom')" name="input_timeout" value="0.25"/>
   </node>
 
   <node pkg="asc_fish" type="servo_mux" name="servo_mux" output="screen" required="true">
