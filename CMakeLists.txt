@@ -41,6 +41,22 @@ string(REPLACE ";" " " ASC_FISH_ARCH_FLAGS_EXPORT "${ASC_FISH_ARCH_FLAGS}")
 # ASC_FISH_CORE_ONLY builds the ROS-free core, its tests and benchmarks with plain CMake:
 #   cmake -S . -B build -DASC_FISH_CORE_ONLY=ON && cmake --build build && ctest --test-dir build
 option(ASC_FISH_CORE_ONLY "Build only the ROS-free core library, its tests and benchmarks" OFF)
+# ASC_FISH_SANITIZE instruments the core and its tests (docs/testing.md; bin/run_sanitized builds it
+# in its own directory): ON means address,undefined, or give GCC's list (e.g. "address" or
+# "undefined"). Core-only, because MuJoCo's and ROS's libraries are not instrumented: a ROS node
+# would mix instrumented and plain code and report false findings.
+set(ASC_FISH_SANITIZE "" CACHE STRING "Sanitizers for the core build (ON = address,undefined); needs ASC_FISH_CORE_ONLY")
+if(ASC_FISH_SANITIZE)
+  if(NOT ASC_FISH_CORE_ONLY)
+    message(FATAL_ERROR "ASC_FISH_SANITIZE needs -DASC_FISH_CORE_ONLY=ON (ROS's libraries are not instrumented)")
+  endif()
+  if(ASC_FISH_SANITIZE STREQUAL "ON")
+    set(ASC_FISH_SANITIZE "address,undefined")
+  endif()
+  # -fno-sanitize-recover: an undefined-behaviour finding fails the test instead of scrolling past.
+  add_compile_options(-fsanitize=${ASC_FISH_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${ASC_FISH_SANITIZE})
+endif()
 
 find_package(Eigen3 REQUIRED)
 find_package(mujoco REQUIRED)
@@ -128,7 +144,8 @@ if(ASC_FISH_CORE_ONLY)
     endif()
     add_test(NAME ${test_name} COMMAND ${test_name})
   endforeach()
-  if(benchmark_FOUND)
+  # An instrumented benchmark measures the sanitizer, not the code.
+  if(benchmark_FOUND AND NOT ASC_FISH_SANITIZE)
     foreach(bench_src ${ASC_FISH_BENCHES})
       get_filename_component(bench_name ${bench_src} NAME_WE)
       add_executable(${bench_name} ${bench_src})
