@@ -1,9 +1,10 @@
 # servo_mux parameters (see docs/servo.md for types, defaults and ranges).
 trigger: cpg                 # cpg: one output per CPG command, stamped like it (lockstep); timer: fixed rate
-rate: 50.0                   # Hz, trigger timer only
+rate: 50.0                   # Hz, the control rate (sim.yaml's control_period 0.02 s): trigger timer's ticks;
+                             # trigger cpg: the mux's own ticks while the CPG is silent. No command moves
+                             # more than max_speed / rate from the previous one.
 wait_for_compensation: true  # trigger cpg: hold the tick until the compensation of the same stamp arrives
 compensation_wait: 0.05      # s (wall clock) to hold it at most; then the CPG alone (counted)
-watchdog_rate: 20.0          # Hz (wall clock): ticks when CPG commands stop, to reach the safe pose
 compensation_limit: 0.03     # K_l, rad: the paper's 0.01..0.03
 cpg_timeout: 0.1             # s: older CPG command -> safe pose
 compensation_timeout: 0.1    # s: older compensation -> zero

@@ -30,6 +30,7 @@ bool readServoDriverParams(const ros::NodeHandle& pnh, ServoDriverParams* params
   ServoMuxConfig& g = p.guard;
   g.limits = readJointLimits(r);
   g.compensation_limit = 0.0;  // the driver has no compensation input
+  g.period = 1.0 / p.rate;     // it ticks on its own timer: one step per tick at the rated speed
   g.cpg_timeout = r.number("command_timeout", 0.2, 0.0, 10.0, true);
   g.safe_pose = r.joints("safe_pose", g.safe_pose, -kJointLimit, kJointLimit);
   const std::string action = r.text("timeout_action", "safe_pose", {"safe_pose", "hold"});

@@ -15,7 +15,6 @@ bool readServoMuxNodeParams(const ros::NodeHandle& pnh, ServoMuxNodeParams* para
   p.rate = r.number("rate", p.rate, 0.0, 1000.0, true);
   p.wait_for_compensation = r.flag("wait_for_compensation", p.wait_for_compensation);
   p.compensation_wait = r.number("compensation_wait", p.compensation_wait, 0.0, 1.0, true);
-  p.watchdog_rate = r.number("watchdog_rate", p.watchdog_rate, 0.0, 1000.0, true);
   p.diagnostics_period = r.number("diagnostics_period", p.diagnostics_period, 0.0, 60.0, true);
 
   ServoMuxConfig& m = p.mux;
@@ -28,6 +27,7 @@ bool readServoMuxNodeParams(const ros::NodeHandle& pnh, ServoMuxNodeParams* para
   m.cpg_timeout_action = action == "hold" ? ServoMuxConfig::TimeoutAction::kHold
                                           : ServoMuxConfig::TimeoutAction::kSafePose;
   m.restart_on_clock_jump = r.flag("restart_on_clock_jump", m.restart_on_clock_jump);
+  m.period = 1.0 / p.rate;
   if (r.ok()) {
     const std::string err = m.validate();
     if (!err.empty()) r.fail("parameters of " + pnh.getNamespace() + ": " + err);
@@ -60,8 +60,9 @@ void ServoMuxNode::init() {
   if (params_.trigger == ServoMuxNodeParams::Trigger::kTimer) {
     timer_ = nh_.createTimer(ros::Duration(1.0 / params_.rate), &ServoMuxNode::onTimer, this);
   } else {
-    watchdog_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / params_.watchdog_rate),
-                                          &ServoMuxNode::onWatchdog, this);
+    // Wall clock: it must run when ROS time does not come from the CPG's ticks; it ticks only when
+    // the core says ROS time went on without them (ServoMux::ownTickDue).
+    watchdog_timer_ = nh_.createWallTimer(ros::WallDuration(params_.mux.period), &ServoMuxNode::onWatchdog, this);
     wait_timer_ = nh_.createWallTimer(ros::WallDuration(params_.compensation_wait),
                                       &ServoMuxNode::onWaitExpired, this, true, false);
   }
@@ -93,6 +94,8 @@ void ServoMuxNode::onCpg(const JointCommand::ConstPtr& msg) {
   // A refused command with a usable stamp still marks a tick (computed from the last good command,
   // or the safe pose once that is stale), so a lockstep simulator never stalls on a bad message.
   if (reason == RejectReason::kBadStamp) return;
+  // Computed before the mux's last own tick (the CPG coming back): the next own tick takes it.
+  if (!mux_->triggerTickDue(stamp)) return;
   flushPending();
   if (!params_.wait_for_compensation || mux_->hasCompensationFor(stamp)) {
     tick(msg->header.stamp);
@@ -147,18 +150,17 @@ void ServoMuxNode::onWaitExpired(const ros::WallTimerEvent&) {
 void ServoMuxNode::onTimer(const ros::TimerEvent&) { tick(ros::Time::now()); }
 
 void ServoMuxNode::onWatchdog(const ros::WallTimerEvent&) {
-  // Only after a first tick: before the CPG ever spoke there is nothing to guard, and a command
-  // published then would be taken by a lockstep simulator as the command of its current tick.
-  if (!last_tick_ || pending_) return;
+  // The core never asks for an own tick before the first tick (before the CPG ever spoke there is
+  // nothing to guard, and a lockstep simulator would take such a command as its tick's) nor while
+  // CPG commands keep ROS time within cpg_timeout of the last tick (ServoMux::ownTickDue).
+  if (pending_) return;
   const ros::Time now = ros::Time::now();
-  if ((now - *last_tick_).toSec() <= params_.mux.cpg_timeout) return;
-  ++watchdog_ticks_;
-  tick(now);
+  if (!mux_->ownTickDue(now.toSec())) return;
+  tick(now, true);
 }
 
-void ServoMuxNode::tick(const ros::Time& stamp) {
-  const MuxOutput out = mux_->update(stamp.toSec());
-  last_tick_ = stamp;
+void ServoMuxNode::tick(const ros::Time& stamp, bool own) {
+  const MuxOutput out = own ? mux_->ownTick(stamp.toSec()) : mux_->update(stamp.toSec());
   if (out.mode != last_mode_) {
     if (out.mode == MuxMode::kSafePose || out.mode == MuxMode::kHold) {
       ROS_WARN("servo_mux: no fresh CPG command: %s", muxModeName(out.mode));
@@ -206,7 +208,7 @@ void ServoMuxNode::onDiagnostics(const ros::WallTimerEvent&) {
   add("cpg_timeouts", std::to_string(c.cpg_timeouts));
   add("compensation_timeouts", std::to_string(c.compensation_timeouts));
   add("compensation_wait_expired", std::to_string(wait_expired_));
-  add("watchdog_ticks", std::to_string(watchdog_ticks_));
+  add("watchdog_ticks", std::to_string(c.own_ticks));
   add("clock_jumps", std::to_string(c.clock_jumps));
   add("episode_restarts", std::to_string(episode_restarts_));
   add("bad_ticks", std::to_string(c.bad_ticks));

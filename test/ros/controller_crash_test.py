@@ -4,7 +4,10 @@
 The test starts `roslaunch asc_fish run.launch` itself (driver:=sim, or driver:=maestro against the
 emulated Maestro with a stand-in tracker), records every servo command, kills sac_compensator and
 then cpg_global with SIGKILL, and checks, tick by tick: every command finite, inside the joint
-limits and never faster than the rated speed (also while the graph shuts down); the mux's modes on
+limits, never faster than the rated speed over the time since the previous one, and never more than
+max_speed / rate (one control period's worth) from the previous one on any joint (also while the
+graph shuts down); while the CPG is dead the mux ramps to the safe pose on its own ticks, reaches it
+and keeps publishing (no gap in the command stamps longer than GAP_LIMIT); the mux's modes on
 /diagnostics (normal -> cpg_only -> normal, normal -> safe_pose -> normal); swimming resumed within
 2 s of each respawn.
 """
@@ -36,6 +39,13 @@ MUX = yaml.safe_load(open(os.path.join(ROOT, "config", "servo_mux.yaml")))
 LIMIT = MUX["upper_limits"][0]
 MAX_SPEED = MUX["max_speed"][0]
 MAX_DT = MUX["max_dt"]
+PERIOD = 1.0 / MUX["rate"]
+MAX_STEP = MAX_SPEED * PERIOD  # rad: the most one command may move from the previous one
+# Longest silence between commands (in their stamps) while the CPG is dead: its timeout until the
+# mux notices, then one own tick a period. The slack of 5 periods (0.1 s) is for a loaded machine,
+# where the mux's wall-clock timer can fire late while the simulator's time runs on; without the
+# mux's own ticks the silence lasted until the respawned CPG spoke (2.5 s was seen).
+GAP_LIMIT = MUX["cpg_timeout"] + 5 * PERIOD
 RESUME_WITHIN = 2.0  # s after the respawned node's first message
 
 
@@ -177,12 +187,14 @@ class ControllerCrash(unittest.TestCase):
             node, degraded_mode, t_back - t_kill, resumed))
         self.assertLessEqual(resumed, RESUME_WITHIN)
         self.assertNotEqual(node_pid(node), pid)
+        return t_kill, t_back
 
     def check_commands(self):
         with self.rec.lock:
             servo = list(self.rec.servo)
         self.assertGreater(len(servo), 100)
-        violations = 0
+        violations = step_violations = 0
+        largest_step = 0.0
         for k, (stamp, q, _) in enumerate(servo):
             self.assertEqual(len(q), 4)
             for v in q:
@@ -191,15 +203,38 @@ class ControllerCrash(unittest.TestCase):
             if k:
                 dt = stamp - servo[k - 1][0]
                 step = max(abs(a - b) for a, b in zip(q, servo[k - 1][1]))
+                largest_step = max(largest_step, step)
                 if dt >= 0 and step > MAX_SPEED * min(dt, MAX_DT) + 1e-9:
                     violations += 1
-        print("servo commands: %d, rate-limit violations: %d" % (len(servo), violations))
+                if step > MAX_STEP + 1e-9:
+                    step_violations += 1
+        print("servo commands: %d, rate-limit violations: %d, largest step %.4f rad (limit %.4f), "
+              "steps over the limit: %d" % (len(servo), violations, largest_step, MAX_STEP, step_violations))
         self.assertEqual(violations, 0)
+        self.assertEqual(step_violations, 0)
+
+    def check_cpg_loss(self, t_kill, t_back):
+        """Between the kill and the respawned CPG's first command: commands keep coming, the ramp
+        reaches the safe pose (config: all zeros) and holds it."""
+        with self.rec.lock:
+            servo = list(self.rec.servo)
+        before = [c for c in servo if c[2] < t_kill]
+        dead = [c for c in servo if t_kill <= c[2] < t_back]
+        self.assertTrue(before and dead, "no commands around the CPG's death")
+        stamps = [before[-1][0]] + [c[0] for c in dead]
+        gaps = [b - a for a, b in zip(stamps, stamps[1:])]
+        safe = [c for c in dead if max(abs(v) for v in c[1]) < 1e-9]
+        print("CPG dead %.2f s: %d commands, longest gap %.3f s (limit %.3f), at the safe pose from command %d" % (
+            t_back - t_kill, len(dead), max(gaps), GAP_LIMIT, len(dead) - len(safe)))
+        self.assertLessEqual(max(gaps), GAP_LIMIT)
+        self.assertTrue(safe, "the safe pose was never reached while the CPG was dead")
+        self.assertLess(max(abs(v) for v in dead[-1][1]), 1e-9, "the safe pose was not held")
 
     def test_kill_controllers(self):
         self.wait_for("swimming at the start", self.swimming, 60.0)
         self.kill_and_recover("/sac_compensator", "cpg_only", self.rec.comp)
-        self.kill_and_recover("/cpg_global", "safe_pose", self.rec.cpg)
+        t_kill, t_back = self.kill_and_recover("/cpg_global", "safe_pose", self.rec.cpg)
+        self.check_cpg_loss(t_kill, t_back)
         modes = [m for _, m in self.rec.modes]
         print("mode sequence:", modes)
         self.assertEqual(modes[-5:], ["normal", "cpg_only", "normal", "safe_pose", "normal"])

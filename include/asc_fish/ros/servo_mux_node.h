@@ -3,7 +3,9 @@
 // asc_fish/JointCommand) and fish/estop (std_msgs/Bool); publishes fish/servo_command on the control
 // tick and /diagnostics. The control tick is either each CPG command (trigger "cpg": the output is
 // stamped with the command's stamp, what the lockstep simulator waits for) or a fixed-rate timer
-// (trigger "timer"). All logic is in ServoMux.
+// (trigger "timer"). With trigger "cpg", when CPG commands stop the node ticks on its own at the
+// control rate (ServoMux::ownTickDue), so the servos ramp to the safe pose and commands keep
+// coming. All logic is in ServoMux.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
@@ -20,10 +22,9 @@ struct ServoMuxNodeParams {
   enum class Trigger { kCpg, kTimer };
   ServoMuxConfig mux;
   Trigger trigger = Trigger::kCpg;
-  double rate = 50.0;                 // Hz, trigger timer
+  double rate = 50.0;                 // Hz, the control rate: trigger timer's ticks; trigger cpg: own ticks while the CPG is silent
   bool wait_for_compensation = false; // trigger cpg: hold the tick for the same-stamp compensation
   double compensation_wait = 0.02;    // s (wall clock), how long to hold it at most
-  double watchdog_rate = 20.0;        // Hz (wall clock), trigger cpg: ticks when CPG commands stop
   double diagnostics_period = 1.0;    // s (wall clock)
 };
 
@@ -47,7 +48,7 @@ class ServoMuxNode {
   void onWatchdog(const ros::WallTimerEvent&);
   void onWaitExpired(const ros::WallTimerEvent&);
   void onDiagnostics(const ros::WallTimerEvent&);
-  void tick(const ros::Time& stamp);
+  void tick(const ros::Time& stamp, bool own = false);
   void flushPending();
   void warnReject(const char* topic, RejectReason reason);
 
@@ -60,10 +61,8 @@ class ServoMuxNode {
   ros::WallTimer watchdog_timer_, wait_timer_, diag_timer_;
   JointCommand out_;
   std::optional<ros::Time> pending_;  // a CPG tick waiting for its compensation
-  std::optional<ros::Time> last_tick_;
   MuxMode last_mode_ = MuxMode::kSafePose;
   std::uint64_t wait_expired_ = 0;
-  std::uint64_t watchdog_ticks_ = 0;
   std::uint64_t episode_restarts_ = 0;
 };
 

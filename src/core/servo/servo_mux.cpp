@@ -1,5 +1,6 @@
 #include "asc_fish/core/servo/servo_mux.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -16,6 +17,8 @@ std::string ServoMuxConfig::validate() const {
     err << "cpg_timeout must be finite and > 0 s, got " << cpg_timeout;
   } else if (!std::isfinite(compensation_timeout) || compensation_timeout <= 0.0) {
     err << "compensation_timeout must be finite and > 0 s, got " << compensation_timeout;
+  } else if (!std::isfinite(period) || period <= 0.0) {
+    err << "period must be finite and > 0 s, got " << period;
   } else {
     for (int j = 0; j < kNumJoints; ++j) {
       if (!std::isfinite(safe_pose[j]) || safe_pose[j] < limits.lower[j] ||
@@ -104,14 +107,31 @@ void ServoMux::reset(const JointVector& position) {
   inputs_ = {};
   has_last_tick_ = false;
   last_tick_ = 0.0;
+  last_tick_own_ = false;
+  own_ticking_ = false;
 }
 
-MuxOutput ServoMux::update(double now) {
+bool ServoMux::ownTickDue(double now) const {
+  if (!has_last_tick_ || !std::isfinite(now)) return false;
+  const double since = now - last_tick_;
+  return own_ticking_ ? since >= 0.5 * config_.period : since > config_.cpg_timeout;
+}
+
+bool ServoMux::triggerTickDue(double stamp) const {
+  return !last_tick_own_ || !has_last_tick_ || stamp > last_tick_;
+}
+
+MuxOutput ServoMux::update(double now) { return tick(now, false); }
+
+MuxOutput ServoMux::ownTick(double now) { return tick(now, true); }
+
+MuxOutput ServoMux::tick(double now, bool own) {
   if (!std::isfinite(now)) {
     ++counters_.bad_ticks;
     return MuxOutput{limiter_.position(), mode_};
   }
   ++counters_.ticks;
+  if (own) ++counters_.own_ticks;
   double dt = has_last_tick_ ? now - last_tick_ : 0.0;
   if (dt < 0.0) {
     ++counters_.clock_jumps;
@@ -127,6 +147,8 @@ MuxOutput ServoMux::update(double now) {
   const bool cpg_fresh = fresh(cpg, now, config_.cpg_timeout, &counters_.cpg_timeouts);
   const bool comp_fresh =
       fresh(comp, now, config_.compensation_timeout, &counters_.compensation_timeouts);
+  last_tick_own_ = own;
+  own_ticking_ = own && !cpg_fresh;
 
   JointVector target;
   if (estop_) {
@@ -144,7 +166,7 @@ MuxOutput ServoMux::update(double now) {
     mode_ = MuxMode::kCpgOnly;
     target = cpg.value;
   }
-  return MuxOutput{limiter_.step(target, dt), mode_};
+  return MuxOutput{limiter_.step(target, std::min(dt, config_.period)), mode_};
 }
 
 }  // namespace asc_fish

@@ -55,6 +55,10 @@ ServoMuxConfig servoMuxConfigFromYaml(const YAML::Node& node, const std::string&
   readNumber(node, "cpg_timeout", origin, &c.cpg_timeout);
   readNumber(node, "compensation_timeout", origin, &c.compensation_timeout);
   readNumber(node, "max_dt", origin, &c.limits.max_dt);
+  double rate = 1.0 / c.period;
+  readNumber(node, "rate", origin, &rate);
+  if (!(rate > 0.0)) refuse(origin, "rate", "must be > 0 Hz");
+  c.period = 1.0 / rate;
   readJoints(node, "safe_pose", origin, &c.safe_pose);
   readJoints(node, "lower_limits", origin, &c.limits.lower);
   readJoints(node, "upper_limits", origin, &c.limits.upper);

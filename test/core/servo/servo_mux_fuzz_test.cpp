@@ -1,6 +1,7 @@
 // Randomised abuse of ServoMux: malformed and extreme inputs, erratic clocks, e-stop toggling.
 // Whatever comes in, every output must be finite, inside the joint limits, and within the rated-speed
-// step of the previous output; e-stop must always win; compensation must never add more than K_l.
+// step of the previous output (max_speed * min(dt, max_dt, period), own ticks included); e-stop must
+// always win; compensation must never add more than K_l.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -89,6 +90,7 @@ class Fuzzer {
       c.safe_pose[j] = uniform(lo, hi);
     }
     c.limits.max_dt = uniform(0.02, 0.2);
+    c.period = uniform(0.005, 0.1);
     c.compensation_limit = uniform(0.0, 0.05);
     c.cpg_timeout = uniform(0.02, 0.5);
     c.compensation_timeout = uniform(0.02, 0.5);
@@ -105,7 +107,7 @@ TEST(ServoMuxFuzz, NoOutputEverLeavesLimitsExceedsRateOrIsNotFinite) {
   constexpr int kConfigs = 20;
   constexpr int kOpsPerConfig = 10000;
   Fuzzer f(20240611);
-  long inputs = 0, rejected = 0, ticks = 0;
+  long inputs = 0, rejected = 0, ticks = 0, own_ticks = 0;
   for (int k = 0; k < kConfigs; ++k) {
     const ServoMuxConfig c = f.config();
     ServoMux mux(c);
@@ -135,7 +137,10 @@ TEST(ServoMuxFuzz, NoOutputEverLeavesLimitsExceedsRateOrIsNotFinite) {
         continue;
       }
       const double t = f.nextTime(now);
-      const MuxOutput out = mux.update(t);
+      // Some ticks are the caller's own (as the node's timer makes them) when the mux says one is due.
+      const bool own = f.pick(2) == 0 && mux.ownTickDue(t);
+      if (own) ++own_ticks;
+      const MuxOutput out = own ? mux.ownTick(t) : mux.update(t);
       ++ticks;
       // dt the limiter may use: time since the previous finite tick, 0 when going backwards.
       double dt = 0.0;
@@ -144,7 +149,7 @@ TEST(ServoMuxFuzz, NoOutputEverLeavesLimitsExceedsRateOrIsNotFinite) {
         last_tick = t;
         now = t;
       }
-      const double dt_used = std::min(dt, c.limits.max_dt);
+      const double dt_used = std::min({dt, c.limits.max_dt, c.period});
       for (int j = 0; j < kNumJoints; ++j) {
         const double q = out.position[j];
         ASSERT_TRUE(std::isfinite(q)) << "config " << k << " op " << op;
@@ -174,6 +179,7 @@ TEST(ServoMuxFuzz, NoOutputEverLeavesLimitsExceedsRateOrIsNotFinite) {
   EXPECT_GT(rejected, inputs / 5);
   EXPECT_LT(rejected, inputs * 9 / 10);
   EXPECT_GT(ticks, 50000);
+  EXPECT_GT(own_ticks, 1000);
 }
 
 TEST(ServoMuxFuzz, RestartOnClockJumpLandsExactlyOnTheSafePose) {

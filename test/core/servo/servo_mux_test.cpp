@@ -88,15 +88,34 @@ TEST(ServoMux, ChangePerTickIsLimitedByTheRatedSpeed) {
   EXPECT_NEAR(mux.update(0.04).position[0], 0.04, 1e-12);
 }
 
-TEST(ServoMux, LongGapBetweenTicksStillMovesOnlyMaxDtWorth) {
+TEST(ServoMux, LongGapBetweenTicksStillMovesOnlyOneStep) {
   ServoMuxConfig c = fastConfig();
   c.limits.max_speed = JointVector::Constant(1.0);
   c.limits.max_dt = 0.1;
+  c.period = 0.05;
   c.cpg_timeout = 100.0;
   ServoMux mux(c);
   mux.update(0.0);
   ASSERT_FALSE(mux.submitCpg(kNames, {0.8, 0.8, 0.8, 0.8}, 10.0));
-  EXPECT_NEAR(mux.update(10.0).position[0], 0.1, 1e-12);
+  EXPECT_NEAR(mux.update(10.0).position[0], 0.05, 1e-12);  // one period's worth
+  c.period = 1.0;  // a period longer than max_dt: max_dt bounds it
+  ServoMux slow(c);
+  slow.update(0.0);
+  ASSERT_FALSE(slow.submitCpg(kNames, {0.8, 0.8, 0.8, 0.8}, 10.0));
+  EXPECT_NEAR(slow.update(10.0).position[0], 0.1, 1e-12);
+}
+
+TEST(ServoMux, ALateTickAfterTheCpgFellSilentMovesOnlyOnePeriodsWorth) {
+  // What the node once did: its first tick 0.16 s after the CPG's last went (almost) all the way
+  // to the safe pose in one message.
+  ServoMuxConfig c;  // max_speed 6 rad/s, period 0.02 s: 0.12 rad per command at most
+  ServoMux mux(c);
+  mux.reset(JointVector::Constant(0.5));
+  ASSERT_FALSE(mux.submitCpg(kNames, {0.5, 0.5, 0.5, 0.5}, 1.0));
+  mux.update(1.0);
+  const MuxOutput out = mux.ownTick(1.16);
+  EXPECT_EQ(out.mode, MuxMode::kSafePose);
+  EXPECT_NEAR(out.position[0], 0.5 - 6.0 * 0.02, 1e-12);
 }
 
 TEST(ServoMux, StaleCompensationCountsAsZero) {
@@ -114,6 +133,7 @@ TEST(ServoMux, StaleCompensationCountsAsZero) {
 TEST(ServoMux, StaleCpgGoesToSafePoseAtRatedSpeed) {
   ServoMuxConfig c = fastConfig();
   c.limits.max_speed = JointVector::Constant(1.0);
+  c.period = 0.05;  // the ticks below
   c.safe_pose = JointVector(0.1, 0.0, 0.0, -0.1);
   ServoMux mux(c);
   mux.reset(JointVector::Constant(0.5));
@@ -285,6 +305,11 @@ TEST(ServoMuxConfig, BadValuesAreRefusedWithTheirName) {
   c = ServoMuxConfig{};
   c.limits.max_dt = -1.0;
   refused(c, "max_dt");
+  c = ServoMuxConfig{};
+  c.period = 0.0;
+  refused(c, "period");
+  c.period = std::numeric_limits<double>::quiet_NaN();
+  refused(c, "period");
 }
 
 }  // namespace

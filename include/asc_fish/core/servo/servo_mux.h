@@ -11,6 +11,16 @@
 //    safe pose at the rated speed (or holds where it is, if cpg_timeout_action is kHold);
 //  - the window is symmetric so that a command stamped far in the future cannot stay fresh forever.
 // The e-stop overrides everything: the output goes to the safe pose and stays there until released.
+//
+// Steps: no output moves more than max_speed * min(dt, max_dt, period) from the previous one
+// (dt = time since the previous tick), so each is within max_speed * period however late it comes.
+// Own ticks: a tick normally follows each CPG command (update(stamp)). When the CPG falls silent the
+// caller keeps ticking on its own (ownTick(now)) as ownTickDue(now) says: the first once the last
+// tick is older than cpg_timeout, then one every period while the CPG stays lost, so the output
+// ramps to the safe pose (or holds) one step per period and keeps coming; a CPG command stamped
+// after the last own tick takes the ticking back (triggerTickDue), and the ramp goes back up the
+// same way. While the CPG is alive, time between ticks is never longer than cpg_timeout, so a
+// caller whose clock stands still between ticks (lockstep simulation) never gets an own tick.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -32,6 +42,9 @@ struct ServoMuxConfig {
   double compensation_timeout = 0.1; // s
   JointVector safe_pose = JointVector::Zero();  // rad, inside the limits
   TimeoutAction cpg_timeout_action = TimeoutAction::kSafePose;
+  // s, the control period (the servo_mux node's 1 / rate; config/sim.yaml's control_period): the
+  // largest step is max_speed * period, and own ticks come once per period.
+  double period = 0.02;
   // When time goes backwards (a simulation reset), start over as if just constructed: inputs
   // dropped, output at the safe pose, no rate limit on that jump. Off: keep the output and treat the
   // tick as dt = 0 (what a real fish wants if its clock is ever stepped back).
@@ -61,6 +74,7 @@ struct MuxCounters {
   std::uint64_t ticks = 0;
   std::uint64_t bad_ticks = 0;    // update() with a non-finite time: output held
   std::uint64_t clock_jumps = 0;  // update() earlier than the previous one
+  std::uint64_t own_ticks = 0;    // ownTick() calls with a finite time
 
   std::uint64_t totalRejects(InputSource source) const;
 };
@@ -86,8 +100,21 @@ class ServoMux {
   void setEstop(bool engaged) { estop_ = engaged; }
   bool estop() const { return estop_; }
 
-  // One control tick at time `now` (s): the command to send.
+  // One control tick at time `now` (s), triggered by a CPG command: the command to send.
   MuxOutput update(double now);
+
+  // Own ticks, while the CPG is silent (see the top of this file). ownTickDue: the last tick is
+  // older than cpg_timeout, or the last tick was an own tick that found the CPG lost and is at least
+  // half a period old (the caller's timer runs at the period; half absorbs its jitter). Never
+  // before the first tick. ownTick: one tick at `now`, as update(), that keeps the ticking on its
+  // own while the CPG command is stale.
+  bool ownTickDue(double now) const;
+  MuxOutput ownTick(double now);
+  // False for a CPG command stamped at or before the last tick when that was an own tick (computed
+  // before the mux ticked on its own: ticking at its stamp would step back in time, a clock jump);
+  // it is submitted all the same, and the next tick uses it.
+  bool triggerTickDue(double stamp) const;
+  bool ownTicking() const { return own_ticking_; }
 
   // True when the compensation held is stamped exactly `stamp` (the tick it was computed for).
   bool hasCompensationFor(double stamp) const;
@@ -107,6 +134,7 @@ class ServoMux {
     bool was_fresh = false;
   };
   bool fresh(Input& input, double now, double timeout, std::uint64_t* timeouts);
+  MuxOutput tick(double now, bool own);
 
   ServoMuxConfig config_;
   RateLimiter limiter_;
@@ -114,6 +142,8 @@ class ServoMux {
   bool estop_ = false;
   bool has_last_tick_ = false;
   double last_tick_ = 0.0;
+  bool last_tick_own_ = false;
+  bool own_ticking_ = false;  // the last tick was an own tick that found the CPG command stale
   MuxMode mode_ = MuxMode::kSafePose;
   MuxCounters counters_;
 };
