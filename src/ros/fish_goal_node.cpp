@@ -89,15 +89,7 @@ FishGoalConfig FishGoalNode::readConfig(const ros::NodeHandle& pnh) {
       r.fail(has_path ? "path" : (task.empty() ? "path_dir" : "task"), e.what());
     }
   }
-  // roscpp reads a double into an int rounded (1.5 would be 2 retries): refuse it instead.
-  XmlRpc::XmlRpcValue retries;
-  if (pnh.getParam("retries", retries) && retries.getType() == XmlRpc::XmlRpcValue::TypeDouble) {
-    std::ostringstream v;
-    v << static_cast<double>(retries);
-    r.reject("retries", "= " + v.str() + " is not a whole number");
-  } else {
-    c.retries = r.intInRange("retries", c.retries, 0, 10);
-  }
+  c.retries = r.intInRange("retries", c.retries, 0, 10);
   c.frame_id = r.get<std::string>("frame_id", c.frame_id);
   if (c.frame_id.empty()) r.fail("frame_id", "is empty");
   r.refuseIfAny();

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "asc_fish/ros/param_reader.h"
+
 namespace asc_fish {
 
 std::string ServoParamReader::describe(const std::string& name) const {
@@ -19,6 +21,12 @@ std::string ServoParamReader::describe(const std::string& name) const {
 
 void ServoParamReader::fail(const std::string& name, const std::string& why) {
   errors_.add(name, "parameter " + describe(name) + ": " + why);
+}
+
+bool ServoParamReader::refusedAsDouble(const std::string& name, bool list) {
+  const std::string why = integerTypeProblem(pnh_, name, list);
+  if (!why.empty()) errors_.add(name, "parameter " + pnh_.resolveName(name) + " " + why);
+  return !why.empty();
 }
 
 void ServoParamReader::fail(const std::string& message) {
@@ -40,6 +48,7 @@ double ServoParamReader::number(const std::string& name, double def, double lo, 
 
 int ServoParamReader::integer(const std::string& name, int def, int lo, int hi) {
   if (!pnh_.hasParam(name)) return def;
+  if (refusedAsDouble(name, false)) return def;
   int v = def;
   if (!pnh_.getParam(name, v) || v < lo || v > hi) {
     fail(name, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
@@ -100,7 +109,7 @@ JointVector ServoParamReader::joints(const std::string& name, const JointVector&
 
 std::vector<int> ServoParamReader::integers(const std::string& name, const std::vector<int>& def,
                                             int lo, int hi) {
-  if (!pnh_.hasParam(name)) return def;
+  if (!pnh_.hasParam(name) || refusedAsDouble(name, true)) return def;
   std::vector<int> v;
   const std::string why = "must be a list of " + std::to_string(def.size()) + " integers in [" +
                           std::to_string(lo) + ", " + std::to_string(hi) + "]";

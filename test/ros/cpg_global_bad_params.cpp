@@ -61,6 +61,9 @@ TEST(CpgGlobalBadParams, RefusesBadRateTriggerSigma) {
   expectRefused("cpg_rate_text", file + " _control_rate:=fast", "control_rate has the wrong type");
   expectRefused("cpg_seed_text", file + " _exploration_seed:=abc", "exploration_seed has the wrong type");
   expectRefused("cpg_bad_wait", file + " _file_wait:=-1.0", "file_wait = -1");
+  // A double for an int is refused, not rounded (1.5 would have been seed 2).
+  expectRefused("cpg_seed_double", file + " _exploration_seed:=1.5",
+                "exploration_seed = 1.5 is a double where an integer is expected");
 }
 
 TEST(CpgGlobalBadParams, RefusesBadOrMissingCpgParameters) {

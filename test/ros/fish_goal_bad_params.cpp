@@ -1,4 +1,4 @@
-// fish_goal refuses a bad ~retries (negative, not a whole number, not a number) naming it, before it
+// fish_goal refuses a bad ~retries (negative, a double, not a number) naming it, before it
 // publishes a goal.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -29,7 +29,7 @@ TEST(FishGoalBadParams, NegativeRetries) {
 }
 TEST(FishGoalBadParams, RetriesNotAnInteger) {
   setRoute("goal_b2");
-  expectRefused("goal_b2", "retries", 1.5, "retries = 1.5 is not a whole number");
+  expectRefused("goal_b2", "retries", 1.5, "retries = 1.5 is a double where an integer is expected");
   setRoute("goal_b3");
   expectRefused("goal_b3", "retries", std::string("once"), "has the wrong type");
 }

@@ -18,6 +18,9 @@ class FishMarkersBadParams(trainer_proc.NodeRefusals):
     def test_wrong_number_of_link_lengths(self):
         self.assert_refused("link_lengths", "link_lengths:=[0.3, 0.1]")
 
+    def test_a_double_where_an_integer_is_expected(self):
+        self.assert_refused("trail_length = 10.5 is a double where an integer is expected", "trail_length:=10.5")
+
     def test_negative_link_length(self):
         self.assert_refused("link_lengths", "link_lengths:=[0.291, -0.062, 0.062, 0.062, 0.137]")
 

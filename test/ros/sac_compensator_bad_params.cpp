@@ -70,6 +70,14 @@ TEST(SacCompensatorBadParams, OtherParameters) {
   ros::param::set("/" + nextNodeName() + "/hidden_sizes", std::string("wide"));
   expectRefused("", "hidden_sizes has the wrong type");
   expectRefused("_input_timeout:=0.0", "input_timeout = 0 is out of range");
+  // A double for an int is refused, not rounded or truncated.
+  expectRefused("_batch_size:=256.5", "batch_size = 256.5 is a double where an integer is expected");
+  expectRefused("_seed:=1.0", "seed = 1.0 is a double where an integer is expected");
+  XmlRpc::XmlRpcValue sizes;  // [32, 32.5]: an int, then a double
+  sizes[0] = 32;
+  sizes[1] = 32.5;
+  ros::param::set("/" + nextNodeName() + "/hidden_sizes", sizes);
+  expectRefused("", "hidden_sizes entry 1 = 32.5 is a double where an integer is expected");
   expectRefused("_k_l:=fast", "k_l has the wrong type");
   expectRefused("_initial_log_std:=-9.0", "initial_log_std is refused: compensator config: initial_log_std = -9 is invalid");
   expectRefused("_algorithm:=ddpg _initial_log_std:=-2.0", "initial_log_std is refused");

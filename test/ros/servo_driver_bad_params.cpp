@@ -34,6 +34,16 @@ TEST(ServoDriverBadParams, ReconnectMaxBelowMin) {
   expectRefused("drv_b8", "reconnect_max", 1.0, "reconnect_max = 1");
 }
 
+TEST(ServoDriverBadParams, ADoubleWhereAnIntegerIsExpected) {
+  // roscpp would read 1200.7 as 1201 baud, and a list entry 3.9 as channel 3.
+  expectRefused("drv_b9", "baud", 1200.7, "baud = 1200.7 is a double where an integer is expected");
+  expectRefused("drv_b10", "board_acceleration", 2.0, "board_acceleration = 2.0 is a double");
+  XmlRpc::XmlRpcValue channels;  // [0, 1, 2, 3.9]: ints, then a double
+  for (int i = 0; i < 3; ++i) channels[i] = i;
+  channels[3] = 3.9;
+  expectRefused("drv_b11", "channels", channels, "channels entry 3 = 3.9 is a double where an integer is expected");
+}
+
 TEST(ServoDriverBadParams, GoodParametersStartEvenWithoutTheBoard) {
   // No board on this port: the driver must start and keep retrying, not exit.
   ros::param::set("/drv_good/port", std::string("/nonexistent/ttyACM9"));

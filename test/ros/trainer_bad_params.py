@@ -80,6 +80,11 @@ class TrainerBadParams(unittest.TestCase):
         self.assertIn("waiting up to 1 s (~service_wait) for sac_compensator/set_learning", out)
         self.assertIn("service sac_compensator/set_learning is not available after 1", out)
 
+    def test_a_double_where_an_integer_is_expected(self):
+        # roscpp would round seed 1.5 to 2: a different run than the one asked for.
+        self.assert_refused(["seed = 1.5 is a double where an integer is expected"], seed="1.5")
+        self.assert_refused(["threads = 2.0 is a double"], threads="2.0")
+
     def test_threads_out_of_range(self):
         self.assert_refused(["threads", "0"], threads=0)
 

@@ -10,10 +10,45 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "asc_fish/core/util/param_errors.h"
 
 namespace asc_fish {
+
+// roscpp reads a double given for an int parameter rounded (`seed: 1.5` becomes 2; in a list it is
+// truncated) and a bool in a list of ints as 0 or 1: a typo would run silently with another value.
+// Returns empty when the parameter `name`, if set, holds an XML-RPC int (for a list: every entry
+// does), else why not ("= 1.5 is a double where an integer is expected"), for "parameter <name> ".
+// Every node's int parameters go through here (ParamReader, ServoParamReader).
+inline std::string integerTypeProblem(const ros::NodeHandle& pnh, const std::string& name, bool list) {
+  XmlRpc::XmlRpcValue v;
+  if (!pnh.getParam(name, v)) return {};
+  const auto describe = [](XmlRpc::XmlRpcValue& x) {
+    std::ostringstream s;
+    if (x.getType() == XmlRpc::XmlRpcValue::TypeDouble) {
+      s << static_cast<double>(x);
+      // 2.0 prints as "2": show that it was written as a double.
+      if (s.str().find_first_of(".eEn") == std::string::npos) s << ".0";
+      return s.str() + " is a double where an integer is expected";
+    }
+    s << (static_cast<bool>(x) ? "true" : "false");  // the only other type roscpp takes for an int
+    return s.str() + " is a boolean where an integer is expected";
+  };
+  if (!list) {
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) return "= " + describe(v);
+    return {};
+  }
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeArray) return {};
+  for (int i = 0; i < v.size(); ++i) {
+    if (v[i].getType() == XmlRpc::XmlRpcValue::TypeDouble ||
+        v[i].getType() == XmlRpc::XmlRpcValue::TypeBoolean) {
+      return "entry " + std::to_string(i) + " = " + describe(v[i]);
+    }
+  }
+  return {};
+}
 
 class ParameterError : public std::runtime_error {
  public:
@@ -38,6 +73,7 @@ class ParamReader {
       if (pnh_.hasParam(name)) reject(name, "has the wrong type");
       return fallback;
     }
+    if (!wholeIfInteger<T>(name)) return fallback;
     return value;
   }
 
@@ -48,6 +84,7 @@ class ParamReader {
       reject(name, pnh_.hasParam(name) ? "has the wrong type" : "is required but not set");
       return T{};
     }
+    if (!wholeIfInteger<T>(name)) return T{};
     return value;
   }
 
@@ -95,6 +132,22 @@ class ParamReader {
   }
 
  private:
+  // For an int (or a list of ints) parameter: false, with the problem recorded, when it was given
+  // as a double (integerTypeProblem); true for every other type.
+  template <typename T>
+  bool wholeIfInteger(const std::string& name) const {
+    constexpr bool scalar = std::is_integral_v<T> && !std::is_same_v<T, bool>;
+    constexpr bool list = std::is_same_v<T, std::vector<int>>;
+    if constexpr (scalar || list) {
+      const std::string why = integerTypeProblem(pnh_, name, list);
+      if (!why.empty()) {
+        reject(name, why);
+        return false;
+      }
+    }
+    return true;
+  }
+
   ros::NodeHandle pnh_;
   mutable ParamErrors errors_;
   mutable bool refused_ = false;

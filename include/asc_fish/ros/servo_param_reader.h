@@ -38,6 +38,8 @@ class ServoParamReader {
  private:
   std::string describe(const std::string& name) const;  // "~name = <value as set>"
   void fail(const std::string& name, const std::string& why);
+  // True, with the problem recorded, when an int (list) parameter was given as a double.
+  bool refusedAsDouble(const std::string& name, bool list);
 
   ros::NodeHandle pnh_;
   ParamErrors errors_;
