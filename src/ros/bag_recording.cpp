@@ -44,6 +44,10 @@ Recording readBagRecording(const std::string& path, const BagTopics& topics) {
   rosbag::Bag bag;
   try {
     bag.open(path, rosbag::bagmode::Read);
+  } catch (const rosbag::BagUnindexedException&) {
+    // What rosbag record leaves when it is killed (NAME.bag.active): the index is written on closing.
+    throw RecordingError("bag '" + path + "' was not closed by its recorder (unindexed); write a closed copy with "
+                         "`rosrun asc_fish analyze --repair " + path + " OUT.bag` and give OUT.bag");
   } catch (const rosbag::BagException& e) {
     throw RecordingError("cannot open bag '" + path + "': " + e.what());
   }
