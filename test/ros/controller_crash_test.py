@@ -213,6 +213,29 @@ class ControllerCrash(unittest.TestCase):
         self.assertEqual(violations, 0)
         self.assertEqual(step_violations, 0)
 
+    def check_modes(self):
+        """The kills' modes in order (normal -> cpg_only -> normal -> safe_pose -> normal), and no
+        safe pose without a CPG silence. A loaded machine can stall the CPG beyond cpg_timeout
+        (0.1 s of wall time on the real-fish graph) besides the kill: the mux rightly takes the
+        safe pose then, so such a visit is allowed when the CPG's commands really stopped for that
+        long (their receipt times, 20 ms of slack for the receipt's own jitter) and the visit was
+        reported during that silence or within 0.1 s after it (/diagnostics is sampled every 50 ms
+        and the test's subscription may see the CPG's first command before the mux does)."""
+        with self.rec.lock:
+            modes, cpg = list(self.rec.modes), list(self.rec.cpg)
+        expected = ["normal", "cpg_only", "normal", "safe_pose", "normal"]
+        k = 0
+        for _, m in modes[1:]:  # the first is the start, before the CPG's first command
+            if k < len(expected) and m == expected[k]:
+                k += 1
+        self.assertEqual(k, len(expected), "modes %s lack %s in order" % ([m for _, m in modes], expected))
+        self.assertEqual(modes[-1][1], "normal")
+        silences = [(a, b) for a, b in zip(cpg, cpg[1:] + [time.time()]) if b - a > MUX["cpg_timeout"] - 0.02]
+        for t, m in modes[1:]:
+            if m == "safe_pose":
+                self.assertTrue(any(a < t <= b + 0.1 for a, b in silences),
+                                "safe_pose at %.3f without a CPG silence (silences %s)" % (t, silences))
+
     def check_cpg_loss(self, t_kill, t_back):
         """Between the kill and the respawned CPG's first command: commands keep coming, the ramp
         reaches the safe pose (config: all zeros) and holds it."""
@@ -237,7 +260,7 @@ class ControllerCrash(unittest.TestCase):
         self.check_cpg_loss(t_kill, t_back)
         modes = [m for _, m in self.rec.modes]
         print("mode sequence:", modes)
-        self.assertEqual(modes[-5:], ["normal", "cpg_only", "normal", "safe_pose", "normal"])
+        self.check_modes()
         # The graph shuts down as on Ctrl-C: its last commands respect the rate limit too.
         self.launch.send_signal(signal.SIGINT)
         self.launch.wait(timeout=30)

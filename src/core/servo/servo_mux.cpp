@@ -113,6 +113,10 @@ void ServoMux::reset(const JointVector& position) {
 
 bool ServoMux::ownTickDue(double now) const {
   if (!has_last_tick_ || !std::isfinite(now)) return false;
+  // A fresh CPG command that made no tick (stamped before the last own tick) is not a lost CPG:
+  // its next command ticks, so the handback always goes through a CPG tick (and its compensation).
+  const Input& cpg = inputs_[static_cast<int>(InputSource::kCpg)];
+  if (cpg.valid && std::abs(now - cpg.stamp) <= config_.cpg_timeout) return false;
   const double since = now - last_tick_;
   return own_ticking_ ? since >= 0.5 * config_.period : since > config_.cpg_timeout;
 }

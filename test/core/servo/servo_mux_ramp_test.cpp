@@ -143,8 +143,12 @@ TEST(ServoMuxRamp, EveryModeChangeStepsAtMostMaxSpeedTimesPeriodAndCommandsKeepC
     for (std::size_t k = 1; k < dead.size(); ++k) {
       EXPECT_LE(dead[k].stamp - dead[k - 1].stamp, 1.5 * config.period + 0.004 + 1e-9) << "seed " << seed;
     }
-    // Back: the CPG ticks again, and the output reaches the gait plus the compensation.
-    EXPECT_FALSE(cmds.back().own);
+    // Back: own ticks until its first command arrives, then only the CPG ticks (the handback goes
+    // through a CPG tick), and the output reaches the gait plus the compensation.
+    std::size_t first_cpg = before_back;
+    while (first_cpg < cmds.size() && cmds[first_cpg].own) ++first_cpg;
+    ASSERT_LT(first_cpg, cmds.size());
+    for (std::size_t k = first_cpg; k < cmds.size(); ++k) EXPECT_FALSE(cmds[k].own) << "seed " << seed << " " << k;
     const JointVector expected = gait(cmds.back().stamp) + JointVector(0.03, -0.03, 0.02, -0.01);
     EXPECT_LT((cmds.back().q - expected).cwiseAbs().maxCoeff(), 1e-9) << "seed " << seed;
     EXPECT_EQ(loop.mux().counters().clock_jumps, 0u) << "seed " << seed;
@@ -183,21 +187,21 @@ TEST(ServoMuxRamp, OwnTicksComeOnlyAfterTheCpgTimeoutThenEveryPeriod) {
   EXPECT_FALSE(mux.ownTickDue(1.15625 + 0.4 * c.period));
   EXPECT_TRUE(mux.ownTickDue(1.15625 + 0.5 * c.period));
   mux.ownTick(1.1875);
-  // The CPG is back with a command computed before that own tick: taken, but no tick at its stamp.
+  // The CPG is back with a command computed before that own tick: taken, but no tick at its stamp,
+  // and, fresh, it stops the own ticks: its next command ticks.
   ASSERT_FALSE(mux.submitCpg(kNames, {0.3, 0.3, 0.3, 0.3}, 1.17));
   EXPECT_FALSE(mux.triggerTickDue(1.17));
   EXPECT_FALSE(mux.triggerTickDue(1.1875));
+  EXPECT_FALSE(mux.ownTickDue(1.21875));
   EXPECT_TRUE(mux.triggerTickDue(1.19));
-  // The next own tick finds it fresh: the ticking goes back to the CPG.
-  EXPECT_TRUE(mux.ownTickDue(1.21875));
-  EXPECT_EQ(mux.ownTick(1.21875).mode, MuxMode::kCpgOnly);
+  ASSERT_FALSE(mux.submitCpg(kNames, {0.3, 0.3, 0.3, 0.3}, 1.19));
+  EXPECT_EQ(mux.update(1.19).mode, MuxMode::kCpgOnly);
   EXPECT_FALSE(mux.ownTicking());
   EXPECT_FALSE(mux.ownTickDue(1.25));
-  EXPECT_FALSE(mux.triggerTickDue(1.2));  // still earlier than the last (own) tick
-  EXPECT_TRUE(mux.triggerTickDue(1.22));
-  mux.update(1.22);
   EXPECT_TRUE(mux.triggerTickDue(1.0));  // after a CPG tick every CPG stamp ticks (clock jumps as before)
-  EXPECT_EQ(mux.counters().own_ticks, 3u);
+  // Lost again: own ticks after the timeout.
+  EXPECT_TRUE(mux.ownTickDue(1.375));
+  EXPECT_EQ(mux.counters().own_ticks, 2u);
   mux.reset(JointVector::Zero());
   EXPECT_FALSE(mux.ownTickDue(100.0));
 }

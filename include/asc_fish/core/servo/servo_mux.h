@@ -17,9 +17,9 @@
 // Own ticks: a tick normally follows each CPG command (update(stamp)). When the CPG falls silent the
 // caller keeps ticking on its own (ownTick(now)) as ownTickDue(now) says: the first once the last
 // tick is older than cpg_timeout, then one every period while the CPG stays lost, so the output
-// ramps to the safe pose (or holds) one step per period and keeps coming; a CPG command stamped
-// after the last own tick takes the ticking back (triggerTickDue), and the ramp goes back up the
-// same way. While the CPG is alive, time between ticks is never longer than cpg_timeout, so a
+// ramps to the safe pose (or holds) one step per period and keeps coming; a fresh CPG command
+// stops the own ticks, the first one stamped after the last own tick ticks (triggerTickDue), and
+// the ramp goes back up the same way. While the CPG is alive, time between ticks is never longer than cpg_timeout, so a
 // caller whose clock stands still between ticks (lockstep simulation) never gets an own tick.
 #include <array>
 #include <cstdint>
@@ -103,16 +103,16 @@ class ServoMux {
   // One control tick at time `now` (s), triggered by a CPG command: the command to send.
   MuxOutput update(double now);
 
-  // Own ticks, while the CPG is silent (see the top of this file). ownTickDue: the last tick is
-  // older than cpg_timeout, or the last tick was an own tick that found the CPG lost and is at least
-  // half a period old (the caller's timer runs at the period; half absorbs its jitter). Never
-  // before the first tick. ownTick: one tick at `now`, as update(), that keeps the ticking on its
-  // own while the CPG command is stale.
+  // Own ticks, while the CPG is silent (see the top of this file). ownTickDue: the CPG command is
+  // stale at `now`, and the last tick is older than cpg_timeout, or the last tick was an own tick
+  // that found the CPG lost and is at least half a period old (the caller's timer runs at the
+  // period; half absorbs its jitter). Never before the first tick. ownTick: one tick at `now`, as
+  // update(), that keeps the ticking on its own while the CPG command is stale.
   bool ownTickDue(double now) const;
   MuxOutput ownTick(double now);
   // False for a CPG command stamped at or before the last tick when that was an own tick (computed
   // before the mux ticked on its own: ticking at its stamp would step back in time, a clock jump);
-  // it is submitted all the same, and the next tick uses it.
+  // it is submitted all the same, stops the own ticks (fresh), and the CPG's next command ticks.
   bool triggerTickDue(double stamp) const;
   bool ownTicking() const { return own_ticking_; }
 
