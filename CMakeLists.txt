@@ -56,6 +56,11 @@ if(ASC_FISH_SANITIZE)
   # -fno-sanitize-recover: an undefined-behaviour finding fails the test instead of scrolling past.
   add_compile_options(-fsanitize=${ASC_FISH_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${ASC_FISH_SANITIZE})
+  # GCC 12 with -fsanitize raises a false -Wmaybe-uninitialized inside libstdc++'s <regex>
+  # (std::function in _NFA::_M_insert_subexpr_*; GCC's manual warns that sanitizers can cause
+  # false warnings), which -Werror would make fatal: off for the files that use std::regex only.
+  set_source_files_properties(src/core/util/launch_args.cpp src/core/sim/world_params.cpp
+    test/core/sim/fish_sim_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
 
 find_package(Eigen3 REQUIRED)
