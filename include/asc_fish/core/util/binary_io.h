@@ -62,7 +62,9 @@ class BinaryReader {
     if (expected >= 0 && n != static_cast<std::uint64_t>(expected)) wrongCount(what, n, expected);
     if (n > remaining() / sizeof(T)) truncated(what);
     std::vector<T> v(n);
-    std::memcpy(v.data(), bytes_.data() + pos_, n * sizeof(T));
+    // An empty vector's data() may be null, and memcpy from or to null is undefined even for 0
+    // bytes (UBSan's finding on a policy file's empty prior array).
+    if (n > 0) std::memcpy(v.data(), bytes_.data() + pos_, n * sizeof(T));
     pos_ += n * sizeof(T);
     return v;
   }
