@@ -73,6 +73,9 @@
          wait on a loaded machine would send a tick without its compensation. -->
     <param name="compensation_wait" value="$(eval 1.0 if driver == 'sim' else 0.05)"/>
     <param name="restart_on_clock_jump" value="$(eval driver == 'sim')"/>
+    <!-- In process the mux's bound is widened to the compensator's K_l (at most 0.1 rad in the
+         shipped configs, task 2's); a bound above K_l never binds, so K_l = 0.02 trains as before. -->
+    <param name="compensation_limit" value="0.1"/>
   </node>
 
   <node if="$(eval task != 'none')" pkg="asc_fish" type="fish_goal" name="fish_goal" output="screen" required="true">

@@ -124,5 +124,8 @@
   <include file="$(find asc_fish)/launch/servo_mux.launch">
     <arg name="config" value="$(arg mux_params)"/>
     <arg name="restart_on_clock_jump" value="$(eval driver == 'sim')"/>
+    <!-- The compensator bounds its output at its policy's K_l; the mux's own bound must not cut
+         task 2's K_l = 0.1 rad to config/servo_mux.yaml's 0.03 (in process it is widened to K_l). -->
+    <arg name="compensation_limit" value="0.1"/>
   </include>
 </launch>

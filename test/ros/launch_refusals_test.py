@@ -72,7 +72,8 @@ class LaunchRefusals(unittest.TestCase):
         for launch, typo in (("train.launch", "tsk:=task2"), ("view.launch", "rvis:=true"), ("sim.launch", "mdoe:=lockstep"),
                              ("record.launch", "dri:=/tmp"), ("graph_episode.launch", "polcy_file:=x"),
                              ("cpg_global.launch", "trigger_:=state"), ("sac_compensator.launch", "algo:=sac"),
-                             ("servo_driver.launch", "prot:=/dev/null"), ("tank.launch", "time_scal:=2")):
+                             ("servo_driver.launch", "prot:=/dev/null"), ("tank.launch", "time_scal:=2"),
+                             ("servo_mux.launch", "confg:=x.yaml")):
             refused_first_by_launch_check(self, [launch, typo],
                                           "%s has no argument '%s'" % (launch, typo.split(":=")[0]))
 
