@@ -7,17 +7,12 @@
 #include <stdexcept>
 #include <utility>
 
+#include "asc_fish/core/util/format.h"
+
 namespace asc_fish {
 namespace {
 
 constexpr std::int64_t kNsPerS = 1000000000;
-
-template <class... Numbers>
-std::string format(const char* fmt, Numbers... numbers) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, fmt, numbers...);
-  return buf;
-}
 
 }  // namespace
 

@@ -6,17 +6,12 @@
 #include <limits>
 #include <stdexcept>
 
+#include "asc_fish/core/util/format.h"
+
 namespace asc_fish {
 namespace {
 
 double seconds(std::int64_t ns) { return 1e-9 * static_cast<double>(ns); }
-
-template <class... Numbers>
-std::string format(const char* fmt, Numbers... numbers) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, fmt, numbers...);
-  return buf;
-}
 
 }  // namespace
 
