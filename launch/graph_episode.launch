@@ -80,7 +80,9 @@
 
   <node if="$(eval task != 'none')" pkg="asc_fish" type="fish_goal" name="fish_goal" output="screen" required="true">
     <param name="task" value="$(find asc_fish)/config/$(arg task).yaml"/>
-    <!-- The episode is the trainer's Task, which hands over at a miss. -->
+    <!-- The episode is the trainer's Task, which hands over at a miss; its end is the trainer's
+         (or the test's) to call, and the next reset must find the servos free, not stopped. -->
     <param name="retries" value="0"/>
+    <param name="on_done" value="continue"/>
   </node>
 </launch>

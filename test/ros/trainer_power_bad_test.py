@@ -1,7 +1,10 @@
 #!/usr/bin/python3
-"""A bad power meter with energy_source power: the test is the meter (fish/power_meter stamped by
-/clock, 1 A on a 6 V rail) and spoils it a second after the training starts: ~mode stops (no more
-samples) or nan (NaN voltages). No episode is scored on it: each is named in the trainer's log
+"""A bad power meter with energy_source power: the test is the meter (fish/power_meter, 1 A on a
+6 V rail) and spoils it from a stamp a second after the training starts: ~mode stops (no samples
+stamped later) or nan (NaN voltages from there). The lockstep graph runs far faster than this
+Python node can answer /clock, so the meter leads: on each /clock message it publishes samples up
+to LEAD seconds of sim time ahead (the rail's power is constant, so a sample stamped ahead is as
+true as one stamped late), and the trainer never outruns it before the stamp where it spoils. No episode is scored on it: each is named in the trainer's log
 (/rosout) and on /diagnostics, and after three in a row the training fails naming the meter."""
 import math
 import os
@@ -18,12 +21,17 @@ from sensor_msgs.msg import BatteryState
 from std_srvs.srv import Trigger
 
 
+LEAD = 0.5     # s of sim time the samples are stamped ahead of /clock
+PERIOD = 0.01  # s of sim time between samples (a 100 Hz meter)
+
+
 class TrainerPowerBadTest(unittest.TestCase):
     def setUp(self):
         self.lock = threading.Lock()
         self.mode = rospy.get_param("~mode")
         self.statuses, self.diagnostics, self.logs = [], [], []
         self.spoil_after = None  # sim time (s) from which the meter is spoilt
+        self.next_stamp = 0.0    # sim time (s) of the next sample to publish
         self.meter = rospy.Publisher("fish/power_meter", BatteryState, queue_size=100)
         rospy.Subscriber("/clock", Clock, self.on_clock, queue_size=100)
         rospy.Subscriber("trainer/status", TrainerStatus, self.on_status, queue_size=100)
@@ -32,15 +40,22 @@ class TrainerPowerBadTest(unittest.TestCase):
         self.dir = rospy.get_param("trainer/results_dir")
 
     def on_clock(self, msg):
+        self.publish_up_to(msg.clock.to_sec() + LEAD)
+
+    def publish_up_to(self, until):
+        """Samples every PERIOD s of sim time after the last one published, up to `until`."""
         with self.lock:
-            spoilt = self.spoil_after is not None and msg.clock.to_sec() > self.spoil_after
-        if spoilt and self.mode == "stops":
-            return
-        sample = BatteryState()
-        sample.header.stamp = msg.clock
-        sample.voltage = float("nan") if spoilt else 6.0
-        sample.current = 1.0
-        self.meter.publish(sample)
+            while self.next_stamp <= until:
+                t = self.next_stamp
+                self.next_stamp += PERIOD
+                spoilt = self.spoil_after is not None and t > self.spoil_after
+                if spoilt and self.mode == "stops":
+                    continue
+                sample = BatteryState()
+                sample.header.stamp = rospy.Time.from_sec(t)
+                sample.voltage = float("nan") if spoilt else 6.0
+                sample.current = 1.0
+                self.meter.publish(sample)
 
     def on_status(self, msg):
         with self.lock:
@@ -60,11 +75,13 @@ class TrainerPowerBadTest(unittest.TestCase):
         end = time.time() + 10.0
         while time.time() < end:
             with self.lock:
-                if self.statuses and self.meter.get_num_connections() > 0:
+                if self.statuses and self.meter.get_num_connections() >= 2:  # the trainer and sac_compensator
                     break
             time.sleep(0.05)
+        now = rospy.Time.now().to_sec()
         with self.lock:
-            self.spoil_after = rospy.Time.now().to_sec() + 1.0
+            self.spoil_after = now + 1.0
+        self.publish_up_to(now + LEAD)  # before the first reset's clock
         reply = rospy.ServiceProxy("trainer/start", Trigger)()
         self.assertTrue(reply.success, reply.message)
         last = None
