@@ -4,7 +4,8 @@
 stamped later) or nan (NaN voltages from there). The lockstep graph runs far faster than this
 Python node can answer /clock, so the meter leads: on each /clock message it publishes samples up
 to LEAD seconds of sim time ahead (the rail's power is constant, so a sample stamped ahead is as
-true as one stamped late), and the trainer never outruns it before the stamp where it spoils. No episode is scored on it: each is named in the trainer's log
+true as one stamped late), so the trainer rarely outruns it; when it does, that too is a named
+meter problem and an unscored episode. No episode is scored on it: each is named in the trainer's log
 (/rosout) and on /diagnostics, and after three in a row the training fails naming the meter."""
 import math
 import os
@@ -21,7 +22,8 @@ from sensor_msgs.msg import BatteryState
 from std_srvs.srv import Trigger
 
 
-LEAD = 0.5     # s of sim time the samples are stamped ahead of /clock
+LEAD = 0.05    # s of sim time the samples are stamped ahead of /clock: within the trainer's
+               # ~power_timeout (0.1 s), which is how much history it keeps between episodes
 PERIOD = 0.01  # s of sim time between samples (a 100 Hz meter)
 
 
@@ -94,15 +96,18 @@ class TrainerPowerBadTest(unittest.TestCase):
         self.assertIsNotNone(last, "no final /trainer/status")
         self.assertEqual(last.state, "error", "a training on a %s meter must fail" % self.mode)
         time.sleep(1.0)  # the last log lines and diagnostics
-        why = "stale" if self.mode == "stops" else "voltage is nan"
+        # Which of the meter's problems a tick meets first depends on how far this Python meter
+        # trails the lockstep graph (stale, no sample yet or within the timeout, or the refused NaN
+        # sample itself); each names fish/power_meter. The exact reasons are core power_meter_test's.
+        reasons = ("stale", "no sample", "refused", "voltage is nan")
         with self.lock:
             logs, diagnostics = list(self.logs), list(self.diagnostics)
         unscored = [m for m in logs if "episode not scored" in m and "fish/power_meter" in m]
         self.assertTrue(unscored, logs[-10:])
-        self.assertTrue(any(why in m for m in unscored), unscored)
+        self.assertTrue(any(any(r in m for r in reasons) for m in unscored), unscored)
         self.assertTrue(any("3 episodes in a row" in m for m in logs), logs[-5:])
         errors = [d.message for d in diagnostics if d.level == DiagnosticStatus.ERROR]
-        self.assertTrue(any(why in m for m in errors), [d.message for d in diagnostics])
+        self.assertTrue(any(any(r in m for r in reasons) for m in errors), [d.message for d in diagnostics])
         # Nothing was scored from the spoilt meter: at most the episodes before it spoilt.
         path = os.path.join(self.dir, "episodes.csv")
         rows = open(path).read().splitlines()[1:] if os.path.exists(path) else []
