@@ -17,17 +17,11 @@
 #include "asc_fish/core/servo/joint_command_parser.h"
 #include "asc_fish/core/util/to_text.h"
 #include "asc_fish/ros/episode_marker.h"
+#include "asc_fish/ros/fish_state_msgs.h"
 #include "asc_fish/ros/param_reader.h"
 
 namespace asc_fish {
 namespace {
-
-geometry_msgs::Quaternion yawQuaternion(double yaw) {
-  geometry_msgs::Quaternion q;
-  q.z = std::sin(0.5 * yaw);
-  q.w = std::cos(0.5 * yaw);
-  return q;
-}
 
 // Pose of `child` in the frame of `parent` (both planar, in the world).
 Pose2D relative(const Pose2D& parent, const Pose2D& child) {
@@ -295,16 +289,7 @@ void MujocoFishSimNode::publishState() {
     js.effort.push_back(s.tau[i]);
   }
   const std::string head = config_.frame_prefix + "head";
-  nav_msgs::Odometry odom;
-  odom.header.stamp = stamp;
-  odom.header.frame_id = config_.world_frame;
-  odom.child_frame_id = head;
-  odom.pose.pose.position.x = s.pose.x;
-  odom.pose.pose.position.y = s.pose.y;
-  odom.pose.pose.orientation = yawQuaternion(s.pose.yaw);
-  odom.twist.twist.linear.x = s.v_forward;
-  odom.twist.twist.linear.y = s.v_lateral;
-  odom.twist.twist.angular.z = s.yaw_rate;
+  const nav_msgs::Odometry odom = odometryOf(s, stamp, config_.world_frame, head);
 
   // tf: world -> fish/head -> fish/link1 -> ... -> fish/link4 (each link relative to the one before).
   const auto poses = sim_.linkPoses();
@@ -317,7 +302,7 @@ void MujocoFishSimNode::publishState() {
     const Pose2D p = i == 0 ? poses[0] : relative(poses[i - 1], poses[i]);
     t.transform.translation.x = p.x;
     t.transform.translation.y = p.y;
-    t.transform.rotation = yawQuaternion(p.yaw);
+    t.transform.rotation = quaternionOfYaw(p.yaw);
     tfs.push_back(t);
   }
   tf_.sendTransform(tfs);
