@@ -2,6 +2,7 @@
 
 #include "asc_fish/ros/episode_marker.h"
 #include "asc_fish/ros/servo_param_reader.h"
+#include <limits>
 #include <stdexcept>
 
 namespace asc_fish {
@@ -27,6 +28,8 @@ bool readServoMuxNodeParams(const ros::NodeHandle& pnh, ServoMuxNodeParams* para
   m.cpg_timeout_action = action == "hold" ? ServoMuxConfig::TimeoutAction::kHold
                                           : ServoMuxConfig::TimeoutAction::kSafePose;
   m.restart_on_clock_jump = r.flag("restart_on_clock_jump", m.restart_on_clock_jump);
+  m.max_stamp_lead = r.number("max_stamp_lead", m.max_stamp_lead, 0.0, 3600.0, true);
+  m.max_stamp_lag = r.number("max_stamp_lag", m.max_stamp_lag, 0.0, 3600.0, true);
   m.period = 1.0 / p.rate;
   if (r.ok()) {
     const std::string err = m.validate();
@@ -74,28 +77,42 @@ void ServoMuxNode::init() {
            params_.wait_for_compensation ? ", waiting for the same-tick compensation" : "");
 }
 
-void ServoMuxNode::warnReject(const char* topic, RejectReason reason) {
-  ROS_WARN_THROTTLE(1.0, "servo_mux: rejected a message on %s (%s)", topic, rejectReasonName(reason));
+void ServoMuxNode::warnReject(const char* topic, RejectReason reason, double stamp, double clock) {
+  // Wall-clock throttle: sim time may be what stands still.
+  const ros::WallTime now = ros::WallTime::now();
+  if ((now - last_reject_warn_).toSec() < 1.0) return;
+  last_reject_warn_ = now;
+  ROS_WARN("servo_mux: rejected a message on %s (%s: stamp %.3f s, clock %.3f s; counted on /diagnostics)",
+           topic, rejectReasonName(reason), stamp, clock);
+}
+
+double ServoMuxNode::clock() {
+  // ROS time is zero until the first /clock under sim time: not known yet.
+  const ros::Time now = ros::Time::now();
+  return now.isZero() ? std::numeric_limits<double>::quiet_NaN() : now.toSec();
 }
 
 void ServoMuxNode::onCpg(const JointCommand::ConstPtr& msg) {
   const double stamp = msg->header.stamp.toSec();
+  const double now = clock();
+  mux_->observeClock(now);  // a clock jump first: it starts the mux over before this command counts
   // Sim time is monotonic over a simulator reset, so the reset comes as a marked CPG command
-  // (episode_marker.h): start over at the safe pose before taking it, as Rollout::run() does.
-  if (params_.mux.restart_on_clock_jump && isEpisodeStart(msg->header)) {
+  // (episode_marker.h): start over at the safe pose before taking it, as Rollout::run() does. Only
+  // for a stamp near the clock: a junk command cannot restart the mux.
+  if (params_.mux.restart_on_clock_jump && isEpisodeStart(msg->header) &&
+      !mux_->checkStampAgainstClock(stamp, now)) {
     flushPending();  // the old episode's last tick goes out first (a lockstep simulator ignores it)
     mux_->reset(params_.mux.safe_pose);
     ++episode_restarts_;
     ROS_INFO_THROTTLE(1.0, "servo_mux: episode start at %.3f s: restarted at the safe pose", stamp);
   }
-  const auto reason = mux_->submitCpg(msg->name, msg->position, stamp);
-  if (reason) warnReject("fish/cpg_command", *reason);
+  const auto reason = mux_->submit(InputSource::kCpg, msg->name, msg->position, stamp, now);
+  if (reason) warnReject("fish/cpg_command", *reason, stamp, now);
   if (params_.trigger != ServoMuxNodeParams::Trigger::kCpg) return;
-  // A refused command with a usable stamp still marks a tick (computed from the last good command,
-  // or the safe pose once that is stale), so a lockstep simulator never stalls on a bad message.
-  if (reason == RejectReason::kBadStamp) return;
-  // Computed before the mux's last own tick (the CPG coming back): the next own tick takes it.
-  if (!mux_->triggerTickDue(stamp)) return;
+  // A command refused for its payload still ticks (from the last good command, or the safe pose once
+  // that is stale), one refused for its stamp does not, and none behind the last tick
+  // (ServoMux::cpgTickDue): the next CPG command, or own tick, takes it.
+  if (!mux_->cpgTickDue(reason, stamp)) return;
   flushPending();
   if (!params_.wait_for_compensation || mux_->hasCompensationFor(stamp)) {
     tick(msg->header.stamp);
@@ -107,9 +124,11 @@ void ServoMuxNode::onCpg(const JointCommand::ConstPtr& msg) {
 }
 
 void ServoMuxNode::onCompensation(const JointCommand::ConstPtr& msg) {
-  const auto reason = mux_->submitCompensation(msg->name, msg->position, msg->header.stamp.toSec());
+  const double stamp = msg->header.stamp.toSec();
+  const double now = clock();
+  const auto reason = mux_->submit(InputSource::kCompensation, msg->name, msg->position, stamp, now);
   if (reason) {
-    warnReject("fish/compensation", *reason);
+    warnReject("fish/compensation", *reason, stamp, now);
     return;
   }
   if (pending_ && msg->header.stamp == *pending_) {
@@ -147,7 +166,10 @@ void ServoMuxNode::onWaitExpired(const ros::WallTimerEvent&) {
   flushPending();
 }
 
-void ServoMuxNode::onTimer(const ros::TimerEvent&) { tick(ros::Time::now()); }
+void ServoMuxNode::onTimer(const ros::TimerEvent&) {
+  mux_->observeClock(clock());
+  tick(ros::Time::now());
+}
 
 void ServoMuxNode::onWatchdog(const ros::WallTimerEvent&) {
   // The core never asks for an own tick before the first tick (before the CPG ever spoke there is
@@ -155,6 +177,7 @@ void ServoMuxNode::onWatchdog(const ros::WallTimerEvent&) {
   // CPG commands keep ROS time within cpg_timeout of the last tick (ServoMux::ownTickDue).
   if (pending_) return;
   const ros::Time now = ros::Time::now();
+  mux_->observeClock(clock());  // /clock gone back with the CPG silent: start over all the same
   if (!mux_->ownTickDue(now.toSec())) return;
   tick(now, true);
 }

@@ -278,16 +278,24 @@ class ControllerCrash(unittest.TestCase):
         centre = cal.get("centre_us", [1500.0] * 4)
         per_rad = cal.get("us_per_rad", [636.62] * 4)
         last = {}
-        targets = violations = 0
+        targets = violations = reconnects = 0
         parked = set()
+        log = []
         for line in open(self.board_log):
-            if line.startswith("#"):
-                continue
-            t, hexbytes = line.split(" ", 1)
-            b = bytes.fromhex(hexbytes.strip())
+            if not line.startswith("#"):
+                t, hexbytes = line.split(" ", 1)
+                log.append((t, bytes.fromhex(hexbytes.strip())))
+        for i, (t, b) in enumerate(log):
             if b[0] == 0x87 and targets:
-                # Set Speed after driving began: the driver parks on shutdown, with the board's own
-                # rate limit on, so the board ramps to the safe pose by itself.
+                # Set Speed after driving began. The driver's connect() sends one per channel, each
+                # followed by Set Acceleration: a reconnect (a reply later than reply_timeout on a
+                # loaded machine closes the port, and the driver reopens it). Otherwise it is the
+                # parking on shutdown, with the board's own rate limit on, so the board ramps to the
+                # safe pose by itself.
+                following = log[i + 1][1] if i + 1 < len(log) else b""
+                if following[:2] == bytes([0x89, b[1]]):
+                    reconnects += b[1] == 0
+                    continue
                 self.assertGreater(b[2] | (b[3] << 7), 0, "parked without a board speed limit")
                 parked.add(b[1])
                 continue
@@ -309,7 +317,7 @@ class ControllerCrash(unittest.TestCase):
                     violations += 1
             last[ch] = (float(t), q)
         self.assertEqual(parked, {0, 1, 2, 3}, "the driver did not park every servo on shutdown")
-        print("board targets: %d, violations: %d" % (targets, violations))
+        print("board targets: %d, violations: %d, reconnects: %d" % (targets, violations, reconnects))
         self.assertGreater(targets, 100)
         self.assertEqual(violations, 0)
 

@@ -5,7 +5,10 @@
 // stamped with the command's stamp, what the lockstep simulator waits for) or a fixed-rate timer
 // (trigger "timer"). With trigger "cpg", when CPG commands stop the node ticks on its own at the
 // control rate (ServoMux::ownTickDue), so the servos ramp to the safe pose and commands keep
-// coming. All logic is in ServoMux.
+// coming. Every command is judged against ROS time by ServoMux's stamp rule (servo_mux.h): one
+// stamped far from it, or behind the one held, is refused, counted on /diagnostics
+// (rejected_cpg_stamp_ahead, ...) and marks no tick; /clock going back is the clock jump. All logic
+// is in ServoMux.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
@@ -50,7 +53,8 @@ class ServoMuxNode {
   void onDiagnostics(const ros::WallTimerEvent&);
   void tick(const ros::Time& stamp, bool own = false);
   void flushPending();
-  void warnReject(const char* topic, RejectReason reason);
+  void warnReject(const char* topic, RejectReason reason, double stamp, double clock);
+  static double clock();  // ROS time (s), NaN before sim time has started
 
   ros::NodeHandle nh_, pnh_;
   ServoMuxNodeParams params_;
@@ -64,6 +68,7 @@ class ServoMuxNode {
   MuxMode last_mode_ = MuxMode::kSafePose;
   std::uint64_t wait_expired_ = 0;
   std::uint64_t episode_restarts_ = 0;
+  ros::WallTime last_reject_warn_;
 };
 
 }  // namespace asc_fish

@@ -12,8 +12,16 @@ const char* rejectReasonName(RejectReason reason) {
     case RejectReason::kDuplicateName: return "duplicate_name";
     case RejectReason::kNonFinite: return "non_finite";
     case RejectReason::kBadStamp: return "bad_stamp";
+    case RejectReason::kStampAhead: return "stamp_ahead";
+    case RejectReason::kStampBehind: return "stamp_behind";
+    case RejectReason::kOutOfOrder: return "out_of_order";
   }
   return "unknown";
+}
+
+bool isStampReject(RejectReason reason) {
+  return reason == RejectReason::kBadStamp || reason == RejectReason::kStampAhead ||
+         reason == RejectReason::kStampBehind || reason == RejectReason::kOutOfOrder;
 }
 
 std::optional<RejectReason> parseJointCommand(const std::vector<std::string>& names,

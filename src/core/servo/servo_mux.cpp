@@ -19,6 +19,10 @@ std::string ServoMuxConfig::validate() const {
     err << "compensation_timeout must be finite and > 0 s, got " << compensation_timeout;
   } else if (!std::isfinite(period) || period <= 0.0) {
     err << "period must be finite and > 0 s, got " << period;
+  } else if (!std::isfinite(max_stamp_lead) || max_stamp_lead <= 0.0) {
+    err << "max_stamp_lead must be finite and > 0 s, got " << max_stamp_lead;
+  } else if (!std::isfinite(max_stamp_lag) || max_stamp_lag <= 0.0) {
+    err << "max_stamp_lag must be finite and > 0 s, got " << max_stamp_lag;
   } else {
     for (int j = 0; j < kNumJoints; ++j) {
       if (!std::isfinite(safe_pose[j]) || safe_pose[j] < limits.lower[j] ||
@@ -79,6 +83,39 @@ std::optional<RejectReason> ServoMux::submit(InputSource source, const std::vect
   return std::nullopt;
 }
 
+std::optional<RejectReason> ServoMux::checkStampAgainstClock(double stamp, double clock) const {
+  if (!std::isfinite(stamp) || stamp < 0.0) return RejectReason::kBadStamp;
+  if (std::isfinite(clock)) {
+    if (stamp > clock + config_.max_stamp_lead) return RejectReason::kStampAhead;
+    if (stamp < clock - config_.max_stamp_lag) return RejectReason::kStampBehind;
+  }
+  return std::nullopt;
+}
+
+void ServoMux::observeClock(double clock) {
+  if (!std::isfinite(clock)) return;
+  if (has_clock_ && clock < clock_) {
+    ++counters_.clock_jumps;
+    reset(config_.restart_on_clock_jump ? config_.safe_pose : limiter_.position());
+  }
+  has_clock_ = true;
+  clock_ = clock;
+}
+
+std::optional<RejectReason> ServoMux::submit(InputSource source, const std::vector<std::string>& names,
+                                             const std::vector<double>& positions, double stamp,
+                                             double clock) {
+  observeClock(clock);
+  std::optional<RejectReason> reason = checkStampAgainstClock(stamp, clock);
+  const Input& held = inputs_[static_cast<int>(source)];
+  if (!reason && held.valid && stamp < held.stamp) reason = RejectReason::kOutOfOrder;
+  if (reason) {
+    ++counters_.rejects[static_cast<int>(source)][static_cast<int>(*reason)];
+    return reason;
+  }
+  return submit(source, names, positions, stamp);
+}
+
 std::optional<RejectReason> ServoMux::submitCpg(const std::vector<std::string>& names,
                                                 const std::vector<double>& positions, double stamp) {
   return submit(InputSource::kCpg, names, positions, stamp);
@@ -122,7 +159,12 @@ bool ServoMux::ownTickDue(double now) const {
 }
 
 bool ServoMux::triggerTickDue(double stamp) const {
-  return !last_tick_own_ || !has_last_tick_ || stamp > last_tick_;
+  if (!has_last_tick_) return true;
+  return last_tick_own_ ? stamp > last_tick_ : stamp >= last_tick_;
+}
+
+bool ServoMux::cpgTickDue(const std::optional<RejectReason>& reason, double stamp) const {
+  return !(reason && isStampReject(*reason)) && triggerTickDue(stamp);
 }
 
 MuxOutput ServoMux::update(double now) { return tick(now, false); }

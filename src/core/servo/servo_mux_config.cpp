@@ -55,6 +55,8 @@ ServoMuxConfig servoMuxConfigFromYaml(const YAML::Node& node, const std::string&
   readNumber(node, "cpg_timeout", origin, &c.cpg_timeout);
   readNumber(node, "compensation_timeout", origin, &c.compensation_timeout);
   readNumber(node, "max_dt", origin, &c.limits.max_dt);
+  readNumber(node, "max_stamp_lead", origin, &c.max_stamp_lead);
+  readNumber(node, "max_stamp_lag", origin, &c.max_stamp_lag);
   double rate = 1.0 / c.period;
   readNumber(node, "rate", origin, &rate);
   if (!(rate > 0.0)) refuse(origin, "rate", "must be > 0 Hz");

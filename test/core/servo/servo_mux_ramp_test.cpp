@@ -198,7 +198,10 @@ TEST(ServoMuxRamp, OwnTicksComeOnlyAfterTheCpgTimeoutThenEveryPeriod) {
   EXPECT_EQ(mux.update(1.19).mode, MuxMode::kCpgOnly);
   EXPECT_FALSE(mux.ownTicking());
   EXPECT_FALSE(mux.ownTickDue(1.25));
-  EXPECT_TRUE(mux.triggerTickDue(1.0));  // after a CPG tick every CPG stamp ticks (clock jumps as before)
+  // After a CPG tick its own stamp ticks again (a lockstep resend), an earlier one does not: time
+  // going back is for the clock to say (observeClock), never a command's stamp.
+  EXPECT_TRUE(mux.triggerTickDue(1.19));
+  EXPECT_FALSE(mux.triggerTickDue(1.0));
   // Lost again: own ticks after the timeout.
   EXPECT_TRUE(mux.ownTickDue(1.375));
   EXPECT_EQ(mux.counters().own_ticks, 2u);

@@ -21,6 +21,19 @@
 // stops the own ticks, the first one stamped after the last own tick ticks (triggerTickDue), and
 // the ramp goes back up the same way. While the CPG is alive, time between ticks is never longer than cpg_timeout, so a
 // caller whose clock stands still between ticks (lockstep simulation) never gets an own tick.
+//
+// The stamp rule, for a caller with a clock of its own (the node: ROS time, sim time from /clock in
+// simulation), which passes it to submit(..., clock) and observeClock(clock):
+//  - a command stamped more than max_stamp_lead ahead of the clock, or more than max_stamp_lag
+//    behind it, is refused (stamp_ahead / stamp_behind): a zero stamp, a stamp from another clock;
+//  - a command stamped before the one held from its source is refused (out_of_order): the held one
+//    is newer, and a CPG stamp behind the last tick would tick back in time;
+//  - a CPG command ticks only at or after the last tick (triggerTickDue), so ticks never go back;
+//  - time going back is told by the clock, never by a message: a clock earlier than the last one
+//    seen (a simulator restarted, /clock replayed) is a clock jump, counted, and starts over as
+//    restart_on_clock_jump says; a junk stamp cannot fake one.
+// Without a clock (the in-process Rollout, tests) only the stamp's own checks apply and a tick
+// earlier than the last is the clock jump.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -49,6 +62,11 @@ struct ServoMuxConfig {
   // dropped, output at the safe pose, no rate limit on that jump. Off: keep the output and treat the
   // tick as dt = 0 (what a real fish wants if its clock is ever stepped back).
   bool restart_on_clock_jump = false;
+  // s, how far a command's stamp may be from the caller's clock (the stamp rule above). Ahead: the
+  // clock (/clock) can reach the mux after a command computed from the same tick, by a few periods
+  // at most. Behind: the command's age on arrival (latency; at a simulator's time_scale, its multiple).
+  double max_stamp_lead = 0.25;
+  double max_stamp_lag = 1.0;
 
   // Empty when usable, else what is wrong (names the field and the value).
   std::string validate() const;
@@ -73,7 +91,7 @@ struct MuxCounters {
   std::uint64_t compensation_timeouts = 0;  // fresh -> stale transitions of the compensation
   std::uint64_t ticks = 0;
   std::uint64_t bad_ticks = 0;    // update() with a non-finite time: output held
-  std::uint64_t clock_jumps = 0;  // update() earlier than the previous one
+  std::uint64_t clock_jumps = 0;  // the clock going back (observeClock), or update() earlier than the last
   std::uint64_t own_ticks = 0;    // ownTick() calls with a finite time
 
   std::uint64_t totalRejects(InputSource source) const;
@@ -97,6 +115,16 @@ class ServoMux {
                                                  const std::vector<double>& positions, double stamp);
   std::optional<RejectReason> submit(InputSource source, const std::vector<std::string>& names,
                                      const std::vector<double>& positions, double stamp);
+  // The same, judged by the stamp rule (top of this file) against `clock` (s; not finite: the clock
+  // is not known yet, e.g. no /clock received, and only the order is checked). Observes the clock.
+  std::optional<RejectReason> submit(InputSource source, const std::vector<std::string>& names,
+                                     const std::vector<double>& positions, double stamp, double clock);
+  // The stamp rule's checks against the clock alone (bad, ahead, behind), without submitting.
+  std::optional<RejectReason> checkStampAgainstClock(double stamp, double clock) const;
+  // Tells the mux its clock (s); earlier than the last seen is a clock jump: counted, and with
+  // restart_on_clock_jump a restart at the safe pose, else the output kept (inputs and tick history
+  // dropped: they belong to the old time line). Not finite: ignored.
+  void observeClock(double clock);
   void setEstop(bool engaged) { estop_ = engaged; }
   bool estop() const { return estop_; }
 
@@ -110,10 +138,15 @@ class ServoMux {
   // update(), that keeps the ticking on its own while the CPG command is stale.
   bool ownTickDue(double now) const;
   MuxOutput ownTick(double now);
-  // False for a CPG command stamped at or before the last tick when that was an own tick (computed
-  // before the mux ticked on its own: ticking at its stamp would step back in time, a clock jump);
-  // it is submitted all the same, stops the own ticks (fresh), and the CPG's next command ticks.
+  // False for a CPG command stamped before the last tick (ticking at its stamp would step back in
+  // time), or at it when that was an own tick (computed before the mux ticked on its own; it is
+  // submitted all the same, stops the own ticks (fresh), and the CPG's next command ticks). At the
+  // last CPG tick's own stamp it is true: a lockstep resend, answered again (dt = 0).
   bool triggerTickDue(double stamp) const;
+  // Whether a CPG command that submit() answered with `reason` ticks at its stamp: one refused for
+  // its payload does (a lockstep simulator must not stall on a bad message), one refused for its
+  // stamp does not, and either only as triggerTickDue(stamp) says.
+  bool cpgTickDue(const std::optional<RejectReason>& reason, double stamp) const;
   bool ownTicking() const { return own_ticking_; }
 
   // True when the compensation held is stamped exactly `stamp` (the tick it was computed for).
@@ -145,6 +178,8 @@ class ServoMux {
   bool last_tick_own_ = false;
   bool own_ticking_ = false;  // the last tick was an own tick that found the CPG command stale
   MuxMode mode_ = MuxMode::kSafePose;
+  bool has_clock_ = false;
+  double clock_ = 0.0;  // the latest clock observed (observeClock)
   MuxCounters counters_;
 };
 
