@@ -104,6 +104,15 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
     if (p.seed >= 0) p.config.setSeed(static_cast<std::uint64_t>(p.seed));
     p.config.setThreads(p.threads);
     if (!randomisation.empty()) p.config.randomisation = randomisation;
+    if (p.real_fish && randomisation.empty() && !p.config.randomisation.empty()) {
+      // A real fish swims in the one world there is: the train config's randomised worlds (the
+      // shipped task configs have them) become that world, and each phase is verified in it alone.
+      ROS_WARN("trainer: a real fish swims in its one world: train_config '%s' randomises (%s, verify_worlds %d), "
+               "trained and verified in the fish's own world instead",
+               p.train_config_path.c_str(), p.config.randomisation.c_str(), p.config.verify_worlds);
+      p.config.randomisation.clear();
+      p.config.verify_worlds = 0;
+    }
     p.config.validate();
   } catch (const std::exception& e) {
     r.reject("train_config", "= '" + p.train_config_path + "': " + e.what());

@@ -79,6 +79,18 @@ class TrainerBadParams(unittest.TestCase):
         self.assertEqual(rc, 1, out)
         self.assertIn("backend graph, task task1, 7 phases, 834 training episodes planned", out)
 
+    def test_a_real_fish_trains_the_shipped_config_in_its_one_world(self):
+        # config/task1.yaml's train_config randomises its compensator episodes and verifies each
+        # phase in 8 drawn worlds. A real fish has its own world only: the trainer says so and trains
+        # the same 834 episodes in it (it had refused the shipped config). It then waits for the graph.
+        task1 = os.path.join(HERE, "..", "..", "config", "task1.yaml")
+        rc, out = trainer_proc.run(30, **self.good(task=task1, train_config=None, backend="graph", real_fish="true",
+                                                   service_wait="1.0"))
+        self.assertEqual(rc, 1, out)
+        self.assertIn("a real fish swims in its one world", out)
+        self.assertIn("randomisation_compensator.yaml, verify_worlds 8", out)
+        self.assertIn("backend graph, task task1, 7 phases, 834 training episodes planned", out)
+
     def test_a_tank_that_does_not_hold_the_task(self):
         # The target (0.5, 0) is 0.1 m from x_max: not inside with the 0.2 m margin. Both are named.
         self.assert_refused(["tank", "-1 0.6 -1 1", "trainer_test", "target 1 (0.5, 0)", "0.2 m"],
