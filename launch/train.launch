@@ -10,7 +10,7 @@
   <arg name="backend" default="inproc" doc="inproc | graph"/>
   <arg name="record" default="true" doc="rosbag of the graph's topics (launch/record.launch)"/>
   <arg name="results_dir" default="$(env HOME)/.ros/asc_fish_results/$(arg task)_seed$(arg seed)"/>
-  <arg name="init" default="hand" doc="hand | random | random:N | a CPG parameter file"/>
+  <arg name="init" default="hand" doc="hand | random | random:N | a CPG parameter file | a finished training's results folder (fine-tune: docs/training.md)"/>
   <!-- Empty: the task file's train_config (config/task1.yaml: config/train_track_prior.yaml, task2:
        config/train_track_k01_prior.yaml; a task without one config/train.yaml), with either backend:
        the graph's sac_compensator learns with the learner the trainer builds from it (docs/trainer.md). -->

@@ -17,7 +17,7 @@
 #include <stdexcept>
 
 #include "asc_fish/core/sim/fish_sim.h"
-#include "asc_fish/core/cpg/random_gait.h"
+#include "asc_fish/core/training/training_start.h"
 #include "asc_fish/core/training/checkpoint.h"
 #include "asc_fish/core/training/train_tool.h"
 #include "asc_fish/core/util/to_text.h"
@@ -109,9 +109,11 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
     r.reject("train_config", "= '" + p.train_config_path + "': " + e.what());
   }
   try {
-    p.initial = initialGait(p.init, p.config.seed);
+    const TrainingStart start = trainingStart(p.init, p.config.seed);
+    p.initial = start.cpg;
+    p.from = start.from;
   } catch (const std::exception& e) {
-    r.reject("init", "= '" + p.init + "' (hand, random, random:N or a CPG parameter file): " + e.what());
+    r.reject("init", "= '" + p.init + "' (hand, random, random:N, a CPG parameter file or a results folder): " + e.what());
   }
   if (!p.config.randomisation.empty()) {
     // A real fish swims in the one world there is: only the simulator's can be changed.
@@ -158,7 +160,8 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       initial_learner_ = (std::filesystem::path(params_.results_dir) / "checkpoint" / "graph_initial_learner.bin").string();
       makeCompensator(learnerConfig(params_.config))->saveLearner(initial_learner_);
     }
-    trainer_ = std::make_unique<Trainer>(*backend, params_.task, params_.config, params_.initial, params_.results_dir);
+    trainer_ = std::make_unique<Trainer>(*backend, params_.task, params_.config, params_.initial, params_.results_dir,
+                                         params_.from);
   } catch (const std::exception& e) {
     throw ParameterError("parameter " + pnh_.resolveName("results_dir") + " = '" + params_.results_dir + "': " + e.what());
   }

@@ -10,7 +10,7 @@
 
 #include "asc_fish/core/training/asc_trainer.h"
 #include "asc_fish/core/training/train_tool.h"
-#include "asc_fish/core/cpg/random_gait.h"
+#include "asc_fish/core/training/training_start.h"
 #include "asc_fish/core/util/tool_args.h"
 #ifdef ASC_FISH_HAVE_MPI
 #include <unistd.h>
@@ -40,7 +40,7 @@ void onSignal(int) {
 
 const char* kUsage =
     "usage: train_asc --results DIR [--task config/task1.yaml] [--config FILE]\n"
-    "                 [--init hand|random|random:N|PARAMS.yaml] [--seed N] [--threads N]\n"
+    "                 [--init hand|random|random:N|PARAMS.yaml|RESULTS_DIR] [--seed N] [--threads N]\n"
     "                 [--algorithm sac|ddpg] [--rounds N] [--baseline es|sac] [--search es|scan]\n"
     "                 [--model models/fish.xml] [--randomisation config/randomisation.yaml] [--quiet]\n"
     "  under mpirun (mpirun -np N train_asc ...): each ES generation's candidates are split across the\n"
@@ -48,7 +48,9 @@ const char* kUsage =
     "            to the same run without mpirun\n"
     "  --config: the training config (default: the task file's train_config, e.g. config/task1.yaml's\n"
     "            config/train_track_prior.yaml; a task without one trains config/train.yaml)\n"
-    "  --init random: a random gait drawn with the training seed; random:N: drawn with seed N\n"
+    "  --init random: a random gait drawn with the training seed; random:N: drawn with seed N;\n"
+    "            RESULTS_DIR: fine-tune a finished training (its cpg_params.yaml, policy.bin and last\n"
+    "            learner; e.g. --config config/finetune.yaml --model models/tank/kp_minus20.xml)\n"
     "  --baseline es: ES alone with the episode budget of the ASC schedule;\n"
     "  --baseline sac: the compensator alone (no CPG, scale = the joint limit), same budget\n"
     "  --search: phase es0's optimiser (overrides the config's es0_search): es = the paper's mirrored ES,\n"
@@ -99,7 +101,12 @@ int main(int argc, char** argv) {
     if (!search.empty()) config.es0_search = search;
     if (!randomisation.empty()) config.randomisation = randomisation;
     config.validate();
-    CpgParams initial = initialGait(f.init, config.seed);
+    const TrainingStart start = trainingStart(f.init, config.seed);
+    CpgParams initial = start.cpg;
+    if (!baseline.empty() && !start.from.empty()) {
+      args.fail("--baseline " + baseline + " with --init a results folder: a fine-tune's baselines are configs "
+                "(config/experiments/finetune_es.yaml, finetune_sac.yaml)");
+    }
     // Baselines get the episode budget of the ASC schedule they are compared with.
     const long budget = plannedEpisodes(buildSchedule(config));
     if (baseline == "es") {
@@ -115,7 +122,7 @@ int main(int argc, char** argv) {
     }
     config.validate();
     FishSim sim(f.model);
-    AscTrainer trainer(sim, task, config, initial, f.results);
+    AscTrainer trainer(sim, task, config, initial, f.results, start.from);
 #ifdef ASC_FISH_HAVE_MPI
     if (mpi) {
       // Every rank read the same checkpoint (or none) before any can write the next one.
@@ -131,6 +138,10 @@ int main(int argc, char** argv) {
     if (rank0) std::printf("train_asc: task %s, %zu phases, %ld training episodes planned, %d threads, seed %lu -> %s\n",
                 task.name.c_str(), trainer.phases().size(), total, config.threads,
                 static_cast<unsigned long>(config.seed), f.results.c_str());
+    if (rank0 && !start.from.empty()) {
+      std::printf("train_asc: fine-tuning %s: its CPG%s\n", start.from.dir.c_str(),
+                  start.from.compensating ? " and its compensator" : " (its final controller is the CPG alone)");
+    }
     if (rank0 && trainer.resumed()) {
       std::printf("train_asc: resuming after phase %d of %zu (%ld episodes done)\n", trainer.completedPhases(),
                   trainer.phases().size(), trainer.episodes());

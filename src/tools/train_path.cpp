@@ -6,7 +6,7 @@
 #include <iostream>
 #include <string>
 
-#include "asc_fish/core/cpg/random_gait.h"
+#include "asc_fish/core/training/training_start.h"
 #include "asc_fish/core/training/path_trainer.h"
 #include "asc_fish/core/training/train_tool.h"
 #include "asc_fish/core/util/tool_args.h"
@@ -17,12 +17,13 @@ namespace {
 
 const char* kUsage =
     "usage: train_path --results DIR [--task config/task_waypoints.yaml] [--config FILE]\n"
-    "                  [--init hand|random|random:N|PARAMS.yaml] [--seed N] [--threads N]\n"
+    "                  [--init hand|random|random:N|PARAMS.yaml|RESULTS_DIR] [--seed N] [--threads N]\n"
     "                  [--retries N] [--model models/fish.xml] [--quiet]\n"
     "  --task: a task whose targets are the path's waypoints, reached in turn; each segment gets the\n"
     "          task's reach radius, time limit and reward\n"
     "  --config: the training config (default: the task's train_config, else config/train.yaml)\n"
-    "  --init: segment 0's initial CPG; segment i > 0 starts from segment i - 1's trained CPG\n"
+    "  --init: segment 0's initial CPG (RESULTS_DIR: segment 0 fine-tunes that training's controller,\n"
+    "          docs/training.md); segment i > 0 starts from segment i - 1's trained CPG\n"
     "  --retries: a segment whose best controller misses its waypoint is trained again with seed + r\n"
     "             in segment_<i>_retry<r>/, up to N times (default 2), before the path stops\n"
     "Exit status: 0 every waypoint reached, 1 an error (named), 2 a usage error, 3 stopped (resumable),\n"
@@ -43,9 +44,9 @@ int main(int argc, char** argv) {
     const TaskSpec path = loadTaskSpec(task_path);
     TrainConfig config = f.loadConfig(&path);
     config.validate();
-    const CpgParams initial = initialGait(f.init, config.seed);
+    const TrainingStart start = trainingStart(f.init, config.seed);
     FishSim sim(f.model);
-    PathTrainer trainer(sim, path, config, initial, f.results, static_cast<int>(retries));
+    PathTrainer trainer(sim, path, config, start.cpg, f.results, static_cast<int>(retries), start.from);
     std::printf("train_path: path %s, %zu waypoints (one segment each), %ld training episodes per segment, "
                 "%d threads, seed %lu -> %s\n",
                 path.name.c_str(), path.targets.size(), plannedEpisodes(buildSchedule(config)), config.threads,

@@ -44,7 +44,7 @@ class TrainerNode : public SerialBackend {
   struct Params {
     std::string task_path;          // ~task (required)
     std::string train_config_path;  // ~train_config (empty or unset: the task's, trainConfigOf)
-    std::string init = "hand";      // ~init: hand | random | a CPG parameter file
+    std::string init = "hand";      // ~init: hand | random | random:N | a CPG parameter file | a results folder
     long seed = -1;                 // ~seed: overrides the config's seeds when >= 0
     int threads = 2;                // ~threads: ES evaluation threads (inproc), [1, 64]
     std::string results_dir;        // ~results_dir (required)
@@ -81,6 +81,7 @@ class TrainerNode : public SerialBackend {
     TaskSpec task;
     TrainConfig config;
     CpgParams initial;
+    FinetuneSource from;  // ~init a results folder: the fine-tune's source (training_start.h)
   };
 
   // Throws ParameterError naming the parameter and the bad value (or the file and what is wrong).

@@ -18,8 +18,8 @@ namespace fs = std::filesystem;
 namespace asc_fish {
 
 PathTrainer::PathTrainer(const FishSim& sim, const TaskSpec& path, const TrainConfig& config, const CpgParams& initial,
-                         const std::string& results_dir, int retries)
-    : sim_(sim), path_(path), config_(config), initial_(initial), dir_(results_dir), retries_(retries) {
+                         const std::string& results_dir, int retries, const FinetuneSource& from)
+    : sim_(sim), path_(path), config_(config), initial_(initial), from_(from), dir_(results_dir), retries_(retries) {
   if (retries_ < 0) throw std::invalid_argument("PathTrainer: retries = " + std::to_string(retries_) + " must be >= 0");
   validatePath(path_);
   config_.validate();
@@ -60,7 +60,8 @@ PathTrainResult PathTrainer::run(const PathProgressFn& progress, const std::atom
       if (r.metrics.success && r.end) return "";
       return std::string(toString(r.metrics.reason)) + ", deviation " + jsonNumberOrNull(r.metrics.deviation_pct) + " %";
     };
-    const RetriedTraining t = trainWithRetries(sim_, task, config, init, segmentDir(i), retries_, check, p, stop);
+    const RetriedTraining t =
+        trainWithRetries(sim_, task, config, init, segmentDir(i), retries_, check, p, stop, i == 0 ? from_ : FinetuneSource{});
     result.episodes += t.episodes;
     if (t.stopped) return result;
     if (t.attempt < 0) {

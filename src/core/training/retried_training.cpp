@@ -23,14 +23,14 @@ double summaryWallClock(const std::string& dir) {
 RetriedTraining trainWithRetries(const FishSim& sim, const TaskSpec& task, const TrainConfig& config,
                                  const CpgParams& initial, const std::string& dir, int retries,
                                  const AttemptCheckFn& check, const TrainerProgressFn& progress,
-                                 const std::atomic<bool>* stop) {
+                                 const std::atomic<bool>* stop, const FinetuneSource& from) {
   if (retries < 0) throw std::invalid_argument("retries = " + std::to_string(retries) + " must be >= 0");
   RetriedTraining result;
   for (int r = 0; r <= retries; ++r) {
     TrainConfig c = config;
     c.setSeed(attemptSeed(config.seed, r));
     const std::string d = attemptDir(dir, r);
-    AscTrainer trainer(sim, task, c, initial, d);
+    AscTrainer trainer(sim, task, c, initial, d, from);
     const bool done = trainer.run(progress, stop);
     result.episodes += trainer.episodes();
     if (!done) {

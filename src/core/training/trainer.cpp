@@ -25,6 +25,16 @@ std::string emit(const YAML::Node& n) {
   return out.c_str();
 }
 
+// A path inside a JSON string.
+std::string jsonText(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 }  // namespace
 
 double steadySeconds() {
@@ -32,8 +42,8 @@ double steadySeconds() {
 }
 
 Trainer::Trainer(EpisodeBackend& backend, const TaskSpec& task, const TrainConfig& config, const CpgParams& initial,
-                 const std::string& results_dir)
-    : backend_(backend), task_(task), config_(config), dir_(results_dir), initial_(initial), params_(initial) {
+                 const std::string& results_dir, const FinetuneSource& from)
+    : backend_(backend), task_(task), config_(config), dir_(results_dir), initial_(initial), params_(initial), from_(from) {
   task_.validate();
   config_.validate();
   if (config_.verify_worlds > 0 && config_.randomisation.empty()) {
@@ -48,10 +58,21 @@ Trainer::Trainer(EpisodeBackend& backend, const TaskSpec& task, const TrainConfi
   initial_.validate();
   config_.compensator.obs_dim = observationDim(config_.compensator.observation);
   config_.compensator.act_dim = kNumJoints;
-  fingerprint_ = emit(runFingerprint(backend_.name(), config_, task_, initial_, backend_.modelHash()));
+  YAML::Node fingerprint = runFingerprint(backend_.name(), config_, task_, initial_, backend_.modelHash());
+  if (!from_.empty()) fingerprint["init_from"] = finetuneFingerprint(from_);
+  fingerprint_ = emit(fingerprint);
   phases_ = buildSchedule(config_);
   fs::create_directories(path("checkpoint"));
   resumed_ = loadCheckpoint();
+  if (!resumed_) startAfresh();
+}
+
+void Trainer::applyStart() {
+  // The learner first (buffer, temperature, counters), then the best policy's networks over it:
+  // the folder's policy.bin is its best verified controller's, its learner the last phase's.
+  if (!from_.learner_file.empty()) backend_.loadLearner(from_.learner_file);
+  if (!from_.policy_file.empty()) backend_.loadPolicy(from_.policy_file);
+  start_pending_ = false;
 }
 
 std::string Trainer::path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
@@ -67,6 +88,8 @@ bool Trainer::run(const TrainerProgressFn& progress, const std::atomic<bool>* st
                   const PhaseDoneFn& phase_done) {
   started_ = steadySeconds();
   int ran = 0;
+  if (start_pending_) applyStart();
+  if (!from_.empty() && completed_ == 0 && best_phase_.empty()) verify("init");
   while (completed_ < static_cast<int>(phases_.size())) {
     if (stopped(stop) || (max_phases >= 0 && ran >= max_phases)) {
       pauseClock();
@@ -81,7 +104,7 @@ bool Trainer::run(const TrainerProgressFn& progress, const std::atomic<bool>* st
       if (!loadCheckpoint()) startAfresh();
       return false;
     }
-    verifyPhase(phase);
+    verify(phase.name);
     ++completed_;
     ++ran;
     writeCheckpoint();
@@ -193,13 +216,13 @@ bool betterVerdict(const VerificationVerdict& a, const VerificationVerdict& b) {
   return a.successes != b.successes ? a.successes > b.successes : a.mean_score > b.mean_score;
 }
 
-void Trainer::verifyPhase(const Phase& phase) {
+void Trainer::verify(const std::string& phase_name) {
   // The task's own verdict on the deterministic episode (compensator on its mean action): reached
   // the target first, then the score ES maximises. Task 2's 2.5 cm target can be missed by a
   // controller whose score is a hair higher (measured: es0 reached it, a later round scored more).
   const EpisodeMetrics m = backend_.evaluate(params_, compensator_trained_, nullptr);
   last_metrics_ = m;
-  if (phase.name == "es0") {  // the first phase: the CPG alone
+  if (phase_name == "es0") {  // the first phase: the CPG alone
     after_es0_.present = true;
     after_es0_.metrics = m;
   }
@@ -217,12 +240,12 @@ void Trainer::verifyPhase(const Phase& phase) {
   if (best_phase_.empty() || betterVerdict(v, best_verdict_)) {
     best_verdict_ = v;
     best_params_ = params_;
-    best_phase_ = phase.name;
+    best_phase_ = phase_name;
     best_uses_compensator_ = compensator_trained_;
     best_metrics_ = m;
     // One file per phase: a run killed before state.yaml names the new best still finds the old.
     if (compensator_trained_ && writesFiles()) {
-      backend_.savePolicy(path("checkpoint/best_policy_" + phase.name + ".bin"));
+      backend_.savePolicy(path("checkpoint/best_policy_" + phase_name + ".bin"));
     }
   }
 }
@@ -276,6 +299,8 @@ bool Trainer::loadCheckpoint() {
     best_verdict_ = {best_metrics_.success, 1, best_metrics_.success ? 1 : 0, best_metrics_.score};
   }
   if (compensator_trained_) backend_.loadLearner(path("checkpoint/" + state["learner"].as<std::string>()));
+  // A fine-tune whose compensator has not acted yet still starts it from the folder's.
+  start_pending_ = !from_.empty() && !compensator_trained_;
   rows_ = readCheckpointRows(dir_, episodes_);
   return true;
 }
@@ -286,7 +311,8 @@ void Trainer::startAfresh() {
   completed_ = 0;
   episodes_ = 0;
   wall_before_ = 0.0;
-  compensator_trained_ = false;
+  compensator_trained_ = from_.compensating;
+  start_pending_ = !from_.empty();
   params_ = initial_;
   rows_.clear();
   after_es0_ = EvaluationSet{};
@@ -306,7 +332,10 @@ void Trainer::writeResults() {
   const auto writeTrajectory = [&](const std::string& name) {
     if (!trajectory.empty()) writeTrajectoryCsv(path(name), trajectory);
   };
-  const EpisodeMetrics initial = backend_.evaluate(initial_, false, &trajectory);
+  // A fine-tune's initial controller is its source's: the CPG with the source's compensator when
+  // that acted (so `initial` is the source's `final` in the source's world).
+  if (from_.compensating) backend_.loadPolicy(from_.policy_file);
+  const EpisodeMetrics initial = backend_.evaluate(initial_, from_.compensating, &trajectory);
   writeTrajectory("initial/trajectory.csv");
   // `final` is the best verified controller (verifyPhase), not necessarily the last phase's.
   const EpisodeMetrics final_cpg = backend_.evaluate(best_params_, false, &trajectory);
@@ -326,6 +355,7 @@ void Trainer::writeResults() {
   writeFileAtomically(path("task.yaml"), taskSpecToYaml(task_));
   std::ostringstream s;
   s << "{\n  \"task\": \"" << task_.name << "\",\n  \"backend\": \"" << backend_.name()
+    << "\",\n  \"init_from\": \"" << jsonText(from_.dir)
     << "\",\n  \"initial\": " << metricsJson(initial)
     << ",\n  \"after_es\": " << (after_es0_.present ? metricsJson(after_es0_.metrics) : "null")
     << ",\n  \"final\": " << metricsJson(final_asc) << ",\n  \"final_cpg_only\": " << metricsJson(final_cpg)

@@ -23,8 +23,8 @@ class AscTrainer : private detail::InprocBackendHolder, public Trainer {
   // Throws on a bad config, task, initial parameters or randomisation file, or a checkpoint of
   // another run in results_dir.
   AscTrainer(const FishSim& sim, const TaskSpec& task, const TrainConfig& config, const CpgParams& initial,
-             const std::string& results_dir)
-      : InprocBackendHolder(sim, task, config), Trainer(backend, task, config, initial, results_dir) {}
+             const std::string& results_dir, const FinetuneSource& from = {})
+      : InprocBackendHolder(sim, task, config), Trainer(backend, task, config, initial, results_dir, from) {}
 
   // One evaluation episode (not counted as training) of these parameters, with the current
   // compensator acting on its mean when use_compensator.

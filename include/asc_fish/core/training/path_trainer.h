@@ -41,8 +41,9 @@ struct PathTrainResult {
 class PathTrainer {
  public:
   // Throws TaskError for a bad path (validatePath), std::invalid_argument for a bad config or retries < 0.
+  // With `from` (training_start.h) segment 0 fine-tunes that results folder's controller.
   PathTrainer(const FishSim& sim, const TaskSpec& path, const TrainConfig& config, const CpgParams& initial,
-              const std::string& results_dir, int retries = 2);
+              const std::string& results_dir, int retries = 2, const FinetuneSource& from = {});
 
   // Trains the segments not yet finished, in turn. Throws PathTrainingError naming the segment
   // whose controller misses its waypoint in every attempt, and each attempt's miss (summary.json is
@@ -58,6 +59,7 @@ class PathTrainer {
   TaskSpec path_;
   TrainConfig config_;
   CpgParams initial_;
+  FinetuneSource from_;
   std::string dir_;
   int retries_;
 };

@@ -34,10 +34,10 @@ struct RetriedTraining {
 
 using AttemptCheckFn = std::function<std::string(const std::string& attempt_dir)>;
 
-// Throws std::invalid_argument for retries < 0.
+// Throws std::invalid_argument for retries < 0. Every attempt of a fine-tune starts from `from`.
 RetriedTraining trainWithRetries(const FishSim& sim, const TaskSpec& task, const TrainConfig& config,
                                  const CpgParams& initial, const std::string& dir, int retries,
                                  const AttemptCheckFn& check, const TrainerProgressFn& progress = nullptr,
-                                 const std::atomic<bool>* stop = nullptr);
+                                 const std::atomic<bool>* stop = nullptr, const FinetuneSource& from = {});
 
 }  // namespace asc_fish

@@ -16,6 +16,7 @@
 #include "asc_fish/core/training/candidate_split.h"
 #include "asc_fish/core/training/episode_backend.h"
 #include "asc_fish/core/training/results_io.h"
+#include "asc_fish/core/training/training_start.h"
 
 namespace asc_fish {
 
@@ -55,8 +56,13 @@ class Trainer {
   // Throws on a bad config, task or initial parameters, or a results folder holding a checkpoint
   // of another run (naming the first key of the fingerprint that differs). results_dir is created
   // if missing; when it holds a checkpoint of this run, run() resumes from it.
+  // A fine-tune (`from` not empty, training_start.h): `initial` is from's CPG; run() first loads
+  // from's learner and policy into the backend's compensator, which acts from the first episode
+  // when from.compensating, and verifies that start as phase "init", so the best verified is never
+  // worse than the controller the fine-tune was given. The checkpoint records from
+  // (finetuneFingerprint): a resume from another folder is refused.
   Trainer(EpisodeBackend& backend, const TaskSpec& task, const TrainConfig& config, const CpgParams& initial,
-          const std::string& results_dir);
+          const std::string& results_dir, const FinetuneSource& from = {});
 
   // Runs the remaining phases. True when the schedule is complete (results written); false when
   // `stop` was set or `max_phases` phases ran in this call. A phase that `stop` interrupts is
@@ -93,7 +99,8 @@ class Trainer {
   bool runCompensatorPhase(const Phase& phase, const TrainerProgressFn& progress, const std::atomic<bool>* stop);
   void addRow(const Phase& phase, const EpisodeMetrics& m, double fitness);
   void report(const TrainerProgressFn& progress, const Phase& phase, double score, const EpisodeMetrics& m) const;
-  void verifyPhase(const Phase& phase);
+  void verify(const std::string& phase_name);
+  void applyStart();
   void writeCheckpoint();
   bool loadCheckpoint();
   void startAfresh();
@@ -111,6 +118,8 @@ class Trainer {
   std::string fingerprint_;  // runFingerprint, as YAML text
   std::vector<Phase> phases_;
   CpgParams initial_, params_;
+  FinetuneSource from_;
+  bool start_pending_ = false;  // from_'s compensator is still to be loaded into the backend
   bool compensator_trained_ = false;
   int completed_ = 0;
   long episodes_ = 0;

@@ -1,0 +1,26 @@
+# Fine-tuning a finished training on a fish it was not trained on (docs/training.md, "Fine-tuning"):
+#   train_asc --task config/task1.yaml --init RESULTS_DIR --config config/finetune.yaml \
+#             --model models/tank/kp_minus20.xml --results results/task1_finetune
+# 99 training episodes (at most 100: a tank's budget), ES and compensator in turns: es0 3 generations
+# of 11 (33), sac1 33 episodes, es1 3 generations (33). The start is RESULTS_DIR's controller, verified
+# as phase "init" before any training, so the result is never worse than it. Based on the shipped
+# task-1 config so that the compensator's observation, K_l, mirror and prior are those of the policy
+# it loads (a policy of other sizes is refused when it loads); task 2's is the same over
+# train_track_k01_prior.yaml (config/experiments/finetune_k01.yaml).
+# What differs from the full training:
+# - the one world there is: no randomisation, no verification worlds (a fine-tune learns this fish);
+# - ES from the trained point (es0_search es: no scan), 10 directions a generation and a larger step,
+#   so that 9 generations can move an offset by a few hundredths of a radian;
+# Its baselines with the same 99 episodes: config/experiments/finetune_es.yaml (ES alone) and
+# finetune_sac.yaml (the compensator alone); the ablation: docs/experiments.md.
+base: train_track_prior.yaml
+rounds: 1
+es0_generations: 3         # 3 x 11 = 33 episodes
+es0_search: es
+es_generations: 3          # 3 x 11 = 33 episodes
+compensator_episodes: 33
+verify_worlds: 0
+randomisation: ""
+es:
+  population: 10           # mirrored pairs: 5 directions (+ the mean: 11 episodes a generation)
+  learning_rate: 0.04
