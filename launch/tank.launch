@@ -14,7 +14,7 @@
          dropouts) on /fish/tracker_pose, geometry_msgs/PoseStamped, for the lab's tracker_odom
          (tracker:=pose on the lab's side); tracker:=perfect puts the truth on /fish/odom. -->
   <arg name="tank_model" default="$(find asc_fish)/models/tank/fluid_plus25.xml"
-       doc="the tank fish's MuJoCo model (models/tank/: fluid_plus25.xml, kp_minus20.xml; models/fish.xml: the nominal fish)"/>
+       doc="the tank fish's MuJoCo model (models/tank/: fluid_plus25.xml, kp_minus20.xml, joint1_zero_plus005.xml; models/fish.xml: the nominal fish)"/>
   <arg name="servo_zero_offsets" default="0 0 0 0" doc="rad, joint1..joint4: where each tank servo's zero really is"/>
   <arg name="tank" default="-1.5 5.5 -2 4" doc="the walls, 'x_min x_max y_min y_max' (m); holds task1 and task2 with 1.5 m to spare"/>
   <arg name="time_scale" default="1" doc="the tank runs at this many times real time (sim time); 0: as fast as it can"/>

@@ -38,6 +38,18 @@ void requirePositive(const std::string& key, double v) {
   }
 }
 
+// Which of joint1..joint4 actuator a drives; throws ModelError for any other actuator (WorldParams
+// has one zero and gain per fish servo).
+int servoOf(const mjModel& m, int a) {
+  const char* joint = m.actuator_trntype[a] == mjTRN_JOINT ? mj_id2name(&m, mjOBJ_JOINT, m.actuator_trnid[2 * a]) : nullptr;
+  for (int i = 0; joint && i < kNumJoints; ++i) {
+    if (jointNames()[i] == joint) return i;
+  }
+  const char* name = mj_id2name(&m, mjOBJ_ACTUATOR, a);
+  throw ModelError(std::string("actuator '") + (name ? name : "?") +
+                   "' does not drive one of joint1..joint4: WorldParams describes the fish's four servos");
+}
+
 std::string joined(const FluidCoefficients& c) {
   std::string out;
   for (int i = 0; i < kNumFluidCoefficients; ++i) out += (i ? " " : "") + toText(c[i], 10);
@@ -68,6 +80,17 @@ void WorldParams::validate() const {
   requireFinite("wind_x", wind[0]);
   requireFinite("wind_y", wind[1]);
   requireFinite("wind_z", wind[2]);
+  for (int i = 0; i < kNumJoints; ++i) {
+    const std::string zero = "zero_" + jointNames()[i], gain = "gain_" + jointNames()[i];
+    if (!(std::abs(servo_zero[i]) <= kMaxServoZero)) {
+      throw std::invalid_argument("world parameter " + zero + " must be within +-" + toText(kMaxServoZero, 10) +
+                                  " rad, got " + toText(servo_zero[i], 10));
+    }
+    if (!(servo_gain[i] >= kMinServoGain && servo_gain[i] <= kMaxServoGain)) {
+      throw std::invalid_argument("world parameter " + gain + " must be within [" + toText(kMinServoGain, 10) + ", " +
+                                  toText(kMaxServoGain, 10) + "], got " + toText(servo_gain[i], 10));
+    }
+  }
   if (command_delay_ticks < 0 || command_delay_ticks > kMaxDelayTicks) {
     throw std::invalid_argument("world parameter command_delay_ticks must be in [0, " + toText(kMaxDelayTicks, 10) +
                                 "], got " + std::to_string(command_delay_ticks));
@@ -81,6 +104,8 @@ const std::vector<std::string>& worldParamKeys() {
       for (const auto& n : fluidCoefficientNames()) k.push_back(std::string(cls) + "." + n);
     }
     for (const char* s : {"kp", "mass_scale", "inertia_scale", "wind_x", "wind_y", "wind_z"}) k.push_back(s);
+    for (const auto& j : jointNames()) k.push_back("zero_" + j);
+    for (const auto& j : jointNames()) k.push_back("gain_" + j);
     return k;
   }();
   return keys;
@@ -98,6 +123,10 @@ double* slotOf(WorldParams* p, const std::string& key) {
   if (key == "wind_x") return &p->wind[0];
   if (key == "wind_y") return &p->wind[1];
   if (key == "wind_z") return &p->wind[2];
+  for (int i = 0; i < kNumJoints; ++i) {
+    if (key == "zero_" + jointNames()[i]) return &p->servo_zero[i];
+    if (key == "gain_" + jointNames()[i]) return &p->servo_gain[i];
+  }
   std::string known;
   for (const auto& k : worldParamKeys()) known += (known.empty() ? "" : ", ") + k;
   throw std::invalid_argument("unknown world parameter '" + key + "' (known: " + known + ")");
@@ -132,12 +161,18 @@ WorldParams worldParamsOf(const mjModel& m) {
   }
   if (!seen[0] || !seen[1]) throw ModelError("the model has no fluid geom of class " + std::string(seen[0] ? "fin (fin_geom)" : "body"));
   if (m.nu < 1) throw ModelError("the model has no actuators: K_p is undefined");
-  p.kp = m.actuator_gainprm[0];
-  for (int a = 1; a < m.nu; ++a) {
-    if (m.actuator_gainprm[mjNGAIN * a] != p.kp) {
-      throw ModelError("the servos have different K_p (" + toText(p.kp, 10) + " and " +
-                       toText(m.actuator_gainprm[mjNGAIN * a], 10) + "): one value is expected");
+  // The stiffness is the bias on the angle; the gain on ctrl is K_p times the servo's gain.
+  p.kp = -m.actuator_biasprm[1];
+  for (int a = 0; a < m.nu; ++a) {
+    const double kp = -m.actuator_biasprm[mjNBIAS * a + 1];
+    if (kp != p.kp) {
+      throw ModelError("the servos have different K_p (" + toText(p.kp, 10) + " and " + toText(kp, 10) +
+                       "): one value is expected");
     }
+    if (!(kp > 0.0)) throw ModelError("servo " + std::to_string(a) + " is not a position servo (biasprm[1] = " + toText(-kp, 10) + ")");
+    const int i = servoOf(m, a);
+    p.servo_gain[i] = m.actuator_gainprm[mjNGAIN * a] / kp;
+    p.servo_zero[i] = m.actuator_biasprm[mjNBIAS * a] / kp;
   }
   for (int i = 0; i < 3; ++i) p.wind[i] = m.opt.wind[i];
   return p;
@@ -155,8 +190,11 @@ void applyWorldParams(const WorldParams& p, const mjModel& base, mjModel* target
     for (int i = 0; i < kNumFluidCoefficients; ++i) target->geom_fluid[mjNFLUID * g + 1 + i] = c[i];
   }
   for (int a = 0; a < target->nu; ++a) {
-    // A position servo is gain K_p on ctrl and bias -K_p on the joint angle.
-    target->actuator_gainprm[mjNGAIN * a] = p.kp;
+    // A position servo is gain K_p on ctrl and bias -K_p on the joint angle; a calibrated-off servo
+    // is K_p * (gain * ctrl + zero - q): MuJoCo's affine bias carries the zero.
+    const int i = servoOf(*target, a);
+    target->actuator_gainprm[mjNGAIN * a] = p.kp * p.servo_gain[i];
+    target->actuator_biasprm[mjNBIAS * a] = p.kp * p.servo_zero[i];
     target->actuator_biasprm[mjNBIAS * a + 1] = -p.kp;
   }
   for (int b = 1; b < target->nbody; ++b) {

@@ -170,3 +170,93 @@ TEST(WorldParams, WritesAModelThatLoadsWithTheSameParameters) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/fish.xml"), std::string::npos) << e.what();
   }
 }
+
+TEST(WorldParams, ServoZeroAndGainHaveKeysAndBoundsNamingThem) {
+  WorldParams p;
+  EXPECT_EQ(worldParam(p, "zero_joint1"), 0.0);
+  EXPECT_EQ(worldParam(p, "gain_joint4"), 1.0);
+  setWorldParam(&p, "zero_joint3", -0.05);
+  setWorldParam(&p, "gain_joint2", 1.2);
+  EXPECT_EQ(p.servo_zero[2], -0.05);
+  EXPECT_EQ(p.servo_gain[1], 1.2);
+  EXPECT_EQ(messageOf(p), "");
+  p.servo_zero[0] = 0.31;
+  EXPECT_NE(messageOf(p).find("zero_joint1 must be within +-0.3 rad, got 0.31"), std::string::npos) << messageOf(p);
+  p.servo_zero[0] = std::nan("");
+  EXPECT_NE(messageOf(p).find("zero_joint1"), std::string::npos) << messageOf(p);
+  p = WorldParams{};
+  p.servo_gain[3] = 0.4;
+  EXPECT_NE(messageOf(p).find("gain_joint4 must be within [0.5, 1.5], got 0.4"), std::string::npos) << messageOf(p);
+  p.servo_gain[3] = INFINITY;
+  EXPECT_NE(messageOf(p).find("gain_joint4"), std::string::npos) << messageOf(p);
+  // What a set_world request gives them.
+  const WorldParams w = worldParamsWith(WorldParams{}, {"zero_joint1", "gain_joint1"}, {0.05, 0.9}, 0);
+  EXPECT_EQ(w.servo_zero[0], 0.05);
+  EXPECT_EQ(w.servo_gain[0], 0.9);
+  EXPECT_THROW(worldParamsWith(WorldParams{}, {"zero_joint2"}, {-0.5}, 0), std::invalid_argument);
+}
+
+TEST(WorldParams, ServoZeroAndGainAreWrittenReadBackAndRestored) {
+  FishSim base(defaultModelPath());
+  FishSim sim(base);
+  WorldParams p = worldParamsOf(*base.model());
+  EXPECT_EQ(p.servo_zero, (std::array<double, 4>{0.0, 0.0, 0.0, 0.0}));
+  EXPECT_EQ(p.servo_gain, (std::array<double, 4>{1.0, 1.0, 1.0, 1.0}));
+  p.kp = 3.0;
+  p.servo_zero = {0.05, 0.0, -0.02, 0.01};
+  p.servo_gain = {1.0, 1.1, 0.9, 1.0};
+  applyWorldParams(p, *base.model(), sim.mutableModel());
+  const mjModel& m = *sim.model();
+  const int a1 = mj_name2id(&m, mjOBJ_ACTUATOR, "servo1"), a2 = mj_name2id(&m, mjOBJ_ACTUATOR, "servo2");
+  // force = kp * gain * ctrl + kp * zero - kp * q: K_p multiplies both.
+  EXPECT_DOUBLE_EQ(m.actuator_gainprm[mjNGAIN * a1], 3.0);
+  EXPECT_DOUBLE_EQ(m.actuator_biasprm[mjNBIAS * a1], 0.15);
+  EXPECT_DOUBLE_EQ(m.actuator_biasprm[mjNBIAS * a1 + 1], -3.0);
+  EXPECT_DOUBLE_EQ(m.actuator_gainprm[mjNGAIN * a2], 3.3);
+  const WorldParams back = worldParamsOf(m);
+  EXPECT_DOUBLE_EQ(back.kp, 3.0);
+  for (int i = 0; i < kNumJoints; ++i) {
+    EXPECT_NEAR(back.servo_zero[i], p.servo_zero[i], 1e-15) << i;
+    EXPECT_NEAR(back.servo_gain[i], p.servo_gain[i], 1e-15) << i;
+  }
+  restoreWorldParams(*base.model(), sim.mutableModel());
+  for (int i = 0; i < mjNBIAS * m.nu; ++i) EXPECT_EQ(m.actuator_biasprm[i], base.model()->actuator_biasprm[i]) << i;
+  for (int i = 0; i < mjNGAIN * m.nu; ++i) EXPECT_EQ(m.actuator_gainprm[i], base.model()->actuator_gainprm[i]) << i;
+}
+
+TEST(WorldParams, AServoHoldsGainTimesCommandPlusZero) {
+  FishSim base(defaultModelPath());
+  FishSim sim(base);
+  WorldParams p = worldParamsOf(*base.model());
+  p.servo_zero = {0.05, 0.0, -0.03, 0.0};
+  p.servo_gain = {1.0, 1.2, 1.0, 0.8};
+  applyWorldParams(p, *base.model(), sim.mutableModel());
+  JointVector command;
+  command << 0.1, 0.2, 0.0, -0.25;
+  for (int k = 0; k < 150; ++k) ASSERT_TRUE(sim.step(command).ok);  // 3 s: the servos have settled
+  const JointVector q = sim.observe().q;
+  for (int i = 0; i < kNumJoints; ++i) {
+    EXPECT_NEAR(q[i], p.servo_gain[i] * command[i] + p.servo_zero[i], 0.003) << jointNames()[i];
+  }
+}
+
+TEST(WorldParams, ServoZeroAndGainSurviveWritingTheModel) {
+  WorldParams p;
+  {
+    FishSim base(defaultModelPath());
+    p = worldParamsOf(*base.model());
+  }
+  p.servo_zero = {0.05, 0.0, 0.0, -0.01};
+  p.servo_gain = {1.0, 1.0, 1.25, 1.0};
+  p.kp = 3.5;
+  const std::string out = (std::filesystem::temp_directory_path() / "asc_fish_world_params_servo_test.xml").string();
+  writeModelXml(defaultModelPath(), p, out);
+  FishSim loaded(out);
+  const WorldParams back = worldParamsOf(*loaded.model());
+  EXPECT_NEAR(back.kp, 3.5, 1e-9);
+  for (int i = 0; i < kNumJoints; ++i) {
+    EXPECT_NEAR(back.servo_zero[i], p.servo_zero[i], 1e-9) << i;
+    EXPECT_NEAR(back.servo_gain[i], p.servo_gain[i], 1e-9) << i;
+  }
+  std::remove(out.c_str());
+}

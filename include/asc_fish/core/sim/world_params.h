@@ -13,6 +13,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include "asc_fish/core/sim/fish_types.h"
+
 namespace asc_fish {
 
 constexpr int kNumFluidCoefficients = 5;
@@ -21,10 +23,24 @@ using FluidCoefficients = std::array<double, kNumFluidCoefficients>;
 // "blunt_drag", "slender_drag", "angular_drag", "kutta_lift", "magnus_lift" (MuJoCo's order).
 const std::array<std::string, kNumFluidCoefficients>& fluidCoefficientNames();
 
+// Bounds of WorldParams::servo_zero (rad) and servo_gain: beyond them the servo is broken, not off.
+constexpr double kMaxServoZero = 0.3;
+constexpr double kMinServoGain = 0.5;
+constexpr double kMaxServoGain = 1.5;
+
 struct WorldParams {
   FluidCoefficients body_fluid{0.3, 0.0, 0.5, 3.0, 0.0};
   FluidCoefficients fin_fluid{1.0, 0.25, 0.5, 1.0, 0.0};
   double kp = 4.0;              // position-servo gain of all four servos (N m / rad)
+  // Servo calibration, joint1..joint4: servo i drives its joint towards
+  //   servo_gain[i] * command[i] + servo_zero[i]   (rad)
+  // with stiffness kp. A servo mounted or calibrated a little off (zero), or whose horn turns more or
+  // less than commanded (gain). The command is clamped to the actuator's ctrlrange before the gain
+  // and zero act (the board limits what it is sent, not where the servo ends up); a target past the
+  // joint's range is held by the joint limit. Keys zero_joint1..4 (|zero| <= kMaxServoZero) and
+  // gain_joint1..4 (within [kMinServoGain, kMaxServoGain]).
+  std::array<double, kNumJoints> servo_zero{0.0, 0.0, 0.0, 0.0};
+  std::array<double, kNumJoints> servo_gain{1.0, 1.0, 1.0, 1.0};
   double mass_scale = 1.0;      // multiplies every link's mass (relative to the base model)
   double inertia_scale = 1.0;   // multiplies every link's inertia (relative to the base model)
   std::array<double, 3> wind{0.0, 0.0, 0.0};  // velocity of the water (m/s), MuJoCo's opt.wind
@@ -37,7 +53,8 @@ struct WorldParams {
 };
 
 // Keys of the real-valued parameters, in a fixed order: "body.blunt_drag" .. "fin.magnus_lift",
-// "kp", "mass_scale", "inertia_scale", "wind_x", "wind_y", "wind_z".
+// "kp", "mass_scale", "inertia_scale", "wind_x", "wind_y", "wind_z", "zero_joint1" .. "zero_joint4",
+// "gain_joint1" .. "gain_joint4".
 const std::vector<std::string>& worldParamKeys();
 // Access by key; throws std::invalid_argument naming an unknown key and listing the known ones.
 double worldParam(const WorldParams& p, const std::string& key);
@@ -50,13 +67,15 @@ void setWorldParam(WorldParams* p, const std::string& key, double value);
 WorldParams worldParamsWith(const WorldParams& base, const std::vector<std::string>& keys,
                             const std::vector<double>& values, int command_delay_ticks);
 
-// The parameters a model has: fluid coefficients of its geom classes, K_p of its servos, its wind;
-// scales 1, delay 0. Throws ModelError when the geoms of one class, or the servos, disagree (then
-// the model is not one WorldParams can describe).
+// The parameters a model has: fluid coefficients of its geom classes, K_p of its servos (-biasprm[1]),
+// each servo's gain (gainprm[0] / K_p) and zero (biasprm[0] / K_p), its wind; scales 1, delay 0.
+// Throws ModelError when the geoms of one class, or the servos' K_p, disagree, or a servo does not
+// drive one of joint1..joint4 (then the model is not one WorldParams can describe).
 WorldParams worldParamsOf(const mjModel& m);
 
 // Writes p into target. Masses and inertias are base's times the scales (so applying twice does not
-// compound); everything else is absolute. base and target must be the same model structure (target
+// compound); everything else is absolute. Servo i (the actuator on joint i) becomes MuJoCo's affine
+// position servo force = kp * gain_i * ctrl + kp * zero_i - kp * q. base and target must be the same model structure (target
 // usually a copy of base). Validates p first.
 void applyWorldParams(const WorldParams& p, const mjModel& base, mjModel* target);
 
