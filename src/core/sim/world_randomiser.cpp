@@ -90,6 +90,11 @@ void RandomisationConfig::validate() const {
   requireOrdered("start.y", start_y);
   requireOrdered("start.yaw_deg", start_yaw_deg);
   observation_noise.validate();
+  requireOrdered("servo_zero", servo_zero);
+  if (std::abs(servo_zero.lo) > kMaxServoZero || std::abs(servo_zero.hi) > kMaxServoZero) {
+    refuse("servo_zero", "must be within +-" + toText(kMaxServoZero, 10) + " rad, got [" + toText(servo_zero.lo, 10) +
+                             ", " + toText(servo_zero.hi, 10) + "]");
+  }
   if (delay_lo > delay_hi) refuse("delay_ticks", "has lo " + std::to_string(delay_lo) + " > hi " + std::to_string(delay_hi));
   if (delay_lo < 0 || delay_hi > kMaxDelayTicks) {
     refuse("delay_ticks", "must be within [0, " + std::to_string(kMaxDelayTicks) + "], got [" +
@@ -105,7 +110,7 @@ RandomisationConfig randomisationConfigFromYaml(const YAML::Node& root, const st
       return c;
     }
     requireOnlyKeys(root, "", {"enabled", "fluid_scale", "kp_scale", "mass_scale", "inertia_scale", "current",
-                               "start", "observation_noise", "delay_ticks", "phases"});
+                               "start", "observation_noise", "delay_ticks", "servo_zero", "phases"});
     if (root["enabled"]) {
       try {
         c.enabled = root["enabled"].as<bool>();
@@ -121,6 +126,7 @@ RandomisationConfig randomisationConfigFromYaml(const YAML::Node& root, const st
     readRange(root, "kp_scale", "kp_scale", &c.kp_scale);
     readRange(root, "mass_scale", "mass_scale", &c.mass_scale);
     readRange(root, "inertia_scale", "inertia_scale", &c.inertia_scale);
+    readRange(root, "servo_zero", "servo_zero", &c.servo_zero);
     if (const YAML::Node cur = root["current"]) {
       requireOnlyKeys(cur, "current", {"speed", "direction_deg"});
       readRange(cur, "speed", "current.speed", &c.current_speed);
@@ -197,6 +203,7 @@ EpisodeWorld WorldRandomiser::draw(std::uint64_t seed, std::uint64_t index) cons
   const double syaw = u(config_.start_yaw_deg) * kPi / 180.0;
   const int span = config_.delay_hi - config_.delay_lo + 1;
   const int delay = config_.delay_lo + static_cast<int>(rng.uniformInt(static_cast<std::uint64_t>(span)));
+  for (int i = 0; i < kNumJoints; ++i) w.params.servo_zero[i] = nominal_.servo_zero[i] + u(config_.servo_zero);
 
   for (int i = 0; i < kNumFluidCoefficients; ++i) {
     w.params.body_fluid[i] = nominal_.body_fluid[i] * body;

@@ -168,6 +168,8 @@ TEST(WorldRandomiser, RefusedRangesNameTheirKey) {
       {"delay_ticks: [2, 1]", "delay_ticks has lo"},
       {"delay_ticks: [0, 1.5]", "delay_ticks must be whole ticks"},
       {"delay_ticks: [-1, 1]", "delay_ticks must be within"},
+      {"servo_zero: [0.05, -0.05]", "servo_zero has lo"},
+      {"servo_zero: [-0.4, 0.05]", "servo_zero must be within +-0.3 rad"},
       {"kp_scal: [1, 1]", "kp_scal is not a known key"},
       {"kp_scale: 1.0", "kp_scale must be a range [lo, hi]"},
       {"kp_scale: [a, 1]", "kp_scale[0] must be a number"},
@@ -234,4 +236,28 @@ TEST(ObservationNoise, StreamIsFixedAndZeroNoiseChangesNothingButTheDraws) {
 }
 
 }  // namespace
+TEST(WorldRandomiser, ServoZerosAreDrawnApartAfterEverythingElse) {
+  RandomisationConfig c = shipped();
+  const WorldRandomiser without(c, WorldParams{});
+  c.servo_zero = Range{-0.03, 0.03};
+  WorldParams nominal;
+  nominal.servo_zero[0] = 0.05;  // a tank model's own zero is the centre
+  const WorldRandomiser with(c, nominal);
+  bool servos_differ = false;
+  for (int k = 0; k < 50; ++k) {
+    const EpisodeWorld a = without.draw(3, k), b = with.draw(3, k);
+    EXPECT_EQ(a.params.kp, b.params.kp);
+    EXPECT_EQ(a.params.wind, b.params.wind);
+    EXPECT_EQ(a.start_offset.yaw, b.start_offset.yaw);
+    EXPECT_EQ(a.params.command_delay_ticks, b.params.command_delay_ticks);
+    EXPECT_EQ(a.params.servo_zero, WorldParams{}.servo_zero);
+    EXPECT_NEAR(b.params.servo_zero[0], 0.05, 0.03 + 1e-12);
+    for (int i = 1; i < kNumJoints; ++i) EXPECT_LE(std::abs(b.params.servo_zero[i]), 0.03) << i;
+    servos_differ = servos_differ || b.params.servo_zero[1] != b.params.servo_zero[2];
+    b.params.validate();
+  }
+  EXPECT_TRUE(servos_differ);
+  EXPECT_DOUBLE_EQ(randomisationConfigFromYaml(YAML::Load("servo_zero: [-0.02, 0.01]"), "x").servo_zero.lo, -0.02);
+}
+
 }  // namespace asc_fish

@@ -21,13 +21,16 @@
 //   observation_noise: {position: 0.005, heading: 0.02, speed: 0.01, yaw_rate: 0.05,
 //                       joint_angle: 0.005, joint_velocity: 0.1}   # stds (ObservationNoise)
 //   delay_ticks: [0, 2]               # integers, servo command delay in control ticks
+//   servo_zero: [-0.03, 0.03]         # rad, added to each servo's zero (WorldParams zero_joint1..4),
+//                                     # each servo drawn on its own; drawn after everything above, so
+//                                     # adding it leaves the other draws as they were
 //   phases: all                       # which training episodes are randomised: all, es (the ES
 //                                     # generations only) or compensator (its episodes only); the
 //                                     # others run in the nominal world. Read by the trainers, not
 //                                     # by draw().
 // Refused, with the key named (std::invalid_argument): lo > hi, a mass/inertia/K_p scale range
 // reaching 0 or below, a fluid scale or current speed below 0, a negative noise std, a delay outside
-// [0, 50], a phases other than all|es|compensator, non-numbers, and unknown keys.
+// [0, 50], a servo_zero beyond +-kMaxServoZero, a phases other than all|es|compensator, non-numbers, and unknown keys.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -65,6 +68,7 @@ struct RandomisationConfig {
   ObservationNoise observation_noise;
   int delay_lo = 0;
   int delay_hi = 0;
+  Range servo_zero{0.0, 0.0};          // rad, added to each servo's nominal zero
   RandomisedPhases phases = RandomisedPhases::kAll;
 
   // Throws std::invalid_argument naming the YAML key (e.g. "kp_scale", "fluid_scale.fin").
