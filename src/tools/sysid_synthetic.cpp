@@ -3,6 +3,7 @@
 // unseen gait. Prints the report, the recovered parameters against the truth, and writes the fitted
 // model when --out is given.
 // usage: sysid_synthetic --help.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -25,9 +26,11 @@ namespace {
 constexpr const char* kUsage =
     "usage: sysid_synthetic [--model PATH] [--seconds T] [--free K1,K2,..] [--delay-true N] [--delays 0,1,2]\n"
     "                       [--max-evals N] [--global-evals N] [--horizons S1,S2] [--threads N] [--out FITTED.xml]\n"
+    "                       [--servo-zero Z1,Z2,Z3,Z4]\n"
     "Records the hidden fish on two gaits, fits the start model to them and checks the fit on a third,\n"
     "unseen gait (docs/system_identification.md). The flags are fit_model's; --seconds T is each\n"
-    "recording's length (default 10 s), --delay-true N the hidden fish's command delay in ticks.\n";
+    "recording's length (default 10 s), --delay-true N the hidden fish's command delay in ticks,\n"
+    "--servo-zero the hidden fish's servo zeros (rad, joint1..joint4; default 0 0 0 0).\n";
 
 }  // namespace
 
@@ -38,11 +41,11 @@ int main(int argc, char** argv) {
   // BOBYQA stalls (docs/system_identification.md, "Recording length").
   double seconds = 10.0;
   long delay_true = 0, max_evals = 1000, global_evals = 0, threads = 1;
-  std::string free_list, delay_list, horizon_list;
+  std::string free_list, delay_list, horizon_list, zero_list;
   FitOptions options;
   ToolArgs args("sysid_synthetic", kUsage);
   args.texts({{"--model", &model}, {"--free", &free_list}, {"--delays", &delay_list}, {"--horizons", &horizon_list},
-              {"--out", &out_path}});
+              {"--out", &out_path}, {"--servo-zero", &zero_list}});
   args.numbers({{"--seconds", &seconds, 1.0, 600.0}});
   args.integers({{"--delay-true", &delay_true, 0, 100}, {"--max-evals", &max_evals, 1, 1000000},
                  {"--global-evals", &global_evals, 0, 1000000}, {"--threads", &threads, 1, 256}});
@@ -50,6 +53,14 @@ int main(int argc, char** argv) {
   if (const std::string why = readDelayList(delay_list, &options.delays); !why.empty()) args.fail(why);
   if (const std::string why = readHorizonList(horizon_list, &options.horizons); !why.empty()) args.fail(why);
   const std::vector<std::string> free_specs = splitList(free_list);
+  std::array<double, kNumJoints> zero_true{0.0, 0.0, 0.0, 0.0};
+  if (!zero_list.empty()) {
+    const std::vector<std::string> zeros = splitList(zero_list);
+    if (zeros.size() != static_cast<std::size_t>(kNumJoints)) args.fail("--servo-zero needs 4 numbers, got '" + zero_list + "'");
+    for (int i = 0; i < kNumJoints; ++i) {
+      if (!parseDouble(zeros[i], &zero_true[i])) args.fail("--servo-zero: '" + zeros[i] + "' is not a number");
+    }
+  }
   options.max_evaluations = static_cast<int>(max_evals);
   options.global_evaluations = static_cast<int>(global_evals);
   options.threads = static_cast<int>(threads);
@@ -58,6 +69,7 @@ int main(int argc, char** argv) {
     const WorldParams start = worldParamsOf(*start_sim.model());
     WorldParams truth = hiddenFish(start);
     truth.command_delay_ticks = static_cast<int>(delay_true);
+    truth.servo_zero = zero_true;  // validated (named) by applyWorldParams
     FishSim hidden(start_sim);
     applyWorldParams(truth, *start_sim.model(), hidden.mutableModel());
 
@@ -69,6 +81,7 @@ int main(int argc, char** argv) {
     if (free_specs.empty()) {
       options.free = defaultFreeParameters(start);
       options.free.push_back({"kp", start.kp / 3.0, start.kp * 3.0});
+      for (const FreeParameter& z : servoZeroFreeParameters(start)) options.free.push_back(z);
     } else {
       options.free = parseFreeParameters(free_specs, start);
     }
@@ -79,7 +92,11 @@ int main(int argc, char** argv) {
     std::printf("\nRecovered vs truth\nparameter | truth | fitted | error\n");
     for (const ParameterEstimate& p : result.parameters) {
       const double t = worldParam(truth, p.key);
-      std::printf("%s | %.5g | %.5g | %+.2f %%\n", p.key.c_str(), t, p.fitted, 100.0 * (p.fitted / t - 1.0));
+      if (absoluteFitUnit(p.key) > 0.0) {
+        std::printf("%s | %.5g | %.5g | %+.4f\n", p.key.c_str(), t, p.fitted, p.fitted - t);
+      } else {
+        std::printf("%s | %.5g | %.5g | %+.2f %%\n", p.key.c_str(), t, p.fitted, 100.0 * (p.fitted / t - 1.0));
+      }
     }
     std::printf("command delay | %d | %d |\n", truth.command_delay_ticks, result.fitted.command_delay_ticks);
     std::printf("\nIdentifiable combinations, fitted vs truth\n");

@@ -26,7 +26,9 @@ the fitted model XML and a report.
   --pose-topic T         tracked pose, nav_msgs/Odometry (default /fish/odom)
   --joint-topic T        joint states, optional (default /fish/joint_states)
   --free K[:LO:HI],...   parameters to fit (default: every non-zero fluid coefficient of the body
-                         and fin classes, and kp; bounds default to start/3 .. start*3)
+                         and fin classes, kp, and each servo's zero zero_joint1..4; bounds default
+                         to start/3 .. start*3, a zero to start +-0.1 rad, a servo gain
+                         gain_joint1..4 to start/1.3 .. start*1.3)
   --delays D,...         candidate command delays in control ticks (default 0)
   --validate BAG         a held-out recording, evaluated before and after, not fitted (repeatable)
   --max-evals N          evaluations of the local optimiser per delay (default 1000)
@@ -119,6 +121,7 @@ int fitModelMain(int argc, const char* const* argv, const RecordingReader& reade
     if (free_specs.empty()) {
       options.free = defaultFreeParameters(start);
       options.free.push_back({"kp", start.kp / 3.0, start.kp * 3.0});
+      for (const FreeParameter& z : servoZeroFreeParameters(start)) options.free.push_back(z);
     } else {
       options.free = parseFreeParameters(free_specs, start);
     }

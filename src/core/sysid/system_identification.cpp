@@ -84,6 +84,22 @@ double minimise(nlopt_algorithm algorithm, const std::function<double(const doub
 
 }  // namespace
 
+double absoluteFitUnit(const std::string& key) {
+  if (key.rfind("zero_joint", 0) == 0) return 0.01;  // rad
+  if (key.rfind("wind_", 0) == 0) return 0.01;       // m/s
+  return 0.0;
+}
+
+double fitCoordinate(const std::string& key, double start, double value) {
+  const double unit = absoluteFitUnit(key);
+  return unit > 0.0 ? (value - start) * kTenPercent / unit : std::log(value / start);
+}
+
+double fromFitCoordinate(const std::string& key, double start, double x) {
+  const double unit = absoluteFitUnit(key);
+  return unit > 0.0 ? start + x * unit / kTenPercent : start * std::exp(x);
+}
+
 void FitOptions::validate() const {
   if (delays.empty()) throw std::invalid_argument("fit option delays must list at least one candidate");
   for (int d : delays) {
@@ -163,10 +179,12 @@ void SystemIdentifier::analyse(const WorldParams& p, const std::vector<std::stri
   std::size_t rows = 0;
   for (int k = 0; k < n; ++k) {
     const double value = worldParam(p, keys[k]);
-    if (!(value > 0.0)) throw std::invalid_argument("analyse: parameter " + keys[k] + " must be positive (log scale)");
+    if (absoluteFitUnit(keys[k]) == 0.0 && !(value > 0.0)) {
+      throw std::invalid_argument("analyse: parameter " + keys[k] + " must be positive (log scale)");
+    }
     WorldParams plus = p, minus = p;
-    setWorldParam(&plus, keys[k], value * std::exp(kDifferenceStep));
-    setWorldParam(&minus, keys[k], value * std::exp(-kDifferenceStep));
+    setWorldParam(&plus, keys[k], fromFitCoordinate(keys[k], value, kDifferenceStep));
+    setWorldParam(&minus, keys[k], fromFitCoordinate(keys[k], value, -kDifferenceStep));
     const std::vector<double> rp = residuals(plus, scales), rm = residuals(minus, scales);
     rows = rp.size();
     columns[k].resize(rows);
@@ -214,20 +232,22 @@ FitResult SystemIdentifier::fit(const WorldParams& start, const FitOptions& opti
   for (int k = 0; k < n; ++k) {
     const FreeParameter& f = free[k];
     origin[k] = worldParam(start, f.key);  // throws on an unknown key
-    if (!(origin[k] > 0.0)) {
+    const bool absolute = absoluteFitUnit(f.key) > 0.0;
+    if (!absolute && !(origin[k] > 0.0)) {
       throw std::invalid_argument("free parameter " + f.key + " starts at " + fmt(origin[k]) +
                                   ": it is fitted as a relative change and needs a positive start");
     }
-    if (!(f.lower > 0.0) || !(f.lower <= origin[k]) || !(origin[k] <= f.upper) || !(f.lower < f.upper)) {
+    if ((!absolute && !(f.lower > 0.0)) || !(f.lower <= origin[k]) || !(origin[k] <= f.upper) || !(f.lower < f.upper)) {
       throw std::invalid_argument("free parameter " + f.key + ": bounds [" + fmt(f.lower) + ", " + fmt(f.upper) +
-                                  "] must satisfy 0 < lower <= start (" + fmt(origin[k]) + ") <= upper, lower < upper");
+                                  "] must satisfy " + (absolute ? "" : "0 < ") + "lower <= start (" + fmt(origin[k]) +
+                                  ") <= upper, lower < upper");
     }
-    lower[k] = std::log(f.lower / origin[k]);
-    upper[k] = std::log(f.upper / origin[k]);
+    lower[k] = fitCoordinate(f.key, origin[k], f.lower);
+    upper[k] = fitCoordinate(f.key, origin[k], f.upper);
   }
   auto paramsAt = [&](const double* x, int delay) {
     WorldParams p = start;
-    for (int k = 0; k < n; ++k) setWorldParam(&p, free[k].key, origin[k] * std::exp(x[k]));
+    for (int k = 0; k < n; ++k) setWorldParam(&p, free[k].key, fromFitCoordinate(free[k].key, origin[k], x[k]));
     p.command_delay_ticks = delay;
     return p;
   };
@@ -316,6 +336,29 @@ std::vector<FreeParameter> defaultFreeParameters(const WorldParams& start) {
   return out;
 }
 
+std::vector<FreeParameter> servoZeroFreeParameters(const WorldParams& start) {
+  std::vector<FreeParameter> out;
+  for (int i = 0; i < kNumJoints; ++i) {
+    const double z = start.servo_zero[i];
+    out.push_back({"zero_" + jointNames()[i], std::max(-kMaxServoZero, z - kServoZeroSpan),
+                   std::min(kMaxServoZero, z + kServoZeroSpan)});
+  }
+  return out;
+}
+
+namespace {
+// The bounds of a bare key: a relative parameter within a factor of 3 of its start (a servo's gain
+// within 30 % and its valid range), a servo zero within kServoZeroSpan, the current within 0.1 m/s.
+FreeParameter defaultBounds(const std::string& key, double v) {
+  if (key.rfind("zero_joint", 0) == 0) {
+    return {key, std::max(-kMaxServoZero, v - kServoZeroSpan), std::min(kMaxServoZero, v + kServoZeroSpan)};
+  }
+  if (key.rfind("wind_", 0) == 0) return {key, v - 0.1, v + 0.1};
+  if (key.rfind("gain_joint", 0) == 0) return {key, std::max(kMinServoGain, v / 1.3), std::min(kMaxServoGain, v * 1.3)};
+  return {key, v / 3.0, v * 3.0};
+}
+}  // namespace
+
 std::vector<FreeParameter> parseFreeParameters(const std::vector<std::string>& specs, const WorldParams& start) {
   std::vector<FreeParameter> out;
   for (const std::string& spec : specs) {
@@ -326,7 +369,8 @@ std::vector<FreeParameter> parseFreeParameters(const std::vector<std::string>& s
       throw std::invalid_argument("free parameter '" + spec + "': expected key or key:lower:upper");
     }
     const double v = worldParam(start, parts[0]);  // names an unknown key
-    FreeParameter f{parts[0], v / 3.0, v * 3.0};
+    const bool absolute = absoluteFitUnit(parts[0]) > 0.0;
+    FreeParameter f = defaultBounds(parts[0], v);
     if (parts.size() == 3) {
       try {
         std::size_t used = 0;
@@ -338,12 +382,23 @@ std::vector<FreeParameter> parseFreeParameters(const std::vector<std::string>& s
         throw std::invalid_argument("free parameter '" + spec + "': bounds are not numbers");
       }
     }
-    if (!(v > 0.0)) {
+    if (!absolute && !(v > 0.0)) {
       throw std::invalid_argument("free parameter " + f.key + " is " + fmt(v) +
                                   " in the start model: it is fitted as a relative change and needs a positive start");
     }
-    if (!(f.lower > 0.0 && f.lower <= v && v <= f.upper && f.lower < f.upper)) {
-      throw std::invalid_argument("free parameter '" + spec + "': need 0 < lower <= start (" + fmt(v) + ") <= upper");
+    if (!((absolute || f.lower > 0.0) && f.lower <= v && v <= f.upper && f.lower < f.upper)) {
+      throw std::invalid_argument("free parameter '" + spec + "': need " + (absolute ? "" : "0 < ") + "lower <= start (" +
+                                  fmt(v) + ") <= upper");
+    }
+    // A bound the world refuses would fail every replay of the fit instead of this entry.
+    for (double b : {f.lower, f.upper}) {
+      WorldParams probe = start;
+      setWorldParam(&probe, f.key, b);
+      try {
+        probe.validate();
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("free parameter '" + spec + "': bound " + fmt(b) + " is out of range (" + e.what() + ")");
+      }
     }
     out.push_back(f);
   }
@@ -352,7 +407,7 @@ std::vector<FreeParameter> parseFreeParameters(const std::vector<std::string>& s
 
 double combinationRelativeError(const ParameterCombination& c, const WorldParams& a, const WorldParams& b) {
   double log_ratio = 0.0;
-  for (const auto& [key, w] : c.weights) log_ratio += w * std::log(worldParam(a, key) / worldParam(b, key));
+  for (const auto& [key, w] : c.weights) log_ratio += w * fitCoordinate(key, worldParam(b, key), worldParam(a, key));
   return std::exp(log_ratio) - 1.0;
 }
 
@@ -381,15 +436,22 @@ std::string formatFitReport(const FitResult& r) {
   }
   row("all", r.error_start, r.error_fitted);
   o << std::setprecision(6) << "cost (mean Huber loss of scaled residuals): " << r.cost_start << " -> " << r.cost_fitted
-    << "\n\nParameters (sensitivity: RMS change of the scaled residuals for +10 % of that parameter alone)\n";
+    << "\n\nParameters (sensitivity: RMS change of the scaled residuals for +10 % of that parameter alone;\n"
+       "for a servo zero (rad) or the current (m/s), for +0.01 of it)\n";
   o << "parameter | start | fitted | change | bounds | sensitivity\n";
   for (const auto& p : r.parameters) {
-    o << p.key << " | " << fmt(p.start, 5) << " | " << fmt(p.fitted, 5) << " | " << std::setprecision(1)
-      << 100.0 * (p.fitted / p.start - 1.0) << " % | [" << fmt(p.lower, 4) << ", " << fmt(p.upper, 4) << "]"
+    o << p.key << " | " << fmt(p.start, 5) << " | " << fmt(p.fitted, 5) << " | ";
+    if (absoluteFitUnit(p.key) > 0.0) {
+      o << std::showpos << std::setprecision(4) << p.fitted - p.start << std::noshowpos;
+    } else {
+      o << std::setprecision(1) << 100.0 * (p.fitted / p.start - 1.0) << " %";
+    }
+    o << " | [" << fmt(p.lower, 4) << ", " << fmt(p.upper, 4) << "]"
       << (p.at_bound ? " AT BOUND" : "") << " | " << std::setprecision(4) << p.sensitivity << "\n";
   }
   o << "\nCombinations (singular vectors of the Jacobian in log-parameter space; a combination is the product\n"
-       "of the parameters raised to these weights). Identifiable: sensitivity >= "
+       "of the parameters raised to these weights; a servo zero or the current enters as its change in units\n"
+       "of 0.01 times ln 1.1, so one unit of it weighs as 10 % of a relative parameter). Identifiable: sensitivity >= "
     << fmt(kIdentifiableRatio) << " x the strongest.\n";
   for (const auto& c : r.combinations) {
     o << (c.identifiable ? "identifiable   " : "NOT SEPARABLE  ") << std::setprecision(5) << c.sensitivity << " :";

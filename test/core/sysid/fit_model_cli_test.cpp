@@ -116,3 +116,9 @@ TEST(FitModelCli, FitsAndWritesModelAndReport) {
   EXPECT_NE(text.str().find("c.bag"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
+
+TEST(FitModelCli, BadServoZeroIsNamed) {
+  const CliRun r = run({"--free", "zero_joint1:-0.4:0.1", "a.bag"}, hiddenFishReader());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("zero_joint1"), std::string::npos) << r.err;
+}

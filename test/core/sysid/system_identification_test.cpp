@@ -4,6 +4,7 @@
 // unseen gait. Then the same with tracker outliers injected, and the refusals.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "asc_fish/core/sim/fish_sim.h"
@@ -72,6 +73,16 @@ void expectRecovered(const FitResult& r, const WorldParams& truth, double tolera
   }
 }
 
+// parseFreeParameters' refusal of specs, "" when it accepts them.
+std::string refusalOf(const std::vector<std::string>& specs, const WorldParams& start) {
+  try {
+    parseFreeParameters(specs, start);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
 }  // namespace
 
 TEST(SystemIdentification, RecoversTheHiddenFishAndPredictsAnUnseenGait) {
@@ -120,14 +131,7 @@ TEST(SystemIdentification, FindsTheCommandDelay) {
 
 TEST(SystemIdentification, RefusesBadFreeParametersNamingThem) {
   const WorldParams start;
-  auto message = [&](const std::vector<std::string>& specs) {
-    try {
-      parseFreeParameters(specs, start);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto message = [&](const std::vector<std::string>& specs) { return refusalOf(specs, start); };
   EXPECT_NE(message({"fin.kutta"}).find("'fin.kutta'"), std::string::npos);
   // Magnus lift is off (0) in the shipped model: a relative fit cannot start there.
   EXPECT_NE(message({"body.magnus_lift"}).find("body.magnus_lift"), std::string::npos);
@@ -146,4 +150,50 @@ TEST(SystemIdentification, RefusesBadFreeParametersNamingThem) {
   o = FitOptions{};
   o.delays = {-1};
   EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
+// A servo whose zero is off is seen only through the body's motion (the joint states of a fish behind
+// a servo board are its targets): the fit finds joint1's 0.05 rad from the tracked poses alone.
+TEST(SystemIdentification, RecoversAServosZeroFromTheBodysMotion) {
+  Fixture f;
+  f.truth = f.start;
+  f.truth.servo_zero[0] = 0.05;
+  f.truth.fin_fluid[0] *= 1.25;
+  applyWorldParams(f.truth, *f.nominal.model(), f.hidden.mutableModel());
+  FitOptions o = f.options();
+  // Joint1's zero alone: with all four free, 5 s recordings pin down the zeros' weighted sum (the
+  // net bend that turns the fish) but hardly how it is shared (docs/system_identification.md).
+  o.free = parseFreeParameters({"fin.blunt_drag", "zero_joint1"}, f.start);
+  SystemIdentifier id(f.nominal, f.record(false), 2);
+  const FitResult r = id.fit(f.start, o);
+  ASSERT_EQ(r.parameters.size(), 2u);
+  EXPECT_EQ(r.parameters[1].key, "zero_joint1");
+  EXPECT_NEAR(r.fitted.servo_zero[0], 0.05, 0.005);
+  EXPECT_NEAR(r.fitted.fin_fluid[0], f.truth.fin_fluid[0], 0.05 * f.truth.fin_fluid[0]);
+  EXPECT_LT(r.cost_fitted, 0.01 * r.cost_start);
+  const std::string report = formatFitReport(r);
+  EXPECT_NE(report.find("| +0.0500 |"), std::string::npos) << report;  // a zero's change is in rad, not %
+  for (const auto& c : r.combinations) EXPECT_TRUE(c.identifiable) << report;
+}
+
+TEST(SystemIdentification, RefusesBadServoParametersNamingThem) {
+  const WorldParams start;
+  auto message = [&](const std::vector<std::string>& specs) { return refusalOf(specs, start); };
+  // A zero starts at 0 and may go negative: it is fitted as an absolute change.
+  EXPECT_EQ(message({"zero_joint1", "zero_joint4:-0.1:0.1", "gain_joint2"}), "");
+  EXPECT_NE(message({"zero_joint5"}).find("'zero_joint5'"), std::string::npos);
+  EXPECT_NE(message({"zero_joint1:0.01:0.1"}).find("zero_joint1:0.01:0.1"), std::string::npos);
+  EXPECT_NE(message({"zero_joint2:-0.5:0.1"}).find("zero_joint2 must be within +-0.3"), std::string::npos)
+      << message({"zero_joint2:-0.5:0.1"});
+  EXPECT_NE(message({"gain_joint3:0.2:1.2"}).find("gain_joint3 must be within [0.5, 1.5]"), std::string::npos)
+      << message({"gain_joint3:0.2:1.2"});
+  const std::vector<FreeParameter> zeros = servoZeroFreeParameters(start);
+  ASSERT_EQ(zeros.size(), 4u);
+  EXPECT_EQ(zeros[3].key, "zero_joint4");
+  EXPECT_DOUBLE_EQ(zeros[3].lower, -kServoZeroSpan);
+  EXPECT_DOUBLE_EQ(zeros[3].upper, kServoZeroSpan);
+  // Fit coordinates: 0.01 rad of a zero is one ln(1.1), as 10 % of a relative parameter.
+  EXPECT_NEAR(fitCoordinate("zero_joint1", 0.0, 0.01), std::log(1.1), 1e-12);
+  EXPECT_NEAR(fromFitCoordinate("zero_joint1", 0.02, std::log(1.1)), 0.03, 1e-12);
+  EXPECT_NEAR(fitCoordinate("kp", 4.0, 4.4), std::log(1.1), 1e-12);
 }

@@ -11,9 +11,17 @@
 // quadratic model is what a least-squares cost looks like near its minimum. An optional global stage
 // (NLopt's CRS2 with local mutation) runs first when the start may be far off.
 //
-// Parameters are fitted in log space around the start (x_k = ln(theta_k / start_k)), so all of them
-// are relative changes, a free parameter must have a positive start, and identifiable combinations
-// come out as products of powers (e.g. kutta_lift / blunt_drag).
+// Parameters are fitted in log space around the start (x_k = ln(theta_k / start_k)), so they are
+// relative changes, such a free parameter must have a positive start, and identifiable combinations
+// come out as products of powers (e.g. kutta_lift / blunt_drag). The parameters that are naturally
+// zero or negative, a servo's zero (zero_joint1..4, rad) and the current (wind_x/y/z, m/s), are
+// fitted as absolute changes instead, x_k = (theta_k - start_k) * ln(1.1) / 0.01: a change of 0.01
+// weighs in the fit and its analysis as 10 % of a relative parameter does.
+//
+// A servo's zero is seen only through the body's motion: the joint_states of a fish behind a servo
+// board are the board's targets, not measured angles, so they say nothing about it. A zero turns the
+// fish (a constant bend), which the tracked heading and path show; how well each servo's zero can be
+// told apart from the others' is what the combinations report.
 #include <memory>
 #include <string>
 #include <utility>
@@ -55,7 +63,8 @@ struct ParameterEstimate {
   double start = 0.0;
   double fitted = 0.0;
   double lower = 0.0, upper = 0.0;
-  // RMS change of the scaled residuals when this parameter alone grows by 10 %.
+  // RMS change of the scaled residuals when this parameter alone grows by 10 % (a servo zero or the
+  // current: by 0.01).
   double sensitivity = 0.0;
   bool at_bound = false;
 };
@@ -120,11 +129,25 @@ class SystemIdentifier {
   std::unique_ptr<ThreadPool> pool_;
 };
 
+// A free parameter's unit when it is fitted as an absolute change (0.01 for zero_joint* and wind_*);
+// 0 for a relative (log-space) one.
+double absoluteFitUnit(const std::string& key);
+// The fit's coordinate of value for a parameter that starts at start, and back.
+double fitCoordinate(const std::string& key, double start, double value);
+double fromFitCoordinate(const std::string& key, double start, double x);
+
+// How far from its start a servo zero is searched by default (rad).
+constexpr double kServoZeroSpan = 0.1;
+
 // The fluid coefficients with a positive start (both classes; a zero coefficient such as Magnus
 // lift stays off), bounded to [start / 3, start * 3].
 std::vector<FreeParameter> defaultFreeParameters(const WorldParams& start);
-// Parses "key" or "key:lower:upper" entries; a bare key gets [start / 3, start * 3]. Throws
-// std::invalid_argument naming the bad entry.
+// The four servo zeros, each bounded to start +- kServoZeroSpan (within WorldParams' +-kMaxServoZero).
+std::vector<FreeParameter> servoZeroFreeParameters(const WorldParams& start);
+// Parses "key" or "key:lower:upper" entries; a bare key gets [start / 3, start * 3] (a servo gain
+// [start / 1.3, start * 1.3], a servo zero start +- kServoZeroSpan, the current start +- 0.1 m/s,
+// each within what WorldParams accepts). Throws std::invalid_argument naming the bad entry, or a
+// bound WorldParams refuses.
 std::vector<FreeParameter> parseFreeParameters(const std::vector<std::string>& specs, const WorldParams& start);
 
 // A plain-text report: error before/after per recording, parameters, sensitivities, combinations.
