@@ -1,0 +1,139 @@
+#pragma once
+// SwimBack: what drives a real fish between two training episodes, so that it resets itself instead
+// of an operator putting it back (docs/trainer.md, "On a real fish"). ROS-free: the trainer node
+// feeds it the tracked states and does what each command says; the in-process runner
+// (swim_back_rollout.h) does the same with a FishSim, so both are this one state machine.
+//
+// The leg:
+//   1. kSwim towards the turning point: exit_travel behind the start on its heading, and to the side
+//      as far as the last turn took the fish (the spin of 3 moves it, and it coasts on after it). The
+//      trusted gait (the best verified CPG) is steered by a heading law on its offsets, the same on
+//      every joint (a positive offset turns the fish clockwise: heading_feedback.h):
+//      o_j = gait o_j - clamp(heading_gain * e, +-offset_limit), e the bearing of the turning point
+//      less the heading (the head's yaw low-passed over half a tail beat).
+//   2. kGlide (the trainer's estop: the servos at the safe pose) once a glide from the fish's speed
+//      ends at the turning point; it coasts until slower than turn_speed. Stopped farther than
+//      2 position_tolerance from it: the attempt failed, it swims again.
+//   3. kSwim, turning: the gait at turn_amplitude of its amplitudes with every offset -+turn_offset
+//      (a tight circle of a few tenths of a metre) towards the start heading, until the turn's coast
+//      would end there; the CPG then settles on the gait while the servos are held.
+//   4. kGlide to rest (speed below speed_tolerance over rest_window); kReady when within
+//      position_tolerance and heading_tolerance of the start. Otherwise the attempt failed and it
+//      swims (or turns) again; after max_failures failed attempts, or attempt_timeout in one, kOperator
+//      (the operator is asked, named by the caller).
+// How far the fish coasts is learnt from each glide (distance over the speed at its start, a time
+// constant, from glide_time), how far a spin coasts from each turn (from coast_angle), and how far
+// the fish then travels (from exit_travel).
+// Commands change only every update_period (the node sets them with a service call, not every tick).
+// The turning point is kept inside the tank's walls with wall_margin.
+// Measured (swim_back_test, the hand gait after task 1 in the rehearsal tank): 3 attempts and 130 s
+// for the first leg, while the coasting is learnt; swim_back_spread: 1 attempt and about 55 s after.
+#include <Eigen/Core>
+
+#include <deque>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "asc_fish/core/cpg/cpg_params.h"
+#include "asc_fish/core/episode/tank_walls.h"
+#include "asc_fish/core/sim/fish_types.h"
+
+namespace asc_fish {
+
+struct SwimBackConfig {
+  double position_tolerance = 0.2;  // m: at rest this close to the start (the trainer's start_tolerance)
+  double heading_tolerance = 0.3;   // rad: and heading this close to the start's
+  double speed_tolerance = 0.03;    // m/s: at rest, the nose's mean speed over rest_window (a glide decays slowly: at 0.01 m/s it has drifted 0.3 m more)
+  double rest_window = 1.0;         // s
+  double turn_speed = 0.05;         // m/s: slow enough to turn on the spot
+  double turn_offset = 0.25;        // rad: the spin's offset (the CPG's offsets end at 0.27)
+  double turn_amplitude = 0.5;      // the spin's amplitudes, as a fraction of the gait's (a slower exit)
+  double coast_angle = -0.2;        // rad: how far a spin coasts once stopped, before one is measured (negative: the
+                                    // head turns back as the bent body straightens)
+  double exit_travel = 0.6;         // m: how far the fish goes along the start heading from where a turn begins, ditto
+  double heading_gain = 0.3;        // rad of offset per rad of heading error
+  double offset_limit = 0.15;        // rad
+  double update_period = 0.2;       // s
+  double glide_time = 3.0;          // s: glide distance / speed at its start, before one is measured
+  double attempt_timeout = 150.0;   // s of swimming and gliding per attempt
+  int max_failures = 5;             // attempts before the operator is asked
+  double wall_margin = 0.3;         // m: carrots keep this far from the walls
+
+  // Throws std::invalid_argument naming the field for a value out of range or not finite.
+  void validate() const;
+};
+
+enum class SwimBackMode { kSwim, kGlide, kReady, kOperator };
+const char* toString(SwimBackMode mode);
+
+struct SwimBackCommand {
+  SwimBackMode mode = SwimBackMode::kSwim;
+  CpgParams params;               // the CPG's: kSwim the gait steering, kGlide the gait itself (held by the
+                                  // estop, the CPG settles on it for the next episode)
+  Eigen::Vector2d target = Eigen::Vector2d::Zero();  // kSwim: the carrot (published as fish/target)
+  bool changed = false;           // the mode, the parameters or the carrot changed at this update
+  std::string note;               // why the mode changed, when it did (a failure names itself)
+};
+
+class SwimBack {
+ public:
+  // Throws std::invalid_argument: config.validate(), an invalid gait (CpgParamError), a start that is
+  // not inside the walls with the margin.
+  SwimBack(const SwimBackConfig& config, const CpgParams& gait, const Pose2D& start,
+           const std::optional<TankWalls>& walls = std::nullopt);
+
+  // A new return leg from `now` (s, the states' clock): attempts and failures start over.
+  void begin(double now);
+  // The command for the tracked state `s` at s.time (non-decreasing). A non-finite state throws
+  // std::invalid_argument (the caller holds the fish instead: a tracker that lost it).
+  SwimBackCommand update(const FishState& s);
+
+  // At rest (over the last rest_window of states given to update) within the start tolerances.
+  bool atStart(const FishState& s) const;
+  // The nose's speed over the last rest_window of states (m/s): the tracker's velocity is too noisy
+  // to tell rest (a few cm/s), its positions are not.
+  double restSpeed() const;
+  SwimBackMode mode() const { return mode_; }
+  int failures() const { return failures_; }
+  int attempts() const { return failures_ + 1; }
+  double glideTime() const { return glide_time_; }
+  double coastAngle() const { return coast_angle_; }
+  const Pose2D& start() const { return start_; }
+  const SwimBackConfig& config() const { return config_; }
+
+ private:
+  enum class Stage { kToStart, kStopping, kTurn, kSettle };
+  Eigen::Vector2d inside(const Eigen::Vector2d& p) const;  // kept off the walls
+  CpgParams steer(const FishState& s, const Eigen::Vector2d& carrot, double limit) const;
+  SwimBackCommand fail(const std::string& why, double now, Stage next);
+  // The nose's mean velocity over the newest `span` seconds of states.
+  Eigen::Vector2d windowVelocity(double span) const;
+
+  SwimBackConfig config_;
+  CpgParams gait_;
+  Pose2D start_;
+  std::optional<TankWalls> walls_;
+  SwimBackMode mode_ = SwimBackMode::kSwim;
+  Stage stage_ = Stage::kToStart;
+  double attempt_start_ = 0.0;
+  double next_update_ = -1e300;
+  int failures_ = 0;
+  double glide_time_, coast_angle_, exit_travel_, exit_side_ = 0.0;  // exit_side_: to the left of the heading
+  Eigen::Vector2d u_;  // the start heading
+  // Where the current glide started, how fast, and the heading then; the current spin's direction.
+  Eigen::Vector2d stage_along_ = Eigen::Vector2d::Zero();
+  double stage_speed_ = 0.0, stage_heading_ = 0.0, turn_sign_ = 0.0;
+  Eigen::Vector2d turn_from_ = Eigen::Vector2d::Zero();  // where the current turn began
+  SwimBackCommand last_;
+  std::deque<std::pair<double, Eigen::Vector2d>> window_;  // (time, nose) over rest_window
+  double heading_ = 0.0, heading_time_ = 0.0;  // the yaw low-passed over a tail beat (unwrapped)
+  bool have_heading_ = false;
+};
+
+// The task's start moved to `actual` and every target moved rigidly with it (rotated by
+// actual.yaw - task.start.yaw about the start, then translated): the same task relative to the fish,
+// so candidates that start a little apart are scored on the same route.
+TaskSpec framedTask(const TaskSpec& task, const Pose2D& actual);
+
+}  // namespace asc_fish

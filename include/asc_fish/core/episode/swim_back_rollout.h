@@ -1,0 +1,34 @@
+#pragma once
+// The swim back in process: the core SwimBack driving a FishSim through the same pieces the graph
+// runs between two episodes (the Hopf CPG taking the swim back's parameters without a restart, the
+// ServoMux with its e-stop for the glide, no compensation), from where an episode ended (Rollout's
+// capture_end) to where the next one starts. So a training's episodes can be chained in one
+// simulator (a tank with walls: FishSimOptions::walls) as they are on a real fish, and what
+// imperfect starts do to the scores can be measured (swim_back_spread).
+#include <string>
+#include <vector>
+
+#include "asc_fish/core/episode/rollout.h"
+#include "asc_fish/core/episode/swim_back.h"
+
+namespace asc_fish {
+
+struct SwimBackLeg {
+  SwimBackMode outcome = SwimBackMode::kOperator;  // kReady, or kOperator (failed, or max_time)
+  double time_s = 0.0;    // of the leg (fish time)
+  double energy_j = 0.0;  // servo energy of the leg
+  int attempts = 0;
+  std::vector<std::string> notes;  // the controller's, in order
+  // kReady: where the next episode goes on from (Rollout::Options::start): the fish at rest at
+  // next.pose, the CPG running in the swim back's phase, the mux at the safe pose, e-stop released.
+  RolloutStart next;
+  std::vector<TrajectoryRow> trajectory;  // with record_trajectory
+};
+
+// Runs `controller` (begun afresh) from `from` in `sim` (restored to from.sim; its model and walls
+// are the tank's) until it is ready or asks for the operator, at most max_time_s. Throws
+// std::invalid_argument for an incomplete `from`.
+SwimBackLeg runSwimBack(FishSim& sim, const RolloutStart& from, SwimBack& controller,
+                        double max_time_s, bool record_trajectory = false);
+
+}  // namespace asc_fish
