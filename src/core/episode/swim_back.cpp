@@ -225,6 +225,10 @@ SwimBackCommand SwimBack::update(const FishState& s) {
 
   switch (stage_) {
     case Stage::kToStart: {
+      // Already there (the operator's first placement, or an episode that ended near the start): rest and check.
+      if (dist <= config_.position_tolerance && std::abs(heading_err) <= config_.heading_tolerance) {
+        return glide(Stage::kSettle, format("at (%.2f, %.2f), within the start tolerances: coming to rest", p.x(), p.y()));
+      }
       // Close enough that a glide from this speed ends at the start: coast.
       if (to_g <= std::max(glide_time_ * v.norm(), 0.25 * config_.position_tolerance)) {
         return glide(Stage::kStopping, format("gliding from (%.2f, %.2f) at %.3f m/s, %.2f m from the turning point (%.2f, %.2f)",

@@ -152,6 +152,16 @@ TEST(SwimBack, AnAttemptThatNeverGetsThereTimesOut) {
   EXPECT_EQ(c.mode, SwimBackMode::kSwim);
 }
 
+TEST(SwimBack, AFishPlacedAtTheStartIsOnlyLetComeToRest) {
+  SwimBack sb(SwimBackConfig{}, handGait(), Pose2D{0.0, 0.0, 0.0}, kTank);
+  double t = 0.0;
+  SwimBackCommand c = feed(sb, &t, 0.05, -0.05, 0.1, 0.0, 0.0, 1.0);
+  ASSERT_EQ(c.mode, SwimBackMode::kGlide);
+  c = feed(sb, &t, 0.05, -0.05, 0.1, 0.0, 0.0, 3.0);
+  EXPECT_EQ(c.mode, SwimBackMode::kReady) << c.note;
+  EXPECT_EQ(sb.failures(), 0);
+}
+
 TEST(SwimBack, RefusesANonFiniteState) {
   SwimBack sb(SwimBackConfig{}, handGait(), Pose2D{0.0, 0.0, 0.0}, kTank);
   EXPECT_THROW(sb.update(at(0.0, std::nan(""), 0.0, 0.0)), std::invalid_argument);
