@@ -29,6 +29,8 @@
   <arg name="power_meter_rate" default="$(eval 100 if arg('energy_source') == 'power' and arg('driver') == 'sim' else 0)"
        doc="driver:=sim: the simulator's emulated meter on fish/power_meter, Hz (a whole multiple of 50; 0: none)"/>
   <arg name="start_tolerance" default="0.2" doc="m, maestro only: an episode whose tracked start is farther from the task's start is not scored"/>
+  <arg name="reset" default="$(eval 'swim_back' if arg('driver') == 'maestro' else 'operator')"
+       doc="maestro only: swim_back (the trainer swims the fish back to the start between episodes; the operator only after repeated failures) | operator (the operator puts it back and calls trainer/next_episode); in simulation the simulator resets the fish"/>
   <arg name="tracker" default="odom" doc="maestro only: odom (a tracker publishes fish/odom) | pose (tracker_odom from fish/tracker_pose) | tf (tracker_odom from the tf frame tracker_frame); docs/tracker.md"/>
   <arg name="tracker_frame" default="" doc="tracker:=tf: the tracked frame"/>
   <arg name="tracker_timeout" default="$(eval 0.1 if tracker == 'odom' else 0.25)" doc="s, maestro only: the oldest the tracked pose may be at a tick (tracker_odom's estimate is ~0.1 s behind: its delay plus the tracker's latency)"/>
@@ -45,6 +47,7 @@
   <arg name="backend_is_known" value="$(eval {'inproc': True, 'graph': True}[backend])"/>
   <arg name="task_is_known" value="$(eval {'task1': True, 'task2': True, 'task_waypoints': True, 'family': True}[task])"/>
   <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
+  <arg name="reset_is_known" value="$(eval {'swim_back': True, 'operator': True}[reset])"/>
   <arg name="energy_source_is_known" value="$(eval {'measured': True, 'efforts': True, 'power': True}[energy_source])"/>
   <!-- The real fish trains through the graph only (nothing to roll out in process). -->
   <arg name="maestro_needs_graph" value="$(eval {True: True}[driver == 'sim' or backend == 'graph'])"/>
@@ -84,6 +87,7 @@
     <param name="real_fish" value="$(eval driver == 'maestro')"/>
     <param name="energy_source" value="$(arg energy_source)"/>
     <param name="start_tolerance" value="$(arg start_tolerance)"/>
+    <param name="reset" value="$(eval reset if driver == 'maestro' else 'operator')"/>
     <param name="model_path" value="$(arg model)"/>
     <param name="randomisation" value="$(arg randomisation)"/>
     <param name="tracker_timeout" value="$(arg tracker_timeout)"/>

@@ -11,6 +11,7 @@
 #include <std_srvs/SetBool.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +21,8 @@
 #include "asc_fish/core/cpg/random_gait.h"
 #include "asc_fish/core/training/checkpoint.h"
 #include "asc_fish/core/training/train_tool.h"
+#include "asc_fish/core/util/atomic_file.h"
+#include "asc_fish/core/util/format.h"
 #include "asc_fish/core/util/to_text.h"
 #include "asc_fish/ros/fish_state_msgs.h"
 #include "asc_fish/ros/observation_noise_msg.h"
@@ -77,6 +80,14 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
   p.service_wait = r.inRange("service_wait", p.service_wait, 1e-3, 3600.0);
   p.start_tolerance = r.inRange("start_tolerance", p.start_tolerance, 1e-6, 100.0);
   p.tracker_timeout = r.inRange("tracker_timeout", p.tracker_timeout, 1e-6, 10.0);
+  p.reset = r.get<std::string>("reset", p.reset);
+  if (p.reset != "operator" && p.reset != "swim_back") {
+    r.reject("reset", "= '" + p.reset + "' must be 'swim_back' (the fish swims back to the start) or 'operator'");
+  } else if (p.reset == "swim_back" && !p.real_fish) {
+    r.reject("reset", "= 'swim_back' needs ~real_fish (in simulation the simulator resets the fish)");
+  }
+  p.swim_back_failures = r.intInRange("swim_back_failures", p.swim_back_failures, 1, 100);
+  p.swim_back_timeout = r.inRange("swim_back_timeout", p.swim_back_timeout, 1.0, 3600.0);
   if (p.real_fish && p.backend != Backend::kGraph) r.reject("real_fish", "= true needs ~backend graph");
 
   // The files: a missing or malformed one stops the node, naming the parameter and the file.
@@ -198,6 +209,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (params_.real_fish) {
     next_srv_ = pnh_.advertiseService("next_episode", &TrainerNode::onNextEpisode, this);
     estop_pub_ = nh_.advertise<std_msgs::Bool>("fish/estop", 1, true);
+    hold(true);  // a fish in the water is held until the training drives it
   }
   publishTarget(params_.task.targets.front());
 
@@ -430,7 +442,11 @@ EpisodeMetrics TrainerNode::runEpisodeOnce(const CpgParams& params) {
         // simulator reset) switching learning on again starts the learner's episode here.
         const bool learning = learning_on_;
         if (learning) setLearning(false);
-        feed_->waitForOperator();
+        if (params_.reset == "swim_back") {
+          returnToStart(params);
+        } else {
+          feed_->waitForOperator();
+        }
         if (learning) setLearning(true);
       } else {
         ResetSim srv;
@@ -487,6 +503,124 @@ void TrainerNode::askOperator() {
   publishStatus("waiting_for_operator");
 }
 
+void TrainerNode::returnToStart(const CpgParams& candidate) {
+  // The controller the training trusts most so far: the best verified one, before any the initial gait.
+  const CpgParams gait = trainer_->bestPhase().empty() ? params_.initial : trainer_->bestParams();
+  if (!swim_back_) {
+    SwimBackConfig c;
+    c.position_tolerance = params_.start_tolerance;
+    c.max_failures = params_.swim_back_failures;
+    c.attempt_timeout = params_.swim_back_timeout;
+    if (params_.tank) c.wall_margin = std::max(c.wall_margin, params_.wall_margin);
+    swim_back_ = std::make_unique<SwimBack>(c, gait, params_.task.start, params_.tank);
+  } else {
+    swim_back_->setGait(gait);
+  }
+  const bool compensating = compensating_on_;
+  setCompensating(false);  // the swim back steers with the CPG's offsets alone
+  feed_->meterLeg(true);
+  publishStatus("returning");
+  const int leg = returns_ + 1;
+  ROS_INFO("trainer: return %d: swimming the fish back to the start (%.2f, %.2f, heading %.2f rad)", leg,
+           params_.task.start.x, params_.task.start.y, params_.task.start.yaw);
+  swim_back_->begin(0.0);  // its clock: seconds from the leg's first tracked pose
+  std::int64_t origin = -1, last = 0;
+  bool lost = false, operator_came = false;
+  SwimBackCommand c;
+  FishState s;
+  ros::Rate rate(50.0);
+  for (;;) {
+    if (stop_ || !ros::ok()) {
+      hold(true);
+      feed_->meterLeg(false);
+      throw std::runtime_error("stopped during return " + std::to_string(leg) +
+                               ": the fish is held at the safe pose; nothing was scored");
+    }
+    const auto tracked = feed_->newestTracked();
+    // A tracker that lost the fish: hold it where it is until the tracker has it again.
+    const bool fresh = tracked && (ros::Time::now() - ros::Time().fromNSec(static_cast<std::uint64_t>(tracked->first))).toSec() <=
+                                      params_.tracker_timeout + 0.5;
+    if (!fresh) {
+      if (!lost) ROS_WARN("trainer: return %d: the tracker has lost the fish: it is held at the safe pose until it is seen again", leg);
+      lost = true;
+      hold(true);
+      rate.sleep();
+      continue;
+    }
+    if (tracked->first == last) {
+      rate.sleep();
+      continue;
+    }
+    last = tracked->first;
+    if (origin < 0) origin = last;
+    s = tracked->second;
+    s.time = secondsBetween(last, origin);
+    try {
+      c = swim_back_->update(s);
+    } catch (const std::invalid_argument& e) {
+      ROS_WARN_THROTTLE(5.0, "trainer: return %d: %s: the fish is held", leg, e.what());
+      hold(true);
+      lost = true;
+      continue;
+    }
+    if (!c.note.empty()) ROS_INFO("trainer: return %d: %s", leg, c.note.c_str());
+    if (c.changed || lost) {
+      if (c.mode == SwimBackMode::kSwim) {
+        setCpgParams(c.params, true);
+        publishTarget(c.target);
+        hold(false);
+      } else if (c.mode == SwimBackMode::kGlide) {
+        hold(true);
+        setCpgParams(c.params, true);
+      }
+      lost = false;
+    }
+    if (c.mode == SwimBackMode::kReady) break;
+    if (c.mode == SwimBackMode::kOperator) {
+      ++return_operator_calls_;
+      hold(true);
+      ROS_ERROR("trainer: return %d: the fish did not reach the start in %d attempts (~swim_back_failures): the "
+                "operator is needed (%s)", leg, swim_back_->failures(), c.note.c_str());
+      publishTarget(params_.task.targets.front());
+      feed_->waitForOperator();  // throws when stopped; the episode starts when the operator is ready
+      operator_came = true;
+      break;
+    }
+    rate.sleep();
+  }
+  const double energy = feed_->legEnergy();
+  feed_->meterLeg(false);
+  recordReturn(s.time, energy, swim_back_->attempts(), operator_came ? "operator" : "swim_back", s.pose);
+  setCompensating(compensating);
+  setCpgParams(candidate, true);
+  publishTarget(params_.task.targets.front());
+  if (!operator_came) feed_->startNow();  // releases the fish: the episode starts
+}
+
+void TrainerNode::recordReturn(double time_s, double energy_j, int attempts, const std::string& outcome,
+                               const Pose2D& start) {
+  ++returns_;
+  return_time_s_ += time_s;
+  return_energy_j_ += energy_j;
+  ROS_INFO("trainer: return %d: %.1f s, %.1f J, %d attempt(s), %s; the episode starts at (%.3f, %.3f, heading %.3f rad)",
+           returns_, time_s, energy_j, attempts, outcome.c_str(), start.x, start.y, std::remainder(start.yaw, 2 * M_PI));
+  const std::filesystem::path dir(params_.results_dir);
+  const std::filesystem::path csv = dir / "returns.csv";
+  const bool header = !std::filesystem::exists(csv);
+  std::FILE* f = std::fopen(csv.c_str(), "a");
+  if (f) {
+    if (header) std::fprintf(f, "return,episodes_done,time_s,energy_j,attempts,outcome,start_x,start_y,start_yaw\n");
+    std::fprintf(f, "%d,%ld,%.3f,%.4f,%d,%s,%.4f,%.4f,%.4f\n", returns_, trainer_->episodes(), time_s, energy_j, attempts,
+                 outcome.c_str(), start.x, start.y, std::remainder(start.yaw, 2 * M_PI));
+    std::fclose(f);
+  } else {
+    ROS_WARN("trainer: cannot append to %s", csv.c_str());
+  }
+  writeFileAtomically((dir / "returns.json").string(),
+                      format("{\"returns\": %d, \"time_s\": %.3f, \"energy_j\": %.4f, \"operator_calls\": %d}\n",
+                             returns_, return_time_s_, return_energy_j_, return_operator_calls_));
+}
+
 bool TrainerNode::onNextEpisode(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
   res.success = feed_->operatorReady();
   res.message = res.success ? "operator ready: the episode starts" : "no episode is waiting for the operator";
@@ -502,6 +636,7 @@ void TrainerNode::setLearning(bool on) {
 }
 
 void TrainerNode::setCompensating(bool on) {
+  compensating_on_ = on;
   std_srvs::SetBool srv;
   srv.request.data = on;
   call(kSetActive, srv, params_.backend == Backend::kGraph);

@@ -29,6 +29,7 @@
 
 #include "asc_fish/core/cpg/cpg_params.h"
 #include "asc_fish/core/episode/graph_episode_feed.h"
+#include "asc_fish/core/episode/swim_back.h"
 #include "asc_fish/core/episode/tank_walls.h"
 #include "asc_fish/core/episode/task.h"
 #include "asc_fish/core/training/adversarial_schedule.h"
@@ -59,6 +60,12 @@ class TrainerNode : public SerialBackend {
     // message with the tracker's newest odometry, at most that old).
     bool real_fish = false;
     double start_tolerance = 0.2;   // m, (0, 100]
+    // ~reset (real fish): operator (the fish is held until ~next_episode) or swim_back (the core
+    // SwimBack swims it back to the start through the graph; the operator is asked only after
+    // ~swim_back_failures failed attempts, [1, 100], each at most ~swim_back_timeout s, (0, 3600]).
+    std::string reset = "operator";
+    int swim_back_failures = 8;
+    double swim_back_timeout = 150.0;
     double tracker_timeout = 0.1;   // s, (0, 10]
     // ~energy_source: measured (/fish/energy, the simulator's integral; default in simulation),
     // efforts (integrated from /fish/joint_states at the tick rate) or power (the servo rail's
@@ -125,6 +132,13 @@ class TrainerNode : public SerialBackend {
   void hold(bool on);
   // Real fish: holds the fish at the safe pose, asks for ~next_episode (the feed's lock is held).
   void askOperator();
+  // Real fish, ~reset swim_back: drives the fish back to the task's start through the graph (the best
+  // verified CPG, or the initial one, steered by core SwimBack; compensation off; the estop for the
+  // glides) and starts the episode there; after ~swim_back_failures failed attempts the operator is
+  // asked. Throws when stopped (the fish held, nothing scored). `candidate` is set again at the end.
+  void returnToStart(const CpgParams& candidate);
+  // results_dir/returns.csv (a row per return: the start the next episode had) and returns.json (totals).
+  void recordReturn(double time_s, double energy_j, int attempts, const std::string& outcome, const Pose2D& start);
 
   void startWorker();
   void work();
@@ -165,6 +179,10 @@ class TrainerNode : public SerialBackend {
   Pose2D start_offset_;  // of the world in force (applyWorld), added to the task's start
   std::string initial_learner_;  // graph: the learner built in the core, handed to sac_compensator
   bool learning_on_ = false;     // as last switched (setLearning)
+  bool compensating_on_ = false; // as last switched (setCompensating)
+  std::unique_ptr<SwimBack> swim_back_;  // made at the first return; what it learns of the fish carries on
+  int returns_ = 0, return_operator_calls_ = 0;
+  double return_time_s_ = 0.0, return_energy_j_ = 0.0;
 };
 
 }  // namespace asc_fish

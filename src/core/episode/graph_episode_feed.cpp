@@ -81,6 +81,16 @@ void GraphEpisodeFeed::addEnergy(std::int64_t stamp, double energy) {
 std::string GraphEpisodeFeed::addPower(std::int64_t stamp, double voltage, double current) {
   std::lock_guard<std::mutex> lock(mutex_);
   const std::string why = meter_.add(stamp, voltage, current);
+  if (leg_metering_ && why.empty()) {
+    const double power = voltage * current;
+    if (leg_last_stamp_ != 0 && stamp > leg_last_stamp_) {
+      leg_energy_ += 0.5 * (leg_last_power_ + power) * secondsBetween(stamp, leg_last_stamp_);
+    }
+    if (stamp > leg_last_stamp_) {
+      leg_last_stamp_ = stamp;
+      leg_last_power_ = power;
+    }
+  }
   // Between episodes only the samples the next episode's first tick may need are kept.
   if (!collecting_) meter_.forgetBefore(meter_.newest() - static_cast<std::int64_t>(config_.power_timeout * 1e9));
   releaseMetered();
@@ -165,6 +175,33 @@ bool GraphEpisodeFeed::startWhileRunning() {
   operator_ready_ = true;
   cv_.notify_all();
   return true;
+}
+
+std::optional<std::pair<std::int64_t, FishState>> GraphEpisodeFeed::newestTracked() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return tracker_;
+}
+
+void GraphEpisodeFeed::meterLeg(bool on) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  leg_metering_ = on;
+  if (on) {
+    leg_energy_ = 0.0;
+    leg_last_stamp_ = 0;
+  }
+}
+
+double GraphEpisodeFeed::legEnergy() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return leg_energy_;
+}
+
+void GraphEpisodeFeed::startNow() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ticks_.clear();
+  unmetered_.clear();
+  skipped_ticks_ = 0;  // the return's are not the episode's
+  if (hooks_.operatorCame) hooks_.operatorCame();
 }
 
 void GraphEpisodeFeed::wake() {

@@ -102,6 +102,11 @@ void SwimBack::begin(double now) {
   last_ = SwimBackCommand{};
 }
 
+void SwimBack::setGait(const CpgParams& gait) {
+  gait.validate();
+  gait_ = gait;
+}
+
 Eigen::Vector2d SwimBack::inside(const Eigen::Vector2d& p) const {
   if (!walls_) return p;
   const double m = config_.wall_margin;
@@ -225,8 +230,9 @@ SwimBackCommand SwimBack::update(const FishState& s) {
 
   switch (stage_) {
     case Stage::kToStart: {
-      // Already there (the operator's first placement, or an episode that ended near the start): rest and check.
-      if (dist <= config_.position_tolerance && std::abs(heading_err) <= config_.heading_tolerance) {
+      // Already there at the leg's start (the operator's first placement): rest and check. Not after a
+      // failed attempt: a fish that came to rest just outside the tolerance drifts on along its heading.
+      if (failures_ == 0 && dist <= config_.position_tolerance && std::abs(heading_err) <= config_.heading_tolerance) {
         return glide(Stage::kSettle, format("at (%.2f, %.2f), within the start tolerances: coming to rest", p.x(), p.y()));
       }
       // Close enough that a glide from this speed ends at the start: coast.

@@ -503,3 +503,57 @@ TEST(GraphEpisodeFeed, AnEpisodeOfExactlyZeroEnergyIsAProblemNamingTheEnergySour
   EXPECT_EQ(zeroEnergyProblem(1e-9, 500, "efforts"), "");
   EXPECT_EQ(zeroEnergyProblem(0.0, 1, "efforts"), "") << "an episode over at its first tick has spent nothing";
 }
+
+// The swim back between episodes reads the newest tracked pose, meters its own energy, and starts
+// the episode itself (no operator).
+TEST(GraphEpisodeFeed, OnARealFishTheNewestTrackedPoseAndTheLegsEnergyAreKeptBetweenEpisodes) {
+  Recorded rec;
+  std::atomic<bool> stop{false};
+  GraphEpisodeFeed::Config c = realFish();
+  c.metered = true;
+  GraphEpisodeFeed feed(c, recordingHooks(&rec), stop);
+  EXPECT_FALSE(feed.newestTracked());
+  feed.addOdom(kResetNs, odomAt(0.3));
+  feed.addOdom(kResetNs + kTickNs, odomAt(0.4));
+  ASSERT_TRUE(feed.newestTracked());
+  EXPECT_EQ(feed.newestTracked()->first, kResetNs + kTickNs);
+  EXPECT_DOUBLE_EQ(feed.newestTracked()->second.pose.x, 0.4);
+  // 6 V x 2 A for 1 s, then a refused sample (NaN) that adds nothing; off: nothing more.
+  feed.meterLeg(true);
+  feed.addPower(kResetNs, 6.0, 2.0);
+  feed.addPower(kResetNs + 1000000000, 6.0, 2.0);
+  EXPECT_NE(feed.addPower(kResetNs + 1010000000, std::nan(""), 2.0), "");
+  EXPECT_NEAR(feed.legEnergy(), 12.0, 1e-9);
+  feed.meterLeg(false);
+  feed.addPower(kResetNs + 2000000000, 6.0, 2.0);
+  EXPECT_NEAR(feed.legEnergy(), 12.0, 1e-9);
+  feed.meterLeg(true);
+  EXPECT_EQ(feed.legEnergy(), 0.0);
+}
+
+TEST(GraphEpisodeFeed, OnARealFishAnEpisodeStartedWithoutTheOperatorDropsTheStatesOfTheReturn) {
+  Recorded rec;
+  std::atomic<bool> stop{false};
+  GraphEpisodeFeed feed(realFish(), recordingHooks(&rec), stop);
+  GraphEpisode got(tenTickTask(), GraphEpisode::Energy::kFromEfforts), want(tenTickTask(), GraphEpisode::Energy::kFromEfforts);
+  feed.begin();
+  // The return leg's ticks, far from the start: dropped when the episode starts.
+  for (int k = 0; k < 5; ++k) {
+    feed.addOdom(k * kTickNs, odomAt(2.0));
+    feed.addJoints(k * kTickNs, jointsMoving(1.0));
+  }
+  feed.startNow();
+  EXPECT_EQ(rec.came, 1);
+  EXPECT_EQ(rec.asked, 0);
+  std::thread worker([&] { feed.run(&got, tenTickTask(), 0, 10.0); });
+  for (int k = 5; k < 20; ++k) {
+    const std::int64_t stamp = k * kTickNs;
+    feed.addOdom(stamp, odomAt(0.01 * (k - 5)));
+    feed.addJoints(stamp, jointsMoving(1.0));
+    score(&want, expected(0.01 * (k - 5), 1.0, (k - 5) * 0.02, 0.0));
+  }
+  ASSERT_TRUE(eventually([&] { return got.done(); }));
+  worker.join();
+  EXPECT_TRUE(rec.refused.empty());
+  expectSameMetrics(got.metrics(), want.metrics());
+}

@@ -111,6 +111,18 @@ class GraphEpisodeFeed {
   // MissedEpisodeStart when the first tick from start_ns on is not start_ns's (simulation).
   void run(GraphEpisode* episode, const TaskSpec& task, std::int64_t start_ns, double timeout_s);
 
+  // Real fish: the newest tracked odometry (stamp ns, state), for what drives the fish between
+  // episodes (the swim back); none before the first.
+  std::optional<std::pair<std::int64_t, FishState>> newestTracked();
+  // Between episodes: the servo rail's energy integrated from the meter's samples (trapezoid by
+  // stamp) while on; meterLeg(true) starts it at 0.
+  void meterLeg(bool on);
+  double legEnergy();
+  // Real fish: the fish was brought to the start by other means than the operator (the swim back):
+  // the states of until now are dropped and the episode starts (Hooks::operatorCame), as when the
+  // operator is ready.
+  void startNow();
+
   bool collecting() const { return collecting_; }
   long skippedTicks() const { return skipped_ticks_; }    // in the current episode
   long refusedStarts() const { return refused_starts_; }  // in all episodes
@@ -149,6 +161,9 @@ class GraphEpisodeFeed {
   std::optional<std::pair<std::int64_t, FishState>> tracker_;  // real fish: the newest odometry
   std::atomic<long> skipped_ticks_{0};
   std::atomic<long> refused_starts_{0};
+  bool leg_metering_ = false;
+  double leg_energy_ = 0.0, leg_last_power_ = 0.0;
+  std::int64_t leg_last_stamp_ = 0;
 };
 
 }  // namespace asc_fish

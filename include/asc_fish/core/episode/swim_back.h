@@ -26,8 +26,9 @@
 // the fish then travels (from exit_travel).
 // Commands change only every update_period (the node sets them with a service call, not every tick).
 // The turning point is kept inside the tank's walls with wall_margin.
-// Measured (swim_back_test, the hand gait after task 1 in the rehearsal tank): 3 attempts and 130 s
-// for the first leg, while the coasting is learnt; swim_back_spread: 1 attempt and about 55 s after.
+// Measured (swim_back_test, the hand gait after task 1 in the rehearsal tank): 2 attempts and 96 s
+// for the first leg, while the coasting is learnt; later legs take one (swim_back_spread, and the
+// swim_back_rehearsal rostest on a tank fish that is not the model).
 #include <Eigen/Core>
 
 #include <deque>
@@ -51,13 +52,13 @@ struct SwimBackConfig {
   double turn_amplitude = 0.5;      // the spin's amplitudes, as a fraction of the gait's (a slower exit)
   double coast_angle = -0.2;        // rad: how far a spin coasts once stopped, before one is measured (negative: the
                                     // head turns back as the bent body straightens)
-  double exit_travel = 0.6;         // m: how far the fish goes along the start heading from where a turn begins, ditto
+  double exit_travel = 1.1;         // m: how far the fish goes along the start heading from where a turn begins, ditto
   double heading_gain = 0.3;        // rad of offset per rad of heading error
   double offset_limit = 0.15;        // rad
   double update_period = 0.2;       // s
   double glide_time = 3.0;          // s: glide distance / speed at its start, before one is measured
   double attempt_timeout = 150.0;   // s of swimming and gliding per attempt
-  int max_failures = 5;             // attempts before the operator is asked
+  int max_failures = 8;             // attempts before the operator is asked
   double wall_margin = 0.3;         // m: carrots keep this far from the walls
 
   // Throws std::invalid_argument naming the field for a value out of range or not finite.
@@ -85,6 +86,9 @@ class SwimBack {
 
   // A new return leg from `now` (s, the states' clock): attempts and failures start over.
   void begin(double now);
+  // The gait to swim with from the next leg on (the trainer's best verified CPG changes); what was
+  // learnt of the coasting is kept. Throws CpgParamError for an invalid one.
+  void setGait(const CpgParams& gait);
   // The command for the tracked state `s` at s.time (non-decreasing). A non-finite state throws
   // std::invalid_argument (the caller holds the fish instead: a tracker that lost it).
   SwimBackCommand update(const FishState& s);
