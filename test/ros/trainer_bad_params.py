@@ -88,6 +88,17 @@ class TrainerBadParams(unittest.TestCase):
         self.assert_refused(["tank", "1 2 3", "x_min x_max y_min y_max"], backend="graph", tank="1 2 3")
         self.assert_refused(["tank", "x_min < x_max"], backend="graph", tank="2 1 -1 1")
 
+    def test_an_unknown_reset(self):
+        self.assert_refused(["reset", "teleport", "swim_back", "operator"], backend="graph", real_fish="true",
+                            reset="teleport")
+
+    def test_swim_back_in_simulation(self):
+        self.assert_refused(["reset", "swim_back", "real_fish"], backend="graph", reset="swim_back")
+
+    def test_swim_back_failures_out_of_range(self):
+        self.assert_refused(["swim_back_failures", "0"], backend="graph", real_fish="true", reset="swim_back",
+                            swim_back_failures="0")
+
     def test_a_negative_wall_margin(self):
         self.assert_refused(["wall_margin", "-0.1"], backend="graph", tank="-1 2 -1 1", wall_margin="-0.1")
 
