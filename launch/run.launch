@@ -25,6 +25,8 @@
   <arg name="sac_params" default="$(find asc_fish)/config/sac.yaml"/>
   <arg name="mux_params" default="$(find asc_fish)/config/servo_mux.yaml"/>
   <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>
+  <arg name="tracker" default="odom" doc="maestro only: odom (a tracker publishes fish/odom) | pose (tracker_odom from fish/tracker_pose, e.g. the rehearsal tank's) | tf (tracker_odom from the tf frame tracker_frame); docs/tracker.md"/>
+  <arg name="tracker_frame" default="" doc="tracker:=tf: the tracked frame"/>
   <arg name="sim_time" default="$(eval arg('driver') == 'sim')" doc="the simulator is the clock (/clock); false to run several simulated fish in one roscore"/>
   <arg name="model" default="$(find asc_fish)/models/fish.xml" doc="driver:=sim: the MuJoCo model (e.g. one fit_model wrote)"/>
   <arg name="frame_prefix" default="fish/" doc="tf frames of the simulated fish: PREFIXhead, PREFIXlink1..4"/>
@@ -58,6 +60,7 @@
   <!-- Refuse a misspelt driver or controller instead of silently starting neither. -->
   <arg name="driver_is_known" value="$(eval {'sim': True, 'maestro': True}[driver])"/>
   <arg name="controller_is_known" value="$(eval {'trained': True, 'hand': True}[controller])"/>
+  <arg name="tracker_is_known" value="$(eval {'odom': True, 'pose': True, 'tf': True}[tracker])"/>
 
   <!-- In simulation the mux runs on sim time and follows resets; on the fish, wall time. -->
   <param name="/use_sim_time" value="$(arg sim_time)"/>
@@ -101,6 +104,13 @@
       <arg name="port" value="$(arg port)"/>
       <arg name="config" value="$(arg maestro_params)"/>
     </include>
+    <!-- The fish's pose from a motion-capture or camera tracker (docs/tracker.md), as in
+         graph_episode.launch. -->
+    <node if="$(eval tracker != 'odom')" pkg="asc_fish" type="tracker_odom" name="tracker_odom"
+          output="screen" required="true">
+      <param name="source" value="$(arg tracker)"/>
+      <param if="$(eval tracker == 'tf')" name="tf_child" value="$(arg tracker_frame)"/>
+    </node>
   </group>
 
   <node pkg="asc_fish" type="cpg_global" name="cpg_global" output="screen"
@@ -116,6 +126,9 @@
     <param name="policy_file" value="$(arg policy)" if="$(eval policy not in ('', 'none') and not on_path)"/>
     <param name="path_dir" value="$(arg path_dir)" if="$(arg on_path)"/>
     <param name="file_wait" value="2.0"/>
+    <!-- tracker_odom's estimate is about 0.1 s behind the tick: with the default 0.1 s every tick
+         would find the pose stale and compensate zero. -->
+    <param if="$(eval driver == 'maestro' and tracker != 'odom')" name="input_timeout" value="0.25"/>
     <!-- The hand gait runs open loop, and so does a trained CPG given with policy:=none: the
          compensator outputs zero (summary.json's final_uses_compensator false: the best verified
          controller was the CPG alone). -->

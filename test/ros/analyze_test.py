@@ -161,6 +161,31 @@ class AnalyzeBag(unittest.TestCase):
         with open(os.path.join(self.dir, "metrics.md")) as f:
             self.assertIn("| bag | episode.bag |", f.read())
 
+    def test_energy_from_the_rail_meter(self):
+        # A bag without /fish/energy but with the servo rail's meter (a real fish, the tank): the
+        # energy is the meter's V I integrated by stamp, not the joint states' efforts; a NaN sample
+        # and a negative voltage are dropped, as core PowerMeter refuses them.
+        from sensor_msgs.msg import BatteryState
+        bag = os.path.join(self.dir, "meter.bag")
+        write_bag(bag, swim(10.0, 0.2), [(4.0, 0.0)])
+        with rosbag.Bag(bag, "a") as b:
+            for k in range(1001):  # 100 Hz over the 10 s, 6 V and a current ramping 1 -> 2 A
+                t = k * 0.01
+                m = BatteryState()
+                m.header.stamp = rospy.Time.from_sec(5.0 + t)
+                m.voltage, m.current = 6.0, 1.0 + t / 10.0
+                if k == 300:
+                    m.current = float("nan")
+                if k == 301:
+                    m.voltage = -6.0
+                b.write("/fish/power_meter", m, m.header.stamp)
+        rc, out = run("--bag", bag, "--out", self.dir)
+        self.assertEqual(rc, 0, out)
+        m = read_metrics(os.path.join(self.dir, "metrics.csv"))[0]
+        self.assertAlmostEqual(float(m["energy_j"]), 6.0 * 1.5 * 10.0, delta=1e-6)  # linear: trapezoid exact
+        traj, _ = load_module().read_bag(bag)
+        self.assertEqual(traj["energy_source"], "/fish/power_meter")
+
     def test_episode_ends_where_the_goal_is_reached(self):
         bag = os.path.join(self.dir, "reach.bag")
         samples = swim(10.0, 0.2)

@@ -1,0 +1,118 @@
+#!/usr/bin/python3
+"""bin/run_sim_to_real --quick on models/tank/kp_minus20.xml, stage d left out (--skip d): every
+other stage writes its folder (the trainings' summary.json, the tank's bags, the fitted model, each
+deploy's metrics) and its row of the table (results.json, results.md), each tank row scored with
+the rail meter's energy; run again on the same folder, every finished stage is read back, not run;
+a missing tank model and an unknown stage are refused before anything runs. The numbers of a
+smoke-test training are not checked: they are not a controller to judge."""
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+import time
+import unittest
+
+import rostest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
+SCRIPT = os.path.join(ROOT, "bin", "run_sim_to_real")
+MODEL = os.path.join(ROOT, "models", "tank", "kp_minus20.xml")
+
+
+def run(*args, timeout=840):
+    p = subprocess.run([SCRIPT] + list(args), capture_output=True, text=True, timeout=timeout)
+    return p.returncode, p.stdout + p.stderr
+
+
+class SimToRealQuick(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.mkdtemp(prefix="sim_to_real_quick_")
+        t0 = time.time()
+        cls.rc, cls.out = run(MODEL, cls.dir, "--quick", "--skip", "d", "--time-scale", "4")
+        print("run_sim_to_real --quick: %.0f s wall-clock" % (time.time() - t0))
+        cls.results = None
+        path = os.path.join(cls.dir, "results.json")
+        if os.path.isfile(path):
+            with open(path) as f:
+                cls.results = json.load(f)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.dir, ignore_errors=True)
+
+    def rows(self):
+        self.assertIsNotNone(self.results, self.out)
+        return {r["stage"]: r for r in self.results["stages"]}
+
+    def test_every_stage_ran_and_the_command_says_so(self):
+        self.assertEqual(self.rc, 0, self.out[-4000:])
+        rows = self.rows()
+        self.assertEqual(sorted(rows), ["a", "b", "c", "d", "e"])
+        for st in "abce":
+            self.assertEqual(rows[st]["status"], "done", rows[st])
+        self.assertEqual(rows["d"]["status"], "skipped")
+        with open(os.path.join(self.dir, "results.md")) as f:
+            table = f.read()
+        for folder in ("a_nominal", "b_zero_shot", "c_fitted", "d_finetune", "e_oracle"):
+            self.assertIn("| %s |" % folder, table)
+        self.assertIn("J/m vs oracle", table)
+
+    def test_each_stage_wrote_its_folder(self):
+        d = self.dir
+        for st, folder in (("a", "a_nominal"), ("b", "b_zero_shot"), ("c", "c_fitted"), ("e", "e_oracle")):
+            self.assertTrue(os.path.isfile(os.path.join(d, folder, "stage.json")), folder)
+        for folder in ("a_nominal", "c_fitted", "e_oracle"):  # the trainings
+            for f in ("summary.json", "cpg_params.yaml", "policy.bin"):
+                self.assertTrue(os.path.isfile(os.path.join(d, folder, f)), (folder, f))
+        for folder in ("b_zero_shot", "c_fitted", "e_oracle"):  # the deploys in the tank
+            for f in ("deploy.bag", "metrics.json"):
+                self.assertTrue(os.path.isfile(os.path.join(d, folder, "deploy", f)), (folder, f))
+        for f in ("bags/hand.bag", "bags/controller.bag", "fitted.xml"):
+            self.assertTrue(os.path.isfile(os.path.join(d, "c_fitted", f)), f)
+        self.assertFalse(os.path.isdir(os.path.join(d, "d_finetune")))  # skipped: nothing written
+
+    def test_tank_rows_are_scored_with_the_meter(self):
+        rows = self.rows()
+        for st in "bce":
+            self.assertEqual(rows[st]["where"], "tank")
+            self.assertEqual(rows[st]["energy_source"], "/fish/power_meter", rows[st])
+            with open(os.path.join(self.dir, rows[st]["folder"], "deploy", "metrics.json")) as f:
+                m = json.load(f)
+            # The fish swam: the meter saw energy, and the episode has a duration.
+            self.assertGreater(m["energy_j"], 0.0)
+            self.assertGreater(m["duration_s"], 1.0)
+        self.assertEqual(rows["a"]["tank_episodes"], 0)
+        self.assertEqual(rows["b"]["tank_episodes"], 1)
+        self.assertEqual(rows["c"]["tank_episodes"], 3)
+        self.assertGreater(rows["a"]["sim_episodes"], 0)
+
+    def test_a_second_run_reads_the_finished_stages_back(self):
+        self.assertEqual(self.rc, 0, self.out[-4000:])
+        t0 = time.time()
+        rc, out = run(MODEL, self.dir, "--quick", "--skip", "d", timeout=120)
+        self.assertEqual(rc, 0, out)
+        for st in "abce":
+            self.assertIn("stage %s (" % st, out)
+            self.assertIn("done before, read back", out)
+        self.assertNotIn("roslaunch", out)
+        print("second run: %.1f s" % (time.time() - t0))
+
+    def test_bad_arguments_are_refused_before_anything_runs(self):
+        d = tempfile.mkdtemp(prefix="sim_to_real_bad_")
+        try:
+            rc, out = run(os.path.join(d, "no_such_model.xml"), d, "--quick", timeout=60)
+            self.assertEqual(rc, 2, out)
+            self.assertIn("no_such_model.xml does not exist", out)
+            rc, out = run(MODEL, d, "--skip", "z", timeout=60)
+            self.assertEqual(rc, 2, out)
+            self.assertIn("--skip: no stage z", out)
+            self.assertEqual(os.listdir(d), [])
+        finally:
+            shutil.rmtree(d, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("asc_fish", "sim_to_real_quick", SimToRealQuick)
