@@ -100,6 +100,28 @@ class SimToRealQuick(unittest.TestCase):
         self.assertNotIn("roslaunch", out)
         print("second run: %.1f s" % (time.time() - t0))
 
+    def test_stage_d_alone_fails_naming_what_it_needs(self):
+        # Without the fine-tuning pieces (train.launch reset:=, the fine-tuning schedule) it names
+        # them; with them, it names stage c's missing controller. Either way: exit 1, row failed.
+        d = tempfile.mkdtemp(prefix="sim_to_real_d_")
+        try:
+            rc, out = run(MODEL, d, "--quick", "--skip", "a,b,c,e", timeout=60)
+            self.assertEqual(rc, 1, out)
+            with open(os.path.join(d, "results.json")) as f:
+                rows = {r["stage"]: r for r in json.load(f)["stages"]}
+            self.assertEqual(rows["d"]["status"], "failed")
+            with open(os.path.join(ROOT, "launch", "train.launch")) as f:
+                has_reset = '<arg name="reset"' in f.read()
+            if has_reset and os.path.isfile(os.path.join(ROOT, "config", "finetune.yaml")):
+                self.assertIn("needs stage c's controller", rows["d"]["message"])
+            else:
+                self.assertIn("stage d needs", rows["d"]["message"])
+                self.assertIn("--skip d", rows["d"]["message"])
+            with open(os.path.join(d, "results.md")) as f:
+                self.assertIn("Stage d failed", f.read())
+        finally:
+            shutil.rmtree(d, ignore_errors=True)
+
     def test_bad_arguments_are_refused_before_anything_runs(self):
         d = tempfile.mkdtemp(prefix="sim_to_real_bad_")
         try:
