@@ -23,6 +23,7 @@
   <arg name="task" default="task1" doc="the goal: config/TASK.yaml (task1: (4, 0); task2: (2.5, 2.5))"/>
   <arg name="cpg_params" default="$(find asc_fish)/config/cpg_global.yaml"/>
   <arg name="sac_params" default="$(find asc_fish)/config/sac.yaml"/>
+  <arg name="k_l" default="" doc="rad, the compensator's action scale: the policy's (its training's summary.json k_l; task 2's shipped 0.1); empty: sac_params' (0.02), and a policy of another scale is refused"/>
   <arg name="mux_params" default="$(find asc_fish)/config/servo_mux.yaml"/>
   <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>
   <arg name="tracker" default="odom" doc="maestro only: odom (a tracker publishes fish/odom) | pose (tracker_odom from fish/tracker_pose, e.g. the rehearsal tank's) | tf (tracker_odom from the tf frame tracker_frame); docs/tracker.md"/>
@@ -123,6 +124,7 @@
   <node pkg="asc_fish" type="sac_compensator" name="sac_compensator" output="screen"
         respawn="true" respawn_delay="$(arg respawn_delay)">
     <rosparam command="load" file="$(arg sac_params)"/>
+    <param if="$(eval k_l != '')" name="k_l" value="$(arg k_l)"/>
     <param name="policy_file" value="$(arg policy)" if="$(eval policy not in ('', 'none') and not on_path)"/>
     <param name="path_dir" value="$(arg path_dir)" if="$(arg on_path)"/>
     <param name="file_wait" value="2.0"/>
