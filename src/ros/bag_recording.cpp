@@ -39,7 +39,7 @@ JointVector jointsOf(const std::vector<std::string>& names, const std::vector<do
 
 }  // namespace
 
-Recording readBagRecording(const std::string& path, const BagTopics& topics) {
+Recording readBagRecording(const std::string& path, const BagTopics& topics_given) {
   if (!std::filesystem::is_regular_file(path)) throw RecordingError("bag not found: '" + path + "'");
   rosbag::Bag bag;
   try {
@@ -56,6 +56,17 @@ Recording readBagRecording(const std::string& path, const BagTopics& topics) {
     rosbag::View all(bag);
     for (const rosbag::ConnectionInfo* c : all.getConnections()) types[c->topic] = c->datatype;
   }
+  // record.launch in the root namespace records "fish/odom", a recorder given "/fish/odom" records
+  // that: both name one topic, so a flag in either spelling finds it.
+  auto spelled = [&](const std::string& topic) {
+    if (topic.empty() || types.count(topic)) return topic;
+    const std::string other = topic.front() == '/' ? topic.substr(1) : "/" + topic;
+    return types.count(other) ? other : topic;
+  };
+  BagTopics topics{topics_given};
+  topics.command = spelled(topics.command);
+  topics.pose = spelled(topics.pose);
+  topics.joints = spelled(topics.joints);
   auto require = [&](const std::string& topic, const std::vector<std::string>& accepted) {
     const auto it = types.find(topic);
     if (it == types.end()) {

@@ -94,6 +94,26 @@ TEST(BagRecording, JointStateCommandsAndMissingTopics) {
   EXPECT_THROW(readBagRecording(tempPath("does_not_exist.bag"), BagTopics{}), RecordingError);
 }
 
+// record.launch in the root namespace records relative names ("fish/odom"): the default flags
+// ("/fish/odom") find them, and a relative flag finds an absolute name.
+TEST(BagRecording, RelativeAndAbsoluteTopicNamesAreOneTopic) {
+  const Recording rec = simulated(1.0);
+  const std::string path = tempPath("relative_names.bag");
+  writeBagRecording(rec, path, BagTopics{"fish/servo_command", "fish/odom", "fish/joint_states"});
+  const Recording back = readBagRecording(path, BagTopics{});
+  EXPECT_EQ(back.commands.size(), rec.commands.size());
+  EXPECT_EQ(back.poses.size(), rec.poses.size());
+  EXPECT_EQ(back.joints.size(), rec.joints.size());
+  EXPECT_EQ(back.pose_topic, "fish/odom");
+  std::remove(path.c_str());
+
+  writeBagRecording(rec, path, BagTopics{});
+  const Recording again = readBagRecording(path, BagTopics{"fish/servo_command", "fish/odom", "fish/joint_states"});
+  EXPECT_EQ(again.poses.size(), rec.poses.size());
+  EXPECT_EQ(again.joints.size(), rec.joints.size());
+  std::remove(path.c_str());
+}
+
 TEST(BagRecording, WrongMessageTypeIsNamed) {
   const Recording rec = simulated(1.0);
   const std::string path = tempPath("wrong_type.bag");
