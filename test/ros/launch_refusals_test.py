@@ -10,6 +10,7 @@
 - run.launch's on_done and tank (fish_goal), named.
 """
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -95,7 +96,9 @@ class LaunchRefusals(unittest.TestCase):
         missing = os.path.join(tempfile.mkdtemp(prefix="asc_fish_"), "task1_seed1")
         line, out = refused("run.launch", "driver:=sim", "results_dir:=" + missing)
         # The controllers wait for their files (~file_wait) instead of adding errors of their own.
-        others = [l for l in out.splitlines() if "[FATAL]" in l and ("cpg_global" in l or "sac_compensator" in l)]
+        # By the node that logged it: under load roslaunch's "process[cpg_global-3]: started" may share
+        # a line with fish_goal's own FATAL.
+        others = re.findall(r"\[FATAL\] \[[\d.]+\]: /(?:cpg_global|sac_compensator)\b.*", out)
         self.assertEqual(others, [], out)
         for want in (missing, "roslaunch asc_fish train.launch task:=task1", "controller:=hand"):
             self.assertIn(want, line)
