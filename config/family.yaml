@@ -1,4 +1,4 @@
-# The controller family (issue 16 part 2; docs/family.md): train_family trains one CPG set per entry,
+# The controller family (docs/family.md): train_family trains one CPG set per entry,
 # each the task of reaching `target` from rest at the origin heading +x (set i > 0's ES starting from
 # set i - 1's gait), and writes a family file in
 # which set i runs alone at bearing_deg (between two sets the blend is linear, beyond the last the

@@ -1,5 +1,5 @@
 # config/randomisation.yaml with only the compensator episodes randomised (phases: compensator).
-# Randomised worlds (issue 14; include/asc_fish/core/sim/world_randomiser.h describes every key).
+# Randomised worlds (include/asc_fish/core/sim/world_randomiser.h describes every key).
 # Each episode k of a run seeded S gets its own world, drawn uniformly in these ranges from a random
 # stream seeded by (S, k) alone. The ranges are those of the robustness goal (docs/robustness.md).
 enabled: true                # false: every episode runs in the nominal world

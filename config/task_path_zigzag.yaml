@@ -1,4 +1,4 @@
-# A path with turns both ways (issue 16): right, left, left, right, each waypoint reached in turn.
+# A path with turns both ways: right, left, left, right, each waypoint reached in turn.
 # Trained by sub-goals (train_path: one controller per segment); docs/paths.md.
 name: zigzag
 start: {x: 0.0, y: 0.0, yaw: 0.0}

@@ -72,8 +72,8 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
   p.measured_energy = p.energy_source == "measured";
   p.metered_energy = p.energy_source == "power";
   if (p.energy_source != "measured" && p.energy_source != "efforts" && p.energy_source != "power") {
-    r.reject("energy_source", "= '" + p.energy_source + "' must be 'measured' (/fish/energy), 'efforts' (from " +
-                                  "/fish/joint_states) or 'power' (a meter on fish/power_meter)");
+    r.reject("energy_source", "= '" + p.energy_source + "' must be 'measured' (fish/energy), 'efforts' (from " +
+                                  "fish/joint_states) or 'power' (a meter on fish/power_meter)");
   }
   p.power_timeout = r.inRange("power_timeout", p.power_timeout, 1e-3, 10.0);
   p.episode_timeout = r.inRange("episode_timeout", 300.0, 1e-3, 86400.0);

@@ -1,4 +1,4 @@
-// One controller family for any target and path (issue 16 part 2, ROS-free): a family file
+// One controller family for any target and path (ROS-free): a family file
 // (train_family), or a straight and a left-turn gait, the right side mirrored, blended by the bearing
 // to the target (BearingFamily), no compensator, no retraining. Runs N seeded random targets from rest
 // at the origin heading +x, or N seeded random paths (runFamilyPath: the bearing to the waypoint in

@@ -1,4 +1,4 @@
-// The controller family (issue 16 part 2): one CPG set per bearing of the family spec, each trained
+// The controller family: one CPG set per bearing of the family spec, each trained
 // as train_asc trains a task (from rest at the origin to the set's target; retried with another seed
 // when its best controller misses), then the family file the graph's cpg_global loads
 // (results/family.yaml). Ctrl-C stops at the next generation or episode; the same command again

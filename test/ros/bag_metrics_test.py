@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Metrics recomputed from a bag equal the trainer's own (issue 7).
+"""Metrics recomputed from a bag equal the trainer's own.
 
 Whole task-1 episodes run through the lockstep graph (graph_episode.launch); this test records
 /fish/odom, /fish/joint_states, /fish/energy and /fish/target into a bag with the rosbag API, runs

@@ -50,7 +50,7 @@ TEST(AdversarialSchedule, ShippedConfigsStayWithinThePapersBudget) {
     const auto phases = buildSchedule(c);
     EXPECT_GE(c.rounds, 3) << name << ": the paper trains for at least three rounds";
     EXPECT_LE(plannedEpisodes(phases), 1000) << name;
-    // Issue 14's budget of 1000 counts the verification episodes too (each phase: nominal + N).
+    // The budget of 1000 (the paper's) counts the verification episodes too (each phase: nominal + N).
     EXPECT_LE(plannedEpisodes(phases) + static_cast<long>(phases.size()) * (c.verify_worlds + 1), 1000) << name;
   }
   const TrainConfig steer = loadTrainConfig(std::string(ASC_FISH_SOURCE_DIR) + "/config/experiments/train_steer_k01.yaml");

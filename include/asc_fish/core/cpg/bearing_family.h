@@ -1,5 +1,5 @@
 #pragma once
-// BearingFamily: one CPG controller for any target (issue 16 part 2): CPG sets trained for a few
+// BearingFamily: one CPG controller for any target: CPG sets trained for a few
 // bearings on the left side (set 0 swims straight, the others turn left ever harder), and the right
 // side as the left one mirrored (the fish is left-right symmetric: q -> -q is o + A sin(wt + p) ->
 // -o + A sin(wt + p + pi), the same wave half a period later about the negated offset, so in steady

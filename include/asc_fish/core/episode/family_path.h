@@ -1,5 +1,5 @@
 #pragma once
-// The controller family on targets and paths (issue 16 part 2, ROS-free): each tick the family's
+// The controller family on targets and paths (ROS-free): each tick the family's
 // CPG parameters are its blend by the bearing from the pose to the waypoint in force (Rollout's
 // cpg_params hook, as cpg_global does from fish/odom and fish/target), and a path runs as runPath
 // runs one: a waypoint reached (or its finish line crossed) hands over to the next, the simulator,

@@ -1,6 +1,6 @@
 #pragma once
 // WorldParams: the physical properties of the fish and its water that differ between the model and a
-// real fish (system identification fits them) or between randomised training worlds (issue 14 draws
+// real fish (system identification fits them) or between randomised training worlds (the randomiser draws
 // them). One struct, one validation, one function that writes them into an mjModel, so a fitted
 // model and a randomised world are made by the same code.
 //

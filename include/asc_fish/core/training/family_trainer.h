@@ -1,5 +1,5 @@
 #pragma once
-// FamilyTrainer: the controller family (issue 16 part 2; cpg/bearing_family.h) trained as the paper
+// FamilyTrainer: the controller family (cpg/bearing_family.h) trained as the paper
 // trains one task. Set i of the family spec is the task of reaching its target from rest at the
 // origin heading +x (familySetTask): a gait that reaches a target at bearing b and distance d from
 // rest swims about the arc of radius d / (2 sin b), so the sets are gaits of increasing turn rate.

@@ -1,5 +1,5 @@
 #pragma once
-// A training that is retried when its best controller misses (issue 16: a path segment, or a
+// A training that is retried when its best controller misses (a path segment, or a
 // family set, for which ES found no reaching episode must not stop the whole path or family).
 // Attempt r (0..retries) trains the task with an AscTrainer of its own in attemptDir(dir, r) with
 // seed attemptSeed(seed, r): another seed draws other ES perturbations, so a search that found no
