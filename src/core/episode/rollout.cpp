@@ -18,12 +18,6 @@
 namespace asc_fish {
 
 namespace {
-const std::vector<std::string>& jointNameList() {
-  static const std::vector<std::string> names(jointNames().begin(), jointNames().end());
-  return names;
-}
-std::vector<double> toStd(const JointVector& v) { return std::vector<double>(v.data(), v.data() + kNumJoints); }
-
 // Restores the nominal model when a run in a world ends, however it ends.
 class NominalModelGuard {
  public:
@@ -127,10 +121,10 @@ RolloutResult Rollout::runEpisode(const CpgParams& params, const Options& option
     }
     // The graph stamps tick k with the state's time; the mux only uses differences, so t_k = k * dt.
     const double t = t0 + k * dt;
-    if (mux_.submitCpg(jointNameList(), toStd(tick.cpg_command), t)) {
+    if (mux_.submitCpg(tick.cpg_command, t)) {
       throw std::logic_error("Rollout: the mux refused the CPG command");  // finite by construction
     }
-    if (compensating && mux_.submitCompensation(jointNameList(), toStd(tick.compensation), t)) {
+    if (compensating && mux_.submitCompensation(tick.compensation, t)) {
       throw std::logic_error("Rollout: the mux refused the compensation");  // checked finite above
     }
     const MuxOutput out = mux_.update(t);

@@ -7,12 +7,6 @@
 #include "asc_fish/core/servo/servo_mux.h"
 
 namespace asc_fish {
-namespace {
-
-std::vector<double> commandOf(const JointVector& v) { return std::vector<double>(v.data(), v.data() + kNumJoints); }
-
-}  // namespace
-
 SwimBackLeg runSwimBack(FishSim& sim, const RolloutStart& from, SwimBack& controller, double max_time_s, bool record_trajectory) {
   if (!from.sim || !from.mux) throw std::invalid_argument("runSwimBack: the start state is incomplete");
   sim.restore(*from.sim);
@@ -26,7 +20,6 @@ SwimBackLeg runSwimBack(FishSim& sim, const RolloutStart& from, SwimBack& contro
   const int max_steps = static_cast<int>(max_time_s / dt) + 1;
   FishState s = sim.observe();
   bool have_params = false;
-  const std::vector<std::string> names(jointNames().begin(), jointNames().end());
   for (int k = 0; k < max_steps; ++k) {
     const SwimBackCommand c = controller.update(s);
     if (!c.note.empty()) leg.notes.push_back(c.note);
@@ -41,7 +34,7 @@ SwimBackLeg runSwimBack(FishSim& sim, const RolloutStart& from, SwimBack& contro
     mux.setEstop(c.mode == SwimBackMode::kGlide);
     cpg.step(dt);
     t += dt;
-    if (mux.submitCpg(names, commandOf(cpg.output()), t)) throw std::logic_error("runSwimBack: the mux refused the CPG");
+    if (mux.submitCpg(cpg.output(), t)) throw std::logic_error("runSwimBack: the mux refused the CPG");
     const MuxOutput out = mux.update(t);
     if (record_trajectory) leg.trajectory.push_back({s, out.position});
     const StepStatus status = sim.step(out.position);

@@ -127,6 +127,22 @@ std::optional<RejectReason> ServoMux::submitCompensation(const std::vector<std::
   return submit(InputSource::kCompensation, names, positions, stamp);
 }
 
+namespace {
+const std::vector<std::string>& jointNameList() {
+  static const std::vector<std::string> names(jointNames().begin(), jointNames().end());
+  return names;
+}
+std::vector<double> toStd(const JointVector& v) { return std::vector<double>(v.data(), v.data() + kNumJoints); }
+}  // namespace
+
+std::optional<RejectReason> ServoMux::submitCpg(const JointVector& positions, double stamp) {
+  return submitCpg(jointNameList(), toStd(positions), stamp);
+}
+
+std::optional<RejectReason> ServoMux::submitCompensation(const JointVector& positions, double stamp) {
+  return submitCompensation(jointNameList(), toStd(positions), stamp);
+}
+
 bool ServoMux::hasCompensationFor(double stamp) const {
   const Input& c = inputs_[static_cast<int>(InputSource::kCompensation)];
   return c.valid && c.stamp == stamp;

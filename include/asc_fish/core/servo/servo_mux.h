@@ -113,6 +113,9 @@ class ServoMux {
                                         const std::vector<double>& positions, double stamp);
   std::optional<RejectReason> submitCompensation(const std::vector<std::string>& names,
                                                  const std::vector<double>& positions, double stamp);
+  // In process (Rollout, the swim back): the four joints in jointNames() order.
+  std::optional<RejectReason> submitCpg(const JointVector& positions, double stamp);
+  std::optional<RejectReason> submitCompensation(const JointVector& positions, double stamp);
   std::optional<RejectReason> submit(InputSource source, const std::vector<std::string>& names,
                                      const std::vector<double>& positions, double stamp);
   // The same, judged by the stamp rule (top of this file) against `clock` (s; not finite: the clock
