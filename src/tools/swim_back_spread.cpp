@@ -64,7 +64,7 @@ RolloutResult runEpisode(const FishSim& sim, const TaskSpec& task, Controller& c
 }
 
 void printSpread(const char* label, const std::vector<Row>& rows) {
-  std::vector<double> score, jpm, dev, off, head;
+  std::vector<double> score, jpm, dev;
   int ok = 0;
   for (const Row& r : rows) {
     score.push_back(r.m.score);

@@ -336,16 +336,6 @@ std::vector<FreeParameter> defaultFreeParameters(const WorldParams& start) {
   return out;
 }
 
-std::vector<FreeParameter> servoZeroFreeParameters(const WorldParams& start) {
-  std::vector<FreeParameter> out;
-  for (int i = 0; i < kNumJoints; ++i) {
-    const double z = start.servo_zero[i];
-    out.push_back({"zero_" + jointNames()[i], std::max(-kMaxServoZero, z - kServoZeroSpan),
-                   std::min(kMaxServoZero, z + kServoZeroSpan)});
-  }
-  return out;
-}
-
 namespace {
 // The bounds of a bare key: a relative parameter within a factor of 3 of its start (a servo's gain
 // within 30 % and its valid range), a servo zero within kServoZeroSpan, the current within 0.1 m/s.
@@ -358,6 +348,12 @@ FreeParameter defaultBounds(const std::string& key, double v) {
   return {key, v / 3.0, v * 3.0};
 }
 }  // namespace
+
+std::vector<FreeParameter> servoZeroFreeParameters(const WorldParams& start) {
+  std::vector<FreeParameter> out;
+  for (int i = 0; i < kNumJoints; ++i) out.push_back(defaultBounds("zero_" + jointNames()[i], start.servo_zero[i]));
+  return out;
+}
 
 std::vector<FreeParameter> parseFreeParameters(const std::vector<std::string>& specs, const WorldParams& start) {
   std::vector<FreeParameter> out;
