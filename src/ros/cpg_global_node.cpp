@@ -106,6 +106,7 @@ CpgGlobalNode::CpgGlobalNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   set_srv_ = pnh_.advertiseService("set_params", &CpgGlobalNode::onSetParams, this);
   get_srv_ = pnh_.advertiseService("get_params", &CpgGlobalNode::onGetParams, this);
   explore_srv_ = pnh_.advertiseService("set_exploration", &CpgGlobalNode::onSetExploration, this);
+  restart_srv_ = pnh_.advertiseService("restart", &CpgGlobalNode::onRestart, this);
   if (config_.trigger == Trigger::kState) {
     state_sub_ = nh_.subscribe("fish/joint_states", 10, &CpgGlobalNode::onJointState, this,
                                ros::TransportHints().tcpNoDelay());
@@ -127,7 +128,8 @@ void CpgGlobalNode::tick(const ros::Time& stamp, bool episode_start) {
     command_pub_.publish(last_command_);
     return;
   }
-  bool restart = episode_start;
+  bool restart = episode_start || restart_requested_;
+  restart_requested_ = false;
   if (have_stamp_ && stamp < last_stamp_) {
     ROS_INFO_THROTTLE(1.0, "cpg_global: time went back (%.3f -> %.3f s): CPG restarted", last_stamp_.toSec(),
                       stamp.toSec());
@@ -274,6 +276,14 @@ bool CpgGlobalNode::onSetParams(SetCpgParams::Request& req, SetCpgParams::Respon
   applyActive();
   res.success = true;
   res.message = exploring_ ? "parameters set (exploration on: perturbation redrawn)" : "parameters set";
+  return true;
+}
+
+bool CpgGlobalNode::onRestart(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  restart_requested_ = true;
+  res.success = true;
+  res.message = "the CPG restarts from its reset state at the next tick";
+  ROS_DEBUG("cpg_global: restart requested: the next tick restarts the CPG and marks an episode start");
   return true;
 }
 

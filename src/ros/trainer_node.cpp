@@ -27,6 +27,7 @@
 #include "asc_fish/ros/fish_state_msgs.h"
 #include "asc_fish/ros/observation_noise_msg.h"
 #include "asc_fish/ros/param_reader.h"
+#include "asc_fish/core/util/stopped.h"
 
 namespace asc_fish {
 namespace {
@@ -37,6 +38,7 @@ const char* kSimPause = "mujoco_fish_sim/pause";
 const char* kSimSetWorld = "mujoco_fish_sim/set_world";
 const char* kSetNoise = "sac_compensator/set_observation_noise";
 const char* kCpgSet = "cpg_global/set_params";
+const char* kCpgRestart = "cpg_global/restart";
 const char* kLoadPolicy = "sac_compensator/load_policy";
 const char* kSavePolicy = "sac_compensator/save_policy";
 const char* kSetLearning = "sac_compensator/set_learning";
@@ -407,6 +409,11 @@ void TrainerNode::setCpgParams(const CpgParams& params, bool required) {
   }
 }
 
+void TrainerNode::restartCpg() {
+  std_srvs::Trigger srv;
+  call(kCpgRestart, srv, true);
+}
+
 void TrainerNode::pauseSim(bool pause) {
   if (params_.real_fish || !ros::service::exists(kSimPause, false)) return;
   std_srvs::SetBool srv;
@@ -450,8 +457,8 @@ EpisodeMetrics TrainerNode::runEpisodeOnce(const CpgParams& params) {
     try {
       std::int64_t start = 0;
       if (params_.real_fish) {
-        // Nothing is learnt while the fish is held and placed; with no episode-start marker (no
-        // simulator reset) switching learning on again starts the learner's episode here.
+        // Nothing is learnt while the fish is held and placed or swims back; the learner's episode
+        // starts at the restarted CPG's marked command.
         const bool learning = learning_on_;
         if (learning) setLearning(false);
         if (params_.reset == "swim_back") {
@@ -460,6 +467,11 @@ EpisodeMetrics TrainerNode::runEpisodeOnce(const CpgParams& params) {
           feed_->waitForOperator();
         }
         if (learning) setLearning(true);
+        // From the CPG's reset state, as in process and in lockstep (the simulator's reset marks
+        // it there), not from where the last episode or the swim back left the oscillators: ES
+        // compares its candidates from the same start.
+        restartCpg();
+        feed_->dropTicksSoFar();
       } else {
         ResetSim srv;
         srv.request.x = params_.task.start.x + start_offset_.x;
@@ -472,6 +484,8 @@ EpisodeMetrics TrainerNode::runEpisodeOnce(const CpgParams& params) {
       }
       feed_->run(&episode, params_.task, start, params_.episode_timeout);
       break;
+    } catch (const StartRefused&) {
+      --attempt;  // not a lost start: the fish is brought back and the episode starts over, as often as it takes
     } catch (const MissedEpisodeStart& e) {
       pauseSim(true);
       if (attempt == kStartAttempts) throw;
@@ -545,8 +559,10 @@ void TrainerNode::returnToStart(const CpgParams& candidate) {
     if (stop_ || !ros::ok()) {
       hold(true);
       feed_->meterLeg(false);
-      throw std::runtime_error("stopped during return " + std::to_string(leg) +
-                               ": the fish is held at the safe pose; nothing was scored");
+      const std::string why = "stopped during return " + std::to_string(leg) +
+                              ": the fish is held at the safe pose; nothing was scored";
+      ROS_INFO("trainer: %s", why.c_str());
+      throw Stopped(why);
     }
     const auto tracked = feed_->newestTracked();
     // A tracker that lost the fish: hold it where it is until the tracker has it again.

@@ -13,6 +13,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
 
 #include <cmath>
 #include <limits>
@@ -22,6 +23,7 @@
 #include "asc_fish/core/cpg/bearing_family.h"
 #include "asc_fish/core/cpg/hopf_cpg.h"
 #include "asc_fish/core/learning/compensator_observation.h"
+#include "asc_fish/ros/episode_marker.h"
 
 namespace asc_fish {
 namespace {
@@ -170,6 +172,43 @@ TEST_F(StateNode, ALockstepResendIsAnsweredWithTheSameCommandAndNoExtraStep) {
     if (k > 0) core.step(dt);
     if (k == repeated + 1) ++i;  // past the repeat
     for (int j = 0; j < 4; ++j) ASSERT_NEAR(c_.msgs[i].position[j], core.output()(j), 1e-9) << "tick " << k;
+  }
+}
+
+TEST_F(StateNode, RestartStartsTheNextTickFromTheCoresResetStateAndMarksIt) {
+  // A real fish has no simulator to mark its episodes: ~restart is the trainer's episode start, with
+  // time going on (no stamp goes back here after the first tick).
+  const double t0 = 1000.0005, dt = 0.02;
+  const int before = 30, after = 20;
+  drive(t0, dt, before);
+  std_srvs::Trigger restart;
+  ASSERT_TRUE(ros::service::call("/cpg_state/restart", restart));
+  EXPECT_TRUE(restart.response.success) << restart.response.message;
+  drive(t0 + before * dt, dt, after);
+  std::lock_guard<std::mutex> lock(c_.mutex);
+  ASSERT_GE(c_.msgs.size(), static_cast<std::size_t>(before + after));
+  const std::size_t first = c_.msgs.size() - after;
+  const GetCpgParams::Response r = [&] {
+    GetCpgParams srv;
+    EXPECT_TRUE(ros::service::call("/cpg_state/get_params", srv));
+    return srv.response;
+  }();
+  Eigen::VectorXd active(16);
+  for (int i = 0; i < 16; ++i) active(i) = r.active[i];
+  HopfCpg core(CpgParams::fromVector(active));
+  EXPECT_FALSE(isEpisodeStart(c_.msgs[first - 1].header)) << "the tick before the restart";
+  EXPECT_TRUE(isEpisodeStart(c_.msgs[first].header)) << "the restarted tick carries the episode-start marker";
+  // The old oscillator state, 0.6 s on, is far from the reset state: the restart is not a no-op.
+  double jump = 0.0;
+  for (int j = 0; j < 4; ++j) jump = std::max(jump, std::abs(c_.msgs[first - 1].position[j] - core.output()(j)));
+  EXPECT_GT(jump, 0.05) << "the state before the restart is the reset state already";
+  for (int k = 0; k < after; ++k) {
+    if (k > 0) core.step(dt);
+    const JointCommand& m = c_.msgs[first + k];
+    if (k > 0) {
+      EXPECT_FALSE(isEpisodeStart(m.header)) << "tick " << k << " after the restart";
+    }
+    for (int j = 0; j < 4; ++j) ASSERT_NEAR(m.position[j], core.output()(j), 1e-9) << "tick " << k << " joint " << j;
   }
 }
 

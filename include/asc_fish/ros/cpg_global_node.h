@@ -25,6 +25,11 @@
 // comes is answered with the last pose when the next state arrives). An episode start restarts the
 // CPG from the family's first set, as Rollout::run does. Before any target the first (straight) set runs;
 // set_params and set_exploration are refused (the family sets the parameters every tick).
+// ~restart (std_srvs/Trigger): the next tick restarts the CPG from its reset state and its command
+// carries the episode-start marker, as a simulator's episode start does. A real fish (or the tank)
+// has no simulator to mark its episodes: the trainer calls it when one starts, so every episode
+// starts from the same oscillator state as in process, not from where the last one (or a swim back)
+// left the oscillators.
 // Parameters are read and validated in readParameters() before anything is advertised; a bad one
 // stops the node with a message naming it.
 #include <ros/ros.h>
@@ -32,6 +37,7 @@
 #include <geometry_msgs/PointStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
 
 #include <cstdint>
 #include <optional>
@@ -79,6 +85,7 @@ class CpgGlobalNode {
   bool onSetParams(SetCpgParams::Request& req, SetCpgParams::Response& res);
   bool onGetParams(GetCpgParams::Request& req, GetCpgParams::Response& res);
   bool onSetExploration(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
+  bool onRestart(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   // Advances the CPG to `stamp` (restarting it on an episode start or when time went back) and publishes.
   void tick(const ros::Time& stamp, bool episode_start);
   void applyActive();
@@ -92,6 +99,7 @@ class CpgGlobalNode {
   std::uint64_t explorations_ = 0;
   ros::Time last_stamp_;
   bool have_stamp_ = false;
+  bool restart_requested_ = false;  // ~restart: at the next new tick
   JointCommand last_command_;  // the answer to last_stamp_, sent again when that state comes again
   bool have_target_ = false;
   geometry_msgs::Point target_;
@@ -103,7 +111,7 @@ class CpgGlobalNode {
   ros::Publisher command_pub_;
   ros::Subscriber state_sub_, target_sub_, odom_sub_;
   ros::Timer timer_;
-  ros::ServiceServer set_srv_, get_srv_, explore_srv_;
+  ros::ServiceServer set_srv_, get_srv_, explore_srv_, restart_srv_;
 };
 
 }  // namespace asc_fish

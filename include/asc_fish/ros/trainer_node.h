@@ -152,6 +152,8 @@ class TrainerNode : public SerialBackend {
   template <class Srv>
   bool call(const std::string& name, Srv& srv, bool required);
   void setCpgParams(const CpgParams& params, bool required);
+  // A real fish's episode starts from the CPG's reset state (cpg_global ~restart).
+  void restartCpg();
   // A sac_compensator file service (waits up to 30 s for it); throws when it fails.
   void fileCall(const char* service, const std::string& path);
   void pauseSim(bool pause);

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "asc_fish/core/util/format.h"
+#include "asc_fish/core/util/stopped.h"
 
 namespace asc_fish {
 namespace {
@@ -204,6 +205,13 @@ void GraphEpisodeFeed::startNow() {
   if (hooks_.operatorCame) hooks_.operatorCame();
 }
 
+void GraphEpisodeFeed::dropTicksSoFar() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ticks_.clear();
+  unmetered_.clear();
+  skipped_ticks_ = 0;
+}
+
 void GraphEpisodeFeed::wake() {
   std::lock_guard<std::mutex> lock(mutex_);
   cv_.notify_all();
@@ -232,7 +240,7 @@ void GraphEpisodeFeed::waitForOperatorLocked(std::unique_lock<std::mutex>& lock)
   waiting_for_operator_ = false;
   if (!operator_ready_) {
     collecting_ = false;
-    throw std::runtime_error("stopped while waiting for the operator");
+    throw Stopped("stopped while waiting for the operator");
   }
   ticks_.clear();  // the states of while the fish was held and placed
   unmetered_.clear();
@@ -242,7 +250,7 @@ void GraphEpisodeFeed::waitForOperatorLocked(std::unique_lock<std::mutex>& lock)
 void GraphEpisodeFeed::run(GraphEpisode* episode, const TaskSpec& task, std::int64_t start_ns, double timeout_s) {
   const auto timeout = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(timeout_s));
-  auto deadline = std::chrono::steady_clock::now() + timeout;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
   std::int64_t last_stamp = 0;  // metered: the previous tick's
   double metered_j = 0.0;       // metered: since the episode's first tick
   std::unique_lock<std::mutex> lock(mutex_);
@@ -260,14 +268,14 @@ void GraphEpisodeFeed::run(GraphEpisode* episode, const TaskSpec& task, std::int
         const double off = std::hypot(t.state.pose.x - task.start.x, t.state.pose.y - task.start.y);
         if (off > config_.start_tolerance) {
           ++refused_starts_;
-          if (hooks_.refused) {
-            hooks_.refused(format("episode not scored: the fish starts at (%.2f, %.2f), %.2f m from the task's "
-                                  "start (start_tolerance %.2f m)",
-                                  t.state.pose.x, t.state.pose.y, off, config_.start_tolerance));
-          }
-          waitForOperatorLocked(lock);
-          deadline = std::chrono::steady_clock::now() + timeout;
-          continue;
+          const std::string why = format("episode not scored: the fish starts at (%.2f, %.2f), %.2f m from the task's "
+                                         "start (start_tolerance %.2f m)",
+                                         t.state.pose.x, t.state.pose.y, off, config_.start_tolerance);
+          if (hooks_.refused) hooks_.refused(why);
+          collecting_ = false;
+          ticks_.clear();
+          unmetered_.clear();
+          throw StartRefused(why);
         }
         start_ns = t.stamp;
       }

@@ -12,6 +12,7 @@
 #include "asc_fish/core/learning/compensator_observation.h"
 #include "asc_fish/core/training/checkpoint.h"
 #include "asc_fish/core/util/atomic_file.h"
+#include "asc_fish/core/util/stopped.h"
 
 namespace asc_fish {
 namespace fs = std::filesystem;
@@ -96,8 +97,13 @@ bool Trainer::run(const TrainerProgressFn& progress, const std::atomic<bool>* st
       return false;
     }
     const Phase& phase = phases_[completed_];
-    const bool finished = phase.module == Module::kCpg ? runEsPhase(phase, progress, stop)
-                                                       : runCompensatorPhase(phase, progress, stop);
+    bool finished = false;
+    try {
+      finished = phase.module == Module::kCpg ? runEsPhase(phase, progress, stop)
+                                              : runCompensatorPhase(phase, progress, stop);
+    } catch (const Stopped&) {
+      finished = false;  // stopped inside an episode's start (a swim back, the operator's wait)
+    }
     if (!finished || stopped(stop)) {
       // The phase did not finish: its episodes are dropped, the next run() starts it again.
       pauseClock();

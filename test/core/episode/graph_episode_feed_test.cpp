@@ -110,8 +110,15 @@ struct RealFishEpisode {
     feed.begin();
     worker = std::thread([this] {
       try {
-        feed.waitForOperator();
-        feed.run(&episode, tenTickTask(), 0, 10.0);
+        for (;;) {  // as the trainer: a refused start is started over, the operator asked again
+          try {
+            feed.waitForOperator();
+            feed.run(&episode, tenTickTask(), 0, 10.0);
+            break;
+          } catch (const StartRefused&) {
+            feed.begin();
+          }
+        }
       } catch (const std::exception& e) {
         error = e.what();
       }
@@ -293,6 +300,42 @@ TEST(GraphEpisodeFeed, OnARealFishAStartFarFromTheTasksIsNotScoredAndTheOperator
   }
   EXPECT_EQ(rec.came, 2);
   EXPECT_EQ(feed.skippedTicks(), 0);
+}
+
+// The trainer restarts the CPG once the fish is at the start, then drops what came in before: the
+// episode starts at the first state of the restarted CPG, not at one of the old oscillator state.
+TEST(GraphEpisodeFeed, OnARealFishTheEpisodeStartsAtTheFirstStateAfterTheTicksSoFarAreDropped) {
+  std::atomic<bool> stop{false};
+  Recorded rec;
+  GraphEpisodeFeed feed(realFish(), recordingHooks(&rec), stop);
+  GraphEpisode want(tenTickTask(), GraphEpisode::Energy::kFromEfforts);
+  GraphEpisode episode(tenTickTask(), GraphEpisode::Energy::kFromEfforts);
+  feed.begin();
+  feed.startNow();
+  for (int k = 0; k < 3; ++k) {  // would be refused as a start: 0.5 m from it
+    feed.addOdom(k * kTickNs, odomAt(0.5));
+    feed.addJoints(k * kTickNs, jointsMoving(1.0));
+  }
+  feed.dropTicksSoFar();
+  for (int k = 3; k <= 15; ++k) {
+    feed.addOdom(k * kTickNs, odomAt(0.01 * k));
+    feed.addJoints(k * kTickNs, jointsMoving(1.0));
+    score(&want, expected(0.01 * k, 1.0, secondsBetween(k * kTickNs, 3 * kTickNs), 0.0));
+  }
+  feed.run(&episode, tenTickTask(), 0, 10.0);
+  ASSERT_TRUE(episode.done());
+  expectSameMetrics(episode.metrics(), want.metrics());
+  EXPECT_EQ(feed.refusedStarts(), 0);
+
+  // Not dropped, the same first states are refused: the caller starts the episode over.
+  GraphEpisode again(tenTickTask(), GraphEpisode::Energy::kFromEfforts);
+  feed.begin();
+  feed.startNow();
+  feed.addOdom(20 * kTickNs, odomAt(0.5));
+  feed.addJoints(20 * kTickNs, jointsMoving(1.0));
+  EXPECT_THROW(feed.run(&again, tenTickTask(), 0, 10.0), StartRefused);
+  EXPECT_EQ(feed.refusedStarts(), 1);
+  EXPECT_FALSE(again.started());
 }
 
 TEST(GraphEpisodeFeed, TheOperatorIsReadyOnlyWhenAnEpisodeWaits) {

@@ -13,6 +13,7 @@
 #include "support/test_files.h"
 #include "support/training_fixture.h"
 #include "asc_fish/core/training/episode_backend.h"
+#include "asc_fish/core/util/stopped.h"
 
 using namespace asc_fish;
 namespace fs = std::filesystem;
@@ -41,7 +42,11 @@ class RolloutBackend : public SerialBackend {
     if (learning) ++learning_episodes;
     if (compensating) ++compensated_episodes;
     if (learning && !compensating) ++learning_without_compensating;
-    if (stop_after > 0 && episodes == stop_after && stop) *stop = true;
+    if (stop_after > 0 && episodes == stop_after && stop) {
+      *stop = true;
+      // A real fish: the stop came while the episode's start was in flight (a swim back).
+      if (stop_in_start) throw Stopped("stopped during return " + std::to_string(episodes));
+    }
     if (learning) return inproc_.runCompensatorEpisode(p, true, 0);
     return inproc_.evaluate(p, compensating, nullptr);
   }
@@ -55,7 +60,7 @@ class RolloutBackend : public SerialBackend {
   void saveLearner(const std::string& path) override { inproc_.saveLearner(path); }
   void loadLearner(const std::string& path) override { inproc_.loadLearner(path); }
   int episodes = 0, learning_episodes = 0, stop_after = 0, compensated_episodes = 0, learning_without_compensating = 0;
-  bool learning = false, compensating = false;
+  bool learning = false, compensating = false, stop_in_start = false;
   std::string calls;
   std::atomic<bool>* stop = nullptr;
 
@@ -128,6 +133,35 @@ TEST(SerialBackend, AStoppedRunResumesToTheUninterruptedResult) {
   ASSERT_TRUE(trainer.run());
   EXPECT_EQ(slurp(dir + "/episodes.csv"), slurp(full_dir + "/episodes.csv"));
   EXPECT_EQ(slurp(dir + "/cpg_params.yaml"), slurp(full_dir + "/cpg_params.yaml"));
+}
+
+// A stop that ends an episode's start in flight (a real fish's swim back or wait for the operator)
+// is a stop, not a failure: the run ends stopped, its unfinished phase dropped, and goes on from
+// its checkpoint to the uninterrupted result, in es0 (no checkpoint yet) as in sac1.
+TEST(SerialBackend, AStopDuringAnEpisodesStartIsAStopAndTheRunResumes) {
+  const std::string full_dir = freshDir("start_stop_ref");
+  {
+    RolloutBackend backend;
+    ASSERT_TRUE(Trainer(backend, shortTask(), tinyConfig(), handGaitParams(), full_dir).run());
+  }
+  for (const int at : {3, 12}) {
+    const std::string dir = freshDir("start_stop_" + std::to_string(at));
+    std::atomic<bool> stop{false};
+    RolloutBackend backend;
+    backend.stop = &stop;
+    backend.stop_after = at;
+    backend.stop_in_start = true;
+    Trainer trainer(backend, shortTask(), tinyConfig(), handGaitParams(), dir);
+    bool finished = true;
+    ASSERT_NO_THROW(finished = trainer.run(nullptr, &stop)) << "stopped at episode " << at;
+    EXPECT_FALSE(finished);
+    EXPECT_EQ(trainer.completedPhases(), at == 3 ? 0 : 1);
+    EXPECT_EQ(trainer.episodes(), at == 3 ? 0 : 10) << "the unfinished phase is dropped";
+    stop = false;
+    backend.stop_after = 0;
+    ASSERT_TRUE(trainer.run(nullptr, &stop));
+    EXPECT_EQ(slurp(dir + "/episodes.csv"), slurp(full_dir + "/episodes.csv")) << "stopped at episode " << at;
+  }
 }
 
 TEST(SerialBackend, RefusesAnotherRunsCheckpoint) {

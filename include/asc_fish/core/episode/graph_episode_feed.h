@@ -55,6 +55,14 @@ class EpisodeNotScored : public std::runtime_error {
 // a meter that reads 0 A) would train speed alone. `source`: the ~energy_source value, named.
 std::string zeroEnergyProblem(double energy_j, int ticks, const std::string& source);
 
+// On a real fish, the first tick found the fish farther from the task's start than start_tolerance
+// (Hooks::refused named it): nothing is scored, and the caller starts the episode over (swims the
+// fish back or asks the operator again, then restarts the CPG), as for any episode.
+class StartRefused : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // In simulation, the first whole tick after the reset was not the reset's own: its state was lost
 // (a subscription that connected after the simulator had published it). The episode would begin
 // ticks late and score another trajectory than the in-process one: the caller resets again.
@@ -108,7 +116,8 @@ class GraphEpisodeFeed {
   void waitForOperator();
   // Feeds the ticks to `episode` until it is done, or ok() is false. start_ns: the reset's stamp
   // (simulation; ignored on a real fish). Throws when no tick comes for timeout_s (wall), and
-  // MissedEpisodeStart when the first tick from start_ns on is not start_ns's (simulation).
+  // MissedEpisodeStart when the first tick from start_ns on is not start_ns's (simulation), and
+  // StartRefused when the real fish is not at the start.
   void run(GraphEpisode* episode, const TaskSpec& task, std::int64_t start_ns, double timeout_s);
 
   // Real fish: the newest tracked odometry (stamp ns, state), for what drives the fish between
@@ -122,6 +131,9 @@ class GraphEpisodeFeed {
   // the states of until now are dropped and the episode starts (Hooks::operatorCame), as when the
   // operator is ready.
   void startNow();
+  // Real fish: the episode starts at the next state, not at those in since the start was called
+  // (the CPG restarted in between: the states before it are of the old oscillator state).
+  void dropTicksSoFar();
 
   bool collecting() const { return collecting_; }
   long skippedTicks() const { return skipped_ticks_; }    // in the current episode
