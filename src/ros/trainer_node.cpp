@@ -9,6 +9,7 @@
 #include <asc_fish/TrainerStatus.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <std_srvs/SetBool.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -236,6 +237,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     ROS_INFO("trainer: resuming after phase %d of %zu (%ld episodes done)", trainer_->completedPhases(), phases.size(),
              trainer_->episodes());
   }
+  if (params_.real_fish) loadReturnTotals();
   {
     std::lock_guard<std::mutex> lock(status_mutex_);
     last_progress_.episode = trainer_->episodes();
@@ -623,6 +625,25 @@ void TrainerNode::returnToStart(const CpgParams& candidate) {
   setCpgParams(candidate, true);
   publishTarget(params_.task.targets.front());
   if (!operator_came) feed_->startNow();  // releases the fish: the episode starts
+}
+
+void TrainerNode::loadReturnTotals() {
+  // The returns a fish made for this folder before a restart were swum and spent: returns.csv keeps
+  // their rows, and the totals go on from them.
+  const std::filesystem::path json = std::filesystem::path(params_.results_dir) / "returns.json";
+  if (!std::filesystem::exists(json)) return;
+  try {
+    const YAML::Node n = YAML::LoadFile(json.string());
+    returns_ = n["returns"].as<int>();
+    return_time_s_ = n["time_s"].as<double>();
+    return_energy_j_ = n["energy_j"].as<double>();
+    return_operator_calls_ = n["operator_calls"].as<int>();
+    ROS_INFO("trainer: %d returns so far in %s (%.1f s, %.1f J)", returns_, json.c_str(), return_time_s_, return_energy_j_);
+  } catch (const std::exception& e) {
+    ROS_WARN("trainer: %s unreadable (%s): the return totals start again at 0", json.c_str(), e.what());
+    returns_ = return_operator_calls_ = 0;
+    return_time_s_ = return_energy_j_ = 0.0;
+  }
 }
 
 void TrainerNode::recordReturn(double time_s, double energy_j, int attempts, const std::string& outcome,

@@ -140,6 +140,8 @@ class TrainerNode : public SerialBackend {
   void returnToStart(const CpgParams& candidate);
   // results_dir/returns.csv (a row per return: the start the next episode had) and returns.json (totals).
   void recordReturn(double time_s, double energy_j, int attempts, const std::string& outcome, const Pose2D& start);
+  // returns.json's totals, when a run into this folder made returns before (a restart, a resume).
+  void loadReturnTotals();
 
   void startWorker();
   void work();
