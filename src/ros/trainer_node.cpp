@@ -536,7 +536,9 @@ void TrainerNode::returnToStart(const CpgParams& candidate) {
   const CpgParams gait = trainer_->bestPhase().empty() ? params_.initial : trainer_->bestParams();
   if (!swim_back_) {
     SwimBackConfig c;
-    c.position_tolerance = params_.start_tolerance;
+    // Inside the episode's own start check by the tracker's noise and a resting fish's drift: a
+    // return accepted at the edge was then refused by the next pose, and swum again.
+    c.position_tolerance = std::max(0.5 * params_.start_tolerance, params_.start_tolerance - 0.02);
     c.max_failures = params_.swim_back_failures;
     c.attempt_timeout = params_.swim_back_timeout;
     if (params_.tank) c.wall_margin = std::max(c.wall_margin, params_.wall_margin);
