@@ -14,5 +14,6 @@ lower_limits: [-0.8726646, -0.8726646, -0.8726646, -0.8726646]  # +-50 deg
 upper_limits: [0.8726646, 0.8726646, 0.8726646, 0.8726646]
 max_speed: [6.0, 6.0, 6.0, 6.0]  # rad/s, rated servo speed (about 0.17 s / 60 deg)
 max_dt: 0.1
+start_estopped: false         # graph_episode.launch sets true on a real fish: held until the trainer releases it
 restart_on_clock_jump: false # run.launch sets true in simulation (time going back = a reset)
 diagnostics_period: 1.0

@@ -73,6 +73,9 @@
          wait on a loaded machine would send a tick without its compensation. -->
     <param name="compensation_wait" value="$(eval 1.0 if driver == 'sim' else 0.05)"/>
     <param name="restart_on_clock_jump" value="$(eval driver == 'sim')"/>
+    <!-- A real fish is held from the start: the trainer releases it when an episode starts (the CPG
+         runs as soon as it is up, before the trainer's own hold arrives). -->
+    <param name="start_estopped" value="$(eval driver == 'maestro')"/>
     <!-- In process the mux's bound is widened to the compensator's K_l (at most 0.1 rad in the
          shipped configs, task 2's); a bound above K_l never binds, so K_l = 0.02 trains as before. -->
     <param name="compensation_limit" value="0.1"/>

@@ -17,6 +17,7 @@ bool readServoMuxNodeParams(const ros::NodeHandle& pnh, ServoMuxNodeParams* para
   p.wait_for_compensation = r.flag("wait_for_compensation", p.wait_for_compensation);
   p.compensation_wait = r.number("compensation_wait", p.compensation_wait, 0.0, 1.0, true);
   p.diagnostics_period = r.number("diagnostics_period", p.diagnostics_period, 0.0, 60.0, true);
+  p.start_estopped = r.flag("start_estopped", p.start_estopped);
 
   ServoMuxConfig& m = p.mux;
   m.limits = readJointLimits(r);
@@ -49,6 +50,12 @@ void ServoMuxNode::init() {
   std::string error;
   if (!readServoMuxNodeParams(pnh_, &params_, &error)) throw std::invalid_argument(error);
   mux_ = std::make_unique<ServoMux>(params_.mux);
+  if (params_.start_estopped) {
+    // A fish in the water is not driven before whoever drives it (the trainer) says so: roslaunch
+    // starts the controllers in any order, and the CPG runs before the trainer's hold arrives.
+    mux_->setEstop(true);
+    ROS_WARN("servo_mux: start_estopped: the safe pose until fish/estop is released");
+  }
   out_.name.assign(jointNames().begin(), jointNames().end());
   out_.position.assign(kNumJoints, 0.0);
 

@@ -199,10 +199,9 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   hooks.skipped = [](const std::string& why) { ROS_WARN_THROTTLE(5.0, "trainer: %s", why.c_str()); };
   hooks.refused = [](const std::string& why) { ROS_WARN("trainer: %s", why.c_str()); };
   hooks.askOperator = [this] { askOperator(); };
-  hooks.operatorCame = [this] {
-    publishStatus("running");
-    hold(false);
-  };
+  // The fish is released only once the CPG has restarted (runEpisodeOnce): released before, the mux
+  // stepped a tick towards the old oscillator state's command, mid-stroke, and back.
+  hooks.operatorCame = [this] { publishStatus("running"); };
   hooks.newTarget = [this](const Eigen::Vector2d& target) { publishTarget(target); };
   hooks.ok = [] { return ros::ok(); };
   feed_ = std::make_unique<GraphEpisodeFeed>(feed, hooks, stop_);
@@ -473,6 +472,7 @@ EpisodeMetrics TrainerNode::runEpisodeOnce(const CpgParams& params) {
         // it there), not from where the last episode or the swim back left the oscillators: ES
         // compares its candidates from the same start.
         restartCpg();
+        hold(false);
         feed_->dropTicksSoFar();
       } else {
         ResetSim srv;

@@ -193,6 +193,31 @@ TEST_F(ServoMuxNodeTest, EstopGoesToTheSafePoseUntilReleased) {
   EXPECT_NEAR(findStamp(direct_->received, t)->position[1], 0.5, 1e-9);
 }
 
+// Started e-stopped (a real fish in training): the CPG's commands are not passed before a release.
+TEST(ServoMuxNodeStartEstopped, HoldsTheSafePoseFromTheStartUntilReleased) {
+  MuxClient held("held");
+  ASSERT_TRUE(spinUntil([&] { return held.connected(); }, 30.0));
+  ros::Time t = ros::Time::now() - ros::Duration(0.2);
+  for (int i = 0; i < 6; ++i) {
+    t += ros::Duration(0.02);
+    held.cpg({0.5, 0.5, 0.5, 0.5}, t);
+    ros::WallDuration(0.01).sleep();
+  }
+  ASSERT_TRUE(spinUntil([&] { return findStamp(held.received, t) != nullptr; }, 5.0));
+  for (const JointCommand& m : held.received) {
+    EXPECT_NE(m.position[1], 0.5) << "a CPG command passed before any release, stamp " << m.header.stamp;
+  }
+  EXPECT_NEAR(findStamp(held.received, t)->position[0], 0.1, 1e-9) << "the safe pose";
+  EXPECT_NEAR(findStamp(held.received, t)->position[3], -0.1, 1e-9);
+  held.estop(false);
+  ros::WallDuration(0.1).sleep();
+  ros::spinOnce();
+  t += ros::Duration(0.02);
+  held.cpg({0.5, 0.5, 0.5, 0.5}, t);
+  ASSERT_TRUE(spinUntil([&] { return findStamp(held.received, t) != nullptr; }, 5.0));
+  EXPECT_NEAR(findStamp(held.received, t)->position[1], 0.5, 1e-9) << "released";
+}
+
 TEST_F(ServoMuxNodeTest, WatchdogMovesToSafePoseWhenCpgStops) {
   const ros::Time t = ros::Time::now();
   direct_->cpg({0.5, 0.5, 0.5, 0.5}, t);

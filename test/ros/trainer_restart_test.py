@@ -51,11 +51,11 @@ class TrainerRestart(unittest.TestCase):
             self.statuses.append(msg)
             self.cv.notify_all()
 
-    def wait_for(self, what, proc, seconds=60):
+    def wait_for(self, what, proc, seconds=60, since=0):
         end = time.time() + seconds
         with self.cv:
             while time.time() < end and proc.poll() is None:
-                found = [m for m in self.statuses if what(m)]
+                found = [m for m in self.statuses[since:] if what(m)]
                 if found:
                     return found[0]
                 self.cv.wait(0.1)
@@ -79,10 +79,13 @@ class TrainerRestart(unittest.TestCase):
             in_sac1 = self.wait_for(lambda m: m.state == "running" and m.module == "compensator", proc)
             self.assertIsNotNone(in_sac1, "no compensator episode was reported:\n" + open(log_path).read())
             self.assertEqual(in_sac1.phase, "sac1")
-            self.assertTrue(self.call(name, "stop").success)
+            # The statuses from the stop on: counted before the call, since the trainer may report
+            # "stopped" before the call returns here (on a loaded machine clearing the list after the
+            # call lost it).
             with self.cv:
-                self.statuses = []
-            stopped = self.wait_for(lambda m: m.state == "stopped", proc)
+                since = len(self.statuses)
+            self.assertTrue(self.call(name, "stop").success)
+            stopped = self.wait_for(lambda m: m.state == "stopped", proc, since=since)
             self.assertIsNotNone(stopped, "the trainer did not stop:\n" + open(log_path).read())
             self.assertEqual(stopped.phase, "sac1", "stopped after the compensator phase ended: proves nothing")
             self.assertEqual(completed_phases(os.path.join(dir_, "checkpoint", "state.yaml")), 1)

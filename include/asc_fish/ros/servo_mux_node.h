@@ -29,6 +29,7 @@ struct ServoMuxNodeParams {
   bool wait_for_compensation = false; // trigger cpg: hold the tick for the same-stamp compensation
   double compensation_wait = 0.02;    // s (wall clock), how long to hold it at most
   double diagnostics_period = 1.0;    // s (wall clock)
+  bool start_estopped = false;        // the e-stop engaged from the start, until a false on fish/estop (a real fish in training)
 };
 
 // Reads and checks every parameter of the node from the private handle. On a problem, returns

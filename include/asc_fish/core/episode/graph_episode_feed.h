@@ -88,7 +88,7 @@ class GraphEpisodeFeed {
     std::function<void(const std::string&)> skipped;     // a tick skipped (many may come: throttle)
     std::function<void(const std::string&)> refused;     // a real fish's start not scored
     std::function<void()> askOperator;                   // hold the fish, ask for ~next_episode
-    std::function<void()> operatorCame;                  // release the fish: the episode starts
+    std::function<void()> operatorCame;                  // the fish is at the start: the episode starts
     std::function<void(const Eigen::Vector2d&)> newTarget;  // the task moved on to its next target
     std::function<bool()> ok;                            // false: the process is shutting down (none: true)
   };
