@@ -626,7 +626,7 @@ void TrainerNode::returnToStart(const CpgParams& candidate) {
   setCompensating(compensating);
   setCpgParams(candidate, true);
   publishTarget(params_.task.targets.front());
-  if (!operator_came) feed_->startNow();  // releases the fish: the episode starts
+  if (!operator_came) feed_->startNow();  // the episode starts (the fish is released once the CPG has restarted)
 }
 
 void TrainerNode::loadReturnTotals() {
