@@ -154,7 +154,11 @@ void writePhaseCheckpoint(const std::string& dir, YAML::Node& state, int complet
     const std::string name = entry.path().filename().string();
     const bool old_learner =
         name.rfind("learner_", 0) == 0 && (!state["learner"] || name != state["learner"].as<std::string>());
-    if (old_learner || name.rfind("phase_start_learner_", 0) == 0) fs::remove(entry.path());
+    // Another MPI rank's phase-start learner (".rank<N>") is its own to remove: that rank may be
+    // writing it at this moment, already in the next phase while this one checkpoints the last.
+    const bool phase_start =
+        name.rfind("phase_start_learner_", 0) == 0 && name.find(".rank") == std::string::npos;
+    if (old_learner || phase_start) fs::remove(entry.path());
   }
   saveCpgParams(path("cpg_params.yaml"), params, "CPG parameters after phase " + phase_name);
   if (save_policy) save_policy(path("policy.bin"));

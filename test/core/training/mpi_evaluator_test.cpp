@@ -51,10 +51,16 @@ std::string mpirun(int ranks) {
   return kMpiexec + " --allow-run-as-root --oversubscribe -np " + std::to_string(ranks) + " ";
 }
 
+// The output of the last run(), kept for the failure message: a failure once seen only in CI
+// (an exit code with nothing else) must say why the next time.
+std::string lastLog() { return ::testing::TempDir() + "mpi_train_asc_last.log"; }
+
 int run(const std::string& command) {
-  const int rc = std::system((command + " > /dev/null 2>&1").c_str());
+  const int rc = std::system((command + " > " + lastLog() + " 2>&1").c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
+
+std::string lastOutput() { return "\n--- its output:\n" + slurp(lastLog()); }
 
 // Whether pid is a descendant of ancestor, following the parent ids of /proc/<pid>/stat.
 bool descendsFrom(pid_t pid, pid_t ancestor) {
@@ -88,7 +94,7 @@ class MpiTrainAsc : public ::testing::Test {
     fs::remove_all(base_);
     args_ = writeInputs(base_);
     reference_ = base_ + "/threads2";
-    ASSERT_EQ(run(kTrainAsc + " " + args_ + " --threads 2 --results " + reference_), 0);
+    ASSERT_EQ(run(kTrainAsc + " " + args_ + " --threads 2 --results " + reference_), 0) << lastOutput();
   }
   std::string base_, args_, reference_;
 };
@@ -98,7 +104,7 @@ class MpiTrainAsc : public ::testing::Test {
 TEST_F(MpiTrainAsc, AnyNumberOfRanksGivesTheThreadedRunBitForBit) {
   for (int ranks : {2, 3}) {
     const std::string dir = base_ + "/ranks" + std::to_string(ranks);
-    ASSERT_EQ(run(mpirun(ranks) + kTrainAsc + " " + args_ + " --threads 1 --results " + dir), 0) << ranks;
+    ASSERT_EQ(run(mpirun(ranks) + kTrainAsc + " " + args_ + " --threads 1 --results " + dir), 0) << ranks << lastOutput();
     expectSameResults(reference_, dir);
     // Only rank 0 writes: no other rank's scratch file is left behind.
     for (const auto& e : fs::directory_iterator(dir + "/checkpoint")) {
@@ -107,7 +113,7 @@ TEST_F(MpiTrainAsc, AnyNumberOfRanksGivesTheThreadedRunBitForBit) {
   }
   // Ranks and threads combine.
   const std::string dir = base_ + "/ranks2_threads2";
-  ASSERT_EQ(run(mpirun(2) + kTrainAsc + " " + args_ + " --threads 2 --results " + dir), 0);
+  ASSERT_EQ(run(mpirun(2) + kTrainAsc + " " + args_ + " --threads 2 --results " + dir), 0) << lastOutput();
   expectSameResults(reference_, dir);
 }
 
@@ -159,7 +165,7 @@ TEST_F(MpiTrainAsc, ARankThatDiesEndsTheRunAndTheCheckpointResumesIt) {
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0) << "the job did not report the dead rank";
   EXPECT_FALSE(fs::exists(dir + "/summary.json")) << "rank 1 died too late to test anything";
   // The same command resumes from the checkpoint and ends exactly as the uninterrupted run.
-  ASSERT_EQ(run(command), 0);
+  ASSERT_EQ(run(command), 0) << lastOutput();
   expectSameResults(reference_, dir);
 }
 
@@ -169,8 +175,8 @@ TEST_F(MpiTrainAsc, CompensatorCollectorsGiveTheThreadedRunForAnyNumberOfRanks) 
   std::ofstream(base_ + "/collectors.yaml") << slurp(base_ + "/train.yaml") << "compensator_collectors: 2\n";
   const std::string args = "--task " + base_ + "/task.yaml --config " + base_ + "/collectors.yaml --quiet";
   const std::string threaded = base_ + "/collectors_threads2", ranks = base_ + "/collectors_ranks2";
-  ASSERT_EQ(run(kTrainAsc + " " + args + " --threads 2 --results " + threaded), 0);
-  ASSERT_EQ(run(mpirun(2) + kTrainAsc + " " + args + " --threads 1 --results " + ranks), 0);
+  ASSERT_EQ(run(kTrainAsc + " " + args + " --threads 2 --results " + threaded), 0) << lastOutput();
+  ASSERT_EQ(run(mpirun(2) + kTrainAsc + " " + args + " --threads 1 --results " + ranks), 0) << lastOutput();
   expectSameResults(threaded, ranks);
   EXPECT_FALSE(slurp(threaded + "/episodes.csv") == slurp(reference_ + "/episodes.csv")) << "the collectors did nothing";
 }
