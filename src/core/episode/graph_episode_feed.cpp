@@ -197,19 +197,21 @@ double GraphEpisodeFeed::legEnergy() {
   return leg_energy_;
 }
 
-void GraphEpisodeFeed::startNow() {
-  std::lock_guard<std::mutex> lock(mutex_);
+void GraphEpisodeFeed::dropTicks() {
   ticks_.clear();
   unmetered_.clear();
-  skipped_ticks_ = 0;  // the return's are not the episode's
+  skipped_ticks_ = 0;  // a hold's or a return's are not the episode's
+}
+
+void GraphEpisodeFeed::startNow() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  dropTicks();
   if (hooks_.operatorCame) hooks_.operatorCame();
 }
 
 void GraphEpisodeFeed::dropTicksSoFar() {
   std::lock_guard<std::mutex> lock(mutex_);
-  ticks_.clear();
-  unmetered_.clear();
-  skipped_ticks_ = 0;
+  dropTicks();
 }
 
 void GraphEpisodeFeed::wake() {
@@ -219,20 +221,14 @@ void GraphEpisodeFeed::wake() {
 
 void GraphEpisodeFeed::begin() {
   std::lock_guard<std::mutex> lock(mutex_);
-  ticks_.clear();
-  unmetered_.clear();
+  dropTicks();
   pairer_.clear();
-  skipped_ticks_ = 0;
   collecting_ = true;
   operator_ready_ = false;
 }
 
 void GraphEpisodeFeed::waitForOperator() {
   std::unique_lock<std::mutex> lock(mutex_);
-  waitForOperatorLocked(lock);
-}
-
-void GraphEpisodeFeed::waitForOperatorLocked(std::unique_lock<std::mutex>& lock) {
   operator_ready_ = false;
   waiting_for_operator_ = true;
   if (hooks_.askOperator) hooks_.askOperator();
@@ -242,8 +238,7 @@ void GraphEpisodeFeed::waitForOperatorLocked(std::unique_lock<std::mutex>& lock)
     collecting_ = false;
     throw Stopped("stopped while waiting for the operator");
   }
-  ticks_.clear();  // the states of while the fish was held and placed
-  unmetered_.clear();
+  dropTicks();  // the states of while the fish was held and placed
   if (hooks_.operatorCame) hooks_.operatorCame();
 }
 

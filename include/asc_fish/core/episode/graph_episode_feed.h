@@ -153,7 +153,7 @@ class GraphEpisodeFeed {
   // The worker: the metered energy of the tick at `stamp` since the last one; throws EpisodeNotScored.
   double meteredEnergy(std::int64_t last_stamp, std::int64_t stamp);
   void skip(const std::string& why);                                                      // ditto
-  void waitForOperatorLocked(std::unique_lock<std::mutex>& lock);
+  void dropTicks();  // ditto: the states so far, and their skipped count
   bool ok() const { return !hooks_.ok || hooks_.ok(); }
 
   const Config config_;
