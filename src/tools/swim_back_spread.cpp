@@ -29,13 +29,14 @@ namespace {
 
 const char* kUsage =
     "usage: swim_back_spread --results DIR [--task FILE] [--model PATH] [--tank 'x0 x1 y0 y1'] [--starts N]\n"
-    "                        [--wall-margin M] [--csv FILE]\n"
+    "                        [--wall-margin M] [--csv FILE] [--notes]\n"
     "Runs DIR's controller (cpg_params.yaml, and policy.bin when summary.json says the final uses it) on\n"
     "the task N times from the exact start, then N times each after the core swim back from where the\n"
     "last episode ended (in one simulator with the tank's walls), once as given and once with the task\n"
     "framed from the actual start, and prints the spread (median [min, max]) of score, J/m and final\n"
     "deviation, and the return legs' time and energy. Defaults: config/task1.yaml, models/fish.xml,\n"
-    "the rehearsal tank -1.5 5.5 -2 4, 20 starts, wall margin 0.2 m.\n";
+    "the rehearsal tank -1.5 5.5 -2 4, 20 starts, wall margin 0.2 m. A failed attempt is named on stderr;\n"
+    "--notes names every step of every return (glide, turn, approach).\n";
 
 struct Row {
   std::string kind;
@@ -88,6 +89,8 @@ int main(int argc, char** argv) {
   args.texts({{"--results", &results}, {"--task", &task_path}, {"--model", &model}, {"--tank", &tank_text}, {"--csv", &csv}});
   args.integers({{"--starts", &starts, 1, 1000}});
   args.numbers({{"--wall-margin", &margin, 0.0, 10.0}});
+  bool notes = false;
+  args.switches({{"--notes", &notes}});
   args.parse(argc, argv);
   if (results.empty()) args.fail("--results DIR is required");
   try {
@@ -122,7 +125,7 @@ int main(int argc, char** argv) {
       for (int i = 0; i < starts; ++i) {
         const SwimBackLeg leg = runSwimBack(sim, *end, controller, 600.0);
         for (const std::string& n : leg.notes) {
-          if (n.find("failed") != std::string::npos) std::fprintf(stderr, "start %d: %s\n", i, n.c_str());
+          if (notes || n.find("failed") != std::string::npos) std::fprintf(stderr, "start %d: %s\n", i, n.c_str());
         }
         Row row;
         row.kind = variant == 0 ? "swim_back" : variant == 1 ? "swim_back_framed" : "swim_back_framed_cpg_restart";

@@ -17,6 +17,19 @@ double angleBetween(double a, double b) { return std::remainder(a - b, 2.0 * M_P
 
 // The head's yaw swings with the tail beat (2-4.5 s here); its mean over about one is the heading.
 constexpr double kHeadingTau = 0.5;  // s
+// A fish this close to facing away from the start heading may turn either way: it turns the way the
+// turning point was planned for (the side a turn moves the fish mirrors with its direction, and a
+// fish coming back from the targets faces the start heading's opposite within noise).
+constexpr double kTurnEither = 0.6;  // rad
+// What the swim back learns of this fish: the first measurement replaces the configured guess (a
+// trained gait's turn can move the fish 0.9 m to one side, where the guess is 0), later ones are
+// averaged in with the estimate.
+void learn(double& estimate, int& samples, double measured) {
+  estimate = samples == 0 ? measured : 0.5 * estimate + 0.5 * measured;
+  ++samples;
+}
+
+constexpr double kLookahead = 0.8;   // m: the approach's carrot, ahead of the fish along the start's line
 
 // The gait with `delta` added to every offset, kept inside the CPG's bounds.
 CpgParams withOffsets(const CpgParams& gait, double delta) {
@@ -75,8 +88,8 @@ const char* toString(SwimBackMode mode) {
 
 SwimBack::SwimBack(const SwimBackConfig& config, const CpgParams& gait, const Pose2D& start,
                    const std::optional<TankWalls>& walls)
-    : config_(config), gait_(gait), start_(start), walls_(walls), glide_time_(config.glide_time),
-      coast_angle_(config.coast_angle), exit_travel_(config.exit_travel) {
+    : config_(config), gait_(gait), start_(start), walls_(walls), glide_time_(config.glide_time), approach_glide_(config.glide_time),
+      turns_{TurnModel{config.coast_angle, config.exit_travel, 0.0, 0}, TurnModel{config.coast_angle, config.exit_travel, 0.0, 0}} {
   u_ = Eigen::Vector2d(std::cos(start.yaw), std::sin(start.yaw));
   config_.validate();
   gait_.validate();
@@ -199,7 +212,8 @@ SwimBackCommand SwimBack::update(const FishState& s) {
   const double dist = (p - s0).norm();
   // Where the turn should begin: the fish leaves a spin swimming, and coasts this far along the start heading.
   const Eigen::Vector2d n(-u_.y(), u_.x());
-  const Eigen::Vector2d g = inside(s0 - exit_travel_ * u_ - exit_side_ * n);
+  const TurnModel& plan = turn(turn_plan_);
+  const Eigen::Vector2d g = inside(s0 - plan.exit_travel * u_ - turn_plan_ * plan.exit_side * n);
   const double to_g = (p - g).norm();
   const double heading_err = angleBetween(start_.yaw, heading_);  // left positive
   const Eigen::Vector2d v = windowVelocity(1.0);
@@ -228,6 +242,20 @@ SwimBackCommand SwimBack::update(const FishState& s) {
     return c;
   };
 
+  // The last stretch, closed loop: the gait steered onto the start's line (a carrot kLookahead ahead
+  // of the fish along it), gliding once the glide from the speed along the line ends at the start.
+  const auto approach = [&](const std::string& why) {
+    const double along = (p - s0).dot(u_);
+    const double v_along = std::max(v.dot(u_), 0.0);
+    if (-along <= approach_glide_ * v_along) {
+      const SwimBackCommand g = glide(Stage::kSettle, format("gliding to the start from (%.2f, %.2f) at %.3f m/s%s%s",
+                                                               p.x(), p.y(), v_along, why.empty() ? "" : "; ", why.c_str()));
+      approach_speed_ = v_along;
+      return g;
+    }
+    const Eigen::Vector2d carrot = s0 + (along + kLookahead) * u_;
+    return swim(steer(s, carrot, config_.offset_limit), carrot, why);
+  };
   switch (stage_) {
     case Stage::kToStart: {
       // Already there at the leg's start (the operator's first placement): rest and check. Not after a
@@ -247,42 +275,60 @@ SwimBackCommand SwimBack::update(const FishState& s) {
       // Learn how far this fish coasts from a speed: the next glide starts where it ends at the start.
       if (stage_speed_ > 0.03) {
         const double measured = std::clamp((p - stage_along_).norm() / stage_speed_, 0.3, 30.0);
-        glide_time_ = 0.5 * glide_time_ + 0.5 * measured;
+        learn(glide_time_, glide_samples_, measured);
       }
       if (to_g > 2.0 * config_.position_tolerance) {
         return fail(format("stopped at (%.2f, %.2f), %.2f m from the turning point (%.2f, %.2f)", p.x(), p.y(), to_g,
                            g.x(), g.y()),
                     now, Stage::kToStart);
       }
-      if (std::abs(heading_err) <= std::max(std::abs(coast_angle_), 0.5 * config_.heading_tolerance)) {
-        return glide(Stage::kSettle, "");
+      if (std::abs(heading_err) <= std::max(std::abs(plan.coast_angle), 0.5 * config_.heading_tolerance)) {
+        stage_ = Stage::kApproach;
+        return approach("facing the start heading: swimming to the start");
       }
       [[fallthrough]];
     }
     case Stage::kTurn: {
       // Turn on the spot; stop where the turn's coast (learnt) ends at the start heading.
       // The head turns back as the bent body straightens: the coast may be negative (turn past it).
-      if (stage_ == Stage::kTurn && turn_sign_ * heading_err <= coast_angle_) {
-        return glide(Stage::kSettle, format("turned to %.2f rad, %.2f rad from the start heading", heading_, heading_err));
+      if (stage_ == Stage::kTurn && turn_sign_ * (turn_to_ - heading_) <= turn(turn_sign_).coast_angle) {
+        stage_ = Stage::kApproach;
+        return approach(format("turned to %.2f rad, %.2f rad from the start heading: swimming to the start", heading_,
+                               heading_err));
       }
       const std::string why = stage_ == Stage::kTurn ? "" : format("turning on the spot at (%.2f, %.2f) by %.2f rad", p.x(), p.y(), heading_err);
       if (stage_ != Stage::kTurn) {  // the direction is chosen once per turn
         turn_from_ = p;
-        turn_sign_ = heading_err > 0.0 ? 1.0 : -1.0;
+        turn_sign_ = std::abs(heading_err) > M_PI - kTurnEither ? turn_plan_ : (heading_err > 0.0 ? 1.0 : -1.0);
+        turn_plan_ = turn_sign_;
+        // The heading (unwrapped) at which this turn reaches the start heading: the long way round
+        // when it turns against the error.
+        turn_to_ = heading_ + heading_err + (turn_sign_ * heading_err < 0.0 ? turn_sign_ * 2.0 * M_PI : 0.0);
       }
       stage_ = Stage::kTurn;
       CpgParams spin = withOffsets(gait_, -turn_sign_ * config_.turn_offset);
       for (int j = 0; j < kNumJoints; ++j) spin.amplitude(j) *= config_.turn_amplitude;
       return swim(spin, s0, why);
     }
+    case Stage::kApproach:
+      return approach("");
     case Stage::kSettle: {
       if (restSpeed() >= config_.speed_tolerance) return c;
+      if (approach_speed_ > 0.03) {
+        // How far this fish glides from the approach's speed: the next approach glides where it ends.
+        const double measured = std::clamp((p - stage_along_).dot(u_) / approach_speed_, 0.3, 30.0);
+        learn(approach_glide_, approach_samples_, measured);
+        approach_speed_ = 0.0;
+      }
       if (turn_sign_ != 0.0) {
         const double coasted = turn_sign_ * angleBetween(heading_, stage_heading_);
-        coast_angle_ = 0.5 * coast_angle_ + 0.5 * std::clamp(coasted, -1.0, 1.0);
+        TurnModel& m = turn(turn_sign_);
+        int samples = m.samples;  // one turn is one sample of all three
+        learn(m.coast_angle, samples, std::clamp(coasted, -1.0, 1.0));
         // From where the turn began to rest: the spin's own travel and the coast after it.
-        exit_travel_ = 0.5 * exit_travel_ + 0.5 * std::clamp((p - turn_from_).dot(u_), 0.0, 3.0);
-        exit_side_ = 0.5 * exit_side_ + 0.5 * std::clamp((p - turn_from_).dot(n), -1.0, 1.0);
+        samples = m.samples;
+        learn(m.exit_travel, samples, std::clamp((p - turn_from_).dot(u_), 0.0, 3.0));
+        learn(m.exit_side, m.samples, std::clamp(turn_sign_ * (p - turn_from_).dot(n), -1.0, 1.0));
         turn_sign_ = 0.0;
       }
       if (atStart(s)) {
@@ -296,9 +342,13 @@ SwimBackCommand SwimBack::update(const FishState& s) {
         return c;
       }
       const bool placed = dist <= config_.position_tolerance;
+      // Short of the start on its line and facing it: swim on; past it, or off its line: go round again.
+      const double along = (p - s0).dot(u_), side = (p - s0).dot(n);
+      const bool short_of_it = along < 0.0 && std::abs(side) <= config_.position_tolerance &&
+                               std::abs(heading_err) <= config_.heading_tolerance;
       return fail(format("at rest at (%.2f, %.2f) heading %.2f rad: %.2f m and %.2f rad from the start", p.x(), p.y(),
                          s.pose.yaw, dist, angleBetween(s.pose.yaw, start_.yaw)),
-                  now, placed ? Stage::kTurn : Stage::kToStart);
+                  now, short_of_it ? Stage::kApproach : placed ? Stage::kTurn : Stage::kToStart);
     }
   }
   return c;

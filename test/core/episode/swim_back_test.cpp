@@ -103,15 +103,53 @@ TEST(SwimBack, GlidesToTheTurningPointTurnsOnTheSpotThenIsReadyAtRest) {
     EXPECT_NEAR(c.params.offset(j), std::max(handGait().offset(j) - config.turn_offset, -0.27), 1e-12);
     EXPECT_NEAR(c.params.amplitude(j), config.turn_amplitude * handGait().amplitude(j), 1e-12);
   }
-  // Turned past the start heading by the (negative) coast: it glides to rest.
-  c = feed(sb, &t, -0.6, 0.0, 0.25, 0.0, 0.0, 3.0);
-  ASSERT_EQ(c.mode, SwimBackMode::kGlide) << c.note << " t " << t << " failures " << sb.failures() << " coast " << sb.coastAngle();
+  // Turned past the start heading by the (negative) coast: it swims the last stretch closed loop.
+  for (const double t0 = t; t < t0 + 3.0 && c.note.find("turned") == std::string::npos; t += 0.02) {
+    c = sb.update(at(t, -0.6, 0.0, 0.25));
+  }
+  ASSERT_EQ(c.mode, SwimBackMode::kSwim) << c.note << " t " << t << " failures " << sb.failures() << " coast " << sb.coastAngle();
   EXPECT_THAT(c.note, HasSubstr("turned"));
+  EXPECT_THAT(c.note, HasSubstr("swimming to the start"));
+  // Off the line to the left, heading along it: the carrot is on the line ahead, and the fish is
+  // steered right (a positive offset turns it clockwise).
+  for (const double t0 = t; t < t0 + 1.0; t += 0.02) c = sb.update(at(t, -1.0 + 0.05 * (t - t0), 0.15, 0.0, 0.05, 0.0));
+  ASSERT_EQ(c.mode, SwimBackMode::kSwim) << c.note;
+  EXPECT_NEAR(c.target.y(), 0.0, 1e-9);
+  EXPECT_GT(c.target.x(), -1.0);
+  EXPECT_GT(c.params.offset(0), handGait().offset(0));
+  // Swimming along it at 0.2 m/s: the glide starts where a glide of glide_time from that speed ends
+  // at the start (3 s * 0.2 m/s = 0.6 m before it).
+  const double approach_from = t;
+  c = feed(sb, &t, -0.95, 0.0, 0.0, 0.2, 0.0, 5.0);
+  ASSERT_EQ(c.mode, SwimBackMode::kGlide) << c.note;
+  EXPECT_THAT(c.note, HasSubstr("gliding to the start"));
+  EXPECT_NEAR(-0.95 + 0.2 * (t - 0.02 - approach_from), -0.6, 0.05);
   // At rest near the start (the head turned back as the body straightened): ready.
   c = feed(sb, &t, 0.05, 0.02, 0.05, 0.0, 0.0, 3.0);
   ASSERT_EQ(c.mode, SwimBackMode::kReady) << c.note;
   EXPECT_THAT(c.note, HasSubstr("at the start"));
   EXPECT_TRUE(sb.atStart(at(t, 0.05, 0.02, 0.05)));
+}
+
+// Facing almost away from the start heading, a fish may turn either way: it turns the way the turning
+// point was planned for (left, before any turn), the long way round if need be, and keeps turning
+// until the start heading (a turn against the error used to end at once).
+TEST(SwimBack, FacingAwayItTurnsThePlannedWayTheLongWayRound) {
+  SwimBackConfig config;
+  config.exit_travel = 0.6;
+  SwimBack sb(config, handGait(), Pose2D{0.0, 0.0, 0.0}, kTank);
+  double t = 0.0;
+  SwimBackCommand c = feed(sb, &t, -1.45, 0.0, 2.9, 0.2, 0.0, 10.0);
+  ASSERT_EQ(c.mode, SwimBackMode::kGlide) << c.note;
+  c = feed(sb, &t, -0.6, 0.0, 2.9, 0.0, 0.0, 3.0);  // at rest, the start heading 2.9 rad to its right
+  ASSERT_EQ(c.mode, SwimBackMode::kSwim) << c.note;
+  EXPECT_THAT(c.note, HasSubstr("turning on the spot"));
+  EXPECT_LT(c.params.offset(0), handGait().offset(0));  // left: every offset lowered
+  // Half-way round the long way (heading 4.6 rad): still turning, not gliding.
+  for (const double t0 = t; t < t0 + 2.0; t += 0.02) c = sb.update(at(t, -0.6, 0.0, 2.9 + 1.7 * (t - t0) / 2.0));
+  EXPECT_EQ(c.mode, SwimBackMode::kSwim) << c.note;
+  EXPECT_LT(c.params.offset(0), handGait().offset(0));
+  EXPECT_NEAR(c.params.amplitude(0), config.turn_amplitude * handGait().amplitude(0), 1e-12);  // the spin's
 }
 
 TEST(SwimBack, RestAwayFromTheStartIsAFailureAndAfterMaxFailuresTheOperatorIsAsked) {

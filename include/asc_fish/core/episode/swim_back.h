@@ -16,14 +16,19 @@
 //      2 position_tolerance from it: the attempt failed, it swims again.
 //   3. kSwim, turning: the gait at turn_amplitude of its amplitudes with every offset -+turn_offset
 //      (a tight circle of a few tenths of a metre) towards the start heading, until the turn's coast
-//      would end there; the CPG then settles on the gait while the servos are held.
-//   4. kGlide to rest (speed below speed_tolerance over rest_window); kReady when within
-//      position_tolerance and heading_tolerance of the start. Otherwise the attempt failed and it
-//      swims (or turns) again; after max_failures failed attempts, or attempt_timeout in one, kOperator
-//      (the operator is asked, named by the caller).
+//      would end there. It turns the way the turning point was planned for (the last turn's) when
+//      it faces within 0.6 rad of away from the start heading, the long way round if need be.
+//   4. kSwim, the approach: the gait steered by the heading law onto the start's line (a carrot
+//      0.8 m ahead of the fish along it), until a glide from its speed along the line ends at the
+//      start; then kGlide to rest (speed below speed_tolerance over rest_window), the CPG settling
+//      on the gait while the servos are held. kReady when within position_tolerance and
+//      heading_tolerance of the start. Otherwise the attempt failed: short of the start on its line
+//      it swims on, near it turns again, else it goes round again; after max_failures failed
+//      attempts, or attempt_timeout in one, kOperator (the operator is asked, named by the caller).
 // How far the fish coasts is learnt from each glide (distance over the speed at its start, a time
-// constant, from glide_time), how far a spin coasts from each turn (from coast_angle), and how far
-// the fish then travels (from exit_travel).
+// constant, from glide_time; the approach's glide apart), and for each direction of turn how far a
+// spin coasts (from coast_angle), how far the fish then travels (from exit_travel) and to which
+// side: the first measurement replaces the configured guess, later ones are averaged in.
 // Commands change only every update_period (the node sets them with a service call, not every tick).
 // The turning point is kept inside the tank's walls with wall_margin.
 // Measured (swim_back_test, the hand gait after task 1 in the rehearsal tank): 2 attempts and 96 s
@@ -102,12 +107,12 @@ class SwimBack {
   int failures() const { return failures_; }
   int attempts() const { return failures_ + 1; }
   double glideTime() const { return glide_time_; }
-  double coastAngle() const { return coast_angle_; }
+  double coastAngle() const { return turns_[turn_plan_ > 0.0 ? 1 : 0].coast_angle; }  // of the planned turn
   const Pose2D& start() const { return start_; }
   const SwimBackConfig& config() const { return config_; }
 
  private:
-  enum class Stage { kToStart, kStopping, kTurn, kSettle };
+  enum class Stage { kToStart, kStopping, kTurn, kApproach, kSettle };
   Eigen::Vector2d inside(const Eigen::Vector2d& p) const;  // kept off the walls
   CpgParams steer(const FishState& s, const Eigen::Vector2d& carrot, double limit) const;
   SwimBackCommand fail(const std::string& why, double now, Stage next);
@@ -123,11 +128,26 @@ class SwimBack {
   double attempt_start_ = 0.0;
   double next_update_ = -1e300;
   int failures_ = 0;
-  double glide_time_, coast_angle_, exit_travel_, exit_side_ = 0.0;  // exit_side_: to the left of the heading
+  // What is learnt of a turn, one for each direction (a trained gait's offsets make them differ):
+  // how far the spin coasts once stopped (rad, towards the turn), how far the fish then travels along
+  // the start heading from where the turn began (m), and to which side (m: towards the turn's
+  // direction, to the left of the start heading after a left turn).
+  struct TurnModel {
+    double coast_angle, exit_travel, exit_side;
+    int samples;  // turns measured
+  };
+  TurnModel& turn(double sign) { return turns_[sign > 0.0 ? 1 : 0]; }
+  const TurnModel& turn(double sign) const { return turns_[sign > 0.0 ? 1 : 0]; }
+  double glide_time_;
+  double approach_glide_ = 0.0;  // s: the approach's glide distance over its speed (learnt as glide_time_)
+  int glide_samples_ = 0, approach_samples_ = 0;
+  double approach_speed_ = 0.0;  // m/s along the line as the current approach glide began (0: none)
+  TurnModel turns_[2];     // right (clockwise), left
+  double turn_plan_ = 1.0;  // the direction the turning point is planned for (+1 left): the last turn's
   Eigen::Vector2d u_;  // the start heading
   // Where the current glide started, how fast, and the heading then; the current spin's direction.
   Eigen::Vector2d stage_along_ = Eigen::Vector2d::Zero();
-  double stage_speed_ = 0.0, stage_heading_ = 0.0, turn_sign_ = 0.0;
+  double stage_speed_ = 0.0, stage_heading_ = 0.0, turn_sign_ = 0.0, turn_to_ = 0.0;
   Eigen::Vector2d turn_from_ = Eigen::Vector2d::Zero();  // where the current turn began
   SwimBackCommand last_;
   std::deque<std::pair<double, Eigen::Vector2d>> window_;  // (time, nose) over rest_window
