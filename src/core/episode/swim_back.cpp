@@ -20,7 +20,7 @@ constexpr double kHeadingTau = 0.5;  // s
 // A fish this close to facing away from the start heading may turn either way: it turns the way the
 // turning point was planned for (the side a turn moves the fish mirrors with its direction, and a
 // fish coming back from the targets faces the start heading's opposite within noise).
-constexpr double kTurnEither = 0.6;  // rad
+constexpr double kTurnEither = 1.2;  // rad
 // What the swim back learns of this fish: the first measurement replaces the configured guess (a
 // trained gait's turn can move the fish 0.9 m to one side, where the guess is 0), later ones are
 // averaged in with the estimate.
@@ -329,6 +329,10 @@ SwimBackCommand SwimBack::update(const FishState& s) {
         samples = m.samples;
         learn(m.exit_travel, samples, std::clamp((p - turn_from_).dot(u_), 0.0, 3.0));
         learn(m.exit_side, m.samples, std::clamp(turn_sign_ * (p - turn_from_).dot(n), -1.0, 1.0));
+        // The other direction, never measured, is guessed the mirror of this one: nearer than the
+        // configured guess for any gait, and its first measurement replaces it.
+        TurnModel& other = turn(-turn_sign_);
+        if (other.samples == 0) other = TurnModel{m.coast_angle, m.exit_travel, m.exit_side, 0};
         turn_sign_ = 0.0;
       }
       if (atStart(s)) {

@@ -17,7 +17,7 @@
 //   3. kSwim, turning: the gait at turn_amplitude of its amplitudes with every offset -+turn_offset
 //      (a tight circle of a few tenths of a metre) towards the start heading, until the turn's coast
 //      would end there. It turns the way the turning point was planned for (the last turn's) when
-//      it faces within 0.6 rad of away from the start heading, the long way round if need be.
+//      it faces within 1.2 rad of away from the start heading, the long way round if need be.
 //   4. kSwim, the approach: the gait steered by the heading law onto the start's line (a carrot
 //      0.8 m ahead of the fish along it), until a glide from its speed along the line ends at the
 //      start; then kGlide to rest (speed below speed_tolerance over rest_window), the CPG settling
@@ -28,12 +28,12 @@
 // How far the fish coasts is learnt from each glide (distance over the speed at its start, a time
 // constant, from glide_time; the approach's glide apart), and for each direction of turn how far a
 // spin coasts (from coast_angle), how far the fish then travels (from exit_travel) and to which
-// side: the first measurement replaces the configured guess, later ones are averaged in.
+// side: the first measurement replaces the configured guess (and guesses the other direction, its
+// mirror, until that is measured), later ones are averaged in.
 // Commands change only every update_period (the node sets them with a service call, not every tick).
 // The turning point is kept inside the tank's walls with wall_margin.
-// Measured (swim_back_test, the hand gait after task 1 in the rehearsal tank): 2 attempts and 96 s
-// for the first leg, while the coasting is learnt; later legs take one (swim_back_spread, and the
-// swim_back_rehearsal rostest on a tank fish that is not the model).
+// Measured in process (swim_back_spread, docs/trainer.md "Resets on a real fish"): over 240 returns
+// of four controller and fish pairs, one attempt for most, at most 2, no operator call.
 #include <Eigen/Core>
 
 #include <deque>
