@@ -57,11 +57,25 @@ Recording readBagRecording(const std::string& path, const BagTopics& topics_give
     for (const rosbag::ConnectionInfo* c : all.getConnections()) types[c->topic] = c->datatype;
   }
   // record.launch in the root namespace records "fish/odom", a recorder given "/fish/odom" records
-  // that: both name one topic, so a flag in either spelling finds it.
+  // that: both name one topic, so a flag in either spelling finds it. A graph launched in a
+  // namespace records "/NS/fish/odom": the one topic ending in the name is it (two or more are
+  // ambiguous, and the missing topic is named with the bag's topics).
   auto spelled = [&](const std::string& topic) {
     if (topic.empty() || types.count(topic)) return topic;
-    const std::string other = topic.front() == '/' ? topic.substr(1) : "/" + topic;
-    return types.count(other) ? other : topic;
+    const std::string bare = topic.front() == '/' ? topic.substr(1) : topic;
+    const std::string other = topic.front() == '/' ? bare : "/" + topic;
+    if (types.count(other)) return other;
+    std::string found;
+    int matches = 0;
+    for (const auto& entry : types) {
+      const std::string& t = entry.first;
+      if (t.size() > bare.size() && t.compare(t.size() - bare.size(), bare.size(), bare) == 0 &&
+          t[t.size() - bare.size() - 1] == '/') {
+        found = t;
+        ++matches;
+      }
+    }
+    return matches == 1 ? found : topic;
   };
   BagTopics topics{topics_given};
   topics.command = spelled(topics.command);

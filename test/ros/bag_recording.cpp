@@ -114,6 +114,34 @@ TEST(BagRecording, RelativeAndAbsoluteTopicNamesAreOneTopic) {
   std::remove(path.c_str());
 }
 
+// A graph launched in a namespace (run.launch under <group ns="fish1">) records /fish1/fish/odom:
+// the default names find it; with two namespaces in one bag the default is ambiguous and refused.
+TEST(BagRecording, ANamespacedRecordingIsFoundByItsDefaultNamesUnlessAmbiguous) {
+  const Recording rec = simulated(1.0);
+  const std::string path = tempPath("namespaced.bag");
+  writeBagRecording(rec, path, BagTopics{"/fish1/fish/servo_command", "/fish1/fish/odom", "/fish1/fish/joint_states"});
+  const Recording back = readBagRecording(path, BagTopics{});
+  EXPECT_EQ(back.poses.size(), rec.poses.size());
+  EXPECT_EQ(back.joints.size(), rec.joints.size());
+  EXPECT_EQ(back.pose_topic, "/fish1/fish/odom");
+  EXPECT_EQ(back.command_topic, "/fish1/fish/servo_command");
+  {
+    rosbag::Bag bag(path, rosbag::bagmode::Append);
+    nav_msgs::Odometry o;
+    o.header.stamp = ros::Time(1.0);
+    o.pose.pose.orientation.w = 1.0;
+    bag.write("/fish2/fish/odom", o.header.stamp, o);
+  }
+  try {
+    readBagRecording(path, BagTopics{});
+    ADD_FAILURE() << "two namespaced fish/odom topics were not refused";
+  } catch (const RecordingError& e) {
+    EXPECT_NE(std::string(e.what()).find("has no topic /fish/odom"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/fish2/fish/odom"), std::string::npos) << e.what();
+  }
+  std::remove(path.c_str());
+}
+
 TEST(BagRecording, WrongMessageTypeIsNamed) {
   const Recording rec = simulated(1.0);
   const std::string path = tempPath("wrong_type.bag");
