@@ -21,12 +21,11 @@ constexpr double kHeadingTau = 0.5;  // s
 // turning point was planned for (the side a turn moves the fish mirrors with its direction, and a
 // fish coming back from the targets faces the start heading's opposite within noise).
 constexpr double kTurnEither = 1.2;  // rad
-// What the swim back learns of this fish: the first measurement replaces the configured guess (a
-// trained gait's turn can move the fish 0.9 m to one side, where the guess is 0), later ones are
-// averaged in with the estimate.
-void learn(double& estimate, int& samples, double measured) {
-  estimate = samples == 0 ? measured : 0.5 * estimate + 0.5 * measured;
-  ++samples;
+// What the swim back learns of this fish, after one more measurement: the first replaces the
+// configured guess (a trained gait's turn can move the fish 0.9 m to one side, where the guess is
+// 0), later ones are averaged in with the estimate.
+double learnt(double estimate, int samples_before, double measured) {
+  return samples_before == 0 ? measured : 0.5 * estimate + 0.5 * measured;
 }
 
 constexpr double kLookahead = 0.8;   // m: the approach's carrot, ahead of the fish along the start's line
@@ -275,7 +274,7 @@ SwimBackCommand SwimBack::update(const FishState& s) {
       // Learn how far this fish coasts from a speed: the next glide starts where it ends at the start.
       if (stage_speed_ > 0.03) {
         const double measured = std::clamp((p - stage_along_).norm() / stage_speed_, 0.3, 30.0);
-        learn(glide_time_, glide_samples_, measured);
+        glide_time_ = learnt(glide_time_, glide_samples_++, measured);
       }
       if (to_g > 2.0 * config_.position_tolerance) {
         return fail(format("stopped at (%.2f, %.2f), %.2f m from the turning point (%.2f, %.2f)", p.x(), p.y(), to_g,
@@ -317,18 +316,18 @@ SwimBackCommand SwimBack::update(const FishState& s) {
       if (approach_speed_ > 0.03) {
         // How far this fish glides from the approach's speed: the next approach glides where it ends.
         const double measured = std::clamp((p - stage_along_).dot(u_) / approach_speed_, 0.3, 30.0);
-        learn(approach_glide_, approach_samples_, measured);
+        approach_glide_ = learnt(approach_glide_, approach_samples_++, measured);
         approach_speed_ = 0.0;
       }
       if (turn_sign_ != 0.0) {
         const double coasted = turn_sign_ * angleBetween(heading_, stage_heading_);
+        // One turn is one sample of all three. The coast is the heading's over the last glide (after
+        // the approach's steering stopped); the travel and side from where the turn began to rest.
         TurnModel& m = turn(turn_sign_);
-        int samples = m.samples;  // one turn is one sample of all three
-        learn(m.coast_angle, samples, std::clamp(coasted, -1.0, 1.0));
-        // From where the turn began to rest: the spin's own travel and the coast after it.
-        samples = m.samples;
-        learn(m.exit_travel, samples, std::clamp((p - turn_from_).dot(u_), 0.0, 3.0));
-        learn(m.exit_side, m.samples, std::clamp(turn_sign_ * (p - turn_from_).dot(n), -1.0, 1.0));
+        m.coast_angle = learnt(m.coast_angle, m.samples, std::clamp(coasted, -1.0, 1.0));
+        m.exit_travel = learnt(m.exit_travel, m.samples, std::clamp((p - turn_from_).dot(u_), 0.0, 3.0));
+        m.exit_side = learnt(m.exit_side, m.samples, std::clamp(turn_sign_ * (p - turn_from_).dot(n), -1.0, 1.0));
+        ++m.samples;
         // The other direction, never measured, is guessed the mirror of this one: nearer than the
         // configured guess for any gait, and its first measurement replaces it.
         TurnModel& other = turn(-turn_sign_);

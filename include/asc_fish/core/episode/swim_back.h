@@ -26,9 +26,10 @@
 //      it swims on, near it turns again, else it goes round again; after max_failures failed
 //      attempts, or attempt_timeout in one, kOperator (the operator is asked, named by the caller).
 // How far the fish coasts is learnt from each glide (distance over the speed at its start, a time
-// constant, from glide_time; the approach's glide apart), and for each direction of turn how far a
-// spin coasts (from coast_angle), how far the fish then travels (from exit_travel) and to which
-// side: the first measurement replaces the configured guess (and guesses the other direction, its
+// constant, from glide_time; the approach's glide apart), and for each direction of turn how far
+// the heading turns on in the last glide (from coast_angle; the spin stops that much early), and
+// how far from where the turn began the fish comes to rest along the start heading (from
+// exit_travel) and to which side: the first measurement replaces the configured guess (and guesses the other direction, its
 // mirror, until that is measured), later ones are averaged in.
 // Commands change only every update_period (the node sets them with a service call, not every tick).
 // The turning point is kept inside the tank's walls with wall_margin.
@@ -129,9 +130,9 @@ class SwimBack {
   double next_update_ = -1e300;
   int failures_ = 0;
   // What is learnt of a turn, one for each direction (a trained gait's offsets make them differ):
-  // how far the spin coasts once stopped (rad, towards the turn), how far the fish then travels along
-  // the start heading from where the turn began (m), and to which side (m: towards the turn's
-  // direction, to the left of the start heading after a left turn).
+  // how far the heading turns on in the last glide (rad, towards the turn), how far from where the
+  // turn began the fish comes to rest along the start heading (m), and to which side (m: towards
+  // the turn's direction, to the left of the start heading after a left turn).
   struct TurnModel {
     double coast_angle, exit_travel, exit_side;
     int samples;  // turns measured
