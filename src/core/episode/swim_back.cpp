@@ -247,10 +247,10 @@ SwimBackCommand SwimBack::update(const FishState& s) {
     const double along = (p - s0).dot(u_);
     const double v_along = std::max(v.dot(u_), 0.0);
     if (-along <= approach_glide_ * v_along) {
-      const SwimBackCommand g = glide(Stage::kSettle, format("gliding to the start from (%.2f, %.2f) at %.3f m/s%s%s",
-                                                               p.x(), p.y(), v_along, why.empty() ? "" : "; ", why.c_str()));
+      const SwimBackCommand gliding = glide(Stage::kSettle, format("gliding to the start from (%.2f, %.2f) at %.3f m/s%s%s",
+                                                                     p.x(), p.y(), v_along, why.empty() ? "" : "; ", why.c_str()));
       approach_speed_ = v_along;
-      return g;
+      return gliding;
     }
     const Eigen::Vector2d carrot = s0 + (along + kLookahead) * u_;
     return swim(steer(s, carrot, config_.offset_limit), carrot, why);
