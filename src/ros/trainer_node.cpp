@@ -535,10 +535,7 @@ void TrainerNode::returnToStart(const CpgParams& candidate) {
   // The controller the training trusts most so far: the best verified one, before any the initial gait.
   const CpgParams gait = trainer_->bestPhase().empty() ? params_.initial : trainer_->bestParams();
   if (!swim_back_) {
-    SwimBackConfig c;
-    // Inside the episode's own start check by the tracker's noise and a resting fish's drift: a
-    // return accepted at the edge was then refused by the next pose, and swum again.
-    c.position_tolerance = std::max(0.5 * params_.start_tolerance, params_.start_tolerance - 0.02);
+    SwimBackConfig c = SwimBackConfig::forStartTolerance(params_.start_tolerance);
     c.max_failures = params_.swim_back_failures;
     c.attempt_timeout = params_.swim_back_timeout;
     if (params_.tank) c.wall_margin = std::max(c.wall_margin, params_.wall_margin);

@@ -29,14 +29,19 @@ namespace {
 
 const char* kUsage =
     "usage: swim_back_spread --results DIR [--task FILE] [--model PATH] [--tank 'x0 x1 y0 y1'] [--starts N]\n"
-    "                        [--wall-margin M] [--csv FILE] [--notes]\n"
+    "                        [--wall-margin M] [--start-tolerance M] [--csv FILE] [--notes] [--tracker]\n"
+    "                        [--tracker-seed N]\n"
     "Runs DIR's controller (cpg_params.yaml, and policy.bin when summary.json says the final uses it) on\n"
     "the task N times from the exact start, then N times each after the core swim back from where the\n"
     "last episode ended (in one simulator with the tank's walls), once as given and once with the task\n"
     "framed from the actual start, and prints the spread (median [min, max]) of score, J/m and final\n"
     "deviation, and the return legs' time and energy. Defaults: config/task1.yaml, models/fish.xml,\n"
-    "the rehearsal tank -1.5 5.5 -2 4, 20 starts, wall margin 0.2 m. A failed attempt is named on stderr;\n"
-    "--notes names every step of every return (glide, turn, approach).\n";
+    "the rehearsal tank -1.5 5.5 -2 4, 20 starts, wall margin 0.2 m, the trainer's start tolerance 0.2 m\n"
+    "(the swim back aims inside it as the trainer's does). A failed attempt is named on stderr;\n"
+    "--notes names every step of every return (glide, turn, approach). --tracker: the swim back sees the\n"
+    "fish as in the rehearsal tank (tank.launch's motion capture: 25 Hz, 3 mm and 0.02 rad of noise, 30 ms\n"
+    "latency, 2 % of samples starting a 0.2 s dropout; tracker_odom's estimate), held while it is lost;\n"
+    "--tracker-seed seeds its draws (default 1, one sequence per leg).\n";
 
 struct Row {
   std::string kind;
@@ -83,14 +88,14 @@ void printSpread(const char* label, const std::vector<Row>& rows) {
 int main(int argc, char** argv) {
   std::string results, task_path = std::string(ASC_FISH_SOURCE_DIR) + "/config/task1.yaml", model = defaultModelPath();
   std::string tank_text = "-1.5 5.5 -2 4", csv;
-  long starts = 20;
-  double margin = 0.2;
+  long starts = 20, tracker_seed = 1;
+  double margin = 0.2, start_tolerance = 0.2;
   ToolArgs args("swim_back_spread", kUsage);
   args.texts({{"--results", &results}, {"--task", &task_path}, {"--model", &model}, {"--tank", &tank_text}, {"--csv", &csv}});
-  args.integers({{"--starts", &starts, 1, 1000}});
-  args.numbers({{"--wall-margin", &margin, 0.0, 10.0}});
-  bool notes = false;
-  args.switches({{"--notes", &notes}});
+  args.integers({{"--starts", &starts, 1, 1000}, {"--tracker-seed", &tracker_seed, 0, 1000000}});
+  args.numbers({{"--wall-margin", &margin, 0.0, 10.0}, {"--start-tolerance", &start_tolerance, 1e-6, 100.0}});
+  bool notes = false, tracked = false;
+  args.switches({{"--notes", &notes}, {"--tracker", &tracked}});
   args.parse(argc, argv);
   if (results.empty()) args.fail("--results DIR is required");
   try {
@@ -115,15 +120,22 @@ int main(int argc, char** argv) {
     }
     std::vector<double> leg_time, leg_energy, episode_time, episode_energy, attempts;
     int operator_calls = 0, unframable = 0;
+    double held_s = 0.0;
     // 0: as given; 1: framed; 2: framed, and the CPG restarted from rest at the episode's start (as a
     // simulator reset restarts it) instead of running on from the return leg.
     for (int variant = 0; variant < 3; ++variant) {
       const bool framed = variant > 0;
       std::shared_ptr<const RolloutStart> end = first.end;
       // One controller for the whole run, as the trainer keeps it: what it learns of the fish's coasting carries on.
-      SwimBack controller(SwimBackConfig{}, c.params, task.start, tank);
+      SwimBack controller(SwimBackConfig::forStartTolerance(start_tolerance), c.params, task.start, tank);
       for (int i = 0; i < starts; ++i) {
-        const SwimBackLeg leg = runSwimBack(sim, *end, controller, 600.0);
+        std::optional<SwimBackTracking> tracking;
+        if (tracked) {
+          tracking.emplace();
+          tracking->emulator.seed = static_cast<std::uint64_t>(tracker_seed) * 100003u + variant * 1000u + i;
+        }
+        const SwimBackLeg leg = runSwimBack(sim, *end, controller, 600.0, false, tracking);
+        held_s += leg.held_s;
         for (const std::string& n : leg.notes) {
           if (notes || n.find("failed") != std::string::npos) std::fprintf(stderr, "start %d: %s\n", i, n.c_str());
         }
@@ -196,6 +208,7 @@ int main(int argc, char** argv) {
                 leg_time.size(), formatSpread(spreadOf(leg_time), "%.1f").c_str(),
                 formatSpread(spreadOf(leg_energy), "%.1f").c_str(), formatSpread(spreadOf(attempts), "%.0f").c_str(), 100.0 * sum_lt / (sum_lt + sum_et),
                 100.0 * sum_le / (sum_le + sum_ee), operator_calls, unframable);
+    if (tracked) std::printf("tracker: the fish held %.1f s in all for want of a fresh estimate\n", held_s);
     if (!csv.empty()) {
       std::ofstream out(csv);
       out << "kind,index,start_x,start_y,start_yaw,framed,score,energy_per_m,deviation_pct,success,leg_time_s,"

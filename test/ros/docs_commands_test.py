@@ -32,7 +32,8 @@ NODES = ["mujoco_fish_sim", "cpg_global", "sac_compensator", "servo_mux", "servo
 NODE_CONFIG = {"mujoco_fish_sim": "sim.yaml", "cpg_global": "cpg_global.yaml", "sac_compensator": "sac.yaml",
                "servo_mux": "servo_mux.yaml", "servo_driver": "maestro.yaml"}
 TOOLS = ["train_asc", "swim_gait", "evaluate_gait", "render_episode", "optimize_cpg", "fit_model", "sysid_synthetic",
-         "simulate_fish_bag", "evaluate_robustness", "train_path", "evaluate_paths", "evaluate_family", "train_family"]
+         "simulate_fish_bag", "evaluate_robustness", "train_path", "evaluate_paths", "evaluate_family", "train_family",
+         "swim_back_spread"]
 SCRIPTS = {"scripts/analyze": "analyze", "scripts/summarize_experiments": "summarize_experiments"}
 
 

@@ -14,7 +14,7 @@ import rostest
 from trainer_proc import find_node  # the executables of this package (devel/lib/asc_fish)
 
 TOOLS = ["train_asc", "swim_gait", "evaluate_gait", "render_episode", "optimize_cpg", "fit_model", "sysid_synthetic",
-         "simulate_fish_bag", "evaluate_robustness", "train_path", "evaluate_paths", "evaluate_family", "train_family"]
+         "simulate_fish_bag", "evaluate_robustness", "train_path", "evaluate_paths", "evaluate_family", "train_family", "swim_back_spread"]
 
 # tool, arguments, what the refusal must say (after "<tool>: ")
 BAD_VALUES = [
@@ -33,6 +33,9 @@ BAD_VALUES = [
     ("swim_gait", ["--amp", "0.1,0.2"], "--amp needs 4 numbers, got '0.1,0.2'"),
     ("swim_gait", ["--freq", "fast"], "--freq needs a number, got 'fast'"),
     ("sysid_synthetic", ["--horizons", "5,x"], "--horizons needs seconds > 0 or 'none', got 'x'"),
+    ("swim_back_spread", ["--results", "d", "--start-tolerance", "0"], "--start-tolerance needs a number in [1e-06, 100], got '0'"),
+    ("swim_back_spread", ["--results", "d", "--tracker-seed", "-1"], "--tracker-seed needs a whole number in [0, 1000000], got '-1'"),
+    ("swim_back_spread", ["--tracker"], "--results DIR is required"),
 ]
 
 

@@ -29,6 +29,11 @@ double learnt(double estimate, int samples_before, double measured) {
 }
 
 constexpr double kLookahead = 0.8;   // m: the approach's carrot, ahead of the fish along the start's line
+// A fish that stopped behind its turning point (a wall stopped it, or it coasted past) turns from
+// there when it is within this of the point across the start's line: its approach then has farther
+// to go, which the closed-loop stretch steers. Swimming back to a point behind it drove it into the
+// wall again and again (a fish near the back wall of the rehearsal tank asked for the operator).
+constexpr double kTurnReach = 0.5;  // m
 
 // The gait with `delta` added to every offset, kept inside the CPG's bounds.
 CpgParams withOffsets(const CpgParams& gait, double delta) {
@@ -41,6 +46,12 @@ CpgParams withOffsets(const CpgParams& gait, double delta) {
 }
 
 }  // namespace
+
+SwimBackConfig SwimBackConfig::forStartTolerance(double start_tolerance) {
+  SwimBackConfig c;
+  c.position_tolerance = std::max(0.5 * start_tolerance, start_tolerance - 0.02);
+  return c;
+}
 
 void SwimBackConfig::validate() const {
   const auto positive = [](double v, const char* name) {
@@ -276,7 +287,8 @@ SwimBackCommand SwimBack::update(const FishState& s) {
         const double measured = std::clamp((p - stage_along_).norm() / stage_speed_, 0.3, 30.0);
         glide_time_ = learnt(glide_time_, glide_samples_++, measured);
       }
-      if (to_g > 2.0 * config_.position_tolerance) {
+      const bool behind = (p - g).dot(u_) < 0.0 && std::abs((p - g).dot(n)) <= kTurnReach;
+      if (to_g > 2.0 * config_.position_tolerance && !behind) {
         return fail(format("stopped at (%.2f, %.2f), %.2f m from the turning point (%.2f, %.2f)", p.x(), p.y(), to_g,
                            g.x(), g.y()),
                     now, Stage::kToStart);
@@ -346,8 +358,10 @@ SwimBackCommand SwimBack::update(const FishState& s) {
       }
       const bool placed = dist <= config_.position_tolerance;
       // Short of the start on its line and facing it: swim on; past it, or off its line: go round again.
+      // Only well short and well on the line: a fish at rest beside the start, a few centimetres
+      // short, glided again at once from where it was and failed there again.
       const double along = (p - s0).dot(u_), side = (p - s0).dot(n);
-      const bool short_of_it = along < 0.0 && std::abs(side) <= config_.position_tolerance &&
+      const bool short_of_it = along < -0.5 * config_.position_tolerance && std::abs(side) <= 0.5 * config_.position_tolerance &&
                                std::abs(heading_err) <= config_.heading_tolerance;
       return fail(format("at rest at (%.2f, %.2f) heading %.2f rad: %.2f m and %.2f rad from the start", p.x(), p.y(),
                          s.pose.yaw, dist, angleBetween(s.pose.yaw, start_.yaw)),

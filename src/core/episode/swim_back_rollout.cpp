@@ -7,8 +7,15 @@
 #include "asc_fish/core/servo/servo_mux.h"
 
 namespace asc_fish {
-SwimBackLeg runSwimBack(FishSim& sim, const RolloutStart& from, SwimBack& controller, double max_time_s, bool record_trajectory) {
+SwimBackLeg runSwimBack(FishSim& sim, const RolloutStart& from, SwimBack& controller, double max_time_s, bool record_trajectory,
+                        const std::optional<SwimBackTracking>& tracking) {
   if (!from.sim || !from.mux) throw std::invalid_argument("runSwimBack: the start state is incomplete");
+  std::optional<TrackerEmulator> emulator;
+  std::optional<PoseTracker> tracker;
+  if (tracking) {
+    emulator.emplace(tracking->emulator);
+    tracker.emplace(tracking->tracker);
+  }
   sim.restore(*from.sim);
   ServoMux mux = *from.mux;
   HopfCpg cpg;
@@ -18,20 +25,44 @@ SwimBackLeg runSwimBack(FishSim& sim, const RolloutStart& from, SwimBack& contro
   const double dt = sim.controlPeriod();
   double t = from.mux_time;
   const int max_steps = static_cast<int>(max_time_s / dt) + 1;
-  FishState s = sim.observe();
+  FishState s = sim.observe();  // the truth
+  std::optional<FishState> seen;  // with tracking: the newest estimate
   bool have_params = false;
+  SwimBackCommand c;
   for (int k = 0; k < max_steps; ++k) {
-    const SwimBackCommand c = controller.update(s);
-    if (!c.note.empty()) leg.notes.push_back(c.note);
-    if (c.mode == SwimBackMode::kReady || c.mode == SwimBackMode::kOperator) {
-      leg.outcome = c.mode;
-      break;
+    bool update = true;
+    bool held = false;
+    if (tracking) {
+      emulator->addTruth(s.time, s.pose);
+      update = false;
+      for (const StampedPose& p : emulator->takeDue(s.time)) {
+        PoseTracker::Result r = tracker->add(p);
+        if (r.estimate) {
+          seen = r.estimate;
+          update = true;
+        }
+      }
+      tracker->expire(s.time);
+      // As the trainer does: no fresh estimate, the fish is held until the tracker has it again.
+      held = !seen || !tracker->valid() || s.time - seen->time > tracking->hold_after;
+      if (held) {
+        update = false;
+        leg.held_s += dt;
+      }
     }
-    if (c.changed || !have_params) {
-      cpg.setParams(c.params);
-      have_params = true;
+    if (update) {
+      c = controller.update(tracking ? *seen : s);
+      if (!c.note.empty()) leg.notes.push_back(c.note);
+      if (c.mode == SwimBackMode::kReady || c.mode == SwimBackMode::kOperator) {
+        leg.outcome = c.mode;
+        break;
+      }
+      if (c.changed || !have_params) {
+        cpg.setParams(c.params);
+        have_params = true;
+      }
     }
-    mux.setEstop(c.mode == SwimBackMode::kGlide);
+    mux.setEstop(held || !have_params || c.mode == SwimBackMode::kGlide);
     cpg.step(dt);
     t += dt;
     if (mux.submitCpg(cpg.output(), t)) throw std::logic_error("runSwimBack: the mux refused the CPG");

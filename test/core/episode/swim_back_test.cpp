@@ -179,6 +179,28 @@ TEST(SwimBack, RestAwayFromTheStartIsAFailureAndAfterMaxFailuresTheOperatorIsAsk
   EXPECT_EQ(sb.update(at(t + 1.02, 3.0, 0.0, 0.0)).mode, SwimBackMode::kSwim);
 }
 
+// A wall, or a longer coast than learnt, stopped it behind its turning point: it turns from there
+// (the approach steers the longer last stretch) instead of failing and swimming back into the wall.
+TEST(SwimBack, StoppedBehindItsTurningPointItTurnsFromThere) {
+  SwimBackConfig config;
+  config.exit_travel = 0.6;  // the turning point (-0.6, 0)
+  SwimBack sb(config, handGait(), Pose2D{0.0, 0.0, 0.0}, kTank);
+  double t = 0.0;
+  SwimBackCommand c = feed(sb, &t, 1.0, 0.0, M_PI, -0.2, 0.0, 10.0);
+  ASSERT_EQ(c.mode, SwimBackMode::kGlide) << c.note << " t " << t << " target " << c.target.transpose();
+  c = feed(sb, &t, -1.3, 0.2, M_PI, 0.0, 0.0, 3.0);  // 0.7 m behind it, 0.2 m to the side
+  EXPECT_EQ(c.mode, SwimBackMode::kSwim) << c.note;
+  EXPECT_THAT(c.note, HasSubstr("turning on the spot"));
+  EXPECT_EQ(sb.failures(), 0);
+  // Short of it by as much, it has not reached the point: that is a failure.
+  SwimBack short_of_it(config, handGait(), Pose2D{0.0, 0.0, 0.0}, kTank);
+  t = 0.0;
+  c = feed(short_of_it, &t, 3.0, 0.0, M_PI, -0.2, 0.0, 20.0);
+  ASSERT_EQ(c.mode, SwimBackMode::kGlide) << c.note;
+  c = feed(short_of_it, &t, 0.1, 0.0, M_PI, 0.0, 0.0, 3.0);
+  EXPECT_THAT(c.note, HasSubstr("attempt 1 of 8 failed: stopped at"));
+}
+
 TEST(SwimBack, AnAttemptThatNeverGetsThereTimesOut) {
   SwimBackConfig config;
   config.attempt_timeout = 5.0;
@@ -220,18 +242,29 @@ TEST(FramedTask, MovesTheTargetsRigidlyWithTheActualStart) {
   EXPECT_NEAR((same.targets[1] - task.targets[1]).norm(), 0.0, 1e-12);
 }
 
-// The leg in a simulator with walls: an episode of task 1 (the hand gait, to (4, 0)), the swim back
-// from where it ended, and a second episode from where the fish came to rest.
-TEST(SwimBackRollout, BringsTheFishBackWithinTheTolerancesAndTheNextEpisodeGoesOnFromThere) {
-  TaskSpec task = loadTaskSpec(std::string(ASC_FISH_SOURCE_DIR) + "/config/task1.yaml");
-  FishSimOptions options;
-  options.walls = kTank;
-  FishSim sim(defaultModelPath(), options);
+// An episode of task 1 (the hand gait, to (4, 0)) in a simulator with the tank's walls, ended where
+// a swim back begins.
+class SwimBackRollout : public ::testing::Test {
+ protected:
+  static FishSimOptions walled() {
+    FishSimOptions options;
+    options.walls = kTank;
+    return options;
+  }
+  void SetUp() override {
+    Rollout first(sim, task);
+    Rollout::Options o;
+    o.capture_end = true;
+    r1 = first.run(gait, o);
+  }
+  const TaskSpec task = loadTaskSpec(std::string(ASC_FISH_SOURCE_DIR) + "/config/task1.yaml");
+  FishSim sim{defaultModelPath(), walled()};
   const CpgParams gait = handGait();
-  Rollout first(sim, task);
-  Rollout::Options o;
-  o.capture_end = true;
-  const RolloutResult r1 = first.run(gait, o);
+  RolloutResult r1;
+};
+
+// The swim back from where the episode ended, and a second episode from where the fish came to rest.
+TEST_F(SwimBackRollout, BringsTheFishBackWithinTheTolerancesAndTheNextEpisodeGoesOnFromThere) {
   ASSERT_TRUE(r1.metrics.success);
   ASSERT_TRUE(r1.end);
   SwimBackConfig config;
@@ -259,6 +292,36 @@ TEST(SwimBackRollout, BringsTheFishBackWithinTheTolerancesAndTheNextEpisodeGoesO
   EXPECT_NE(r2.metrics.reason, DoneReason::kDiverged);
   EXPECT_GT(r2.metrics.progress_m, 0.9 * 4.0) << r2.metrics.summary();
   EXPECT_NEAR(r2.metrics.score, r1.metrics.score, 0.1 * std::abs(r1.metrics.score));
+}
+
+// Seen through the rehearsal tank's motion capture and tracker_odom's filter (25 Hz, noise, latency,
+// dropouts), as the trainer sees it, the fish still gets back; a tracker that never has the fish
+// holds it at the safe pose for the whole leg, and the leg ends without a start.
+TEST_F(SwimBackRollout, ThroughTheTankTrackerItGetsBackAndALostTrackerHoldsTheFish) {
+  ASSERT_TRUE(r1.end);
+  const SwimBackConfig config = SwimBackConfig::forStartTolerance(0.2);
+  SwimBack sb(config, gait, task.start, kTank);
+  const SwimBackLeg leg = runSwimBack(sim, *r1.end, sb, 900.0, false, SwimBackTracking{});
+  for (const std::string& n : leg.notes) std::printf("  %s\n", n.c_str());
+  std::printf("leg: %.1f s, %d attempts, held %.2f s\n", leg.time_s - r1.end->sim->time, leg.attempts, leg.held_s);
+  ASSERT_EQ(leg.outcome, SwimBackMode::kReady);
+  EXPECT_LE(std::hypot(leg.next.pose.x, leg.next.pose.y), config.position_tolerance + 0.03);  // the truth, not the estimate
+  EXPECT_LE(std::abs(std::remainder(leg.next.pose.yaw, 2 * M_PI)), config.heading_tolerance + 0.1);
+
+  SwimBackTracking lost;
+  lost.emulator.dropout_probability = 0.999;
+  lost.emulator.dropout_burst = 100.0;
+  SwimBack blind(config, gait, task.start, kTank);
+  const SwimBackLeg held = runSwimBack(sim, *r1.end, blind, 5.0, true, lost);
+  EXPECT_EQ(held.outcome, SwimBackMode::kOperator);
+  EXPECT_NEAR(held.held_s, 5.0, 0.05);
+  EXPECT_TRUE(held.notes.empty());
+  // Held: every servo on its way to the safe pose at the mux's rated speed from the first tick, and there.
+  ASSERT_FALSE(held.trajectory.empty());
+  for (std::size_t k = 1; k < held.trajectory.size(); ++k) {
+    ASSERT_LE(held.trajectory[k].command.cwiseAbs().maxCoeff(), held.trajectory[k - 1].command.cwiseAbs().maxCoeff() + 1e-12) << k;
+  }
+  EXPECT_EQ(held.trajectory.back().command.cwiseAbs().maxCoeff(), 0.0);
 }
 
 }  // namespace

@@ -13,7 +13,8 @@
 //      less the heading (the head's yaw low-passed over half a tail beat).
 //   2. kGlide (the trainer's estop: the servos at the safe pose) once a glide from the fish's speed
 //      ends at the turning point; it coasts until slower than turn_speed. Stopped farther than
-//      2 position_tolerance from it: the attempt failed, it swims again.
+//      2 position_tolerance from it: the attempt failed, it swims again; unless it stopped behind
+//      the point (a wall, a longer coast) within 0.5 m of it across the start's line: it turns there.
 //   3. kSwim, turning: the gait at turn_amplitude of its amplitudes with every offset -+turn_offset
 //      (a tight circle of a few tenths of a metre) towards the start heading, until the turn's coast
 //      would end there. It turns the way the turning point was planned for (the last turn's) when
@@ -22,8 +23,9 @@
 //      0.8 m ahead of the fish along it), until a glide from its speed along the line ends at the
 //      start; then kGlide to rest (speed below speed_tolerance over rest_window), the CPG settling
 //      on the gait while the servos are held. kReady when within position_tolerance and
-//      heading_tolerance of the start. Otherwise the attempt failed: short of the start on its line
-//      it swims on, near it turns again, else it goes round again; after max_failures failed
+//      heading_tolerance of the start. Otherwise the attempt failed: short of the start by more than
+//      half the tolerance, and within half of it of its line, it swims on; near it turns again, else
+//      it goes round again; after max_failures failed
 //      attempts, or attempt_timeout in one, kOperator (the operator is asked, named by the caller).
 // How far the fish coasts is learnt from each glide (distance over the speed at its start, a time
 // constant, from glide_time; the approach's glide apart), and for each direction of turn how far
@@ -33,8 +35,9 @@
 // mirror, until that is measured), later ones are averaged in.
 // Commands change only every update_period (the node sets them with a service call, not every tick).
 // The turning point is kept inside the tank's walls with wall_margin.
-// Measured in process (swim_back_spread, docs/trainer.md "Resets on a real fish"): over 240 returns
-// of four controller and fish pairs, one attempt for most, at most 2, no operator call.
+// Measured in process (swim_back_spread --tracker, docs/trainer.md "Resets on a real fish"): over 720
+// returns of four controller and fish pairs seen through the tank's tracker, 669 of one attempt, at
+// most 8, no operator call.
 #include <Eigen/Core>
 
 #include <deque>
@@ -53,7 +56,8 @@ struct SwimBackConfig {
   double heading_tolerance = 0.3;   // rad: and heading this close to the start's
   double speed_tolerance = 0.03;    // m/s: at rest, the nose's mean speed over rest_window (a glide decays slowly: at 0.01 m/s it has drifted 0.3 m more)
   double rest_window = 1.0;         // s
-  double turn_speed = 0.05;         // m/s: slow enough to turn on the spot
+  double turn_speed = 0.03;         // m/s: slow enough to turn on the spot alike each time (from 0.05, one
+                                    // gait's turns ended spread 3 times as far across the start line)
   double turn_offset = 0.25;        // rad: the spin's offset (the CPG's offsets end at 0.27)
   double turn_amplitude = 0.5;      // the spin's amplitudes, as a fraction of the gait's (a slower exit)
   double coast_angle = -0.2;        // rad: how far a spin coasts once stopped, before one is measured (negative: the
@@ -69,6 +73,10 @@ struct SwimBackConfig {
 
   // Throws std::invalid_argument naming the field for a value out of range or not finite.
   void validate() const;
+  // The trainer's: position_tolerance inside the episode's own start check (`start_tolerance`, m)
+  // by the tracker's noise and a resting fish's drift. A return accepted at the edge was refused by
+  // the next pose, and swum again.
+  static SwimBackConfig forStartTolerance(double start_tolerance);
 };
 
 enum class SwimBackMode { kSwim, kGlide, kReady, kOperator };
