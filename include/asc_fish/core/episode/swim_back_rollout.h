@@ -36,7 +36,8 @@ struct SwimBackTracking {
   TrackerEmulatorOptions emulator;  // the rehearsal tank's defaults (tank.launch); seed it per leg
   PoseTrackerOptions tracker;       // tracker_odom's defaults
   // s: an estimate older than this holds the fish (the trainer's tracker_timeout, 0.25 with a pose
-  // tracker, plus its 0.5 s of grace).
+  // tracker, plus its 0.5 s of grace), and so does a track the PoseTracker has dropped (no pose for
+  // its timeout, 0.5 s), a little sooner than the trainer, which sees only that odometry stopped.
   double hold_after = 0.75;
 };
 
