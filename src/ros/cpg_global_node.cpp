@@ -167,7 +167,7 @@ void CpgGlobalNode::tick(const ros::Time& stamp, bool episode_start) {
 void CpgGlobalNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
   // The state only paces the CPG: its stamp must be usable, its values are not read.
   if (msg->header.stamp.isZero()) {
-    ROS_WARN_THROTTLE(5.0, "cpg_global: /fish/joint_states without a stamp: ignored");
+    ROS_WARN_THROTTLE(5.0, "cpg_global: %s without a stamp: ignored", state_sub_.getTopic().c_str());
     return;
   }
   if (config_.family && !odomFor(msg->header.stamp)) {
@@ -188,7 +188,7 @@ void CpgGlobalNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
   const auto& o = msg->pose.pose.orientation;
   if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(o.x) || !std::isfinite(o.y) ||
       !std::isfinite(o.z) || !std::isfinite(o.w)) {
-    ROS_WARN_THROTTLE(1.0, "cpg_global: non-finite /fish/odom dropped");
+    ROS_WARN_THROTTLE(1.0, "cpg_global: non-finite %s dropped", odom_sub_.getTopic().c_str());
     return;
   }
   pose_ = {p.x, p.y, yawOf(o)};
@@ -225,7 +225,7 @@ void CpgGlobalNode::onTimer(const ros::TimerEvent& event) {
 
 void CpgGlobalNode::onTarget(const geometry_msgs::PointStamped::ConstPtr& msg) {
   if (!std::isfinite(msg->point.x) || !std::isfinite(msg->point.y)) {
-    ROS_WARN_THROTTLE(5.0, "cpg_global: /fish/target (%f, %f) is not finite: ignored", msg->point.x, msg->point.y);
+    ROS_WARN_THROTTLE(5.0, "cpg_global: %s (%f, %f) is not finite: ignored", target_sub_.getTopic().c_str(), msg->point.x, msg->point.y);
     return;
   }
   target_ = msg->point;
@@ -236,8 +236,8 @@ void CpgGlobalNode::onTarget(const geometry_msgs::PointStamped::ConstPtr& msg) {
   double distance = 0.0;
   const int best = nearestWaypoint(w, t, &distance);
   if (distance > 1e-3) {
-    ROS_WARN_THROTTLE(5.0, "cpg_global: /fish/target (%.3f, %.3f) is no waypoint of the path; segment %d's CPG",
-                      t.x(), t.y(), best);
+    ROS_WARN_THROTTLE(5.0, "cpg_global: %s (%.3f, %.3f) is no waypoint of the path; segment %d's CPG",
+                      target_sub_.getTopic().c_str(), t.x(), t.y(), best);
   }
   if (best == segment_) return;
   // No reset: the oscillators keep their state and converge to the new segment's gait.

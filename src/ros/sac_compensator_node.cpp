@@ -175,7 +175,7 @@ void SacCompensatorNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
   const double wz = msg->twist.twist.angular.z;
   if (!finite(p.x) || !finite(p.y) || !finite(o.x) || !finite(o.y) || !finite(o.z) ||
       !finite(o.w) || !finite(v.x) || !finite(v.y) || !finite(wz)) {
-    ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite /fish/odom dropped");
+    ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite %s dropped", odom_sub_.getTopic().c_str());
     return;
   }
   readOdometry(*msg, &state_);
@@ -188,11 +188,11 @@ void SacCompensatorNode::onJointStates(const sensor_msgs::JointState::ConstPtr& 
   FishState read = state_;
   const std::string problem = readJointState(*msg, &read);
   if (!problem.empty()) {
-    ROS_WARN_THROTTLE(1.0, "sac_compensator: /fish/joint_states %s; dropped", problem.c_str());
+    ROS_WARN_THROTTLE(1.0, "sac_compensator: %s %s; dropped", joints_sub_.getTopic().c_str(), problem.c_str());
     return;
   }
   if (!read.q.allFinite() || !read.dq.allFinite() || !read.tau.allFinite()) {
-    ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite /fish/joint_states dropped");
+    ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite %s dropped", joints_sub_.getTopic().c_str());
     return;
   }
   state_.q = read.q;
@@ -205,10 +205,10 @@ void SacCompensatorNode::onJointStates(const sensor_msgs::JointState::ConstPtr& 
 
 void SacCompensatorNode::onEnergy(const FishEnergy::ConstPtr& msg) {
   if (!finite(msg->power)) {
-    ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite /fish/energy dropped");
+    ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite %s dropped", energy_sub_.getTopic().c_str());
     return;
   }
-  if (!have_energy_ && !meter_) ROS_INFO("sac_compensator: /fish/energy is published: the reward uses each tick's mean power");
+  if (!have_energy_ && !meter_) ROS_INFO("sac_compensator: %s is published: the reward uses each tick's mean power", energy_sub_.getTopic().c_str());
   have_energy_ = true;
   energy_stamp_ = msg->header.stamp;
   tick_power_ = msg->power;
@@ -226,7 +226,7 @@ void SacCompensatorNode::onPowerMeter(const sensor_msgs::BatteryState::ConstPtr&
 
 void SacCompensatorNode::onTarget(const geometry_msgs::PointStamped::ConstPtr& msg) {
   if (!finite(msg->point.x) || !finite(msg->point.y)) {
-    ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite /fish/target dropped");
+    ROS_WARN_THROTTLE(1.0, "sac_compensator: non-finite %s dropped", target_sub_.getTopic().c_str());
     return;
   }
   target_ = Eigen::Vector2d(msg->point.x, msg->point.y);
@@ -239,8 +239,8 @@ void SacCompensatorNode::onTarget(const geometry_msgs::PointStamped::ConstPtr& m
   double distance = 0.0;
   const int best = nearestWaypoint(segment_waypoints_, target_, &distance);
   if (distance > 1e-3) {
-    ROS_WARN_THROTTLE(5.0, "sac_compensator: /fish/target (%.3f, %.3f) is no waypoint of the path; segment %d's policy",
-                      target_.x(), target_.y(), best);
+    ROS_WARN_THROTTLE(5.0, "sac_compensator: %s (%.3f, %.3f) is no waypoint of the path; segment %d's policy",
+                      target_sub_.getTopic().c_str(), target_.x(), target_.y(), best);
   }
   if (best != segment_) {
     ROS_INFO("sac_compensator: segment %d's policy (waypoint %d in force)", best, best);
@@ -322,8 +322,8 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
   for (int j = 0; j < kNumJoints; ++j) valid = valid && seen[j];
   valid = valid && cmd.allFinite();
   if (!valid) {
-    ROS_WARN_THROTTLE(1.0, "sac_compensator: /fish/cpg_command must name joint1..joint4 with "
-                           "finite positions; compensating with zero");
+    ROS_WARN_THROTTLE(1.0, "sac_compensator: %s must name joint1..joint4 with "
+                           "finite positions; compensating with zero", cpg_sub_.getTopic().c_str());
     have_previous_ = false;
     publish(msg->header, zero);
     return;

@@ -746,7 +746,7 @@ void TrainerNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg) {
   if (problem.empty()) {
     feed_->addJoints(static_cast<std::int64_t>(msg->header.stamp.toNSec()), s);
   } else if (feed_->collecting()) {
-    ROS_WARN_THROTTLE(5.0, "trainer: /fish/joint_states %s: skipped", problem.c_str());
+    ROS_WARN_THROTTLE(5.0, "trainer: %s %s: skipped", joints_sub_.getTopic().c_str(), problem.c_str());
   }
 }
 
