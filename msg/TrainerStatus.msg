@@ -12,4 +12,6 @@ float64 energy_j       # of that episode: servo energy
 float64 elapsed_s      # training wall-clock so far (earlier runs included)
 float64 eta_s          # estimated wall-clock left
 string backend         # "inproc" or "graph"
-string state           # "running", "waiting_for_operator" (real fish: call trainer/next_episode), "done", "stopped" or "error"
+string state           # "running", "returning" (real fish swimming back to the start), "waiting_for_operator"
+                       # (real fish: call trainer/next_episode), "done", "stopped" or "error"
+string message         # "error": why the training failed; "waiting_for_operator": where to place the fish; else empty

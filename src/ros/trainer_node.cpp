@@ -293,14 +293,21 @@ void TrainerNode::work() {
                trainer_->completedPhases());
     }
     running_ = false;
-    if (done && params_.shutdown_when_done) ros::shutdown();
+    if (done && params_.shutdown_when_done) shutdownAfterLastLog();
   } catch (const std::exception& e) {
     ROS_FATAL("trainer: training failed: %s", e.what());
     failed_ = true;
     running_ = false;
-    publishStatus("error");
-    ros::shutdown();
+    publishStatus("error", std::string("training failed: ") + e.what());
+    shutdownAfterLastLog();
   }
+}
+
+void TrainerNode::shutdownAfterLastLog() {
+  // roscpp hands /rosout lines to a publisher thread and ros::shutdown() drops what it has not sent:
+  // the line saying why the training ended would be lost to rqt_console and the bag.
+  ros::WallDuration(0.5).sleep();
+  ros::shutdown();
 }
 
 std::string TrainerNode::modelHash() const {
@@ -347,7 +354,7 @@ void TrainerNode::onPhaseDone(const Phase& phase, const CpgParams& params, const
   }
 }
 
-void TrainerNode::publishStatus(const std::string& state) {
+void TrainerNode::publishStatus(const std::string& state, const std::string& message) {
   TrainerStatus s;
   s.header.stamp = ros::Time::now();
   {
@@ -365,6 +372,7 @@ void TrainerNode::publishStatus(const std::string& state) {
   }
   s.backend = params_.backend == Backend::kInproc ? "inproc" : "graph";
   s.state = state;
+  s.message = message;
   status_pub_.publish(s);
 }
 
@@ -528,7 +536,11 @@ void TrainerNode::askOperator() {
   std::printf("\n>>> place the fish at the start (%.2f, %.2f), then: rosservice call %s\n", params_.task.start.x,
               params_.task.start.y, pnh_.resolveName("next_episode").c_str());
   std::fflush(stdout);
-  publishStatus("waiting_for_operator");
+  char where[160];
+  std::snprintf(where, sizeof where, "place the fish at the start (%.2f, %.2f, heading %.2f rad), then call %s",
+                params_.task.start.x, params_.task.start.y, params_.task.start.yaw,
+                pnh_.resolveName("next_episode").c_str());
+  publishStatus("waiting_for_operator", where);
 }
 
 void TrainerNode::returnToStart(const CpgParams& candidate) {

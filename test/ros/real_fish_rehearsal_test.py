@@ -70,6 +70,7 @@ class RealFishRehearsal(unittest.TestCase):
                     break
                 time.sleep(0.02)
             self.assertTrue(held, "the trainer waits for the operator without holding the fish")
+            self.assertIn("/trainer/next_episode", st.message)  # what the operator is asked to do
             prompts += 1
             with self.lock:
                 pose = self.pose

@@ -6,7 +6,8 @@ Python node can answer /clock, so the meter leads: on each /clock message it pub
 to LEAD seconds of sim time ahead (the rail's power is constant, so a sample stamped ahead is as
 true as one stamped late), so the trainer rarely outruns it; when it does, that too is a named
 meter problem and an unscored episode. No episode is scored on it: each is named in the trainer's log
-(/rosout) and on /diagnostics, and after three in a row the training fails naming the meter."""
+(/rosout) and on /diagnostics, and after three in a row the training fails naming the meter (on
+/trainer/status)."""
 import math
 import os
 import threading
@@ -105,7 +106,10 @@ class TrainerPowerBadTest(unittest.TestCase):
         unscored = [m for m in logs if "episode not scored" in m and "fish/power_meter" in m]
         self.assertTrue(unscored, logs[-10:])
         self.assertTrue(any(any(r in m for r in reasons) for m in unscored), unscored)
-        self.assertTrue(any("3 episodes in a row" in m for m in logs), logs[-5:])
+        # The status says why it failed: latched, it is not lost to the node's shutdown as a
+        # /rosout line may be.
+        self.assertIn("3 episodes in a row", last.message)
+        self.assertIn("fish/power_meter", last.message)
         errors = [d.message for d in diagnostics if d.level == DiagnosticStatus.ERROR]
         self.assertTrue(any(any(r in m for r in reasons) for m in errors), [d.message for d in diagnostics])
         # Nothing was scored from the spoilt meter: at most the episodes before it spoilt.

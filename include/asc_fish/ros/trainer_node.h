@@ -147,7 +147,8 @@ class TrainerNode : public SerialBackend {
   void work();
   void onProgress(const TrainerProgress& p);
   void onPhaseDone(const Phase& phase, const CpgParams& params, const std::string& policy_path);
-  void publishStatus(const std::string& state);
+  void publishStatus(const std::string& state, const std::string& message = "");
+  void shutdownAfterLastLog();
   void publishTarget(const Eigen::Vector2d& target);
   // Calls a live node's service; false (with a throttled warning) when it is not there. Throws
   // when `required` and the call fails.
