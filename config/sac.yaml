@@ -1,6 +1,7 @@
 # sac_compensator parameters (docs/sac.md has the table with ranges).
 algorithm: sac          # sac | ddpg
-k_l: 0.02               # rad, bound of every compensation entry (paper: 0.01-0.03)
+# k_l (rad, the bound of every compensation entry; paper 0.01-0.03) is the policy file's own scale,
+# 0.02 without one. Set it to refuse a policy of another scale.
 hidden_sizes: [32, 32]  # actor and critics, tanh
 policy_file: ""         # loaded at start when set
 input_timeout: 0.1      # s; an input stamped further from the tick gives zero compensation

@@ -23,7 +23,7 @@
   <arg name="task" default="task1" doc="the goal: config/TASK.yaml (task1: (4, 0); task2: (2.5, 2.5))"/>
   <arg name="cpg_params" default="$(find asc_fish)/config/cpg_global.yaml"/>
   <arg name="sac_params" default="$(find asc_fish)/config/sac.yaml"/>
-  <arg name="k_l" default="" doc="rad, the compensator's action scale: the policy's (its training's summary.json k_l; task 2's shipped 0.1); empty: sac_params' (0.02), and a policy of another scale is refused"/>
+  <arg name="k_l" default="" doc="rad, the compensator's action scale; empty: the policy file's own (its training's summary.json k_l: 0.02 for task 1, 0.1 for task 2); set, a policy of another scale is refused"/>
   <arg name="mux_params" default="$(find asc_fish)/config/servo_mux.yaml"/>
   <arg name="maestro_params" default="$(find asc_fish)/config/maestro.yaml"/>
   <arg name="tracker" default="odom" doc="maestro only: odom (a tracker publishes fish/odom) | pose (tracker_odom from fish/tracker_pose, e.g. the rehearsal tank's) | tf (tracker_odom from the tf frame tracker_frame); docs/tracker.md"/>

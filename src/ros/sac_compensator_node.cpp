@@ -46,6 +46,7 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
     }
   }
   c.algorithm = r.get<std::string>("algorithm", c.algorithm);
+  p.k_l_given = pnh.hasParam("k_l");
   c.action_scale = r.get<double>("k_l", c.action_scale);
   c.hidden_sizes = r.get<std::vector<int>>("hidden_sizes", c.hidden_sizes);
   c.lr = r.get<double>("lr", c.lr);
@@ -109,6 +110,15 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       if (f.obs_dim == observationDim(c.observation)) {
         c.mirror = f.mirror;
         c.prior = f.prior;
+      }
+      // Without ~k_l the policy runs at the scale it was trained at (task 2's shipped 0.1 rad);
+      // the node's bound still holds.
+      if (!params_.k_l_given) {
+        if (!(f.action_scale > 0.0 && f.action_scale <= 0.1)) {
+          throw std::invalid_argument("its action scale " + toText(f.action_scale) +
+                                      " rad is beyond the node's (0, 0.1] rad");
+        }
+        c.action_scale = f.action_scale;
       }
     } catch (const std::exception& e) {
       throw std::invalid_argument("parameter ~policy_file = " + params_.policy_file + " cannot be loaded: " + e.what());
@@ -541,30 +551,35 @@ void SacCompensatorNode::loadPolicyOfItsObservation(const std::string& path) {
   // A policy file names its observation by its obs_dim, and a trainer in process may push one of
   // another observation than this node started with (train.launch task:=task1 trains "track"):
   // acting, the node takes the file's. Learning, it refuses: its buffer holds its own observation.
-  // The same for the file's mirror and prior (CompensatorConfig::mirror, ::prior).
+  // The same for the file's mirror and prior (CompensatorConfig::mirror, ::prior), and for its
+  // action scale when ~k_l was not given.
   const PolicyFileContents f = readPolicyFile(path);
   CompensatorConfig& c = params_.compensator;
-  if (f.obs_dim == c.obs_dim && f.mirror == c.mirror && f.prior == c.prior) {
-    compensator_->load(path);
+  const double scale = params_.k_l_given || !(f.action_scale > 0.0 && f.action_scale <= 0.1) ? c.action_scale : f.action_scale;
+  if (f.obs_dim == c.obs_dim && f.mirror == c.mirror && f.prior == c.prior && scale == c.action_scale) {
+    compensator_->load(path);  // refuses a file of another scale, naming both
     return;
   }
   const std::string observation = observationForDim(f.obs_dim);
   if (learning_) {
     throw std::runtime_error("policy file " + path + " has the " + observation + " observation" +
                              (f.mirror.empty() ? "" : " and a mirror") + (f.prior.empty() ? "" : " and a prior") +
+                             (scale == c.action_scale ? "" : " and k_l " + toText(f.action_scale)) +
                              "; this node learns with " + c.observation + (c.mirror.empty() ? "" : " and a mirror") +
-                             (c.prior.empty() ? "" : " and a prior"));
+                             (c.prior.empty() ? "" : " and a prior") +
+                             (scale == c.action_scale ? "" : " and k_l " + toText(c.action_scale)));
   }
   CompensatorConfig next = c;
   next.observation = observation;
   next.obs_dim = f.obs_dim;
   next.mirror = f.mirror;
   next.prior = f.prior;
+  next.action_scale = scale;
   std::unique_ptr<Compensator> other = makeCompensator(next);
   other->load(path);  // a file that does not fit leaves the node as it was
   compensator_ = std::move(other);
   c = next;
-  ROS_INFO("sac_compensator: the %s observation of %s", observation.c_str(), path.c_str());
+  ROS_INFO("sac_compensator: the %s observation, k_l %.4f rad, of %s", observation.c_str(), scale, path.c_str());
 }
 
 bool SacCompensatorNode::onSavePolicy(asc_fish::FilePath::Request& req, asc_fish::FilePath::Response& res) {

@@ -12,6 +12,8 @@
 #include <ros/package.h>
 #include <ros/ros.h>
 
+#include "asc_fish/core/learning/compensator.h"
+#include "asc_fish/core/learning/compensator_observation.h"
 #include "rostest_support.h"
 
 namespace {
@@ -84,6 +86,41 @@ TEST(SacCompensatorBadParams, OtherParameters) {
   expectRefused("_observation:=pressure", "observation is refused: observation 'pressure' is not heading, course, steer or track");
   expectRefused("_policy_file:=/tmp/asc_fish_missing_policy.bin",
                 "~policy_file = /tmp/asc_fish_missing_policy.bin cannot be loaded");
+}
+
+// Runs the node for `seconds` with SIGINT at the end (a node that keeps running is not refused).
+Outcome runFor(double seconds, const std::string& args) {
+  Outcome r;
+  const std::string cmd = "timeout -s INT " + std::to_string(seconds) + " rosrun asc_fish sac_compensator __name:=" +
+                          nextNodeName() + " " + args + " 2>&1";
+  ++run_count;
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[512];
+  while (p != nullptr && fgets(buf, sizeof(buf), p) != nullptr) r.output += buf;
+  const int status = p != nullptr ? pclose(p) : -1;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+// A task-2 policy (action scale 0.1 rad) runs at its own scale unless ~k_l says otherwise: a user
+// need not know the scale a training used, and a given ~k_l is still a check.
+TEST(SacCompensatorBadParams, WithoutKlAPolicyRunsAtItsOwnScaleAndAGivenKlIsACheck) {
+  asc_fish::CompensatorConfig c;
+  c.observation = "track";
+  c.obs_dim = asc_fish::observationDim(c.observation);
+  c.act_dim = 4;
+  c.action_scale = 0.1;
+  const std::string path = "/tmp/asc_fish_sac_bad_params_k01.bin";
+  asc_fish::makeCompensator(c)->save(path);
+  const Outcome own = runFor(3, "_policy_file:=" + path);
+  EXPECT_EQ(own.output.find("FATAL"), std::string::npos) << own.output;
+  EXPECT_NE(own.output.find("k_l 0.1000"), std::string::npos) << own.output;
+  expectRefused("_policy_file:=" + path + " _k_l:=0.02", "was trained with action scale 0.1; this compensator uses 0.02");
+  // The node's bound holds for a file's scale too.
+  c.action_scale = 0.3;
+  const std::string wide = "/tmp/asc_fish_sac_bad_params_k03.bin";
+  asc_fish::makeCompensator(c)->save(wide);
+  expectRefused("_policy_file:=" + wide, "its action scale 0.3 rad is beyond the node's (0, 0.1] rad");
 }
 
 TEST(SacCompensatorBadParams, GoodParametersKeepItRunning) {

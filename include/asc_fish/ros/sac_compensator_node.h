@@ -51,6 +51,7 @@ class SacCompensatorNode {
   struct Params {
     CompensatorConfig compensator;  // algorithm, k_l (action_scale), sizes, learner settings, seed
     std::string policy_file;        // loaded at start when not empty
+    bool k_l_given = false;         // ~k_l set: a policy_file of another scale is refused; else the file's
     std::string path_dir;           // a path results folder: one policy per segment (not with policy_file)
     double file_wait = 0.0;         // s to wait for policy_file to appear (file_wait.h)
     double input_timeout = 0.1;     // s
