@@ -571,6 +571,8 @@ void TrainerNode::returnToStart(const CpgParams& candidate) {
   for (;;) {
     if (stop_ || !ros::ok()) {
       hold(true);
+      // What was swum was spent: the leg's time and energy stay in the totals a resumed run goes on from.
+      if (origin >= 0) recordReturn(s.time, feed_->legEnergy(), swim_back_->attempts(), "stopped", s.pose);
       feed_->meterLeg(false);
       const std::string why = "stopped during return " + std::to_string(leg) +
                               ": the fish is held at the safe pose; nothing was scored";
@@ -623,7 +625,13 @@ void TrainerNode::returnToStart(const CpgParams& candidate) {
       ROS_ERROR("trainer: return %d: the fish did not reach the start in %d attempts (~swim_back_failures): the "
                 "operator is needed (%s)", leg, swim_back_->failures(), c.note.c_str());
       publishTarget(params_.task.targets.front());
-      feed_->waitForOperator();  // throws when stopped; the episode starts when the operator is ready
+      try {
+        feed_->waitForOperator();  // throws when stopped; the episode starts when the operator is ready
+      } catch (...) {
+        recordReturn(s.time, feed_->legEnergy(), swim_back_->attempts(), "stopped", s.pose);
+        feed_->meterLeg(false);
+        throw;
+      }
       operator_came = true;
       break;
     }
@@ -662,8 +670,9 @@ void TrainerNode::recordReturn(double time_s, double energy_j, int attempts, con
   ++returns_;
   return_time_s_ += time_s;
   return_energy_j_ += energy_j;
-  ROS_INFO("trainer: return %d: %.1f s, %.1f J, %d attempt(s), %s; the episode starts at (%.3f, %.3f, heading %.3f rad)",
-           returns_, time_s, energy_j, attempts, outcome.c_str(), start.x, start.y, std::remainder(start.yaw, 2 * M_PI));
+  ROS_INFO("trainer: return %d: %.1f s, %.1f J, %d attempt(s), %s; %s (%.3f, %.3f, heading %.3f rad)", returns_, time_s,
+           energy_j, attempts, outcome.c_str(), outcome == "stopped" ? "the fish is held at" : "the episode starts at",
+           start.x, start.y, std::remainder(start.yaw, 2 * M_PI));
   const std::filesystem::path dir(params_.results_dir);
   const std::filesystem::path csv = dir / "returns.csv";
   const bool header = !std::filesystem::exists(csv);
