@@ -31,6 +31,8 @@
   <arg name="start_tolerance" default="0.2" doc="m, maestro only: an episode whose tracked start is farther from the task's start is not scored"/>
   <arg name="reset" default="$(eval 'swim_back' if arg('driver') == 'maestro' else 'operator')"
        doc="maestro only: swim_back (the trainer swims the fish back to the start between episodes; the operator only after repeated failures) | operator (the operator puts it back and calls trainer/next_episode); in simulation the simulator resets the fish"/>
+  <arg name="swim_back_gait" default="$(eval find('asc_fish') + '/config/cpg_hand_gait.yaml' if arg('task') == 'task2' else 'best')"
+       doc="reset:=swim_back: the CPG the fish swims back with: best (the best verified gait so far, before it the initial one) or a CPG parameter file; task2: the hand gait, since its trained gaits swim a curve the return cannot hold"/>
   <arg name="tracker" default="odom" doc="maestro only: odom (a tracker publishes fish/odom) | pose (tracker_odom from fish/tracker_pose) | tf (tracker_odom from the tf frame tracker_frame); docs/tracker.md"/>
   <arg name="tracker_frame" default="" doc="tracker:=tf: the tracked frame"/>
   <arg name="tracker_timeout" default="$(eval 0.1 if tracker == 'odom' else 0.25)" doc="s, maestro only: the oldest the tracked pose may be at a tick (tracker_odom's estimate is ~0.1 s behind: its delay plus the tracker's latency)"/>
@@ -88,6 +90,7 @@
     <param name="energy_source" value="$(arg energy_source)"/>
     <param name="start_tolerance" value="$(arg start_tolerance)"/>
     <param name="reset" value="$(eval reset if driver == 'maestro' else 'operator')"/>
+    <param name="swim_back_gait" value="$(arg swim_back_gait)"/>
     <param name="model_path" value="$(arg model)"/>
     <param name="randomisation" value="$(arg randomisation)"/>
     <param name="tracker_timeout" value="$(arg tracker_timeout)"/>

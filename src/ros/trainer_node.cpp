@@ -91,6 +91,14 @@ TrainerNode::Params TrainerNode::readParams(const ros::NodeHandle& pnh) {
   }
   p.swim_back_failures = r.intInRange("swim_back_failures", p.swim_back_failures, 1, 100);
   p.swim_back_timeout = r.inRange("swim_back_timeout", p.swim_back_timeout, 1.0, 3600.0);
+  p.swim_back_gait_path = r.get<std::string>("swim_back_gait", p.swim_back_gait_path);
+  if (p.swim_back_gait_path != "best") {
+    try {
+      p.swim_back_gait = loadCpgParams(p.swim_back_gait_path);
+    } catch (const std::exception& e) {
+      r.reject("swim_back_gait", "= '" + p.swim_back_gait_path + "' (\"best\" or a CPG parameter file): " + e.what());
+    }
+  }
   if (p.real_fish && p.backend != Backend::kGraph) r.reject("real_fish", "= true needs ~backend graph");
 
   // The files: a missing or malformed one stops the node, naming the parameter and the file.
@@ -544,8 +552,11 @@ void TrainerNode::askOperator() {
 }
 
 void TrainerNode::returnToStart(const CpgParams& candidate) {
-  // The controller the training trusts most so far: the best verified one, before any the initial gait.
-  const CpgParams gait = trainer_->bestPhase().empty() ? params_.initial : trainer_->bestParams();
+  // The controller the training trusts most so far: the best verified one, before any the initial
+  // gait; or the one ~swim_back_gait names.
+  const CpgParams gait = params_.swim_back_gait ? *params_.swim_back_gait
+                         : trainer_->bestPhase().empty() ? params_.initial
+                                                         : trainer_->bestParams();
   if (!swim_back_) {
     SwimBackConfig c = SwimBackConfig::forStartTolerance(params_.start_tolerance);
     c.max_failures = params_.swim_back_failures;
@@ -560,8 +571,11 @@ void TrainerNode::returnToStart(const CpgParams& candidate) {
   feed_->meterLeg(true);
   publishStatus("returning");
   const int leg = returns_ + 1;
-  ROS_INFO("trainer: return %d: swimming the fish back to the start (%.2f, %.2f, heading %.2f rad)", leg,
-           params_.task.start.x, params_.task.start.y, params_.task.start.yaw);
+  const std::string with = params_.swim_back_gait ? params_.swim_back_gait_path
+                           : trainer_->bestPhase().empty() ? std::string("the initial gait")
+                                                           : "phase " + trainer_->bestPhase() + "'s gait";
+  ROS_INFO("trainer: return %d: swimming the fish back to the start (%.2f, %.2f, heading %.2f rad) with %s", leg,
+           params_.task.start.x, params_.task.start.y, params_.task.start.yaw, with.c_str());
   swim_back_->begin(0.0);  // its clock: seconds from the leg's first tracked pose
   std::int64_t origin = -1, last = 0;
   bool lost = false, operator_came = false;

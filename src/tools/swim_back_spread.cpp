@@ -30,7 +30,7 @@ namespace {
 const char* kUsage =
     "usage: swim_back_spread --results DIR [--task FILE] [--model PATH] [--tank 'x0 x1 y0 y1'] [--starts N]\n"
     "                        [--wall-margin M] [--start-tolerance M] [--csv FILE] [--notes] [--tracker]\n"
-    "                        [--tracker-seed N]\n"
+    "                        [--tracker-seed N] [--return-gait FILE]\n"
     "Runs DIR's controller (cpg_params.yaml, and policy.bin when summary.json says the final uses it) on\n"
     "the task N times from the exact start, then N times each after the core swim back from where the\n"
     "last episode ended (in one simulator with the tank's walls), once as given and once with the task\n"
@@ -41,7 +41,8 @@ const char* kUsage =
     "--notes names every step of every return (glide, turn, approach). --tracker: the swim back sees the\n"
     "fish as in the rehearsal tank (tank.launch's motion capture: 25 Hz, 3 mm and 0.02 rad of noise, 30 ms\n"
     "latency, 2 % of samples starting a 0.2 s dropout; tracker_odom's estimate), held while it is lost;\n"
-    "--tracker-seed seeds its draws (default 1, one sequence per leg).\n";
+    "--tracker-seed seeds its draws (default 1, one sequence per leg). --return-gait: the CPG parameters\n"
+    "the swim back swims with (the trainer's ~swim_back_gait; default DIR's).\n";
 
 struct Row {
   std::string kind;
@@ -87,11 +88,11 @@ void printSpread(const char* label, const std::vector<Row>& rows) {
 
 int main(int argc, char** argv) {
   std::string results, task_path = std::string(ASC_FISH_SOURCE_DIR) + "/config/task1.yaml", model = defaultModelPath();
-  std::string tank_text = "-1.5 5.5 -2 4", csv;
+  std::string tank_text = "-1.5 5.5 -2 4", csv, return_gait;
   long starts = 20, tracker_seed = 1;
   double margin = 0.2, start_tolerance = 0.2;
   ToolArgs args("swim_back_spread", kUsage);
-  args.texts({{"--results", &results}, {"--task", &task_path}, {"--model", &model}, {"--tank", &tank_text}, {"--csv", &csv}});
+  args.texts({{"--results", &results}, {"--task", &task_path}, {"--model", &model}, {"--tank", &tank_text}, {"--csv", &csv}, {"--return-gait", &return_gait}});
   args.integers({{"--starts", &starts, 1, 1000}, {"--tracker-seed", &tracker_seed, 0, 1000000}});
   args.numbers({{"--wall-margin", &margin, 0.0, 10.0}, {"--start-tolerance", &start_tolerance, 1e-6, 100.0}});
   bool notes = false, tracked = false;
@@ -107,6 +108,7 @@ int main(int argc, char** argv) {
     Controller c;
     c.params = sc.params;
     if (!sc.policy_file.empty()) c.policy = loadPolicyCompensator(sc.policy_file);
+    const CpgParams swim_back_gait = return_gait.empty() ? c.params : loadCpgParams(return_gait);
     FishSimOptions options;
     options.walls = tank;
     FishSim sim(model, options);
@@ -127,7 +129,7 @@ int main(int argc, char** argv) {
       const bool framed = variant > 0;
       std::shared_ptr<const RolloutStart> end = first.end;
       // One controller for the whole run, as the trainer keeps it: what it learns of the fish's coasting carries on.
-      SwimBack controller(SwimBackConfig::forStartTolerance(start_tolerance), c.params, task.start, tank);
+      SwimBack controller(SwimBackConfig::forStartTolerance(start_tolerance), swim_back_gait, task.start, tank);
       for (int i = 0; i < starts; ++i) {
         std::optional<SwimBackTracking> tracking;
         if (tracked) {

@@ -111,6 +111,10 @@ class TrainerBadParams(unittest.TestCase):
         self.assert_refused(["swim_back_failures", "0"], backend="graph", real_fish="true", reset="swim_back",
                             swim_back_failures="0")
 
+    def test_a_missing_swim_back_gait(self):
+        self.assert_refused(["swim_back_gait", "/tmp/asc_fish_no_such_gait.yaml", "best"], backend="graph",
+                            real_fish="true", reset="swim_back", swim_back_gait="/tmp/asc_fish_no_such_gait.yaml")
+
     def test_a_negative_wall_margin(self):
         self.assert_refused(["wall_margin", "-0.1"], backend="graph", tank="-1 2 -1 1", wall_margin="-0.1")
 

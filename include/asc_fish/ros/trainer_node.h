@@ -66,6 +66,11 @@ class TrainerNode : public SerialBackend {
     std::string reset = "operator";
     int swim_back_failures = 8;
     double swim_back_timeout = 150.0;
+    // ~swim_back_gait: "best" (the best verified CPG so far, before it the initial gait) or a CPG
+    // parameter file the return always swims with. A gait trained for a target off the start's
+    // heading (task 2) swims a curve that the swim back's heading law cannot hold.
+    std::string swim_back_gait_path = "best";
+    std::optional<CpgParams> swim_back_gait;
     double tracker_timeout = 0.1;   // s, (0, 10]
     // ~energy_source: measured (/fish/energy, the simulator's integral; default in simulation),
     // efforts (integrated from /fish/joint_states at the tick rate) or power (the servo rail's
