@@ -348,10 +348,12 @@ void SacCompensatorNode::answer(const asc_fish::JointCommand::ConstPtr& msg) {
   const ros::Time tick = msg->header.stamp;
   if (!have_odom_ || !have_joints_ || !have_target_ || !fresh(tick, odom_stamp_) ||
       !fresh(tick, joints_stamp_)) {
+    // The names as resolved (inside a namespace /NS/fish/...), built only when the line is printed.
     ROS_WARN_THROTTLE(2.0, "sac_compensator: %s; compensating with zero",
-                      !have_target_                        ? "no /fish/target yet"
-                      : !have_odom_ || !fresh(tick, odom_stamp_) ? "fish/odom missing or stale"
-                                                                 : "fish/joint_states missing or stale");
+                      (!have_target_ ? "no " + target_sub_.getTopic() + " yet"
+                       : !have_odom_ || !fresh(tick, odom_stamp_) ? odom_sub_.getTopic() + " missing or stale"
+                                                                  : joints_sub_.getTopic() + " missing or stale")
+                          .c_str());
     have_previous_ = false;
     publish(msg->header, zero);
     return;
@@ -403,7 +405,7 @@ bool SacCompensatorNode::learnFromTick(const std_msgs::Header& header, const Eig
     // No trainer's task: the reward of ~v_cap and ~reward_beta, no end of episode of its own.
     if (have_previous_ && known) {
       // The tick's mean power from the simulator's energy integral, as in process; without
-      // /fish/energy (a real fish) the power at this instant from the joint states; with
+      // fish/energy (a real fish) the power at this instant from the joint states; with
       // ~power_meter the rail's.
       const double power = metered ? *metered : have_energy_ && energy_stamp_ == tick ? tick_power_ : servoPower(state_);
       const double reward = courseShapedReward(
@@ -414,7 +416,7 @@ bool SacCompensatorNode::learnFromTick(const std_msgs::Header& header, const Eig
     return false;
   }
   // The trainer's task scores the true state (the policy saw the noisy one), its energy the
-  // simulator's integral when /fish/energy is published (as the trainer's GraphEpisode).
+  // simulator's integral when fish/energy is published (as the trainer's GraphEpisode).
   FishState s = state_;
   const bool measured = meter_ || (have_energy_ && energy_stamp_ == tick);
   if (meter_ && metered && !isEpisodeStart(header)) metered_energy_ += *metered * (tick - previous_tick_).toSec();

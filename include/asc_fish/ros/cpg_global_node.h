@@ -1,9 +1,9 @@
 #pragma once
 // CpgGlobalNode: the global module on the ROS graph. It runs a core HopfCpg and publishes its output
-// on /fish/cpg_command (asc_fish/JointCommand, joint1..joint4), one message per control tick.
+// on fish/cpg_command (asc_fish/JointCommand, joint1..joint4), one message per control tick.
 //
 // Ticks (param ~trigger):
-//   state (default)  every /fish/joint_states message is a tick: the CPG is advanced by the time
+//   state (default)  every fish/joint_states message is a tick: the CPG is advanced by the time
 //                    since the previous state's stamp and the command is published with the state's
 //                    stamp. In lockstep the simulator waits for exactly this command, so the graph
 //                    reproduces core Rollout tick for tick. The first state of an episode (marked
@@ -15,11 +15,11 @@
 //   timer            a ros::Timer at ~control_rate on ROS time (sim time with /use_sim_time); the
 //                    CPG advances by the time between timer events.
 // With ~path_dir (a path results folder, train_path) it runs the CPG parameters of the waypoint in
-// force: when /fish/target becomes segment i's waypoint (the nearest), segment i's parameters are
+// force: when fish/target becomes segment i's waypoint (the nearest), segment i's parameters are
 // set without a restart, so the oscillators converge smoothly to the new gait (no jump for the mux).
 // With ~params_file a family file (docs/formats.md "Family file", train_family) it runs the family:
 // each tick's CPG parameters are the family's blend (BearingFamily::at) for the bearing from the
-// /fish/odom pose of the tick's stamp to /fish/target, set before the CPG steps, as Rollout's
+// fish/odom pose of the tick's stamp to fish/target, set before the CPG steps, as Rollout's
 // cpg_params hook does (trigger state: a joint state is answered once odometry stamped within one
 // period from its stamp is in; the simulator publishes odometry first; a state whose odometry never
 // comes is answered with the last pose when the next state arrives). An episode start restarts the

@@ -3,7 +3,7 @@
 //
 // Sim time stays monotonic over a reset (the new episode's first state is stamped one control period
 // after the last one), so a stamp alone cannot tell the nodes that an episode began. The simulator
-// therefore sets header.frame_id = kEpisodeStartMarker on the first /fish/joint_states of every
+// therefore sets header.frame_id = kEpisodeStartMarker on the first fish/joint_states of every
 // episode (frame_id has no meaning for joint states; every other state has it empty). cpg_global
 // restarts its CPG on it and marks its command of that tick the same way; sac_compensator copies the
 // frame_id of the CPG command onto its compensation (and ends its transition chain); servo_mux with

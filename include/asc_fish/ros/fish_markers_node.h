@@ -1,7 +1,7 @@
 #pragma once
 // fish_markers: RViz markers for the fish and its task. It only translates: each link is drawn in
 // its own tf frame (fish/head, fish/link1..4 from the simulator), so RViz poses it; the target
-// (/fish/target) is a sphere with the reach radius around it, and the nose's path (/fish/odom) a
+// (fish/target) is a sphere with the reach radius around it, and the nose's path (fish/odom) a
 // line strip. One timer publishes the MarkerArray on ~markers.
 #include <geometry_msgs/PointStamped.h>
 #include <nav_msgs/Odometry.h>

@@ -1,8 +1,8 @@
 #pragma once
 // SacCompensatorNode: the local module on the ROS graph. It only translates: the state from
-// /fish/odom and /fish/joint_states, the goal from /fish/target, and the CPG's command of this tick
+// fish/odom and fish/joint_states, the goal from fish/target, and the CPG's command of this tick
 // go through compensatorObservation() into a core Compensator (Sac or Ddpg), whose action is
-// published on /fish/compensation with the tick's stamp. Each /fish/cpg_command is one control
+// published on fish/compensation with the tick's stamp. Each fish/cpg_command is one control
 // tick. An input missing, invalid, or stamped more than ~input_timeout away from the tick gives a
 // zero compensation, never a stale one. With learning on it samples exploring actions, stores
 // (s, a, r, s') with the eq. 7 reward of the next tick and makes ~updates_per_tick gradient steps.
@@ -13,7 +13,7 @@
 // episode-start marker (episode_marker.h) reaches the mux; that marker also ends the transition chain
 // and starts the observation noise that ~set_observation_noise asked for (randomised episodes).
 // With ~path_dir (a path results folder, train_path) it holds one policy per segment and acts with
-// the one of the waypoint in force: the segment whose waypoint is /fish/target (the nearest one); a
+// the one of the waypoint in force: the segment whose waypoint is fish/target (the nearest one); a
 // segment trained as the CPG alone compensates with zero. At a switch the new policy's output fades in
 // from the compensation in force over 0.2 s (core switchFade), as in training.
 #include <functional>
@@ -132,7 +132,7 @@ class SacCompensatorNode {
   FishState state_;
   bool have_odom_ = false, have_joints_ = false, have_target_ = false;
   ros::Time odom_stamp_, joints_stamp_;
-  // /fish/energy, once the simulator has published one: the tick's mean power for the reward.
+  // fish/energy, once the simulator has published one: the tick's mean power for the reward.
   bool have_energy_ = false;
   ros::Time energy_stamp_;
   double tick_power_ = 0.0;
@@ -141,7 +141,7 @@ class SacCompensatorNode {
   std::optional<PowerMeter> meter_;
   ros::Time previous_tick_;
   ros::Subscriber power_sub_;
-  double tick_energy_ = 0.0;  // /fish/energy's energy since the reset, at energy_stamp_
+  double tick_energy_ = 0.0;  // fish/energy's energy since the reset, at energy_stamp_
   double metered_energy_ = 0.0;  // ~power_meter with a trainer's task: the rail's since the episode's start
   asc_fish::JointCommand::ConstPtr pending_;  // a tick waiting for its state (wait_for_state)
   Eigen::Vector2d target_ = Eigen::Vector2d::Zero();

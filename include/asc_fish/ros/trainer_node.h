@@ -3,11 +3,11 @@
 // It only translates: the training itself is the core Trainer, over a core InprocBackend (backend
 // inproc) or over this node as a SerialBackend (backend graph: every episode through the topics),
 // run in a worker thread while the main thread spins ROS. The node publishes their
-// progress on /trainer/status, the task's current target on /fish/target, and turns the live nodes'
+// progress on trainer/status, the task's current target on fish/target, and turns the live nodes'
 // services into what the core needs: cpg_global/set_params, sac_compensator/load_policy,
 // save_policy, set_learning, set_observation_noise, mujoco_fish_sim/reset, pause and set_world
-// (randomised training: each training episode's world, as in process), and the states on /fish/odom +
-// /fish/joint_states (+ /fish/energy) into a core GraphEpisodeFeed, which pairs them into ticks of a
+// (randomised training: each training episode's world, as in process), and the states on fish/odom +
+// fish/joint_states (+ fish/energy) into a core GraphEpisodeFeed, which pairs them into ticks of a
 // GraphEpisode and keeps a real fish's operator protocol (demonstration episodes, and every graph
 // episode).
 // Every parameter is read and checked in readParams() before anything is advertised.
@@ -72,8 +72,8 @@ class TrainerNode : public SerialBackend {
     std::string swim_back_gait_path = "best";
     std::optional<CpgParams> swim_back_gait;
     double tracker_timeout = 0.1;   // s, (0, 10]
-    // ~energy_source: measured (/fish/energy, the simulator's integral; default in simulation),
-    // efforts (integrated from /fish/joint_states at the tick rate) or power (the servo rail's
+    // ~energy_source: measured (fish/energy, the simulator's integral; default in simulation),
+    // efforts (integrated from fish/joint_states at the tick rate) or power (the servo rail's
     // meter on fish/power_meter, sensor_msgs/BatteryState, integrated over each tick; default with
     // real_fish; docs/power_meter.md). ~power_timeout: s, (0, 10], the oldest a meter sample may be
     // at a tick, and the widest gap between samples.
