@@ -25,6 +25,12 @@ namespace {
 
 bool finite(double v) { return std::isfinite(v); }
 
+// The node's own bound on K_l beyond the core's: the paper's range is 0.01-0.03 rad; beyond 0.1 rad
+// the compensation is no longer small next to the CPG and the servos' rate budget (the reason for
+// K_l) is gone. (The core allows more, for the SAC-alone baseline in process.)
+constexpr double kMaxKl = 0.1;
+bool withinNodeBound(double k_l) { return k_l > 0.0 && k_l <= kMaxKl; }
+
 }  // namespace
 
 SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle& pnh) {
@@ -71,10 +77,7 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
   } catch (const ConfigFieldError& e) {
     r.reject(e.field() == "action_scale" ? "k_l" : e.field(), std::string("is refused: ") + e.what());
   }
-  // The node's own rule beyond the core's: the paper's range is 0.01-0.03 rad; beyond 0.1 rad the
-  // compensation is no longer small next to the CPG and the servos' rate budget (the reason for
-  // K_l) is gone. (The core allows more, for the SAC-alone baseline in process.)
-  if (c.action_scale > 0.1) r.reject("k_l", "= " + toText(c.action_scale) + " is invalid: must be in (0, 0.1] rad");
+  if (c.action_scale > kMaxKl) r.reject("k_l", "= " + toText(c.action_scale) + " is invalid: must be in (0, 0.1] rad");
 
   p.policy_file = r.get<std::string>("policy_file", p.policy_file);
   p.path_dir = r.get<std::string>("path_dir", p.path_dir);
@@ -114,7 +117,7 @@ SacCompensatorNode::SacCompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       // Without ~k_l the policy runs at the scale it was trained at (task 2's shipped 0.1 rad);
       // the node's bound still holds.
       if (!params_.k_l_given) {
-        if (!(f.action_scale > 0.0 && f.action_scale <= 0.1)) {
+        if (!withinNodeBound(f.action_scale)) {
           throw std::invalid_argument("its action scale " + toText(f.action_scale) +
                                       " rad is beyond the node's (0, 0.1] rad");
         }
@@ -557,7 +560,7 @@ void SacCompensatorNode::loadPolicyOfItsObservation(const std::string& path) {
   // action scale when ~k_l was not given.
   const PolicyFileContents f = readPolicyFile(path);
   CompensatorConfig& c = params_.compensator;
-  const double scale = params_.k_l_given || !(f.action_scale > 0.0 && f.action_scale <= 0.1) ? c.action_scale : f.action_scale;
+  const double scale = params_.k_l_given || !withinNodeBound(f.action_scale) ? c.action_scale : f.action_scale;
   if (f.obs_dim == c.obs_dim && f.mirror == c.mirror && f.prior == c.prior && scale == c.action_scale) {
     compensator_->load(path);  // refuses a file of another scale, naming both
     return;

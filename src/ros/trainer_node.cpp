@@ -554,9 +554,15 @@ void TrainerNode::askOperator() {
 void TrainerNode::returnToStart(const CpgParams& candidate) {
   // The controller the training trusts most so far: the best verified one, before any the initial
   // gait; or the one ~swim_back_gait names.
-  const CpgParams gait = params_.swim_back_gait ? *params_.swim_back_gait
-                         : trainer_->bestPhase().empty() ? params_.initial
-                                                         : trainer_->bestParams();
+  CpgParams gait = params_.initial;
+  std::string with = "the initial gait";
+  if (params_.swim_back_gait) {
+    gait = *params_.swim_back_gait;
+    with = params_.swim_back_gait_path;
+  } else if (!trainer_->bestPhase().empty()) {
+    gait = trainer_->bestParams();
+    with = "phase " + trainer_->bestPhase() + "'s gait";
+  }
   if (!swim_back_) {
     SwimBackConfig c = SwimBackConfig::forStartTolerance(params_.start_tolerance);
     c.max_failures = params_.swim_back_failures;
@@ -571,9 +577,6 @@ void TrainerNode::returnToStart(const CpgParams& candidate) {
   feed_->meterLeg(true);
   publishStatus("returning");
   const int leg = returns_ + 1;
-  const std::string with = params_.swim_back_gait ? params_.swim_back_gait_path
-                           : trainer_->bestPhase().empty() ? std::string("the initial gait")
-                                                           : "phase " + trainer_->bestPhase() + "'s gait";
   ROS_INFO("trainer: return %d: swimming the fish back to the start (%.2f, %.2f, heading %.2f rad) with %s", leg,
            params_.task.start.x, params_.task.start.y, params_.task.start.yaw, with.c_str());
   swim_back_->begin(0.0);  // its clock: seconds from the leg's first tracked pose
@@ -581,13 +584,18 @@ void TrainerNode::returnToStart(const CpgParams& candidate) {
   bool lost = false, operator_came = false;
   SwimBackCommand c;
   FishState s;
+  // However the leg ends, what was swum was spent: a leg with a tracked pose is recorded, so its time
+  // and energy stay in the totals a resumed run goes on from.
+  const auto endLeg = [&](const std::string& outcome) {
+    const double energy = feed_->legEnergy();
+    feed_->meterLeg(false);
+    if (origin >= 0) recordReturn(s.time, energy, swim_back_->attempts(), outcome, s.pose);
+  };
   ros::Rate rate(50.0);
   for (;;) {
     if (stop_ || !ros::ok()) {
       hold(true);
-      // What was swum was spent: the leg's time and energy stay in the totals a resumed run goes on from.
-      if (origin >= 0) recordReturn(s.time, feed_->legEnergy(), swim_back_->attempts(), "stopped", s.pose);
-      feed_->meterLeg(false);
+      endLeg("stopped");
       const std::string why = "stopped during return " + std::to_string(leg) +
                               ": the fish is held at the safe pose; nothing was scored";
       ROS_INFO("trainer: %s", why.c_str());
@@ -642,8 +650,7 @@ void TrainerNode::returnToStart(const CpgParams& candidate) {
       try {
         feed_->waitForOperator();  // throws when stopped; the episode starts when the operator is ready
       } catch (...) {
-        recordReturn(s.time, feed_->legEnergy(), swim_back_->attempts(), "stopped", s.pose);
-        feed_->meterLeg(false);
+        endLeg("stopped");
         throw;
       }
       operator_came = true;
@@ -651,9 +658,7 @@ void TrainerNode::returnToStart(const CpgParams& candidate) {
     }
     rate.sleep();
   }
-  const double energy = feed_->legEnergy();
-  feed_->meterLeg(false);
-  recordReturn(s.time, energy, swim_back_->attempts(), operator_came ? "operator" : "swim_back", s.pose);
+  endLeg(operator_came ? "operator" : "swim_back");
   setCompensating(compensating);
   setCpgParams(candidate, true);
   publishTarget(params_.task.targets.front());

@@ -29,9 +29,10 @@ int run_count = 0;
 // on the server after the node exits.
 std::string nextNodeName() { return "bad_sac_compensator_" + std::to_string(run_count); }
 
-Outcome runNode(const std::string& args) {
-  // timeout: a node that wrongly accepts the parameters would spin forever.
-  const std::string cmd = "timeout 20 rosrun asc_fish sac_compensator __name:=" + nextNodeName() +
+// `timeout` ends a node that wrongly accepts the parameters (it would spin forever); "-s INT 3"
+// ends one that is meant to keep running.
+Outcome runNode(const std::string& args, const std::string& timeout = "20") {
+  const std::string cmd = "timeout " + timeout + " rosrun asc_fish sac_compensator __name:=" + nextNodeName() +
                           " " + args + " 2>&1";
   ++run_count;
   Outcome o;
@@ -88,20 +89,6 @@ TEST(SacCompensatorBadParams, OtherParameters) {
                 "~policy_file = /tmp/asc_fish_missing_policy.bin cannot be loaded");
 }
 
-// Runs the node for `seconds` with SIGINT at the end (a node that keeps running is not refused).
-Outcome runFor(double seconds, const std::string& args) {
-  Outcome r;
-  const std::string cmd = "timeout -s INT " + std::to_string(seconds) + " rosrun asc_fish sac_compensator __name:=" +
-                          nextNodeName() + " " + args + " 2>&1";
-  ++run_count;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[512];
-  while (p != nullptr && fgets(buf, sizeof(buf), p) != nullptr) r.output += buf;
-  const int status = p != nullptr ? pclose(p) : -1;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
 // A task-2 policy (action scale 0.1 rad) runs at its own scale unless ~k_l says otherwise: a user
 // need not know the scale a training used, and a given ~k_l is still a check.
 TEST(SacCompensatorBadParams, WithoutKlAPolicyRunsAtItsOwnScaleAndAGivenKlIsACheck) {
@@ -112,7 +99,7 @@ TEST(SacCompensatorBadParams, WithoutKlAPolicyRunsAtItsOwnScaleAndAGivenKlIsAChe
   c.action_scale = 0.1;
   const std::string path = "/tmp/asc_fish_sac_bad_params_k01.bin";
   asc_fish::makeCompensator(c)->save(path);
-  const Outcome own = runFor(3, "_policy_file:=" + path);
+  const Outcome own = runNode("_policy_file:=" + path, "-s INT 3");
   EXPECT_EQ(own.output.find("FATAL"), std::string::npos) << own.output;
   EXPECT_NE(own.output.find("k_l 0.1000"), std::string::npos) << own.output;
   expectRefused("_policy_file:=" + path + " _k_l:=0.02", "was trained with action scale 0.1; this compensator uses 0.02");
@@ -125,17 +112,7 @@ TEST(SacCompensatorBadParams, WithoutKlAPolicyRunsAtItsOwnScaleAndAGivenKlIsAChe
 
 TEST(SacCompensatorBadParams, GoodParametersKeepItRunning) {
   // The control case: with valid parameters the node is still up when timeout stops it.
-  const Outcome o = [] {
-    Outcome r;
-    FILE* p = popen("timeout -s INT 3 rosrun asc_fish sac_compensator __name:=good_sac_compensator "
-                    "_k_l:=0.03 2>&1",
-                    "r");
-    char buf[512];
-    while (p != nullptr && fgets(buf, sizeof(buf), p) != nullptr) r.output += buf;
-    const int status = p != nullptr ? pclose(p) : -1;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-  }();
+  const Outcome o = runNode("_k_l:=0.03", "-s INT 3");
   EXPECT_EQ(o.output.find("FATAL"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("k_l 0.0300"), std::string::npos) << o.output;
 }
