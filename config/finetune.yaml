@@ -11,6 +11,10 @@
 # - the one world there is: no randomisation, no verification worlds (a fine-tune learns this fish);
 # - ES from the trained point (es0_search es: no scan), 10 directions a generation and a larger step,
 #   so that 9 generations can move an offset by a few hundredths of a radian;
+# - the exploring noise correlated from tick to tick (exploration_correlation 0.97, about 0.7 s):
+#   drawn fresh every 20 ms it dithers the servos; in process on the joint-zero tank, seeds 1-3, a
+#   learning episode then costs 201 [193, 202] J for task 2 (K_l 0.1) and 23 J for task 1, against
+#   34 [33, 35] and 20 J with it, an ES episode's 20 J; the finals are the same (docs/sac.md).
 # Its baselines with the same 99 episodes: config/experiments/finetune_es.yaml (ES alone) and
 # finetune_sac.yaml (the compensator alone); the ablation: docs/experiments.md.
 base: train_track_prior.yaml
@@ -24,3 +28,5 @@ randomisation: ""
 es:
   population: 10           # mirrored pairs: 5 directions (+ the mean: 11 episodes a generation)
   learning_rate: 0.04
+compensator:
+  exploration_correlation: 0.97

@@ -16,6 +16,7 @@ buffer_capacity: 200000
 update_after: 1000
 initial_alpha: 1.0
 exploration_noise: 0.1  # ddpg only, in units of k_l
+exploration_correlation: 0.0  # [0, 1): the exploring noise's tick-to-tick correlation (0: fresh every tick)
 v_cap: 0.22             # m/s, eq. 7's speed cap v_o (as config/task*.yaml)
 reward_beta: 0.05       # eq. 7's energy weight
 seed: 1

@@ -65,6 +65,7 @@ SacCompensatorNode::Params SacCompensatorNode::readParams(const ros::NodeHandle&
   c.target_entropy = r.get<double>("target_entropy", c.target_entropy);
   if (pnh.hasParam("initial_log_std")) c.initial_log_std = r.get<double>("initial_log_std", 0.0);
   c.exploration_noise = r.get<double>("exploration_noise", c.exploration_noise);
+  c.exploration_correlation = r.get<double>("exploration_correlation", c.exploration_correlation);
   c.course_weight = r.get<double>("course_weight", c.course_weight);
   c.seed = static_cast<std::uint64_t>(r.intInRange("seed", static_cast<int>(c.seed), 0, 2000000000));
   // The core checks its config (CompensatorConfig::validate); the node names the parameter.

@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "asc_fish/core/learning/learner_config.h"
 #include "asc_fish/core/sim/fish_sim.h"
 #include "asc_fish/core/training/training_start.h"
 #include "asc_fish/core/training/checkpoint.h"
@@ -767,7 +768,11 @@ void TrainerNode::loadLearner(const std::string& path) {
   setLearning(false);
   forgetSwitches();
   SetupLearner srv;
-  srv.request.path = path;
+  // As in process, the learner learns with this training's config whatever the file's (a fine-tune's
+  // start was trained with another schedule): the node adopts the file's, so it gets a copy in it.
+  srv.request.path = learnerFileInConfig(
+      path, learnerConfig(params_.config),
+      (std::filesystem::path(params_.results_dir) / "checkpoint" / "graph_loaded_learner.bin").string());
   srv.request.task = taskSpecToYaml(params_.task);
   srv.request.updates_per_tick = params_.config.updates_per_tick;
   call(kSetupLearner, srv, true);

@@ -122,12 +122,13 @@ std::vector<StoredTransition> ActorCriticT<S>::storedTransitions() const {
 template <typename S>
 void ActorCriticT<S>::saveLearner(const std::string& path) const {
   const std::vector<const Adam<S>*> optimisers(optimisers_.begin(), optimisers_.end());
-  saveLearnerFile<S>(path, algorithm_, config_, packValues(), optimisers, buffer_, rng_, steps_seen_, updates_);
+  saveLearnerFile<S>(path, algorithm_, config_, packValues(), optimisers, buffer_, rng_, steps_seen_, updates_,
+                     noise_);
 }
 
 template <typename S>
 void ActorCriticT<S>::loadLearner(const std::string& path) {
-  const LearnerRefs<S> refs{optimisers_, &buffer_, &rng_, &steps_seen_, &updates_};
+  const LearnerRefs<S> refs{optimisers_, &buffer_, &rng_, &steps_seen_, &updates_, &noise_};
   unpackValues(loadLearnerFile(path, config_, packValues().size(), refs));
 }
 

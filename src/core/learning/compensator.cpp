@@ -59,6 +59,8 @@ void CompensatorConfig::validate() const {
             "initial_log_std", toText(*initial_log_std), "in [-5, 2], the range log sigma is clamped to");
     require(algorithm == "sac", "initial_log_std", toText(*initial_log_std), "unset unless algorithm is sac");
   }
+  require(std::isfinite(exploration_correlation) && exploration_correlation >= 0.0 && exploration_correlation < 1.0,
+          "exploration_correlation", toText(exploration_correlation), "in [0, 1)");
   if (!mirror.empty()) {
     require(static_cast<int>(mirror.size()) == obs_dim, "mirror", toText(mirror.size()) + " signs",
             "one sign per observation entry (obs_dim " + toText(obs_dim) + ")");
@@ -267,7 +269,7 @@ void writeLearnerFile(const std::string& path, const BinaryWriter& w) {
 }
 
 BinaryReader openLearnerFile(const std::string& path, const CompensatorConfig& config, std::size_t expected_values,
-                             std::vector<double>& values) {
+                             std::vector<double>& values, std::uint32_t* version_out) {
   BinaryReader r = BinaryReader::fromFile(path, "learner file " + path);
   if (r.bytes(sizeof(kLearnerMagic), "the magic") != std::string(kLearnerMagic, sizeof(kLearnerMagic))) {
     r.fail("is not an asc_fish learner checkpoint (bad magic)");
@@ -279,8 +281,9 @@ BinaryReader openLearnerFile(const std::string& path, const CompensatorConfig& c
   PolicyFileContents c = parsePolicyFile(r.getString("the policy"), path);
   checkPolicyMatches(c, config, expected_values, path);
   // The config is for a reader that adopts it (adoptedLearnerConfig); the sizes are checked above.
-  if (version >= 2) getCompensatorConfig(r);
+  if (version >= 2) getCompensatorConfig(r, version);
   values = std::move(c.values);
+  *version_out = version;
   return r;
 }
 

@@ -22,7 +22,10 @@ template <typename S>
 Eigen::VectorXd DdpgT<S>::policyAction(bool deterministic) {
   Eigen::VectorXd y = actor_.forward(obs_one_, c_act_).col(0).template cast<double>().array().tanh().matrix();
   if (!deterministic) {
-    for (int i = 0; i < act_dim_; ++i) y[i] = std::clamp(y[i] + config_.exploration_noise * rng_.normal(), -1.0, 1.0);
+    Eigen::VectorXd noise(act_dim_);
+    for (int i = 0; i < act_dim_; ++i) noise[i] = rng_.normal();
+    this->correlateNoise(noise);
+    for (int i = 0; i < act_dim_; ++i) y[i] = std::clamp(y[i] + config_.exploration_noise * noise[i], -1.0, 1.0);
   }
   return y;
 }

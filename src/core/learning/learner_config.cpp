@@ -1,5 +1,6 @@
 #include "asc_fish/core/learning/learner_config.h"
 
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -49,7 +50,8 @@ std::vector<std::pair<std::string, std::string>> fields(const CompensatorConfig&
           {"auto_alpha", c.auto_alpha ? "true" : "false"},
           {"target_entropy", num(c.target_entropy)},
           {"initial_log_std", c.initial_log_std ? num(*c.initial_log_std) : "unset"},
-          {"exploration_noise", num(c.exploration_noise)}};
+          {"exploration_noise", num(c.exploration_noise)},
+          {"exploration_correlation", num(c.exploration_correlation)}};
 }
 
 }  // namespace
@@ -76,9 +78,10 @@ void putCompensatorConfig(BinaryWriter& w, const CompensatorConfig& c) {
   w.put(static_cast<std::uint8_t>(c.initial_log_std.has_value()));
   w.put(c.initial_log_std.value_or(0.0));
   w.put(static_cast<std::uint64_t>(c.seed));
+  w.put(c.exploration_correlation);
 }
 
-CompensatorConfig getCompensatorConfig(BinaryReader& r) {
+CompensatorConfig getCompensatorConfig(BinaryReader& r, std::uint32_t version) {
   CompensatorConfig c;
   c.algorithm = r.getString("the config's algorithm");
   c.observation = r.getString("the config's observation");
@@ -102,6 +105,7 @@ CompensatorConfig getCompensatorConfig(BinaryReader& r) {
   const double log_std = r.get<double>("the config's initial_log_std");
   if (has_log_std) c.initial_log_std = log_std;
   c.seed = r.get<std::uint64_t>("the config's seed");
+  if (version >= 3) c.exploration_correlation = r.get<double>("the config's exploration_correlation");
   return c;
 }
 
@@ -112,11 +116,11 @@ std::optional<CompensatorConfig> readLearnerConfig(const std::string& path) {
   }
   const auto version = r.get<std::uint32_t>("the version");
   if (version == 1) return std::nullopt;
-  if (version != kLearnerFileVersion) {
+  if (version > kLearnerFileVersion) {
     r.fail("has format version " + toText(version) + "; this build reads versions 1 to " + toText(kLearnerFileVersion));
   }
   r.getString("the policy");
-  return getCompensatorConfig(r);
+  return getCompensatorConfig(r, version);
 }
 
 std::string compensatorConfigDifference(const CompensatorConfig& a, const CompensatorConfig& b) {
@@ -146,6 +150,15 @@ CompensatorConfig adoptedLearnerConfig(const CompensatorConfig& own, const std::
                              "): switch learning off to take the file's");
   }
   return *file;
+}
+
+std::string learnerFileInConfig(const std::string& path, const CompensatorConfig& own, const std::string& to) {
+  const std::optional<CompensatorConfig> file = readLearnerConfig(path);
+  if (file && compensatorConfigDifference(*file, own).empty()) return path;
+  const std::unique_ptr<Compensator> learner = makeCompensator(own);
+  learner->loadLearner(path);
+  learner->saveLearner(to);
+  return to;
 }
 
 }  // namespace asc_fish

@@ -110,6 +110,7 @@ Eigen::VectorXd SacT<S>::policyAction(bool deterministic) {
     eps_one_.setZero();
   } else {
     rng_.fillNormal(eps_one_);
+    this->correlateNoise(eps_one_);
   }
   policyForward(obs_one_, eps_one_, work_act_);
   return work_act_.y.col(0).template cast<double>();

@@ -45,7 +45,7 @@ void refuseUnknownTrainKeys(const YAML::Node& node, const std::string& origin) {
   if (const YAML::Node k = node["compensator"]; k && k.IsMap())
     refuseUnknownKeys<std::invalid_argument>(k, {"algorithm", "k_l", "hidden", "lr", "batch_size", "gamma", "tau", "update_after",
                       "random_steps", "initial_alpha", "auto_alpha", "target_entropy", "initial_log_std", "exploration_noise",
-                      "buffer_capacity", "observation", "course_weight", "mirror", "course_prior", "prior_weight"},
+                      "exploration_correlation", "buffer_capacity", "observation", "course_weight", "mirror", "course_prior", "prior_weight"},
                   origin + ": compensator");
 }
 
@@ -132,6 +132,7 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
       c.compensator.initial_log_std = v;
     }
     read(k, "exploration_noise", &c.compensator.exploration_noise, where);
+    read(k, "exploration_correlation", &c.compensator.exploration_correlation, where);
     read(k, "buffer_capacity", &c.compensator.buffer_capacity, where);
     read(k, "observation", &c.compensator.observation, where);
     read(k, "course_weight", &c.compensator.course_weight, where);
@@ -232,6 +233,7 @@ YAML::Node trainConfigToYaml(const TrainConfig& c) {
   if (!k.mirror.empty()) comp["mirror"] = k.mirror;
   if (!k.prior.empty()) comp["prior"] = k.prior;
   if (k.prior_weight != 0.0) comp["prior_weight"] = k.prior_weight;
+  if (k.exploration_correlation != 0.0) comp["exploration_correlation"] = k.exploration_correlation;
   comp["exploration_noise"] = k.exploration_noise;
   comp["seed"] = k.seed;
   n["compensator"] = comp;

@@ -201,8 +201,9 @@ TEST_P(PolicyFileTest, LearnerFileRefusesOtherFilesTruncationAndCorruption) {
     writeBytes(bad, bytes.substr(0, cut));
     expectLearnerRefused(*c, "truncated");
   }
-  // In the networks, in the state after them (the random stream near the end), in the counters.
-  for (std::size_t at : {bytes.size() / 2, bytes.size() - 3000, bytes.size() - 12}) {
+  // In the networks, in the state after them (the random stream near the end), in the update
+  // counter (before the exploring noise's empty array and the checksum, 8 bytes each).
+  for (std::size_t at : {bytes.size() / 2, bytes.size() - 3000, bytes.size() - 20}) {
     std::string flipped = bytes;
     flipped[at] ^= 0x10;
     writeBytes(bad, flipped);

@@ -6,6 +6,7 @@
 // supplies its policy's tanh-space action and, in its constructor, the networks, extra values and
 // optimisers its files hold (setFileContents).
 #include <Eigen/Core>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,23 @@ class ActorCriticT : public Compensator {
   static void criticGradient(Mlp<S>& critic, typename Mlp<S>::Cache& cache, const Matrix& q, const RowVector& target,
                              S inv_n, Matrix& d_q, Vector* grad);
 
+  // Makes xi, fresh standard normal draws (one per action entry, drawn from rng_ by the caller),
+  // the exploring noise: xi itself when exploration_correlation is 0, else rho * the last noise +
+  // sqrt(1 - rho^2) * xi (the first: xi), so that every entry stays a standard normal.
+  template <typename Derived>
+  void correlateNoise(Eigen::MatrixBase<Derived>& xi) {
+    const double rho = config_.exploration_correlation;
+    if (rho == 0.0) return;
+    const double fresh = std::sqrt(1.0 - rho * rho);
+    const bool first = noise_.empty();
+    noise_.resize(static_cast<std::size_t>(xi.size()));
+    for (Eigen::Index i = 0; i < xi.size(); ++i) {
+      double& n = noise_[static_cast<std::size_t>(i)];
+      n = first ? static_cast<double>(xi(i)) : rho * n + fresh * static_cast<double>(xi(i));
+      xi(i) = static_cast<typename Derived::Scalar>(n);
+    }
+  }
+
   CompensatorConfig config_;
   int obs_dim_ = 0, act_dim_ = 0;
   ReplayBuffer<S> buffer_;
@@ -72,6 +90,7 @@ class ActorCriticT : public Compensator {
   long steps_seen_ = 0;
   long updates_ = 0;
   Matrix obs_one_;
+  std::vector<double> noise_;  // the exploring noise's last value (correlateNoise; the learner file keeps it)
 
  private:
   std::vector<double> packValues() const;

@@ -60,6 +60,12 @@ struct CompensatorConfig {
   // exploring action that spans +-K_l every 20 ms dithers the servos at 50 Hz, and the learning
   // episodes cost 40-80 times the gait's energy (docs/robustness.md, task 2).
   std::optional<double> initial_log_std;
+  // The exploring noise's correlation from one action to the next (an AR(1) coefficient rho per
+  // 20 ms tick: rho * the last noise + sqrt(1 - rho^2) * a fresh draw, the same spread). 0: a fresh
+  // draw every tick (the standard SAC and DDPG). Why: noise drawn anew at 50 Hz dithers the servos,
+  // and at K_l = 0.1 task 2's learning episodes cost some ten times an ES episode's energy (servo
+  // chatter on a real fish); correlated noise explores as far at a fraction of it (docs/sac.md).
+  double exploration_correlation = 0.0;
   // The fish's left-right mirror as the signs of the observation's entries under it (empty: off;
   // mirrorSigns() in compensator_observation.h gives them for the fish's observations). Set, the SAC
   // actor is odd under it: mean(diag(mirror) o) = -mean(o), the same spread; so the policy's mean is
@@ -194,16 +200,18 @@ std::vector<double> loadPolicyValues(const std::string& path, const CompensatorC
 
 // ---------------------------------------------------------------- learner checkpoint
 // "ASCFLRN\0", uint32 version, the policy file's bytes (uint64 length + bytes), (version >= 2: the
-// whole CompensatorConfig, learner_config.h), then the algorithm's learning state in its own order,
-// uint64 FNV-1a hash of everything before it.
-constexpr std::uint32_t kLearnerFileVersion = 2;  // 2 adds the config
+// whole CompensatorConfig, learner_config.h), then the algorithm's learning state in its own order
+// (learner_file.h; version >= 3 ends it with the exploring noise's state), uint64 FNV-1a hash of
+// everything before it.
+constexpr std::uint32_t kLearnerFileVersion = 3;  // 2 adds the config, 3 the exploring noise (correlation, state)
 
 // What Sac and Ddpg share: a writer holding the header and the policy, to which the algorithm
-// appends its learning state; and a reader past the policy (checked against config, values out).
+// appends its learning state; and a reader past the policy (checked against config, values and the
+// file's version out).
 BinaryWriter beginLearnerFile(const std::string& algorithm, const CompensatorConfig& config,
                               std::vector<double> values);
 void writeLearnerFile(const std::string& path, const BinaryWriter& w);
 BinaryReader openLearnerFile(const std::string& path, const CompensatorConfig& config, std::size_t expected_values,
-                             std::vector<double>& values);
+                             std::vector<double>& values, std::uint32_t* version);
 
 }  // namespace asc_fish

@@ -3,6 +3,7 @@
 // the policy), so whoever loads the file can learn exactly as its writer would: the trainer builds
 // the learner in the core and the sac_compensator node takes the file's observation, mirror, prior,
 // sizes and hyper-parameters instead of its own parameters (docs/sac.md, "setup_learner").
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,8 +15,9 @@ namespace asc_fish {
 
 // Every field of `c`, in a fixed order (the learner file's config block).
 void putCompensatorConfig(BinaryWriter& w, const CompensatorConfig& c);
-// Reads what putCompensatorConfig wrote; throws std::runtime_error (naming the file) when truncated.
-CompensatorConfig getCompensatorConfig(BinaryReader& r);
+// Reads what putCompensatorConfig wrote in a learner file of `version` (2: no exploration_correlation,
+// read as 0); throws std::runtime_error (naming the file) when truncated.
+CompensatorConfig getCompensatorConfig(BinaryReader& r, std::uint32_t version);
 
 // The config a learner file holds; std::nullopt for a version 1 file (written before it held one).
 // Throws std::runtime_error naming the file when it is not a learner file or is corrupted.
@@ -34,5 +36,13 @@ std::string describeCompensatorConfig(const CompensatorConfig& c);
 // (returned). A version 1 file (no config) is taken as the learner's own.
 CompensatorConfig adoptedLearnerConfig(const CompensatorConfig& own, const std::optional<CompensatorConfig>& file,
                                        bool learning, const std::string& path);
+
+// The learner file to hand to a node that adopts a file's config (sac_compensator's setup_learner)
+// so that it learns as a learner of config `own` that loads `path` would in process (which keeps
+// its own config and takes the file's learning state): `path` itself when its config is `own`'s,
+// else `to`, written with `path`'s learning state and `own`'s config (a fine-tune's start, trained
+// with another schedule). Throws std::runtime_error naming the file that does not fit or cannot
+// be written.
+std::string learnerFileInConfig(const std::string& path, const CompensatorConfig& own, const std::string& to);
 
 }  // namespace asc_fish

@@ -22,18 +22,21 @@ struct LearnerRefs {
   Rng* rng;
   long* steps_seen;
   long* updates;
+  std::vector<double>* noise;  // the exploring noise's last value (empty: none drawn yet)
 };
 
 template <typename S>
 void saveLearnerFile(const std::string& path, const std::string& algorithm, const CompensatorConfig& config,
                      std::vector<double> values, const std::vector<const Adam<S>*>& optimisers,
-                     const ReplayBuffer<S>& buffer, const Rng& rng, long steps_seen, long updates) {
+                     const ReplayBuffer<S>& buffer, const Rng& rng, long steps_seen, long updates,
+                     const std::vector<double>& noise) {
   BinaryWriter w = beginLearnerFile(algorithm, config, std::move(values));
   for (const Adam<S>* opt : optimisers) opt->save(w);
   buffer.save(w);
   w.putString(rng.state());
   w.put(static_cast<std::int64_t>(steps_seen));
   w.put(static_cast<std::int64_t>(updates));
+  w.putArray(noise.data(), noise.size());
   writeLearnerFile(path, w);
 }
 
@@ -43,7 +46,8 @@ template <typename S>
 std::vector<double> loadLearnerFile(const std::string& path, const CompensatorConfig& config,
                                     std::size_t expected_values, const LearnerRefs<S>& l) {
   std::vector<double> values;
-  BinaryReader r = openLearnerFile(path, config, expected_values, values);
+  std::uint32_t version = 0;
+  BinaryReader r = openLearnerFile(path, config, expected_values, values, &version);
   for (double v : values) {
     if (!std::isfinite(v)) r.fail("holds non-finite parameters");
   }
@@ -58,12 +62,15 @@ std::vector<double> loadLearnerFile(const std::string& path, const CompensatorCo
   if (!rng.setState(r.getString("the random stream"))) r.fail("is corrupted (random stream)");
   const auto steps_seen = r.get<std::int64_t>("the step count");
   const auto updates = r.get<std::int64_t>("the update count");
+  const std::vector<double> noise = version >= 3 ? r.getArray<double>("the exploring noise") : std::vector<double>();
+  if (!noise.empty() && static_cast<int>(noise.size()) != config.act_dim) r.fail("is corrupted (exploring noise)");
   r.verifyChecksum();
   for (std::size_t i = 0; i < optimisers.size(); ++i) *l.optimisers[i] = std::move(optimisers[i]);
   *l.buffer = std::move(buffer);
   *l.rng = rng;
   *l.steps_seen = static_cast<long>(steps_seen);
   *l.updates = static_cast<long>(updates);
+  *l.noise = noise;
   return values;
 }
 

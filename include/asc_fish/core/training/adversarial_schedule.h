@@ -67,7 +67,8 @@ struct TrainConfig {
 // YAML keys: rounds, es0_generations, es0_search, es_generations, compensator_episodes, updates_per_tick, seed,
 // threads, randomisation, verify_worlds, compensator_collectors, es: {population, sigma, learning_rate, weight_decay, sigma_decay, mirrored, rank_shaping},
 // compensator: {algorithm, k_l, hidden, lr, batch_size, gamma, tau, update_after, random_steps,
-// initial_alpha, auto_alpha, target_entropy, initial_log_std, exploration_noise, buffer_capacity, observation,
+// initial_alpha, auto_alpha, target_entropy, initial_log_std, exploration_noise, exploration_correlation,
+// buffer_capacity, observation,
 // course_weight, mirror (true: the actor is odd under the fish's mirror, CompensatorConfig::mirror),
 // course_prior (G, rad per rad: the actor's mean starts as the course law -G * course error,
 // CompensatorConfig::prior via coursePrior(); 0: off), prior_weight (CompensatorConfig::prior_weight)}.
