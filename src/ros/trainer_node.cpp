@@ -773,6 +773,11 @@ void TrainerNode::loadLearner(const std::string& path) {
   srv.request.path = learnerFileInConfig(
       path, learnerConfig(params_.config),
       (std::filesystem::path(params_.results_dir) / "checkpoint" / "graph_loaded_learner.bin").string());
+  if (srv.request.path != path) {
+    ROS_INFO("trainer: the learner of %s, made with another config, goes to sac_compensator as %s in this "
+             "training's (%s)", path.c_str(), srv.request.path.c_str(),
+             describeCompensatorConfig(learnerConfig(params_.config)).c_str());
+  }
   srv.request.task = taskSpecToYaml(params_.task);
   srv.request.updates_per_tick = params_.config.updates_per_tick;
   call(kSetupLearner, srv, true);

@@ -135,7 +135,8 @@ std::string describeCompensatorConfig(const CompensatorConfig& c) {
   std::ostringstream o;
   o << c.algorithm << ", " << c.observation << " observation" << (c.mirror.empty() ? "" : ", mirror")
     << (c.prior.empty() ? "" : ", prior (weight " + toText(c.prior_weight) + ")") << ", k_l " << toText(c.action_scale)
-    << ", lr " << toText(c.lr) << ", hidden " << toText(c.hidden_sizes);
+    << ", lr " << toText(c.lr) << ", hidden " << toText(c.hidden_sizes)
+    << (c.exploration_correlation == 0.0 ? "" : ", exploring noise correlated " + toText(c.exploration_correlation));
   return o.str();
 }
 

@@ -27,7 +27,8 @@ std::optional<CompensatorConfig> readLearnerConfig(const std::string& path);
 // not compared: a loaded learner goes on with the file's random stream whatever its seed was.
 std::string compensatorConfigDifference(const CompensatorConfig& a, const CompensatorConfig& b);
 
-// A one-line description for messages: algorithm, observation, mirror, prior, K_l, lr, sizes.
+// A one-line description for messages: algorithm, observation, mirror, prior, K_l, lr, sizes and
+// (when not 0) the exploring noise's correlation.
 std::string describeCompensatorConfig(const CompensatorConfig& c);
 
 // What a learner (config `own`, learning or not) does with a learner file of config `file`: learning,
