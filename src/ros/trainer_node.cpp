@@ -47,6 +47,8 @@ const char* kSetLearning = "sac_compensator/set_learning";
 const char* kSetActive = "sac_compensator/set_active";
 const char* kSaveLearner = "sac_compensator/save_learner";
 const char* kSetupLearner = "sac_compensator/setup_learner";
+constexpr int kServiceAttempts = 3;
+constexpr double kServiceRetryWait = 0.5;  // s of wall time
 
 }  // namespace
 
@@ -408,12 +410,19 @@ bool TrainerNode::call(const std::string& name, Srv& srv, bool required) {
                                " s (~service_wait): is the graph running?");
     }
   }
-  if (!ros::service::call(name, srv)) {
-    if (required) throw std::runtime_error("call to " + name + " failed");
-    ROS_WARN_THROTTLE(60.0, "trainer: call to %s failed", name.c_str());
-    return false;
+  // A call whose connection fails under load (the node is up: its handlers always answer) is tried
+  // again: every service the trainer calls leaves the same state when it is served twice.
+  for (int attempt = 1; attempt <= kServiceAttempts; ++attempt) {
+    if (ros::service::call(name, srv)) return true;
+    if (attempt == kServiceAttempts || !ros::ok()) break;
+    ROS_WARN("trainer: call to %s failed (attempt %d of %d): trying again in %.1f s", name.c_str(), attempt,
+             kServiceAttempts, kServiceRetryWait);
+    ros::WallDuration(kServiceRetryWait).sleep();
   }
-  return true;
+  const std::string why = "call to " + name + " failed (" + std::to_string(kServiceAttempts) + " attempts)";
+  if (required) throw std::runtime_error(why);
+  ROS_WARN_THROTTLE(60.0, "trainer: %s", why.c_str());
+  return false;
 }
 
 void TrainerNode::setCpgParams(const CpgParams& params, bool required) {

@@ -122,6 +122,30 @@ class SimToRealQuick(unittest.TestCase):
         finally:
             shutil.rmtree(d, ignore_errors=True)
 
+    def test_a_fine_tune_that_fails_fails_stage_d_naming_its_log(self):
+        # A trainer that dies (here it refuses stage c's controller, a CPG file that is not one)
+        # leaves roslaunch ending with 0; the stage must fail, not deploy a training that is not there.
+        d = tempfile.mkdtemp(prefix="sim_to_real_dfail_")
+        try:
+            c = os.path.join(d, "c_fitted")
+            os.makedirs(c)
+            with open(os.path.join(c, "summary.json"), "w") as f:
+                f.write("{}")
+            with open(os.path.join(c, "cpg_params.yaml"), "w") as f:
+                f.write("not: [a, cpg\n")
+            rc, out = run(MODEL, d, "--quick", "--skip", "a,b,c,e", "--time-scale", "4", timeout=300)
+            self.assertEqual(rc, 1, out)
+            self.assertNotIn("Traceback", out)
+            with open(os.path.join(d, "results.json")) as f:
+                rows = {r["stage"]: r for r in json.load(f)["stages"]}
+            self.assertEqual(rows["d"]["status"], "failed")
+            self.assertIn("ended without its results", rows["d"]["message"])
+            self.assertIn("finetune_lab.log", rows["d"]["message"])
+            self.assertIn("c_fitted", rows["d"]["message"])  # the trainer's own refusal, from its log
+            self.assertFalse(os.path.isdir(os.path.join(d, "d_finetune", "deploy")))
+        finally:
+            shutil.rmtree(d, ignore_errors=True)
+
     def test_bad_arguments_are_refused_before_anything_runs(self):
         d = tempfile.mkdtemp(prefix="sim_to_real_bad_")
         try:
