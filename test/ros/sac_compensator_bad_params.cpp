@@ -84,6 +84,8 @@ TEST(SacCompensatorBadParams, OtherParameters) {
   expectRefused("_k_l:=fast", "k_l has the wrong type");
   expectRefused("_initial_log_std:=-9.0", "initial_log_std is refused: compensator config: initial_log_std = -9 is invalid");
   expectRefused("_algorithm:=ddpg _initial_log_std:=-2.0", "initial_log_std is refused");
+  expectRefused("_exploration_correlation:=1.0",
+                "exploration_correlation is refused: compensator config: exploration_correlation = 1 is invalid (in [0, 1))");
   expectRefused("_observation:=pressure", "observation is refused: observation 'pressure' is not heading, course, steer or track");
   expectRefused("_policy_file:=/tmp/asc_fish_missing_policy.bin",
                 "~policy_file = /tmp/asc_fish_missing_policy.bin cannot be loaded");
