@@ -9,6 +9,10 @@
 # train_track_k01_prior.yaml (config/experiments/finetune_k01.yaml).
 # What differs from the full training:
 # - the one world there is: no randomisation, no verification worlds (a fine-tune learns this fish);
+# - on a fish, each phase verified over 3 episodes (verify_repeats), the best the one that reached
+#   the target in most: one tank episode cannot say it for task 2's 2.5 cm target (the same
+#   controller's episodes fall on both sides of it); in process, where the episode is the same every
+#   time, one runs. 4 verifications x 3 tank episodes beside the 99 training ones;
 # - ES from the trained point (es0_search es: no scan), 10 directions a generation and a larger step,
 #   so that 9 generations can move an offset by a few hundredths of a radian;
 # - the exploring noise correlated from tick to tick (exploration_correlation 0.97, about 0.7 s):
@@ -24,6 +28,7 @@ es0_search: es
 es_generations: 3          # 3 x 11 = 33 episodes
 compensator_episodes: 33
 verify_worlds: 0
+verify_repeats: 3          # on the fish: each phase's controller verified over 3 tank episodes (1 in process)
 randomisation: ""
 es:
   population: 10           # mirrored pairs: 5 directions (+ the mean: 11 episodes a generation)

@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """bin/run_sim_to_real --quick on models/tank/kp_minus20.xml, stage d left out (--skip d): every
 other stage writes its folder (the trainings' summary.json, the tank's bags, the fitted model, each
-deploy's metrics) and its row of the table (results.json, results.md), each tank row scored with
-the rail meter's energy; run again on the same folder, every finished stage is read back, not run;
+deploy's metrics) and its row of the table (results.json, results.md), each tank row two deploys
+(--deploy-episodes 2) scored with the rail meter's energy; run again on the same folder, every finished stage is read back, not run;
 a missing tank model and an unknown stage are refused before anything runs. The numbers of a
 smoke-test training are not checked: they are not a controller to judge."""
 import json
@@ -31,7 +31,7 @@ class SimToRealQuick(unittest.TestCase):
     def setUpClass(cls):
         cls.dir = tempfile.mkdtemp(prefix="sim_to_real_quick_")
         t0 = time.time()
-        cls.rc, cls.out = run(MODEL, cls.dir, "--quick", "--skip", "d", "--time-scale", "4")
+        cls.rc, cls.out = run(MODEL, cls.dir, "--quick", "--skip", "d", "--time-scale", "4", "--deploy-episodes", "2")
         print("run_sim_to_real --quick: %.0f s wall-clock" % (time.time() - t0))
         cls.results = None
         path = os.path.join(cls.dir, "results.json")
@@ -67,9 +67,11 @@ class SimToRealQuick(unittest.TestCase):
         for folder in ("a_nominal", "c_fitted", "e_oracle"):  # the trainings
             for f in ("summary.json", "cpg_params.yaml", "policy.bin"):
                 self.assertTrue(os.path.isfile(os.path.join(d, folder, f)), (folder, f))
-        for folder in ("b_zero_shot", "c_fitted", "e_oracle"):  # the deploys in the tank
-            for f in ("deploy.bag", "metrics.json"):
-                self.assertTrue(os.path.isfile(os.path.join(d, folder, "deploy", f)), (folder, f))
+        for folder in ("b_zero_shot", "c_fitted", "e_oracle"):  # two deploys each in the tank
+            for deploy in ("deploy", "deploy_2"):
+                for f in ("deploy.bag", "metrics.json"):
+                    self.assertTrue(os.path.isfile(os.path.join(d, folder, deploy, f)), (folder, deploy, f))
+            self.assertFalse(os.path.isdir(os.path.join(d, folder, "deploy_3")))
         for f in ("bags/hand.bag", "bags/controller.bag", "fitted.xml"):
             self.assertTrue(os.path.isfile(os.path.join(d, "c_fitted", f)), f)
         self.assertFalse(os.path.isdir(os.path.join(d, "d_finetune")))  # skipped: nothing written
@@ -84,9 +86,16 @@ class SimToRealQuick(unittest.TestCase):
             # The fish swam: the meter saw energy, and the episode has a duration.
             self.assertGreater(m["energy_j"], 0.0)
             self.assertGreater(m["duration_s"], 1.0)
+            # The row is its two deploys: most of them reached, the mean J/m.
+            self.assertEqual(rows[st]["deploy_episodes"], 2)
+            each = rows[st]["energy_per_m_each"]
+            self.assertEqual(len(each), 2)
+            self.assertAlmostEqual(each[0], m["energy_per_m"])
+            self.assertAlmostEqual(rows[st]["energy_per_m"], (each[0] + each[1]) / 2)
+            self.assertEqual(rows[st]["success"], rows[st]["deploy_successes"] == 2)
         self.assertEqual(rows["a"]["tank_episodes"], 0)
-        self.assertEqual(rows["b"]["tank_episodes"], 1)
-        self.assertEqual(rows["c"]["tank_episodes"], 3)
+        self.assertEqual(rows["b"]["tank_episodes"], 2)
+        self.assertEqual(rows["c"]["tank_episodes"], 4)  # two bags, two deploys
         self.assertGreater(rows["a"]["sim_episodes"], 0)
 
     def test_a_second_run_reads_the_finished_stages_back(self):
@@ -155,6 +164,9 @@ class SimToRealQuick(unittest.TestCase):
             rc, out = run(MODEL, d, "--skip", "z", timeout=60)
             self.assertEqual(rc, 2, out)
             self.assertIn("--skip: no stage z", out)
+            rc, out = run(MODEL, d, "--deploy-episodes", "0", timeout=60)
+            self.assertEqual(rc, 2, out)
+            self.assertIn("--deploy-episodes 0 must be in [1, 20]", out)
             self.assertEqual(os.listdir(d), [])
         finally:
             shutil.rmtree(d, ignore_errors=True)

@@ -35,7 +35,7 @@ void read(const YAML::Node& node, const char* key, T* out, const std::string& wh
 // one is refused naming the file that holds it (each file of a base chain is checked on its own).
 void refuseUnknownTrainKeys(const YAML::Node& node, const std::string& origin) {
   if (!node.IsMap()) return;
-  refuseUnknownKeys<std::invalid_argument>(node, {"mode", "rounds", "es0_generations", "es0_search", "es_generations", "compensator_episodes", "updates_per_tick", "randomisation", "verify_worlds",
+  refuseUnknownKeys<std::invalid_argument>(node, {"mode", "rounds", "es0_generations", "es0_search", "es_generations", "compensator_episodes", "updates_per_tick", "randomisation", "verify_worlds", "verify_repeats",
                        "compensator_collectors", "seed", "threads", "es", "compensator"},
                 origin);
   if (const YAML::Node es = node["es"]; es && es.IsMap())
@@ -55,6 +55,7 @@ void TrainConfig::validate() const {
   if (mode != "asc" && mode != "compensator_only") fail("mode", mode, "must be 'asc' or 'compensator_only'");
   if (rounds < 0 || rounds > 50) fail("rounds", rounds, "must be in [0, 50]");
   if (verify_worlds < 0 || verify_worlds > 64) fail("verify_worlds", verify_worlds, "must be in [0, 64]");
+  if (verify_repeats < 1 || verify_repeats > 16) fail("verify_repeats", verify_repeats, "must be in [1, 16]");
   if (compensator_collectors < 1 || compensator_collectors > 256)
     fail("compensator_collectors", compensator_collectors, "must be in [1, 256]");
   if (es0_generations < 1 || es0_generations > 10000) fail("es0_generations", es0_generations, "must be in [1, 10000]");
@@ -90,6 +91,7 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   read(node, "es0_search", &c.es0_search, origin);
   read(node, "randomisation", &c.randomisation, origin);
   read(node, "verify_worlds", &c.verify_worlds, origin);
+  read(node, "verify_repeats", &c.verify_repeats, origin);
   read(node, "compensator_collectors", &c.compensator_collectors, origin);
   if (!c.randomisation.empty() && c.randomisation.front() != '/') {
     const std::string::size_type slash = origin.find_last_of('/');
@@ -192,6 +194,7 @@ YAML::Node trainConfigToYaml(const TrainConfig& c) {
   n["randomisation"] = c.randomisation;
   // Only when set: the fingerprints of earlier runs (without it) stay as they were.
   if (c.verify_worlds != 0) n["verify_worlds"] = c.verify_worlds;
+  if (c.verify_repeats != 1) n["verify_repeats"] = c.verify_repeats;
   if (c.compensator_collectors != 1) n["compensator_collectors"] = c.compensator_collectors;
   YAML::Node es;
   es["population"] = c.es.population;

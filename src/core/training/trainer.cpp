@@ -218,15 +218,33 @@ bool Trainer::runCompensatorPhase(const Phase& phase, const TrainerProgressFn& p
 }
 
 bool betterVerdict(const VerificationVerdict& a, const VerificationVerdict& b) {
-  if (a.nominal_success != b.nominal_success) return a.nominal_success;
-  return a.successes != b.successes ? a.successes > b.successes : a.mean_score > b.mean_score;
+  // a's rate against b's without division: x_a / n_a vs x_b / n_b.
+  const auto cmp = [](int xa, int na, int xb, int nb) { return static_cast<long>(xa) * nb - static_cast<long>(xb) * na; };
+  if (const long c = cmp(a.nominal_successes, a.nominal_episodes, b.nominal_successes, b.nominal_episodes)) return c > 0;
+  if (const long c = cmp(a.successes, a.episodes, b.successes, b.episodes)) return c > 0;
+  return a.mean_score > b.mean_score;
 }
 
 void Trainer::verify(const std::string& phase_name) {
   // The task's own verdict on the deterministic episode (compensator on its mean action): reached
   // the target first, then the score ES maximises. Task 2's 2.5 cm target can be missed by a
   // controller whose score is a hair higher (measured: es0 reached it, a later round scored more).
-  const EpisodeMetrics m = backend_.evaluate(params_, compensator_trained_, nullptr);
+  // On a fish one episode cannot say it: the same controller's tank episodes have fallen on both
+  // sides of that target (docs/sim_to_real.md), so there it runs verify_repeats times.
+  const int repeats = backend_.deterministicEvaluation() ? 1 : config_.verify_repeats;
+  std::vector<EpisodeMetrics> runs;
+  VerificationVerdict v{repeats, 0, repeats, 0, 0.0};
+  for (int r = 0; r < repeats; ++r) {
+    runs.push_back(backend_.evaluate(params_, compensator_trained_, nullptr));
+    v.nominal_successes += runs.back().success ? 1 : 0;
+    v.mean_score += runs.back().score;
+  }
+  v.successes = v.nominal_successes;
+  // The episode that stands for them (summary.json's final, last_phase): the median score.
+  std::vector<std::size_t> order(runs.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return runs[x].score < runs[y].score; });
+  const EpisodeMetrics m = runs[order[(order.size() - 1) / 2]];
   last_metrics_ = m;
   if (phase_name == "es0") {  // the first phase: the CPG alone
     after_es0_.present = true;
@@ -234,7 +252,6 @@ void Trainer::verify(const std::string& phase_name) {
   }
   // In the verification worlds too: the nominal world alone rewards a compensator that has nothing
   // to correct there with its energy cost only (docs/robustness.md).
-  VerificationVerdict v{m.success, 1, m.success ? 1 : 0, m.score};
   for (int k = 0; k < config_.verify_worlds; ++k) {
     const EpisodeMetrics w = backend_.evaluateInVerificationWorld(params_, compensator_trained_, k);
     ++v.episodes;
@@ -272,9 +289,11 @@ void Trainer::writeCheckpoint() {
   state["best_uses_compensator"] = best_uses_compensator_;
   state["best_params"] = YAML::Load(cpgParamsToYaml(best_params_));
   state["best_metrics"] = metricsYaml(best_metrics_);
-  state["best_verdict"] = YAML::Load("{episodes: " + std::to_string(best_verdict_.episodes) + ", successes: " +
-                                     std::to_string(best_verdict_.successes) + "}");
+  state["best_verdict"]["episodes"] = best_verdict_.episodes;
+  state["best_verdict"]["successes"] = best_verdict_.successes;
   state["best_verdict"]["mean_score"] = best_verdict_.mean_score;
+  state["best_verdict"]["nominal_episodes"] = best_verdict_.nominal_episodes;
+  state["best_verdict"]["nominal_successes"] = best_verdict_.nominal_successes;
   SaveFileFn save_learner, save_policy;
   if (compensator_trained_) {
     save_learner = [this](const std::string& p) { backend_.saveLearner(p); };
@@ -300,9 +319,14 @@ bool Trainer::loadCheckpoint() {
   best_params_ = cpgParamsFromYaml(state["best_params"], origin);
   best_metrics_ = metricsFromYaml(state["best_metrics"]);
   if (const YAML::Node v = state["best_verdict"]) {
-    best_verdict_ = {best_metrics_.success, v["episodes"].as<int>(), v["successes"].as<int>(), v["mean_score"].as<double>()};
+    // Without nominal counts (a build before verify_repeats): its one nominal episode, the best's.
+    const int nominal = best_metrics_.success ? 1 : 0;
+    best_verdict_ = {v["nominal_episodes"] ? v["nominal_episodes"].as<int>() : 1,
+                     v["nominal_successes"] ? v["nominal_successes"].as<int>() : nominal, v["episodes"].as<int>(),
+                     v["successes"].as<int>(), v["mean_score"].as<double>()};
   } else {  // a checkpoint of a build before verify_worlds: the nominal verdict of its best
-    best_verdict_ = {best_metrics_.success, 1, best_metrics_.success ? 1 : 0, best_metrics_.score};
+    const int nominal = best_metrics_.success ? 1 : 0;
+    best_verdict_ = {1, nominal, 1, nominal, best_metrics_.score};
   }
   if (compensator_trained_) backend_.loadLearner(path("checkpoint/" + state["learner"].as<std::string>()));
   // A fine-tune whose compensator has not acted yet still starts it from the folder's.
@@ -368,7 +392,8 @@ void Trainer::writeResults() {
     << ",\n  \"final_phase\": \"" << best_phase_
     << "\",\n  \"final_uses_compensator\": " << (best_uses_compensator_ ? "true" : "false")
     << ",\n  \"last_phase\": " << metricsJson(last_metrics_)
-    << ",\n  \"verification\": {\"worlds\": " << config_.verify_worlds << ", \"final_successes\": " << best_verdict_.successes
+    << ",\n  \"verification\": {\"worlds\": " << config_.verify_worlds << ", \"repeats\": " << best_verdict_.nominal_episodes
+    << ", \"final_nominal_successes\": " << best_verdict_.nominal_successes << ", \"final_successes\": " << best_verdict_.successes
     << ", \"final_episodes\": " << best_verdict_.episodes << ", \"final_mean_score\": " << jsonNumber(best_verdict_.mean_score)
     << "}" << ",\n  \"es0_search\": \"" << config_.es0_search
     << "\",\n  \"episodes\": " << episodes_ << ",\n  \"planned_episodes\": " << plannedEpisodes(phases_)

@@ -17,15 +17,26 @@ namespace {
 const std::string kRandomisation = std::string(ASC_FISH_SOURCE_DIR) + "/config/randomisation.yaml";
 const std::string kCompensatorOnly = std::string(ASC_FISH_SOURCE_DIR) + "/config/randomisation_compensator.yaml";
 
+// {nominal episodes, nominal successes, episodes, successes, mean score}
 TEST(Verification, TheNominalTargetFirstThenMoreSuccessesThenTheMeanScore) {
-  EXPECT_TRUE(betterVerdict({true, 9, 5, 0.10}, {true, 9, 4, 0.14}));   // reached more often beats a higher score
-  EXPECT_FALSE(betterVerdict({true, 9, 4, 0.14}, {true, 9, 5, 0.10}));
-  EXPECT_TRUE(betterVerdict({true, 9, 5, 0.12}, {true, 9, 5, 0.11}));
-  EXPECT_FALSE(betterVerdict({true, 9, 5, 0.11}, {true, 9, 5, 0.11}));  // a tie keeps the earlier phase
+  EXPECT_TRUE(betterVerdict({1, 1, 9, 5, 0.10}, {1, 1, 9, 4, 0.14}));   // reached more often beats a higher score
+  EXPECT_FALSE(betterVerdict({1, 1, 9, 4, 0.14}, {1, 1, 9, 5, 0.10}));
+  EXPECT_TRUE(betterVerdict({1, 1, 9, 5, 0.12}, {1, 1, 9, 5, 0.11}));
+  EXPECT_FALSE(betterVerdict({1, 1, 9, 5, 0.11}, {1, 1, 9, 5, 0.11}));  // a tie keeps the earlier phase
   // Measured (task 1, seed 4, before this rule): sac2 missed the nominal target (5.9 % deviation)
   // and was kept for reaching it in 3 of the 9 episodes; the nominal result must not be given up.
-  EXPECT_TRUE(betterVerdict({true, 9, 2, 0.14}, {false, 9, 3, 0.12}));
-  EXPECT_FALSE(betterVerdict({false, 9, 3, 0.12}, {true, 9, 2, 0.14}));
+  EXPECT_TRUE(betterVerdict({1, 1, 9, 2, 0.14}, {1, 0, 9, 3, 0.12}));
+  EXPECT_FALSE(betterVerdict({1, 0, 9, 3, 0.12}, {1, 1, 9, 2, 0.14}));
+}
+
+TEST(Verification, RepeatedNominalEpisodesCountAsARate) {
+  // verify_repeats 3 on a fish: 2 of 3 nominal episodes beat 1 of 3 whatever the score.
+  EXPECT_TRUE(betterVerdict({3, 2, 3, 2, 0.08}, {3, 1, 3, 1, 0.12}));
+  EXPECT_FALSE(betterVerdict({3, 1, 3, 1, 0.12}, {3, 2, 3, 2, 0.08}));
+  // Against a verdict of other counts (a checkpoint's one episode): the rates compare, 2/3 < 1/1.
+  EXPECT_FALSE(betterVerdict({3, 2, 3, 2, 0.20}, {1, 1, 1, 1, 0.10}));
+  EXPECT_TRUE(betterVerdict({3, 2, 3, 2, 0.20}, {1, 0, 1, 0, 0.30}));
+  EXPECT_TRUE(betterVerdict({3, 3, 3, 3, 0.10}, {1, 1, 1, 1, 0.05}));  // equal rates: the score
 }
 
 TEST(Verification, TheWorldsAreFixedDrawnFromEveryQuantityAndNotTrainingEpisodes) {

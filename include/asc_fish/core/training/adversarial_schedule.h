@@ -48,6 +48,11 @@ struct TrainConfig {
   // phase): the best verified is the one reaching the target in most of them, then the best mean
   // score. 0: the nominal world alone. > 0 needs a randomisation file (Trainer refuses otherwise).
   int verify_worlds = 0;
+  // Episodes of each verification in the nominal world, for a backend whose episodes differ from run
+  // to run (EpisodeBackend::deterministicEvaluation() false: a fish in a tank, its start where the
+  // swim back left it, its tracker noisy): the verdict counts how many reached the target and
+  // averages the score. In process the nominal episode is the same every time: one runs. In [1, 16].
+  int verify_repeats = 1;
   // Compensator episodes collected at a time (docs/trainer.md, "Collectors"): 1, one episode
   // learning as it runs (the paper's, the node's); K > 1: K episodes at a time explore with one
   // snapshot of the policy in their own worlds (in threads), then their transitions go to the
@@ -65,7 +70,7 @@ struct TrainConfig {
 };
 
 // YAML keys: rounds, es0_generations, es0_search, es_generations, compensator_episodes, updates_per_tick, seed,
-// threads, randomisation, verify_worlds, compensator_collectors, es: {population, sigma, learning_rate, weight_decay, sigma_decay, mirrored, rank_shaping},
+// threads, randomisation, verify_worlds, verify_repeats, compensator_collectors, es: {population, sigma, learning_rate, weight_decay, sigma_decay, mirrored, rank_shaping},
 // compensator: {algorithm, k_l, hidden, lr, batch_size, gamma, tau, update_after, random_steps,
 // initial_alpha, auto_alpha, target_entropy, initial_log_std, exploration_noise, exploration_correlation,
 // buffer_capacity, observation,

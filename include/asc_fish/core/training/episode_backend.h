@@ -56,6 +56,9 @@ class EpisodeBackend {
   virtual EpisodeMetrics evaluate(const CpgParams& params, bool compensating, std::vector<TrajectoryRow>* trajectory) = 0;
   // The same in verification world k (TrainingWorlds::verification; TrainConfig::verify_worlds).
   virtual EpisodeMetrics evaluateInVerificationWorld(const CpgParams& params, bool compensating, int k) = 0;
+  // True when evaluate() gives the same episode every time for the same controller (in process:
+  // the nominal world from its exact start), so TrainConfig::verify_repeats has nothing to add.
+  virtual bool deterministicEvaluation() const { return false; }
 
   // The deployable policy (results policy.bin) and the whole learner (networks, optimisers, replay
   // buffer, random stream: the checkpoint).

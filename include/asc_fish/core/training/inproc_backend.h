@@ -38,6 +38,8 @@ class InprocBackend : public EpisodeBackend {
                                                          int count) override;
   EpisodeMetrics evaluate(const CpgParams& params, bool compensating, std::vector<TrajectoryRow>* trajectory) override;
   EpisodeMetrics evaluateInVerificationWorld(const CpgParams& params, bool compensating, int k) override;
+  // The nominal world from the task's start, the compensator on its mean: nothing random.
+  bool deterministicEvaluation() const override { return true; }
   void savePolicy(const std::string& path) override { compensator_->save(path); }
   void loadPolicy(const std::string& path) override;
   void saveLearner(const std::string& path) override { compensator_->saveLearner(path); }

@@ -20,16 +20,19 @@
 
 namespace asc_fish {
 
-// How a phase's controller fared in its verification: the nominal episode and, with
-// TrainConfig::verify_worlds, the verification worlds too.
+// How a phase's controller fared in its verification: its nominal episodes (TrainConfig::
+// verify_repeats of them on a fish, one in process) and, with TrainConfig::verify_worlds, the
+// verification worlds too.
 struct VerificationVerdict {
-  bool nominal_success = false;  // the nominal episode reached the target
-  int episodes = 0;
-  int successes = 0;       // episodes that reached the target
-  double mean_score = 0.0;
+  int nominal_episodes = 1;
+  int nominal_successes = 0;  // nominal episodes that reached the target
+  int episodes = 1;           // nominal and verification worlds
+  int successes = 0;          // episodes that reached the target
+  double mean_score = 0.0;    // over all of them
 };
-// The rule of the best verified: reaching the target in the nominal world first (the nominal result
-// is never given up for robustness), then more successes, then a higher mean score.
+// The rule of the best verified: reaching the target in the nominal world most often first (the
+// nominal result is never given up for robustness), then in more of all the episodes, then a
+// higher mean score. As rates: a checkpoint's verdict may have had other counts.
 bool betterVerdict(const VerificationVerdict& a, const VerificationVerdict& b);
 
 struct TrainerProgress {
