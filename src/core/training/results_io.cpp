@@ -112,6 +112,18 @@ void writeEpisodesCsv(const std::string& path, const std::vector<EpisodeRow>& ro
   writeFileAtomically(path, s.str());
 }
 
+void writeVerificationCsv(const std::string& path, const std::vector<VerificationRow>& rows) {
+  std::ostringstream s;
+  s << "phase,world,repeat,success,deviation_pct,energy_per_m,energy_j,speed_mps,score,steps\n" << std::setprecision(9);
+  for (const VerificationRow& r : rows) {
+    const EpisodeMetrics& m = r.metrics;
+    s << r.phase << "," << r.world << "," << r.repeat << "," << (m.success ? 1 : 0) << "," << m.deviation_pct << ","
+      << (std::isfinite(m.energy_per_m) ? m.energy_per_m : 1e300) << "," << m.energy_j << "," << m.speed_mps << ","
+      << m.score << "," << m.steps << "\n";
+  }
+  writeFileAtomically(path, s.str());
+}
+
 std::vector<EpisodeRow> readEpisodesCsv(const std::string& path, long max_rows) {
   std::vector<EpisodeRow> rows;
   std::ifstream in(path);

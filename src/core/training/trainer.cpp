@@ -236,6 +236,7 @@ void Trainer::verify(const std::string& phase_name) {
   VerificationVerdict v{repeats, 0, repeats, 0, 0.0};
   for (int r = 0; r < repeats; ++r) {
     runs.push_back(backend_.evaluate(params_, compensator_trained_, nullptr));
+    verify_rows_.push_back({phase_name, -1, r + 1, runs.back()});
     v.nominal_successes += runs.back().success ? 1 : 0;
     v.mean_score += runs.back().score;
   }
@@ -254,6 +255,7 @@ void Trainer::verify(const std::string& phase_name) {
   // to correct there with its energy cost only (docs/robustness.md).
   for (int k = 0; k < config_.verify_worlds; ++k) {
     const EpisodeMetrics w = backend_.evaluateInVerificationWorld(params_, compensator_trained_, k);
+    verify_rows_.push_back({phase_name, k, 1, w});
     ++v.episodes;
     v.successes += w.success ? 1 : 0;
     v.mean_score += w.score;
@@ -294,12 +296,24 @@ void Trainer::writeCheckpoint() {
   state["best_verdict"]["mean_score"] = best_verdict_.mean_score;
   state["best_verdict"]["nominal_episodes"] = best_verdict_.nominal_episodes;
   state["best_verdict"]["nominal_successes"] = best_verdict_.nominal_successes;
+  // In state.yaml, the commit point: a resume has exactly the completed phases' verifications.
+  YAML::Node verifications(YAML::NodeType::Sequence);
+  for (const VerificationRow& r : verify_rows_) {
+    YAML::Node v;
+    v["phase"] = r.phase;
+    v["world"] = r.world;
+    v["repeat"] = r.repeat;
+    v["metrics"] = metricsYaml(r.metrics);
+    verifications.push_back(v);
+  }
+  state["verifications"] = verifications;
   SaveFileFn save_learner, save_policy;
   if (compensator_trained_) {
     save_learner = [this](const std::string& p) { backend_.saveLearner(p); };
     save_policy = [this](const std::string& p) { backend_.savePolicy(p); };
   }
   writePhaseCheckpoint(dir_, state, completed_, rows_, params_, phases_[completed_ - 1].name, save_learner, save_policy);
+  writeVerificationCsv(path("verification.csv"), verify_rows_);
 }
 
 bool Trainer::loadCheckpoint() {
@@ -318,6 +332,13 @@ bool Trainer::loadCheckpoint() {
   best_uses_compensator_ = state["best_uses_compensator"].as<bool>();
   best_params_ = cpgParamsFromYaml(state["best_params"], origin);
   best_metrics_ = metricsFromYaml(state["best_metrics"]);
+  verify_rows_.clear();
+  if (const YAML::Node list = state["verifications"]) {  // none in a checkpoint of an earlier build
+    for (const YAML::Node& v : list) {
+      verify_rows_.push_back({v["phase"].as<std::string>(), v["world"].as<int>(), v["repeat"].as<int>(),
+                              metricsFromYaml(v["metrics"])});
+    }
+  }
   if (const YAML::Node v = state["best_verdict"]) {
     // Without nominal counts (a build before verify_repeats): its one nominal episode, the best's.
     const int nominal = best_metrics_.success ? 1 : 0;
@@ -345,6 +366,7 @@ void Trainer::startAfresh() {
   start_pending_ = !from_.empty();
   params_ = initial_;
   rows_.clear();
+  verify_rows_.clear();
   after_es0_ = EvaluationSet{};
   last_metrics_ = EpisodeMetrics{};
   best_params_ = CpgParams{};

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -89,6 +90,17 @@ TEST(VerifyRepeats, TheBestIsTheControllerThatReachedMostOften) {
   EXPECT_EQ(s["verification"]["final_nominal_successes"].as<int>(), 2);
   // es0's episode of median score stands for it.
   EXPECT_DOUBLE_EQ(s["after_es"]["score"].as<double>(), 0.09);
+  // Every verification episode, in order, in verification.csv.
+  ASSERT_EQ(trainer.verifications().size(), 9u);
+  EXPECT_EQ(trainer.verifications()[3].phase, "sac1");
+  EXPECT_EQ(trainer.verifications()[3].repeat, 1);
+  EXPECT_EQ(trainer.verifications()[5].repeat, 3);
+  EXPECT_EQ(trainer.verifications()[5].world, -1);
+  const std::string csv = slurp(dir + "/verification.csv");
+  EXPECT_EQ(csv.rfind("phase,world,repeat,success,deviation_pct,energy_per_m", 0), 0u) << csv;
+  EXPECT_NE(csv.find("\nes0,-1,2,1,0.5,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\nes1,-1,3,0,2,"), std::string::npos) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 10);
 }
 
 TEST(VerifyRepeats, OneEpisodeAPhaseChoosesOtherwise) {
@@ -131,6 +143,11 @@ TEST(VerifyRepeats, AResumeKeepsTheBestsCounts) {
   ASSERT_TRUE(trainer.run());
   // sac1's 1 of 3 (reaching first, a higher score) does not beat the checkpoint's 2 of 3.
   EXPECT_EQ(trainer.bestPhase(), "es0");
+  // es0's verifications came back with the checkpoint: none lost, none twice.
+  ASSERT_EQ(trainer.verifications().size(), 9u);
+  EXPECT_EQ(trainer.verifications()[0].phase, "es0");
+  EXPECT_DOUBLE_EQ(trainer.verifications()[2].metrics.score, 0.3);
+  EXPECT_EQ(trainer.verifications()[3].phase, "sac1");
 }
 
 TEST(VerifyRepeats, RefusedOutOfRangeAndOnlyInTheFingerprintWhenSet) {

@@ -23,6 +23,15 @@ struct EpisodeRow {
   double fitness = 0.0;  // what the phase optimised (ES: mean reward per tick; compensator: return)
 };
 
+// One verification episode of a phase's controller (verification.csv, docs/formats.md): in the
+// nominal world (world -1; repeat 1..verify_repeats) or in verification world `world` (repeat 1).
+struct VerificationRow {
+  std::string phase;
+  int world = -1;
+  int repeat = 1;
+  EpisodeMetrics metrics;
+};
+
 // An evaluation that may not have run yet (after_es0 before phase es0 ends).
 struct EvaluationSet {
   bool present = false;
@@ -38,6 +47,7 @@ double esFitness(const EpisodeMetrics& m);
 void writeEpisodesCsv(const std::string& path, const std::vector<EpisodeRow>& rows);
 // Up to max_rows rows of an episodes.csv written by writeEpisodesCsv (throws on a truncated row).
 std::vector<EpisodeRow> readEpisodesCsv(const std::string& path, long max_rows);
+void writeVerificationCsv(const std::string& path, const std::vector<VerificationRow>& rows);
 std::string metricsJson(const EpisodeMetrics& m);
 // A number as summary.json writes it (10 significant digits; JSON has no infinities, so names).
 std::string jsonNumber(double v);

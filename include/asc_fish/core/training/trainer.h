@@ -86,6 +86,8 @@ class Trainer {
   long episodes() const { return episodes_; }
   const CpgParams& params() const { return params_; }
   const std::vector<EpisodeRow>& rows() const { return rows_; }
+  // Every verification episode so far, in order (checkpointed in state.yaml; verification.csv).
+  const std::vector<VerificationRow>& verifications() const { return verify_rows_; }
   bool resumed() const { return resumed_; }
   bool compensatorActive() const { return compensator_trained_; }
 
@@ -130,6 +132,7 @@ class Trainer {
   double started_ = 0.0;
   bool resumed_ = false;
   std::vector<EpisodeRow> rows_;
+  std::vector<VerificationRow> verify_rows_;
   EvaluationSet after_es0_;
   EpisodeMetrics last_metrics_;  // the last phase's verification
   CpgParams best_params_;
