@@ -414,10 +414,10 @@ void Trainer::writeResults() {
     << ",\n  \"final_phase\": \"" << best_phase_
     << "\",\n  \"final_uses_compensator\": " << (best_uses_compensator_ ? "true" : "false")
     << ",\n  \"last_phase\": " << metricsJson(last_metrics_)
-    << ",\n  \"verification\": {\"worlds\": " << config_.verify_worlds << ", \"repeats\": " << best_verdict_.nominal_episodes
-    << ", \"final_nominal_successes\": " << best_verdict_.nominal_successes << ", \"final_successes\": " << best_verdict_.successes
+    << ",\n  \"verification\": {\"worlds\": " << config_.verify_worlds << ", \"final_successes\": " << best_verdict_.successes
     << ", \"final_episodes\": " << best_verdict_.episodes << ", \"final_mean_score\": " << jsonNumber(best_verdict_.mean_score)
-    << "}" << ",\n  \"es0_search\": \"" << config_.es0_search
+    << ", \"repeats\": " << best_verdict_.nominal_episodes
+    << ", \"final_nominal_successes\": " << best_verdict_.nominal_successes << "}" << ",\n  \"es0_search\": \"" << config_.es0_search
     << "\",\n  \"episodes\": " << episodes_ << ",\n  \"planned_episodes\": " << plannedEpisodes(phases_)
     << ",\n  \"wall_clock_s\": " << jsonNumber(wall_before_) << ",\n  \"phases\": [";
   for (std::size_t i = 0; i < phases_.size(); ++i) s << (i ? ", " : "") << "\"" << phases_[i].name << "\"";
