@@ -28,7 +28,7 @@
        doc="measured: the simulator's fish/energy; efforts: |tau dq| from fish/joint_states (a driver that reports efforts; the Maestro reports none); power: the servo rail's meter on fish/power_meter (docs/power_meter.md)"/>
   <arg name="power_meter_rate" default="$(eval 100 if arg('energy_source') == 'power' and arg('driver') == 'sim' else 0)"
        doc="driver:=sim: the simulator's emulated meter on fish/power_meter, Hz (a whole multiple of 50; 0: none)"/>
-  <arg name="start_tolerance" default="0.2" doc="m, maestro only: an episode whose tracked start is farther from the task's start is not scored"/>
+  <arg name="start_tolerance" default="0.3" doc="m, maestro only: an episode whose tracked start is farther from the task's start is not scored (the task is framed from the start it had; a swim back accepts 2 cm less)"/>
   <arg name="reset" default="$(eval 'swim_back' if arg('driver') == 'maestro' else 'operator')"
        doc="maestro only: swim_back (the trainer swims the fish back to the start between episodes; the operator only after repeated failures) | operator (the operator puts it back and calls trainer/next_episode); in simulation the simulator resets the fish"/>
   <arg name="swim_back_gait" default="$(eval find('asc_fish') + '/config/cpg_hand_gait.yaml' if arg('task') == 'task2' else 'best')"

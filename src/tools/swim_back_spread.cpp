@@ -36,7 +36,7 @@ const char* kUsage =
     "last episode ended (in one simulator with the tank's walls), once as given and once with the task\n"
     "framed from the actual start, and prints the spread (median [min, max]) of score, J/m and final\n"
     "deviation, and the return legs' time and energy. Defaults: config/task1.yaml, models/fish.xml,\n"
-    "the rehearsal tank -1.5 5.5 -2 4, 20 starts, wall margin 0.2 m, the trainer's start tolerance 0.2 m\n"
+    "the rehearsal tank -1.5 5.5 -2 4, 20 starts, wall margin 0.2 m, the trainer's start tolerance 0.3 m\n"
     "(the swim back aims inside it as the trainer's does). A failed attempt is named on stderr;\n"
     "--notes names every step of every return (glide, turn, approach). --tracker: the swim back sees the\n"
     "fish as in the rehearsal tank (tank.launch's motion capture: 25 Hz, 3 mm and 0.02 rad of noise, 30 ms\n"
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
   std::string results, task_path = std::string(ASC_FISH_SOURCE_DIR) + "/config/task1.yaml", model = defaultModelPath();
   std::string tank_text = "-1.5 5.5 -2 4", csv, return_gait;
   long starts = 20, tracker_seed = 1;
-  double margin = 0.2, start_tolerance = 0.2;
+  double margin = 0.2, start_tolerance = 0.3;
   ToolArgs args("swim_back_spread", kUsage);
   args.texts({{"--results", &results}, {"--task", &task_path}, {"--model", &model}, {"--tank", &tank_text}, {"--csv", &csv}, {"--return-gait", &return_gait}});
   args.integers({{"--starts", &starts, 1, 1000}, {"--tracker-seed", &tracker_seed, 0, 1000000}});

@@ -59,7 +59,7 @@ class TrainerNode : public SerialBackend {
     // are GraphEpisodeFeed's (a start farther from the task's is not scored; a tick is a joint-state
     // message with the tracker's newest odometry, at most that old).
     bool real_fish = false;
-    double start_tolerance = 0.2;   // m, (0, 100]
+    double start_tolerance = 0.3;   // m, (0, 100]
     // ~reset (real fish): operator (the fish is held until ~next_episode) or swim_back (the core
     // SwimBack swims it back to the start through the graph; the operator is asked only after
     // ~swim_back_failures failed attempts, [1, 100], each at most ~swim_back_timeout s, (0, 3600]).

@@ -75,7 +75,7 @@ class GraphEpisodeFeed {
   struct Config {
     bool real_fish = false;
     bool measured_energy = true;   // simulation: a tick also waits for its energy
-    double start_tolerance = 0.2;  // m (real fish)
+    double start_tolerance = 0.3;  // m (real fish)
     double tracker_timeout = 0.1;  // s (real fish)
     bool metered = false;          // the energy from addPower's samples (then not measured_energy)
     double power_timeout = 0.1;    // s: PowerMeter's timeout, and how long a tick waits for the meter
