@@ -30,7 +30,7 @@ namespace {
 const char* kUsage =
     "usage: swim_back_spread --results DIR [--task FILE] [--model PATH] [--tank 'x0 x1 y0 y1'] [--starts N]\n"
     "                        [--wall-margin M] [--start-tolerance M] [--csv FILE] [--notes] [--tracker]\n"
-    "                        [--tracker-seed N] [--return-gait FILE]\n"
+    "                        [--tracker-seed N] [--return-gait FILE] [--episode-tracker]\n"
     "Runs DIR's controller (cpg_params.yaml, and policy.bin when summary.json says the final uses it) on\n"
     "the task N times from the exact start, then N times each after the core swim back from where the\n"
     "last episode ended (in one simulator with the tank's walls), once as given and once with the task\n"
@@ -42,7 +42,9 @@ const char* kUsage =
     "fish as in the rehearsal tank (tank.launch's motion capture: 25 Hz, 3 mm and 0.02 rad of noise, 30 ms\n"
     "latency, 2 % of samples starting a 0.2 s dropout; tracker_odom's estimate), held while it is lost;\n"
     "--tracker-seed seeds its draws (default 1, one sequence per leg). --return-gait: the CPG parameters\n"
-    "the swim back swims with (the trainer's ~swim_back_gait; default DIR's).\n";
+    "the swim back swims with (the trainer's ~swim_back_gait; default DIR's). --episode-tracker: the\n"
+    "episodes too are steered on what the tank's tracker sees (Rollout::Options::tracking; each episode's\n"
+    "draws seeded from --tracker-seed), as in the rehearsal tank; their metrics are of the truth.\n";
 
 struct Row {
   std::string kind;
@@ -59,6 +61,10 @@ struct Controller {
   std::unique_ptr<Compensator> policy;
 };
 
+// Set by --episode-tracker: each episode steered on the tank tracker's estimate, seeded anew.
+std::optional<EpisodeTracking> g_episode_tracking;
+std::uint64_t g_episode_seed = 0;
+
 RolloutResult runEpisode(const FishSim& sim, const TaskSpec& task, Controller& c, const RolloutStart* from) {
   ServoMuxConfig mux;
   if (c.policy) mux.compensation_limit = std::max(mux.compensation_limit, c.policy->actionScale());
@@ -67,6 +73,10 @@ RolloutResult runEpisode(const FishSim& sim, const TaskSpec& task, Controller& c
   o.compensator = actingOnMean(c.policy.get());
   o.start = from;
   o.capture_end = true;
+  if (g_episode_tracking) {
+    g_episode_tracking->emulator.seed = ++g_episode_seed;
+    o.tracking = &*g_episode_tracking;
+  }
   return rollout.run(c.params, o);
 }
 
@@ -95,9 +105,13 @@ int main(int argc, char** argv) {
   args.texts({{"--results", &results}, {"--task", &task_path}, {"--model", &model}, {"--tank", &tank_text}, {"--csv", &csv}, {"--return-gait", &return_gait}});
   args.integers({{"--starts", &starts, 1, 1000}, {"--tracker-seed", &tracker_seed, 0, 1000000}});
   args.numbers({{"--wall-margin", &margin, 0.0, 10.0}, {"--start-tolerance", &start_tolerance, 1e-6, 100.0}});
-  bool notes = false, tracked = false;
-  args.switches({{"--notes", &notes}, {"--tracker", &tracked}});
+  bool notes = false, tracked = false, episode_tracked = false;
+  args.switches({{"--notes", &notes}, {"--tracker", &tracked}, {"--episode-tracker", &episode_tracked}});
   args.parse(argc, argv);
+  if (episode_tracked) {
+    g_episode_tracking.emplace();
+    g_episode_seed = static_cast<std::uint64_t>(tracker_seed) * 1000003u;
+  }
   if (results.empty()) args.fail("--results DIR is required");
   try {
     const TaskSpec task = loadTaskSpec(task_path);

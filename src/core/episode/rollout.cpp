@@ -9,6 +9,7 @@
 #include <cmath>
 #include <deque>
 #include <iomanip>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -86,10 +87,17 @@ RolloutResult Rollout::runEpisode(const CpgParams& params, const Options& option
   EpisodeMetricsRecorder recorder(task_);
   FishState state = sim_.observe();
   recorder.reset(state);
-  // What the compensator observes of `state`: drawn once per tick, when the state is new.
+  // What the controller sees of the fish: the truth, or the tank tracker's newest estimate.
+  std::optional<TrackedView> view;
+  if (options.tracking) {
+    view.emplace(*options.tracking);
+    view->settle(state, 1.0);
+  }
+  FishState seen = view ? view->see(state) : state;
+  // What the compensator observes of `seen`: drawn once per tick, when the state is new.
   const auto observe = [&](const FishState& s) { return noisy ? noisyObservation(s, world->noise, &noise_rng) : s; };
   FishState observed;
-  if (options.compensator) observed = observe(state);
+  if (options.compensator) observed = observe(seen);
 
   RolloutResult result;
   // Going on from a compensation that is not zero: it fades into this episode's (switchFade).
@@ -100,7 +108,7 @@ RolloutResult Rollout::runEpisode(const CpgParams& params, const Options& option
   const int max_steps = static_cast<int>(std::ceil(task_.spec().time_limit / dt)) + 1;
   for (int k = 0; k < max_steps; ++k) {
     if (options.cpg_params) {
-      if (const std::optional<CpgParams> p = options.cpg_params(state, task_.currentTarget())) cpg_.setParams(*p);
+      if (const std::optional<CpgParams> p = options.cpg_params(seen, task_.currentTarget())) cpg_.setParams(*p);
     }
     if (k > 0 || from) cpg_.step(dt);
     RolloutTick tick;
@@ -150,13 +158,15 @@ RolloutResult Rollout::runEpisode(const CpgParams& params, const Options& option
     }
     recorder.add(next, tick.task);
     tick.after = &next;
+    const FishState seen_next = view ? view->see(next) : next;
     FishState observed_next;
     if (options.compensator) {
-      observed_next = observe(next);
+      observed_next = observe(seen_next);
       tick.observed_after = &observed_next;
     }
     if (options.on_tick) options.on_tick(tick);
     state = next;
+    seen = seen_next;
     observed = observed_next;
     if (tick.task.done) {
       if (options.capture_end) {

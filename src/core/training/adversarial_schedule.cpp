@@ -36,7 +36,7 @@ void read(const YAML::Node& node, const char* key, T* out, const std::string& wh
 void refuseUnknownTrainKeys(const YAML::Node& node, const std::string& origin) {
   if (!node.IsMap()) return;
   refuseUnknownKeys<std::invalid_argument>(node, {"mode", "rounds", "es0_generations", "es0_search", "es_generations", "compensator_episodes", "updates_per_tick", "randomisation", "verify_worlds", "verify_repeats",
-                       "compensator_collectors", "seed", "threads", "es", "compensator"},
+                       "compensator_collectors", "tracker", "seed", "threads", "es", "compensator"},
                 origin);
   if (const YAML::Node es = node["es"]; es && es.IsMap())
     refuseUnknownKeys<std::invalid_argument>(es, {"population", "sigma", "learning_rate", "weight_decay", "sigma_decay", "sigma_min",
@@ -93,6 +93,7 @@ TrainConfig trainConfigFromYaml(const YAML::Node& node, const std::string& origi
   read(node, "verify_worlds", &c.verify_worlds, origin);
   read(node, "verify_repeats", &c.verify_repeats, origin);
   read(node, "compensator_collectors", &c.compensator_collectors, origin);
+  read(node, "tracker", &c.tracker, origin);
   if (!c.randomisation.empty() && c.randomisation.front() != '/') {
     const std::string::size_type slash = origin.find_last_of('/');
     if (slash != std::string::npos)
@@ -196,6 +197,7 @@ YAML::Node trainConfigToYaml(const TrainConfig& c) {
   if (c.verify_worlds != 0) n["verify_worlds"] = c.verify_worlds;
   if (c.verify_repeats != 1) n["verify_repeats"] = c.verify_repeats;
   if (c.compensator_collectors != 1) n["compensator_collectors"] = c.compensator_collectors;
+  if (c.tracker) n["tracker"] = true;
   YAML::Node es;
   es["population"] = c.es.population;
   es["sigma"] = c.es.sigma;

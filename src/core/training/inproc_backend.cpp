@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 
 #include "asc_fish/core/learning/compensator_observation.h"
@@ -28,6 +29,16 @@ std::string compiledModelHash(const mjModel* m) {
 // beside the world draw (1) and the observation noise (2), so the same whichever thread or process
 // runs it.
 constexpr std::uint64_t kCollectorStream = 3;
+// The tracker's draws of training episode `episode` (TrainConfig::tracker): the seed chain's next stream.
+constexpr std::uint64_t kTrackerStream = 4;
+
+// With TrainConfig::tracker, what the episodes from `episode` on see through (an ES generation shares one).
+std::optional<EpisodeTracking> trackingFor(const TrainConfig& config, long episode) {
+  if (!config.tracker) return std::nullopt;
+  EpisodeTracking t;
+  t.emulator.seed = episodeSeed(config.seed, static_cast<std::uint64_t>(episode), kTrackerStream);
+  return t;
+}
 
 }  // namespace
 
@@ -86,10 +97,12 @@ std::vector<EpisodeMetrics> InprocBackend::evaluateCandidates(const std::vector<
   if (compensating) refreshWorkerCopies();
   std::vector<EpisodeMetrics> out(candidates.size());
   const std::unique_ptr<EpisodeWorld> world = worlds_.esGeneration(first_episode);
+  const std::optional<EpisodeTracking> tracking = trackingFor(config_, first_episode);
   auto run = [&](int i, int worker) {
     Rollout::Options ro;
     ro.world = world.get();
     ro.start = config_.start.get();
+    if (tracking) ro.tracking = &*tracking;
     if (compensating) ro.compensator = actingOnMean(worker_compensators_[worker].get());
     out[i] = rollouts_[worker]->run(candidates[i], ro).metrics;
   };
@@ -111,10 +124,12 @@ std::vector<EpisodeMetrics> InprocBackend::evaluateCandidates(const std::vector<
 
 EpisodeMetrics InprocBackend::runCompensatorEpisode(const CpgParams& params, bool learn, long episode) {
   const std::unique_ptr<EpisodeWorld> world = worlds_.compensatorEpisode(episode);
+  const std::optional<EpisodeTracking> tracking = trackingFor(config_, episode);
   Rollout& rollout = *rollouts_[0];
   Rollout::Options ro;
   ro.world = world.get();
   ro.start = config_.start.get();
+  if (tracking) ro.tracking = &*tracking;
   if (!learn) {
     ro.compensator = actingOnMean(compensator_.get());
     return rollout.run(params, ro).metrics;
@@ -151,10 +166,12 @@ std::vector<EpisodeMetrics> InprocBackend::collectCompensatorEpisodes(const CpgP
     const std::unique_ptr<Compensator> collector = makeCompensator(own);
     collector->load(snapshot);
     const std::unique_ptr<EpisodeWorld> world = worlds_.compensatorEpisode(episode);
+    const std::optional<EpisodeTracking> tracking = trackingFor(config_, episode);
     Rollout& rollout = *rollouts_[worker];
     Rollout::Options ro;
     ro.world = world.get();
     ro.start = config_.start.get();
+    if (tracking) ro.tracking = &*tracking;
     LearningEpisode learning(*collector, rollout, &collected[j]);
     learning.attach(&ro);
     out[j] = rollout.run(params, ro).metrics;

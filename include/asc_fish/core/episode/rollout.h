@@ -26,6 +26,7 @@
 #include "asc_fish/core/cpg/hopf_cpg.h"
 #include "asc_fish/core/servo/servo_mux.h"
 #include "asc_fish/core/episode/task.h"
+#include "asc_fish/core/tracking/tracked_view.h"
 
 namespace asc_fish {
 
@@ -105,6 +106,10 @@ class Rollout {
     // parameters to run from this tick on (set without a restart), or none to keep them. A
     // controller family that follows the bearing to its target (BearingFamily) runs through it.
     std::function<std::optional<CpgParams>(const FishState&, const Eigen::Vector2d&)> cpg_params;
+    // The controller (cpg_params and the compensator) sees the fish through the rehearsal tank's
+    // tracker (TrackedView, settled on the start for 1 s), as the tank's episodes are steered; the task
+    // and the metrics see the truth. Not owned; must outlive run(). Null: the truth, bit-identical to before.
+    const EpisodeTracking* tracking = nullptr;
   };
 
   // `mux` defaults to ServoMuxConfig{}, whose values are those of config/servo_mux.yaml (a test

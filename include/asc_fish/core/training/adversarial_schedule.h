@@ -58,6 +58,11 @@ struct TrainConfig {
   // snapshot of the policy in their own worlds (in threads), then their transitions go to the
   // learner in episode order and it updates as often as it would have during them. In process only.
   int compensator_collectors = 1;
+  // Every training episode steered on what the rehearsal tank's tracker sees (Rollout::Options::
+  // tracking: its 25 Hz, noise, latency and dropouts, through tracker_odom's estimate), a draw of its
+  // own from (seed, episode count), shared by an ES generation's population like its world. The
+  // verification and the results' episodes stay on the truth. In process only.
+  bool tracker = false;
   // Every episode goes on from this state (a path's segment: where the previous segment reached its
   // waypoint; PathTrainer) instead of the task's start at rest. Not in a config file; null: at rest.
   std::shared_ptr<const RolloutStart> start;
@@ -70,7 +75,7 @@ struct TrainConfig {
 };
 
 // YAML keys: rounds, es0_generations, es0_search, es_generations, compensator_episodes, updates_per_tick, seed,
-// threads, randomisation, verify_worlds, verify_repeats, compensator_collectors, es: {population, sigma, learning_rate, weight_decay, sigma_decay, mirrored, rank_shaping},
+// threads, randomisation, verify_worlds, verify_repeats, compensator_collectors, tracker, es: {population, sigma, learning_rate, weight_decay, sigma_decay, mirrored, rank_shaping},
 // compensator: {algorithm, k_l, hidden, lr, batch_size, gamma, tau, update_after, random_steps,
 // initial_alpha, auto_alpha, target_entropy, initial_log_std, exploration_noise, exploration_correlation,
 // buffer_capacity, observation,
