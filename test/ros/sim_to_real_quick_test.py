@@ -167,6 +167,12 @@ class SimToRealQuick(unittest.TestCase):
             rc, out = run(MODEL, d, "--deploy-episodes", "0", timeout=60)
             self.assertEqual(rc, 2, out)
             self.assertIn("--deploy-episodes 0 must be in [1, 20]", out)
+            rc, out = run(MODEL, d, "--train-config", os.path.join(d, "none.yaml"), timeout=60)
+            self.assertEqual(rc, 2, out)
+            self.assertIn("none.yaml does not exist", out)
+            rc, out = run(MODEL, d, "--quick", "--train-config", MODEL, timeout=60)
+            self.assertEqual(rc, 2, out)
+            self.assertIn("--train-config and --quick", out)
             self.assertEqual(os.listdir(d), [])
         finally:
             shutil.rmtree(d, ignore_errors=True)
