@@ -56,6 +56,10 @@ Trainer::Trainer(EpisodeBackend& backend, const TaskSpec& task, const TrainConfi
                                 " needs a backend that collects episodes in parallel (inproc); the " +
                                 backend_.name() + " backend runs one at a time");
   }
+  if (config_.tracker && !backend_.emulatesTracker()) {
+    throw std::invalid_argument("tracker = true steers in-process episodes on an emulated tank tracker; the " +
+                                backend_.name() + " backend's episodes are steered on the fish's own: leave it out");
+  }
   initial_.validate();
   config_.compensator.obs_dim = observationDim(config_.compensator.observation);
   config_.compensator.act_dim = kNumJoints;

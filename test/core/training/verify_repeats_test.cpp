@@ -114,6 +114,21 @@ TEST(VerifyRepeats, OneEpisodeAPhaseChoosesOtherwise) {
   EXPECT_EQ(trainer.bestPhase(), "sac1");
 }
 
+// tracker: true emulates a tank tracker in process; a backend whose episodes are a fish's refuses it.
+TEST(VerifyRepeats, ABackendThatDoesNotEmulateATrackerRefusesTrackerTrue) {
+  auto script = std::make_shared<std::vector<Scripted>>();
+  ScriptedBackend backend(script, std::make_shared<int>(0), false);
+  TrainConfig c = repeatsConfig(1);
+  c.tracker = true;
+  try {
+    Trainer trainer(backend, shortTask1(0.4, 4.0), c, handGaitParams(), freshTestDir("verify_repeats_tracker"));
+    ADD_FAILURE() << "tracker: true was accepted by a backend that does not emulate it";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("tracker"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("scripted_test"), std::string::npos) << e.what();
+  }
+}
+
 TEST(VerifyRepeats, ADeterministicBackendRunsItsEpisodeOnce) {
   auto script = std::make_shared<std::vector<Scripted>>(std::vector<Scripted>{F, T, F});
   auto calls = std::make_shared<int>(0);

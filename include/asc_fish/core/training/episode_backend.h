@@ -59,6 +59,9 @@ class EpisodeBackend {
   // True when evaluate() gives the same episode every time for the same controller (in process:
   // the nominal world from its exact start), so TrainConfig::verify_repeats has nothing to add.
   virtual bool deterministicEvaluation() const { return false; }
+  // Its episodes can be steered on an emulated tank tracker (TrainConfig::tracker): in process. A
+  // fish's episodes are steered on its own tracker.
+  virtual bool emulatesTracker() const { return false; }
 
   // The deployable policy (results policy.bin) and the whole learner (networks, optimisers, replay
   // buffer, random stream: the checkpoint).

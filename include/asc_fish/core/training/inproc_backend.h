@@ -40,6 +40,7 @@ class InprocBackend : public EpisodeBackend {
   EpisodeMetrics evaluateInVerificationWorld(const CpgParams& params, bool compensating, int k) override;
   // The nominal world from the task's start, the compensator on its mean: nothing random.
   bool deterministicEvaluation() const override { return true; }
+  bool emulatesTracker() const override { return true; }
   void savePolicy(const std::string& path) override { compensator_->save(path); }
   void loadPolicy(const std::string& path) override;
   void saveLearner(const std::string& path) override { compensator_->saveLearner(path); }
