@@ -10,12 +10,8 @@ namespace asc_fish {
 SwimBackLeg runSwimBack(FishSim& sim, const RolloutStart& from, SwimBack& controller, double max_time_s, bool record_trajectory,
                         const std::optional<SwimBackTracking>& tracking) {
   if (!from.sim || !from.mux) throw std::invalid_argument("runSwimBack: the start state is incomplete");
-  std::optional<TrackerEmulator> emulator;
-  std::optional<PoseTracker> tracker;
-  if (tracking) {
-    emulator.emplace(tracking->emulator);
-    tracker.emplace(tracking->tracker);
-  }
+  std::optional<TrackedView> view;
+  if (tracking) view.emplace(EpisodeTracking{tracking->emulator, tracking->tracker});
   sim.restore(*from.sim);
   ServoMux mux = *from.mux;
   HopfCpg cpg;
@@ -26,32 +22,24 @@ SwimBackLeg runSwimBack(FishSim& sim, const RolloutStart& from, SwimBack& contro
   double t = from.mux_time;
   const int max_steps = static_cast<int>(max_time_s / dt) + 1;
   FishState s = sim.observe();  // the truth
-  std::optional<FishState> seen;  // with tracking: the newest estimate
   bool have_params = false;
   SwimBackCommand c;
   for (int k = 0; k < max_steps; ++k) {
     bool update = true;
     bool held = false;
     if (tracking) {
-      emulator->addTruth(s.time, s.pose);
-      update = false;
-      for (const StampedPose& p : emulator->takeDue(s.time)) {
-        PoseTracker::Result r = tracker->add(p);
-        if (r.estimate) {
-          seen = r.estimate;
-          update = true;
-        }
-      }
-      tracker->expire(s.time);
+      view->see(s);
+      update = view->fresh();
       // As the trainer does: no fresh estimate, the fish is held until the tracker has it again.
-      held = !seen || !tracker->valid() || s.time - seen->time > tracking->hold_after;
+      const std::optional<FishState>& seen = view->newest();
+      held = !seen || !view->valid() || s.time - seen->time > tracking->hold_after;
       if (held) {
         update = false;
         leg.held_s += dt;
       }
     }
     if (update) {
-      c = controller.update(tracking ? *seen : s);
+      c = controller.update(tracking ? *view->newest() : s);
       if (!c.note.empty()) leg.notes.push_back(c.note);
       if (c.mode == SwimBackMode::kReady || c.mode == SwimBackMode::kOperator) {
         leg.outcome = c.mode;

@@ -16,9 +16,13 @@ void TrackedView::settle(const FishState& s, double seconds) {
 
 FishState TrackedView::see(const FishState& s) {
   emulator_.addTruth(s.time, s.pose);
+  fresh_ = false;
   for (const StampedPose& p : emulator_.takeDue(s.time)) {
     PoseTracker::Result r = tracker_.add(p);
-    if (r.estimate) newest_ = r.estimate;
+    if (r.estimate) {
+      newest_ = r.estimate;
+      fresh_ = true;
+    }
   }
   tracker_.expire(s.time);
   if (!newest_) return s;

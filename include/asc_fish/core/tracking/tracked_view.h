@@ -30,11 +30,15 @@ class TrackedView {
   FishState see(const FishState& s);
   // The newest estimate, if any (its time is its stamp).
   const std::optional<FishState>& newest() const { return newest_; }
+  // The last see() brought a new estimate; the track is valid (not dropped for want of poses).
+  bool fresh() const { return fresh_; }
+  bool valid() const { return tracker_.valid(); }
 
  private:
   TrackerEmulator emulator_;
   PoseTracker tracker_;
   std::optional<FishState> newest_;
+  bool fresh_ = false;
 };
 
 }  // namespace asc_fish
